@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(smctune VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SMCTUNE_BUILD_TESTS "Build the unit tests" ON)
+option(SMCTUNE_BUILD_BENCHMARKS "Build the Google Benchmark executable" ON)
+
+# -fno-math-errno lets the compiler inline sqrt and fuse sin/cos without changing IEEE results;
+# -ffast-math is deliberately NOT used: the simulator relies on std::isfinite.
+add_compile_options(-Wall -Wextra -Wpedantic -fno-math-errno)
+
+find_package(Eigen3 3.3 CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(NLopt CONFIG REQUIRED)
+find_package(Ceres CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+if(TARGET NLopt::nlopt_cxx)
+  set(SMCTUNE_NLOPT_TARGET NLopt::nlopt_cxx)
+else()
+  set(SMCTUNE_NLOPT_TARGET NLopt::nlopt)
+endif()
+
+# Version and commit are baked in for the provenance block of every summary.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE SMCTUNE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT SMCTUNE_GIT_COMMIT)
+  set(SMCTUNE_GIT_COMMIT "unknown")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(objectives)
+add_subdirectory(results)
+add_subdirectory(tuner)
+
+if(SMCTUNE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest CONFIG REQUIRED)
+  add_subdirectory(tests)
+endif()

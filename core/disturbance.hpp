@@ -1,0 +1,26 @@
+#pragma once
+// External disturbance entering the x2 channel (SPEC section 1, paper section 4.1):
+//
+//   d(t, x) = state_gain * sin(x1) + amplitude * sin(omega * t) + offset
+//
+// Units rad/s^2. The paper's value is state_gain = 1, amplitude = 5, omega = pi rad/s, offset = 0.
+// A value type: parameters are data, evaluation is const and thread-safe.
+
+#include <numbers>
+#include <string>
+
+namespace smctune {
+
+struct Disturbance {
+  double state_gain = 1.0;          ///< coefficient of sin(x1), rad/s^2
+  double amplitude = 5.0;           ///< coefficient of sin(omega t), rad/s^2
+  double omega = std::numbers::pi;  ///< angular frequency, rad/s
+  double offset = 0.0;              ///< constant part, rad/s^2
+
+  double operator()(double t, double x1) const;
+  bool IsValid(std::string* error) const;
+  /// No disturbance at all.
+  static Disturbance None() { return {0.0, 0.0, 0.0, 0.0}; }
+};
+
+}  // namespace smctune

@@ -1,0 +1,45 @@
+#pragma once
+// Tanh nonlinear disturbance observer (SPEC section 5, paper eq. 36):
+//
+//   x2_hat' = f_m(x) + b_m(x) u + d_hat
+//   d_hat'  = -R^2 [ a1 tanh(b1 (x2_hat - x2)) + a2 tanh(b2 d_hat / R) ]
+//
+// (f_m, b_m) is the true model (kTrue, which reproduces Table 3) or the RBF estimate (kEstimated);
+// with the estimate, d_hat estimates the lumped disturbance d + (f - f_hat) + (b - b_hat) u.
+// Linearised with the true model: d_hat/d = R^2 a1 b1 / (s^2 + R a2 b2 s + R^2 a1 b1):
+// unit DC gain, natural frequency R sqrt(a1 b1) rad/s, damping a2 b2 / (2 sqrt(a1 b1)).
+// The controller feeds k d_hat forward (k from the gain set).
+
+#include <complex>
+#include <string>
+#include <vector>
+
+namespace smctune {
+
+enum class ObserverModel { kTrue, kEstimated };
+
+struct ObserverParams {
+  double R = 50.0;  ///< bandwidth scale, 1/s, > 0 (SPEC section 7)
+  double a1 = 1.0;  ///< > 0
+  double a2 = 1.0;  ///< > 0
+  double b1 = 1.0;  ///< > 0
+  double b2 = 1.0;  ///< > 0
+  ObserverModel model = ObserverModel::kTrue;
+
+  bool IsValid(std::string* error) const;
+  /// Poles of the linearised error dynamics, 1/s.
+  std::vector<std::complex<double>> LinearPoles() const;
+};
+
+/// d_hat' given the observer error x2_hat - x2 and d_hat.
+inline double ObserverDhatDot(const ObserverParams& p, double x2_err, double d_hat);
+
+std::string ToString(ObserverModel m);
+ObserverModel ObserverModelFromString(const std::string& s);
+
+}  // namespace smctune
+
+#include <cmath>
+inline double smctune::ObserverDhatDot(const ObserverParams& p, double x2_err, double d_hat) {
+  return -p.R * p.R * (p.a1 * std::tanh(p.b1 * x2_err) + p.a2 * std::tanh(p.b2 * d_hat / p.R));
+}

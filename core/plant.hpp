@@ -1,0 +1,65 @@
+#pragma once
+// Second-order plants of the form (SPEC section 1, paper eq. 1)
+//
+//   x1' = x2
+//   x2' = f(x) + b(x) u + d(t, x)
+//
+// x1 in rad, x2 in rad/s, u in the plant's input unit (N for the cart-pole), f in rad/s^2,
+// b in rad/s^2 per unit input. A plant is const: its parameters are values fixed at construction,
+// so one plant object can be shared by simulations running in parallel. The disturbance d is a
+// separate component (disturbance.hpp), so f and b are the nominal model.
+
+#include <memory>
+#include <string>
+
+#include "core/math.hpp"
+
+namespace smctune {
+
+/// Nominal dynamics at a state: x2' = f + b u (+ d).
+struct PlantTerms {
+  double f = 0.0;  ///< drift, rad/s^2
+  double b = 0.0;  ///< input gain, rad/s^2 per unit input
+};
+
+/// Interface of a swappable second-order plant. Implementations must be thread-safe (const).
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  /// f(x), b(x) at x = [x1, x2].
+  virtual PlantTerms Eval(double x1, double x2) const = 0;
+  /// Stable identifier used in JSON ("inverted_pendulum").
+  virtual std::string type() const = 0;
+};
+
+/// Single inverted pendulum on a cart (paper eq. 50, Table 1; SPEC section 1):
+///
+///   M      = mc + mp
+///   den(x) = l (4/3 - mp cos^2 x1 / M)
+///   f(x)   = (g sin x1 - mp l x2^2 cos x1 sin x1 / M) / den(x)
+///   b(x)   = (cos x1 / M) / den(x)
+///
+/// x1 = 0 is upright; the model is singular at neither |x1| < pi/2 nor beyond, but b(x) changes
+/// sign at |x1| = pi/2 (the pendulum has fallen over), which the simulator treats as failure.
+class InvertedPendulum final : public Plant {
+ public:
+  struct Params {
+    double mc = 1.0;  ///< cart mass, kg (Table 1)
+    double mp = 0.1;  ///< pendulum mass, kg (Table 1)
+    double l = 0.5;   ///< half-length of the pendulum, m (Table 1)
+    double g = 9.8;   ///< gravitational acceleration, m/s^2 (Table 1)
+    /// True if every field is finite and positive; otherwise names the field in *error.
+    bool IsValid(std::string* error) const;
+  };
+
+  explicit InvertedPendulum(const Params& p);
+  PlantTerms Eval(double x1, double x2) const override;
+  std::string type() const override { return "inverted_pendulum"; }
+  const Params& params() const { return p_; }
+
+ private:
+  Params p_;
+  double inv_m_;  // 1 / (mc + mp)
+};
+
+}  // namespace smctune

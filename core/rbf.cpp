@@ -1,0 +1,41 @@
+#include "core/rbf.hpp"
+
+#include <cmath>
+
+#include "core/math.hpp"
+
+namespace smctune {
+
+bool RbfParams::IsValid(std::string* error) const {
+  if (centres.empty()) {
+    if (error) *error = "rbf.centres must hold at least one node";
+    return false;
+  }
+  if (widths.size() != centres.size()) {
+    if (error)
+      *error = "rbf.widths has " + std::to_string(widths.size()) + " entries but rbf.centres has " +
+               std::to_string(centres.size()) + " nodes; they must match";
+    return false;
+  }
+  for (std::size_t j = 0; j < centres.size(); ++j) {
+    const std::string idx = "[" + std::to_string(j) + "]";
+    if (!CheckFinite(error, "rbf.centres" + idx + "[0]", centres[j][0]) ||
+        !CheckFinite(error, "rbf.centres" + idx + "[1]", centres[j][1]) ||
+        !CheckPositive(error, "rbf.widths" + idx, widths[j]))
+      return false;
+  }
+  return CheckFinite(error, "rbf.w0", w0) && CheckFinite(error, "rbf.v0", v0) &&
+         CheckNonNegative(error, "rbf.r1", r1) && CheckNonNegative(error, "rbf.r2", r2) &&
+         CheckPositive(error, "rbf.b_floor", b_floor);
+}
+
+void RbfBasis(const RbfParams& p, double x1, double x2, std::span<double> h) {
+  const std::size_t m = p.centres.size();
+  for (std::size_t j = 0; j < m; ++j) {
+    const double d1 = x1 - p.centres[j][0];
+    const double d2 = x2 - p.centres[j][1];
+    h[j] = std::exp(-(d1 * d1 + d2 * d2) / (2.0 * p.widths[j] * p.widths[j]));
+  }
+}
+
+}  // namespace smctune

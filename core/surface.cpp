@@ -1,0 +1,54 @@
+#include "core/surface.hpp"
+
+#include <cmath>
+
+#include "core/math.hpp"
+
+namespace smctune {
+
+bool SurfaceParams::IsValid(std::string* error) const {
+  if (!CheckFinite(error, "gains.q_over_p", q_over_p)) return false;
+  if (!(q_over_p > 1.0 && q_over_p < 2.0))
+    return Fail(error, "gains.q_over_p", q_over_p, "1 < q_over_p < 2");
+  if (kind == SurfaceKind::kNtsm) return CheckPositive(error, "gains.beta", beta);
+  if (!CheckPositive(error, "gains.alpha1", alpha1) ||
+      !CheckPositive(error, "gains.alpha2", alpha2) || !CheckFinite(error, "gains.gamma", gamma))
+    return false;
+  if (!(gamma > q_over_p))
+    return Fail(error, "gains.gamma", gamma, "gamma > q_over_p (= " + FormatValue(q_over_p) + ")");
+  return true;
+}
+
+SurfaceEval EvalSurface(const SurfaceParams& p, double e1, double e2, bool with_n) {
+  SurfaceEval out;
+  const double a2 = std::abs(e2);
+  // |e2|^{q/p} and |e2|^{2-q/p} share one logarithm.
+  double pow_qp = 0.0, pow_qp_m1 = 0.0, pow_2mqp = 0.0;
+  if (a2 > 0.0) {
+    const double l = std::log(a2);
+    pow_qp = std::exp(p.q_over_p * l);
+    pow_qp_m1 = pow_qp / a2;
+    if (with_n) pow_2mqp = std::exp((2.0 - p.q_over_p) * l);
+  }
+  const double sg2 = Sgn(e2);
+  if (p.kind == SurfaceKind::kNtsm) {
+    const double ib = 1.0 / p.beta;
+    out.s = e1 + ib * sg2 * pow_qp;
+    out.g = ib * p.q_over_p * pow_qp_m1;
+    if (with_n) out.n = p.beta / p.q_over_p * sg2 * pow_2mqp;
+    return out;
+  }
+  const double a1 = std::abs(e1);
+  const double pow_g = a1 > 0.0 ? std::pow(a1, p.gamma) : 0.0;
+  out.s = e1 + p.alpha1 * Sgn(e1) * pow_g + p.alpha2 * sg2 * pow_qp;
+  out.g = p.alpha2 * p.q_over_p * pow_qp_m1;
+  if (with_n) {
+    const double pow_gm1 = a1 > 0.0 ? pow_g / a1 : 0.0;  // |e1|^{gamma-1}, gamma > 1
+    out.n = sg2 * pow_2mqp / (p.alpha2 * p.q_over_p) * (1.0 + p.alpha1 * p.gamma * pow_gm1);
+  }
+  return out;
+}
+
+std::string ToString(SurfaceKind k) { return k == SurfaceKind::kNtsm ? "ntsm" : "nftsm"; }
+
+}  // namespace smctune
