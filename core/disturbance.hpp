@@ -6,6 +6,7 @@
 // Units rad/s^2. The paper's value is state_gain = 1, amplitude = 5, omega = pi rad/s, offset = 0.
 // A value type: parameters are data, evaluation is const and thread-safe.
 
+#include <cmath>
 #include <numbers>
 #include <string>
 
@@ -17,7 +18,17 @@ struct Disturbance {
   double omega = std::numbers::pi;  ///< angular frequency, rad/s
   double offset = 0.0;              ///< constant part, rad/s^2
 
-  double operator()(double t, double x1) const;
+  double operator()(double t, double x1) const { return StatePart(x1) + TimePart(t); }
+  /// state_gain sin(x1) + offset
+  double StatePart(double x1) const {
+    return state_gain != 0.0 ? state_gain * std::sin(x1) + offset : offset;
+  }
+  /// StatePart() given sin x1.
+  double StatePartFromSin(double sin_x1) const { return state_gain * sin_x1 + offset; }
+  /// amplitude sin(omega t)
+  double TimePart(double t) const {
+    return amplitude != 0.0 ? amplitude * std::sin(omega * t) : 0.0;
+  }
   bool IsValid(std::string* error) const;
   /// No disturbance at all.
   static Disturbance None() { return {0.0, 0.0, 0.0, 0.0}; }

@@ -64,7 +64,9 @@ class Integrator {
   AdvanceStatus Advance(F& f, double t0, double t1, double* y) {
     if (opt_.kind == IntegratorKind::kRk4) {
       const double h = (t1 - t0) / opt_.substeps;
-      for (int i = 0; i < opt_.substeps; ++i) Rk4Step(f, t0 + i * h, h, y);
+      // The last stage lands exactly on t1, so time-only terms cached by the caller hit.
+      for (int i = 0; i < opt_.substeps; ++i)
+        Rk4Step(f, t0 + i * h, h, i + 1 == opt_.substeps ? t1 : t0 + (i + 1) * h, y);
       return AdvanceStatus::kOk;
     }
     return Dopri5(f, t0, t1, y);
@@ -75,7 +77,7 @@ class Integrator {
 
  private:
   template <class F>
-  void Rk4Step(F& f, double t, double h, double* y) {
+  void Rk4Step(F& f, double t, double h, double t_end, double* y) {
     double* k1 = k_[0].data();
     double* k2 = k_[1].data();
     double* k3 = k_[2].data();
@@ -88,7 +90,7 @@ class Integrator {
     for (std::size_t i = 0; i < n; ++i) yt[i] = y[i] + 0.5 * h * k2[i];
     f(t + 0.5 * h, yt, k3);
     for (std::size_t i = 0; i < n; ++i) yt[i] = y[i] + h * k3[i];
-    f(t + h, yt, k4);
+    f(t_end, yt, k4);
     const double h6 = h / 6.0;
     for (std::size_t i = 0; i < n; ++i) y[i] += h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
     stats_.accepted += 1;

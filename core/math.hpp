@@ -25,6 +25,18 @@ inline double SigPow(double v, double a) {
   return v == 0.0 ? 0.0 : std::copysign(std::pow(std::abs(v), a), v);
 }
 
+/// tanh(x) through one exp: sgn(x) (1 - 2/(e^{2|x|} + 1)), with a Taylor branch near 0.
+/// Absolute error below 2e-16 and relative error below 1e-13 for every x (glibc's tanh goes
+/// through expm1 and costs about four times as much; the observer calls it at every stage).
+inline double FastTanh(double x) {
+  const double a = std::abs(x);
+  if (a < 1e-3) {
+    const double x2 = x * x;
+    return x * (1.0 - x2 * (1.0 / 3.0 - x2 * (2.0 / 15.0)));
+  }
+  return std::copysign(1.0 - 2.0 / (std::exp(2.0 * a) + 1.0), x);
+}
+
 /// Thrown for invalid user-supplied input (bad gains, malformed files, out-of-domain values).
 /// The message names the field, the value and the rule it breaks.
 class InputError : public std::invalid_argument {

@@ -39,7 +39,7 @@ ObserverModel ObserverModelFromString(const std::string& s);
 
 }  // namespace smctune
 
-#include <cmath>
+#include "core/math.hpp"
 inline double smctune::ObserverDhatDot(const ObserverParams& p, double x2_err, double d_hat) {
-  return -p.R * p.R * (p.a1 * std::tanh(p.b1 * x2_err) + p.a2 * std::tanh(p.b2 * d_hat / p.R));
+  return -p.R * p.R * (p.a1 * FastTanh(p.b1 * x2_err) + p.a2 * FastTanh(p.b2 * d_hat / p.R));
 }

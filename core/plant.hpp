@@ -9,6 +9,7 @@
 // so one plant object can be shared by simulations running in parallel. The disturbance d is a
 // separate component (disturbance.hpp), so f and b are the nominal model.
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -53,7 +54,15 @@ class InvertedPendulum final : public Plant {
   };
 
   explicit InvertedPendulum(const Params& p);
-  PlantTerms Eval(double x1, double x2) const override;
+  /// Inline so that the simulator's devirtualised path can fuse sin/cos with the disturbance.
+  PlantTerms Eval(double x1, double x2) const override {
+    return EvalWithSin(x1, x2, std::sin(x1), std::cos(x1));
+  }
+  /// Eval() given sin x1 and cos x1 (the simulator shares sin x1 with the disturbance).
+  PlantTerms EvalWithSin(double, double x2, double s, double c) const {
+    const double inv_den = 1.0 / (p_.l * (4.0 / 3.0 - p_.mp * c * c * inv_m_));
+    return {(p_.g * s - p_.mp * p_.l * x2 * x2 * c * s * inv_m_) * inv_den, c * inv_m_ * inv_den};
+  }
   std::string type() const override { return "inverted_pendulum"; }
   const Params& params() const { return p_; }
 

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "core/math.hpp"
 
@@ -71,20 +72,41 @@ double Dot(const double* a, const double* b, std::size_t m) {
 
 // Right-hand side of the augmented closed loop over one control period (u, v and the
 // controller's reference held).
+template <class P>
 struct ClosedLoopRhs {
-  const Plant& plant;
+  const P& plant;
   const Disturbance& dist;
   const ControllerConfig& c;
   StateLayout L;
   std::vector<double> h;
   // Held over the period: input, reference sample, and the adaptation drive G(e_k) s_k.
   double u = 0.0, v = 0.0, gs = 0.0;
+  double t_cached = std::numeric_limits<double>::quiet_NaN(), d_time_cached = 0.0;
+
+  /// amplitude sin(omega t), cached: RK4 stages 2 and 3 share a time, stage 4 is the next
+  /// period's stage 1, and the sample at t_k reuses it too.
+  double TimePart(double t) {
+    if (t != t_cached) {
+      t_cached = t;
+      d_time_cached = dist.TimePart(t);
+    }
+    return d_time_cached;
+  }
 
   void operator()(double t, const double* y, double* dy) {
     const double x1 = y[0], x2 = y[1];
-    const PlantTerms pt = plant.Eval(x1, x2);
+    PlantTerms pt;
+    double d_state;
+    if constexpr (std::is_same_v<P, InvertedPendulum>) {
+      const double sn = std::sin(x1), cs = std::cos(x1);  // one sincos for plant and disturbance
+      pt = plant.EvalWithSin(x1, x2, sn, cs);
+      d_state = dist.StatePartFromSin(sn);
+    } else {
+      pt = plant.Eval(x1, x2);
+      d_state = dist.StatePart(x1);
+    }
     dy[0] = x2;
-    dy[1] = pt.f + pt.b * u + dist(t, x1);
+    dy[1] = pt.f + pt.b * u + d_state + TimePart(t);
     double fm = pt.f, bm = pt.b;
     if (L.m > 0) {
       RbfBasis(c.rbf, x1, x2, h);
@@ -106,7 +128,8 @@ struct ClosedLoopRhs {
   }
 };
 
-double JacobianRadius(ClosedLoopRhs& rhs, double t, const std::vector<double>& y) {
+template <class R>
+double JacobianRadius(R& rhs, double t, const std::vector<double>& y) {
   const std::size_t n = y.size();
   Eigen::MatrixXd J(n, n);
   std::vector<double> yp(y), fp(n), fm(n);
@@ -127,16 +150,9 @@ bool AllFinite(const std::vector<double>& y) {
   return std::all_of(y.begin(), y.end(), [](double a) { return std::isfinite(a); });
 }
 
-}  // namespace
-
-SimResult Simulate(const ControllerConfig& controller, const Scenario& scenario,
-                   const SimOptions& options, SampleSink* sink) {
-  const auto plant = scenario.MakePlant();
-  return Simulate(*plant, controller, scenario, options, sink);
-}
-
-SimResult Simulate(const Plant& plant, const ControllerConfig& c, const Scenario& sc,
-                   const SimOptions& opt, SampleSink* sink) {
+template <class P>
+SimResult SimulateImpl(const P& plant, const ControllerConfig& c, const Scenario& sc,
+                       const SimOptions& opt, SampleSink* sink) {
   std::string err;
   if (!c.IsValid(&err) || !sc.IsValid(&err) || !opt.IsValid(&err)) throw InputError(err);
 
@@ -154,7 +170,7 @@ SimResult Simulate(const Plant& plant, const ControllerConfig& c, const Scenario
   }
   // Differentiator states start at zero.
 
-  ClosedLoopRhs rhs{plant, sc.disturbance, c, L, std::vector<double>(L.m), 0, 0, 0};
+  ClosedLoopRhs<P> rhs{plant, sc.disturbance, c, L, std::vector<double>(L.m), 0, 0, 0};
   Integrator integ(opt.integrator, L.n);
   NoiseSource noise(sc.noise_seed);
   const bool noisy = sc.noise_eta > 0.0;
@@ -199,6 +215,7 @@ SimResult Simulate(const Plant& plant, const ControllerConfig& c, const Scenario
     in.e2 = x2 - xd_dot;
     in.xd_ddot = xd_ddot;
     bool floor_active = false;
+    double sin_x1 = std::numeric_limits<double>::quiet_NaN();
     if (L.m > 0) {
       RbfBasis(c.rbf, x1, x2, rhs.h);
       in.f_hat = Dot(y.data() + L.w, rhs.h.data(), L.m);
@@ -206,7 +223,13 @@ SimResult Simulate(const Plant& plant, const ControllerConfig& c, const Scenario
       floor_active = !(b_raw >= c.rbf.b_floor);
       in.b_hat = floor_active ? c.rbf.b_floor : b_raw;
     } else {
-      const PlantTerms pt = plant.Eval(x1, x2);
+      PlantTerms pt;
+      if constexpr (std::is_same_v<P, InvertedPendulum>) {
+        sin_x1 = std::sin(x1);  // shared with the sample's disturbance below
+        pt = plant.EvalWithSin(x1, x2, sin_x1, std::cos(x1));
+      } else {
+        pt = plant.Eval(x1, x2);
+      }
       in.f_hat = pt.f;
       in.b_hat = pt.b;
     }
@@ -233,7 +256,9 @@ SimResult Simulate(const Plant& plant, const ControllerConfig& c, const Scenario
       smp.e2 = in.e2;
       smp.u = co.u;
       smp.s = co.s;
-      smp.d = sc.disturbance(t, x1);
+      smp.d = (std::isnan(sin_x1) ? sc.disturbance.StatePart(x1)
+                                  : sc.disturbance.StatePartFromSin(sin_x1)) +
+              rhs.TimePart(t);
       smp.d_hat = in.d_hat;
       smp.f_hat = in.f_hat;
       smp.b_hat = in.b_hat;
@@ -302,6 +327,23 @@ SimResult Simulate(const Plant& plant, const ControllerConfig& c, const Scenario
   }
   res.integrator = integ.stats();
   return res;
+}
+
+}  // namespace
+
+SimResult Simulate(const Plant& plant, const ControllerConfig& c, const Scenario& sc,
+                   const SimOptions& opt, SampleSink* sink) {
+  // The built-in plant takes a devirtualised, inlined path; any other Plant works through the
+  // interface.
+  if (const auto* ip = dynamic_cast<const InvertedPendulum*>(&plant))
+    return SimulateImpl(*ip, c, sc, opt, sink);
+  return SimulateImpl(plant, c, sc, opt, sink);
+}
+
+SimResult Simulate(const ControllerConfig& controller, const Scenario& scenario,
+                   const SimOptions& options, SampleSink* sink) {
+  const auto plant = scenario.MakePlant();
+  return Simulate(*plant, controller, scenario, options, sink);
 }
 
 }  // namespace smctune

@@ -39,7 +39,7 @@ SurfaceEval EvalSurface(const SurfaceParams& p, double e1, double e2, bool with_
     return out;
   }
   const double a1 = std::abs(e1);
-  const double pow_g = a1 > 0.0 ? std::pow(a1, p.gamma) : 0.0;
+  const double pow_g = a1 > 0.0 ? std::exp(p.gamma * std::log(a1)) : 0.0;
   out.s = e1 + p.alpha1 * Sgn(e1) * pow_g + p.alpha2 * sg2 * pow_qp;
   out.g = p.alpha2 * p.q_over_p * pow_qp_m1;
   if (with_n) {
