@@ -1,0 +1,77 @@
+#pragma once
+// JSON for gain sets and scenarios (nlohmann_json), strict in what it reads:
+// unknown keys, wrong types, non-finite numbers and out-of-domain values are errors whose
+// message names the field (e.g. "gains.c2 = 1.2 violates 0 < c2 < 1"). Writing then reading a
+// gain set or scenario gives back the identical values (doubles are printed round-trippably).
+//
+// Gain-set layout (keys appear only where the structure uses them):
+//   {
+//     "controller": "RBFDOSPNFTSM",            // preset name (case-insensitive) or "custom"
+//     "structure": {"surface": "nftsm"|"ntsm", "reaching_law": "second_power"|"exponential",
+//                   "model": "exact"|"rbf", "observer": true|false},   // optional override
+//     "reference_filter": "none"|"fd"|"atd",
+//     "gains": {"alpha1", "alpha2", "gamma", "q_over_p", "beta", "w", "rho",
+//               "k3", "k4", "c2", "c3", "k"},
+//     "observer": {"R", "a1", "a2", "b1", "b2", "model": "true"|"estimated"},
+//     "rbf": {"centres": [[c1, c2], ...], "widths": [...], "w0", "v0", "r1", "r2", "b_floor"},
+//     "differentiator": {"R", "a0", "a1", "a2", "a3", "b"}
+//   }
+// Reading starts from the named preset's values (SPEC Table 2 and section 7), applies the
+// "structure" overrides, then overlays every field the file gives. "controller" is required:
+// a preset name (the result's name is then the canonical upper-case preset name, even when
+// "structure" or the gains change it: the name records where the values started) or "custom"
+// (case-insensitive), which starts from the RBFDOSPNFTSM preset - structure and values - unless
+// "structure" says otherwise. A key the structure does not use ("gains.beta" with surface
+// nftsm, an "observer" block without the observer, ...) is an error, as is an unknown key.
+// Arrays (rbf.centres, rbf.widths) replace the preset's arrays as a whole.
+//
+// Scenario layout (missing keys take the paper-4.1 values):
+//   {"name", "plant": {"type": "inverted_pendulum", "mc", "mp", "l", "g"},
+//    "disturbance": {"state_gain", "amplitude", "omega", "offset"},
+//    "x0": [x1, x2], "duration", "sample_time",
+//    "reference": {"type": "constant", "value"} | {"type": "paper-eq58"},
+//    "noise": {"eta", "seed"}, "metrics": {"t0", "arrival_band"}}
+// A missing "name" reads as "custom" (a file is not the built-in paper-4.1). reference.value
+// applies only to type "constant"; noise.seed is an unsigned 64-bit integer. Messages of this
+// reader name fields as "scenario.<path>"; the final Scenario::IsValid check names them its way.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/controller.hpp"
+#include "core/scenario.hpp"
+
+namespace smctune {
+
+using Json = nlohmann::ordered_json;
+
+Json GainSetToJson(const ControllerConfig& c);
+/// Throws InputError naming the offending field.
+ControllerConfig GainSetFromJson(const Json& j);
+
+Json ScenarioToJson(const Scenario& s);
+/// Throws InputError naming the offending field.
+Scenario ScenarioFromJson(const Json& j);
+
+/// Reads and parses a JSON file. Throws InputError ("cannot open FILE: reason" or
+/// "FILE: malformed JSON: <parser message>").
+Json ReadJsonFile(const std::string& path);
+
+/// Applies one "dotted.path=value" assignment to j. Every path component must already exist
+/// (so a typo is an error, not a silently added key). The value is read as a number (including
+/// nan/inf, so that validation can reject them by name), as JSON (true, "text", [1,2]) or else
+/// as a bare string. Exception: when the existing value is a string, the text is kept as a
+/// string (observer.model=true sets "true") unless it is a JSON string literal. Numeric path
+/// components index arrays (rbf.widths.2=4). On error j is unchanged. Throws InputError.
+void ApplySetOverride(Json& j, const std::string& assignment);
+
+/// Creates dir (and parents) if needed and checks that a file can be created in it.
+/// Throws InputError("cannot write to output directory DIR: reason").
+void EnsureOutputDir(const std::string& dir);
+
+/// Writes content to path atomically (temporary file "<path>.tmp.<pid>.<n>" in the same
+/// directory, then rename), so a failure never leaves a half-written file or the temporary
+/// behind. Throws InputError naming the path.
+void WriteFileAtomic(const std::string& path, const std::string& content);
+
+}  // namespace smctune
