@@ -7,6 +7,7 @@
 // v^(q/p) literally is only real for odd p, q; sig^a is real for every a > 0.
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -55,7 +56,7 @@ inline std::string FormatValue(double v) {
     std::ostringstream o2;
     o2.precision(p);
     o2 << v;
-    if (std::stod(o2.str()) == v || std::isnan(v)) return o2.str();
+    if (std::strtod(o2.str().c_str(), nullptr) == v || std::isnan(v)) return o2.str();
   }
   return s;
 }

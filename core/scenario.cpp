@@ -18,7 +18,7 @@ bool Scenario::IsValid(std::string* error) const {
     return Fail(error, "scenario.x0[0]", x0[0], "|x0[0]| < pi/2 (the pendulum starts upright)");
   if (!CheckPositive(error, "scenario.duration", duration) ||
       !CheckPositive(error, "scenario.sample_time", sample_time) ||
-      !CheckNonNegative(error, "scenario.noise_eta", noise_eta))
+      !CheckNonNegative(error, "scenario.noise.eta", noise_eta))
     return false;
   if (sample_time > duration)
     return Fail(error, "scenario.sample_time", sample_time,

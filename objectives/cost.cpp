@@ -1,0 +1,131 @@
+#include "objectives/cost.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "core/math.hpp"
+
+namespace smctune {
+
+namespace {
+std::string Trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t");
+  if (a == std::string::npos) return "";
+  const auto b = s.find_last_not_of(" \t");
+  return s.substr(a, b - a + 1);
+}
+
+bool ParseDouble(const std::string& s, double* v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  *v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size();
+}
+
+void CheckMetricName(const std::string& name, const std::string& where) {
+  for (const auto& n : MetricNames())
+    if (n == name) return;
+  std::string list;
+  for (const auto& n : MetricNames()) list += (list.empty() ? "" : ", ") + n;
+  throw InputError(where + ": metric \"" + name + "\" is not one of: " + list);
+}
+}  // namespace
+
+std::string MetricConstraint::ToString() const {
+  return metric + "<=" + FormatValue(limit) + (relative_to_paper ? "x" : "");
+}
+
+bool CostSpec::IsValid(std::string* error) const {
+  if (terms.empty()) {
+    if (error) *error = "objective has no terms";
+    return false;
+  }
+  for (const CostTerm& t : terms)
+    if (!CheckPositive(error, "objective weight of " + t.metric, t.weight)) return false;
+  for (const MetricConstraint& c : constraints)
+    if (!CheckPositive(error, "constraint limit of " + c.metric, c.limit)) return false;
+  return true;
+}
+
+double CostSpec::WeightSum() const {
+  double s = 0.0;
+  for (const CostTerm& t : terms) s += t.weight;
+  return s;
+}
+
+std::string CostSpec::ObjectiveString() const {
+  std::string s;
+  for (const CostTerm& t : terms)
+    s += (s.empty() ? "" : ",") + t.metric + "=" + FormatValue(t.weight);
+  return s;
+}
+
+std::vector<CostTerm> ParseObjective(const std::string& text) {
+  std::vector<CostTerm> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    item = Trim(item);
+    if (item.empty()) continue;
+    CostTerm t;
+    const auto eq = item.find('=');
+    t.metric = Trim(item.substr(0, eq));
+    if (eq != std::string::npos) {
+      const std::string w = Trim(item.substr(eq + 1));
+      if (!ParseDouble(w, &t.weight) || !std::isfinite(t.weight) || !(t.weight > 0.0))
+        throw InputError("--objective term \"" + item + "\": weight must be a finite number > 0");
+    }
+    CheckMetricName(t.metric, "--objective term \"" + item + "\"");
+    for (const CostTerm& o : out)
+      if (o.metric == t.metric) throw InputError("--objective names " + t.metric + " twice");
+    out.push_back(t);
+  }
+  if (out.empty()) throw InputError("--objective \"" + text + "\" has no terms");
+  return out;
+}
+
+MetricConstraint ParseConstraint(const std::string& text) {
+  const std::string t = Trim(text);
+  const auto op = t.find("<=");
+  if (op == std::string::npos)
+    throw InputError("--constraint \"" + text + "\" must read METRIC<=LIMIT or METRIC<=FACTORx");
+  MetricConstraint c;
+  c.metric = Trim(t.substr(0, op));
+  CheckMetricName(c.metric, "--constraint \"" + text + "\"");
+  std::string lim = Trim(t.substr(op + 2));
+  if (!lim.empty() && (lim.back() == 'x' || lim.back() == 'X')) {
+    c.relative_to_paper = true;
+    lim.pop_back();
+  }
+  if (!ParseDouble(lim, &c.limit) || !std::isfinite(c.limit) || !(c.limit > 0.0))
+    throw InputError("--constraint \"" + text + "\": limit must be a finite number > 0");
+  return c;
+}
+
+double ConstraintLimit(const MetricConstraint& c, const Metrics& paper, double duration) {
+  return c.relative_to_paper ? c.limit * paper.Get(c.metric, duration) : c.limit;
+}
+
+double CompositeCost(const CostSpec& spec, const std::vector<Metrics>& m,
+                     const std::vector<Metrics>& paper, const std::vector<double>& durations) {
+  double j = 0.0;
+  for (std::size_t s = 0; s < m.size(); ++s)
+    for (const CostTerm& t : spec.terms)
+      j += t.weight * m[s].Get(t.metric, durations[s]) / paper[s].Get(t.metric, durations[s]);
+  return j / static_cast<double>(m.size());
+}
+
+std::vector<double> ConstraintValues(const CostSpec& spec, const std::vector<Metrics>& m,
+                                     const std::vector<Metrics>& paper,
+                                     const std::vector<double>& durations) {
+  std::vector<double> g;
+  g.reserve(spec.constraints.size() * m.size());
+  for (const MetricConstraint& c : spec.constraints)
+    for (std::size_t s = 0; s < m.size(); ++s)
+      g.push_back(m[s].Get(c.metric, durations[s]) / ConstraintLimit(c, paper[s], durations[s]) -
+                  1.0);
+  return g;
+}
+
+}  // namespace smctune

@@ -1,0 +1,134 @@
+#include "results/paper_table.hpp"
+
+#include <cstdio>
+
+#include "results/run_io.hpp"
+
+namespace smctune {
+
+const std::vector<PaperTable3Entry>& PaperTable3() {
+  // Table 3 of the paper, as printed.
+  static const std::vector<PaperTable3Entry> t = {
+      {PaperController::kNtsm, 2.0317e-04, 0.0229},
+      {PaperController::kNftsm, 1.6484e-04, 0.0211},
+      {PaperController::kSpnftsm, 2.0334e-04, 0.0154},
+      {PaperController::kRbfspnftsm, 1.5577e-04, 0.0062},
+      {PaperController::kRbfdospnftsm, 1.5375e-04, 0.0050}};
+  return t;
+}
+
+PaperReport RunPaperReport(const SimOptions& options) {
+  PaperReport rep;
+  rep.options = options;
+  const Scenario s41 = BuiltinScenario("paper-4.1");
+  Scenario s41_half = s41;
+  s41_half.sample_time = s41.sample_time / 2.0;
+  for (const PaperTable3Entry& e : PaperTable3()) {
+    const ControllerConfig c = PaperPreset(e.controller);
+    const Evaluation ev = Evaluate(c, s41, options);
+    const Evaluation half = Evaluate(c, s41_half, options);
+    rep.table3.push_back({e.controller, ev.sim.outcome, ev.metrics.ise, ev.metrics.iae, e.ise,
+                          e.iae, half.metrics.ise, half.metrics.iae});
+  }
+  const Scenario s42 = BuiltinScenario("paper-4.2");
+  for (ReferenceFilter f : {ReferenceFilter::kNone, ReferenceFilter::kFd, ReferenceFilter::kAtd}) {
+    ControllerConfig c = PaperPreset(PaperController::kRbfdospnftsm);
+    c.reference_filter = f;
+    const Evaluation ev = Evaluate(c, s42, options);
+    rep.tracking.push_back({f, ev.sim.outcome, ev.metrics});
+  }
+  return rep;
+}
+
+namespace {
+std::string Fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+double Rel(double a, double b) { return (a - b) / b; }
+std::string Pct(double r) { return Fmt("%+.2f%%", 100.0 * r); }
+
+std::string FilterLabel(ReferenceFilter f) {
+  switch (f) {
+    case ReferenceFilter::kNone:
+      return "none (oracle derivatives)";
+    case ReferenceFilter::kFd:
+      return "fd (finite differences)";
+    case ReferenceFilter::kAtd:
+      return "atd (tracking differentiator)";
+  }
+  return "?";
+}
+}  // namespace
+
+std::string PaperReportMarkdown(const PaperReport& r) {
+  std::string md;
+  md += "## Table 3 regenerated (paper-4.1, Table 2 gains)\n\n";
+  md +=
+      "| controller | ISE | paper ISE | diff | IAE | paper IAE | diff | ISE at Ts/2 | IAE at Ts/2 "
+      "| outcome |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const Table3Row& row : r.table3) {
+    md += "| " + ToString(row.controller) + " | " + Fmt("%.4e", row.ise) + " | " +
+          Fmt("%.4e", row.paper_ise) + " | " + Pct(Rel(row.ise, row.paper_ise)) + " | " +
+          Fmt("%.4f", row.iae) + " | " + Fmt("%.4f", row.paper_iae) + " | " +
+          Pct(Rel(row.iae, row.paper_iae)) + " | " + Pct(Rel(row.ise_half_ts, row.ise)) + " | " +
+          Pct(Rel(row.iae_half_ts, row.iae)) + " | " + ToString(row.outcome) + " |\n";
+  }
+  md +=
+      "\n\"at Ts/2\" is the change when the controller samples twice as fast: a different "
+      "controller (its sample-rate sensitivity), not a numerical error.\n\n";
+  md += "## Tracking with noise (paper-4.2, RBFDOSPNFTSM, Table 2 gains)\n\n";
+  md +=
+      "| reference filter | ISE vs clean | IAE vs clean | ISE vs given | IAE vs given | max abs u "
+      "| "
+      "tv_u | outcome |\n";
+  md += "|---|---|---|---|---|---|---|---|\n";
+  for (const TrackingRow& t : r.tracking) {
+    md += "| " + FilterLabel(t.filter) + " | " + Fmt("%.4e", t.metrics.ise) + " | " +
+          Fmt("%.4e", t.metrics.iae) + " | " + Fmt("%.4e", t.metrics.ise_given) + " | " +
+          Fmt("%.4e", t.metrics.iae_given) + " | " + Fmt("%.4g", t.metrics.u_max) + " | " +
+          Fmt("%.4g", t.metrics.tv_u) + " | " + ToString(t.outcome) + " |\n";
+  }
+  md +=
+      "\n\"vs clean\" is against eq. 58 without noise (what the user wants tracked); \"vs given\" "
+      "is against the reference the controller used (the filter output for atd).\n";
+  return md;
+}
+
+Json PaperReportJson(const PaperReport& r) {
+  Json j;
+  j["smctune"] = ProvenanceJson();
+  j["simulation"] = SimOptionsToJson(r.options);
+  Json rows = Json::array();
+  for (const Table3Row& row : r.table3) {
+    Json o;
+    o["controller"] = ToString(row.controller);
+    o["ise"] = row.ise;
+    o["iae"] = row.iae;
+    o["paper_ise"] = row.paper_ise;
+    o["paper_iae"] = row.paper_iae;
+    o["rel_diff_ise"] = Rel(row.ise, row.paper_ise);
+    o["rel_diff_iae"] = Rel(row.iae, row.paper_iae);
+    o["ise_half_ts"] = row.ise_half_ts;
+    o["iae_half_ts"] = row.iae_half_ts;
+    o["outcome"] = ToString(row.outcome);
+    rows.push_back(o);
+  }
+  j["rows"] = rows;
+  Json tr = Json::array();
+  for (const TrackingRow& t : r.tracking) {
+    Json o;
+    o["controller"] = "RBFDOSPNFTSM";
+    o["scenario"] = "paper-4.2";
+    o["reference_filter"] = ToString(t.filter);
+    o["outcome"] = ToString(t.outcome);
+    o["metrics"] = MetricsToJson(t.metrics);
+    tr.push_back(o);
+  }
+  j["tracking"] = tr;
+  return j;
+}
+
+}  // namespace smctune

@@ -1,0 +1,138 @@
+#include "results/run_io.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "core/math.hpp"
+
+#ifndef SMCTUNE_VERSION
+#define SMCTUNE_VERSION "0.0.0"
+#endif
+#ifndef SMCTUNE_GIT_COMMIT
+#define SMCTUNE_GIT_COMMIT "unknown"
+#endif
+
+namespace smctune {
+
+std::string SmctuneVersion() { return SMCTUNE_VERSION; }
+std::string SmctuneGitCommit() { return SMCTUNE_GIT_COMMIT; }
+
+Json ProvenanceJson() {
+  Json j;
+  j["version"] = SmctuneVersion();
+  j["git_commit"] = SmctuneGitCommit();
+  return j;
+}
+
+Json MetricsToJson(const Metrics& m) {
+  Json j;
+  j["ise"] = m.ise;
+  j["iae"] = m.iae;
+  j["itae"] = m.itae;
+  j["ise_given"] = m.ise_given;
+  j["iae_given"] = m.iae_given;
+  j["effort"] = m.effort;
+  j["u_max"] = m.u_max;
+  j["tv_u"] = m.tv_u;
+  j["arrival_time"] = m.arrival_time ? Json(*m.arrival_time) : Json(nullptr);
+  if (m.observer_ise) j["observer_ise"] = *m.observer_ise;
+  j["samples"] = m.samples;
+  return j;
+}
+
+Json SimOptionsToJson(const SimOptions& o) {
+  Json j;
+  j["integrator"] = ToString(o.integrator.kind);
+  if (o.integrator.kind == IntegratorKind::kRk4) {
+    j["substeps"] = o.integrator.substeps;
+  } else {
+    j["rtol"] = o.integrator.rtol;
+    j["atol"] = o.integrator.atol;
+    j["h_min"] = o.integrator.h_min;
+  }
+  j["u_limit"] = std::isfinite(o.u_limit) ? Json(o.u_limit) : Json(nullptr);
+  j["fail_on_saturation"] = o.fail_on_saturation;
+  j["fail_on_b_floor"] = o.fail_on_b_floor;
+  return j;
+}
+
+Json SimResultToJson(const SimResult& r) {
+  Json j;
+  j["outcome"] = ToString(r.outcome);
+  j["message"] = r.message;
+  j["t_end"] = r.t_end;
+  j["control_steps"] = r.control_steps;
+  j["b_floor_hits"] = r.b_floor_hits;
+  j["saturated_steps"] = r.saturated_steps;
+  Json is;
+  is["accepted"] = r.integrator.accepted;
+  is["rejected"] = r.integrator.rejected;
+  is["rhs_evals"] = r.integrator.rhs_evals;
+  is["h_smallest"] =
+      std::isfinite(r.integrator.h_smallest) ? Json(r.integrator.h_smallest) : Json(nullptr);
+  is["h_largest"] = r.integrator.h_largest;
+  j["integrator_stats"] = is;
+  if (r.jacobian_probes > 0) {
+    j["max_jacobian_radius"] = r.max_jacobian_radius;
+    j["max_jacobian_radius_t"] = r.max_jacobian_radius_t;
+  }
+  return j;
+}
+
+Json RunSummaryJson(const ControllerConfig& c, const Scenario& sc, const SimOptions& o,
+                    const Evaluation& ev) {
+  Json j;
+  j["smctune"] = ProvenanceJson();
+  j["scenario"] = ScenarioToJson(sc);
+  j["gain_set"] = GainSetToJson(c);
+  j["simulation"] = SimOptionsToJson(o);
+  j["result"] = SimResultToJson(ev.sim);
+  j["metrics"] = MetricsToJson(ev.metrics);
+  return j;
+}
+
+std::string TrajectoryCsv(const std::vector<Sample>& samples) {
+  std::string out = "t,x1,x2,r,v,xd,xd_dot,xd_ddot,e1,e2,u,s,d,d_hat,f_hat,b_hat\n";
+  out.reserve(out.size() + samples.size() * 200);
+  char buf[512];
+  for (const Sample& s : samples) {
+    std::snprintf(buf, sizeof buf,
+                  "%.6f,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,"
+                  "%.10e,%.10e,%.10e\n",
+                  s.t, s.x1, s.x2, s.r, s.v, s.xd, s.xd_dot, s.xd_ddot, s.e1, s.e2, s.u, s.s, s.d,
+                  s.d_hat, s.f_hat, s.b_hat);
+    out += buf;
+  }
+  return out;
+}
+
+ControllerConfig LoadGainSetFile(const std::string& path) {
+  Json j = ReadJsonFile(path);
+  try {
+    if (j.is_object() && j.contains("gain_set") && !j.contains("controller"))
+      return GainSetFromJson(j["gain_set"]);
+    if (j.is_object()) j.erase(kGainSetAnnotationKey);
+    return GainSetFromJson(j);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+Scenario LoadScenario(const std::string& name_or_path) {
+  for (const auto& n : BuiltinScenarioNames())
+    if (n == name_or_path) return BuiltinScenario(n);
+  if (!std::filesystem::exists(name_or_path))
+    throw InputError("scenario \"" + name_or_path +
+                     "\" is neither a built-in (paper-4.1, paper-4.2) nor an existing file");
+  Json j = ReadJsonFile(name_or_path);
+  try {
+    if (j.is_object() && j.contains("scenario") && j["scenario"].is_object())
+      return ScenarioFromJson(j["scenario"]);
+    return ScenarioFromJson(j);
+  } catch (const InputError& e) {
+    throw InputError(name_or_path + ": " + e.what());
+  }
+}
+
+}  // namespace smctune

@@ -1,0 +1,26 @@
+# Every tests/test_*.cpp file joins one GoogleTest executable; each TEST is registered with CTest.
+include(GoogleTest)
+file(GLOB SMCTUNE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(smctune_tests ${SMCTUNE_TEST_SOURCES})
+target_link_libraries(smctune_tests PRIVATE smctune::core smctune::objectives smctune::results
+                                            GTest::gtest GTest::gmock GTest::gtest_main)
+if(TARGET smctune_tuner)
+  target_link_libraries(smctune_tests PRIVATE smctune::tuner)
+endif()
+if(TARGET smctune)
+  # Tests that run the CLI find the executable through this definition.
+  target_compile_definitions(smctune_tests PRIVATE SMCTUNE_EXE="$<TARGET_FILE:smctune>")
+  add_dependencies(smctune_tests smctune)
+endif()
+gtest_discover_tests(smctune_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+if(SMCTUNE_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG REQUIRED)
+  file(GLOB SMCTUNE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+  add_executable(smctune_bench ${SMCTUNE_BENCH_SOURCES})
+  target_link_libraries(smctune_bench PRIVATE smctune::core smctune::objectives smctune::results
+                                              benchmark::benchmark)
+  if(TARGET smctune_tuner)
+    target_link_libraries(smctune_bench PRIVATE smctune::tuner)
+  endif()
+endif()

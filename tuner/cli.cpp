@@ -1,0 +1,180 @@
+#include "tuner/cli.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "core/math.hpp"
+#include "results/json_io.hpp"
+#include "results/paper_table.hpp"
+#include "results/run_io.hpp"
+
+namespace smctune {
+
+ControllerConfig ResolveController(const RunArgs& a) {
+  if (a.controller && a.gains_file)
+    throw InputError("--controller and --gains both name a gain set; give one of them");
+  ControllerConfig c =
+      a.gains_file ? LoadGainSetFile(*a.gains_file)
+                   : PaperPreset(PaperControllerFromString(a.controller.value_or("RBFDOSPNFTSM")));
+  if (a.reference_filter) c.reference_filter = ReferenceFilterFromString(*a.reference_filter);
+  if (!a.set.empty()) {
+    Json j = GainSetToJson(c);
+    for (const std::string& s : a.set) ApplySetOverride(j, s);
+    c = GainSetFromJson(j);
+  }
+  std::string err;
+  if (!c.IsValid(&err)) throw InputError(err);
+  return c;
+}
+
+Scenario ResolveScenario(const std::string& name_or_path, const RunArgs& a) {
+  Scenario s = LoadScenario(name_or_path);
+  if (a.sample_time) s.sample_time = *a.sample_time;
+  if (a.duration) s.duration = *a.duration;
+  std::string err;
+  if (!s.IsValid(&err)) throw InputError(err);
+  return s;
+}
+
+SimOptions ResolveSimOptions(const RunArgs& a) {
+  SimOptions o;
+  o.integrator.kind = IntegratorKindFromString(a.integrator);
+  o.integrator.substeps = a.substeps;
+  o.integrator.rtol = a.rtol;
+  o.integrator.atol = a.atol;
+  if (a.u_limit) o.u_limit = *a.u_limit;
+  std::string err;
+  if (!o.IsValid(&err)) throw InputError(err);
+  return o;
+}
+
+namespace {
+
+std::string Num(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+void PrintMetrics(std::ostream& out, const ControllerConfig& c, const Scenario& sc,
+                  const SimOptions& o, const Evaluation& ev) {
+  out << "controller " << c.name << " on " << sc.name << " (reference filter "
+      << ToString(c.reference_filter) << ", " << ToString(o.integrator.kind);
+  if (o.integrator.kind == IntegratorKind::kRk4) out << " x" << o.integrator.substeps;
+  out << ", Ts = " << Num(sc.sample_time) << " s, T = " << Num(sc.duration) << " s)\n";
+  out << "outcome: " << ToString(ev.sim.outcome);
+  if (!ev.sim.message.empty()) out << " (" << ev.sim.message << ")";
+  out << "\n\n| metric | value |\n|---|---|\n";
+  for (const std::string& name : MetricNames()) {
+    if (!ev.metrics.Has(name)) continue;
+    if (name == "arrival_time" && !ev.metrics.arrival_time) {
+      out << "| arrival_time | never (band " << Num(sc.metrics.arrival_band) << " rad) |\n";
+      continue;
+    }
+    out << "| " << name << " | " << Num(ev.metrics.Get(name, sc.duration)) << " |\n";
+  }
+  if (ev.sim.b_floor_hits > 0)
+    out << "\nb_hat floor acted at " << ev.sim.b_floor_hits << " instants\n";
+  if (ev.sim.saturated_steps > 0)
+    out << "\n|u| clipped to u_limit at " << ev.sim.saturated_steps << " instants\n";
+}
+
+void AddRunOptions(CLI::App* sub, RunArgs& a) {
+  sub->add_option("--controller", a.controller,
+                  "paper preset: NTSM, NFTSM, SPNFTSM, RBFSPNFTSM, RBFDOSPNFTSM (default "
+                  "RBFDOSPNFTSM; case-insensitive)");
+  sub->add_option("--gains", a.gains_file, "gain-set JSON file (instead of --controller)");
+  sub->add_option("--set", a.set, "override a gain-set value, e.g. --set gains.k3=80 (repeatable)")
+      ->allow_extra_args(false);
+  sub->add_option("--reference-filter", a.reference_filter, "none | fd | atd");
+  sub->add_option("--sample-time", a.sample_time, "controller sample period Ts, s");
+  sub->add_option("--duration", a.duration, "simulated time T, s");
+  sub->add_option("--integrator", a.integrator, "rk4 | dopri5")->capture_default_str();
+  sub->add_option("--substeps", a.substeps, "RK4 steps per control period")->capture_default_str();
+  sub->add_option("--rtol", a.rtol, "dopri5 relative tolerance")->capture_default_str();
+  sub->add_option("--atol", a.atol, "dopri5 absolute tolerance")->capture_default_str();
+  sub->add_option("--u-limit", a.u_limit, "actuator limit |u| <= U (clipped)");
+}
+
+}  // namespace
+
+void RunSimulate(const SimulateArgs& a, std::ostream& out) {
+  const ControllerConfig c = ResolveController(a.run);
+  const Scenario sc = ResolveScenario(a.scenario, a.run);
+  const SimOptions o = ResolveSimOptions(a.run);
+  if (a.out_dir) EnsureOutputDir(*a.out_dir);  // fail before any work
+  const Evaluation ev = Evaluate(c, sc, o, /*record=*/a.out_dir.has_value());
+  PrintMetrics(out, c, sc, o, ev);
+  if (a.out_dir) {
+    WriteFileAtomic(*a.out_dir + "/summary.json", RunSummaryJson(c, sc, o, ev).dump(2) + "\n");
+    WriteFileAtomic(*a.out_dir + "/trajectory.csv", TrajectoryCsv(ev.trajectory));
+    out << "\nwrote " << *a.out_dir << "/summary.json and " << *a.out_dir << "/trajectory.csv\n";
+  }
+}
+
+int SmctuneMain(int argc, char** argv) {
+  CLI::App app{
+      "smctune: simulate, evaluate and tune nonsingular fast terminal sliding-mode "
+      "controllers (NFTSM + RBF + disturbance observer + tracking differentiator)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", SmctuneVersion() + " (" + SmctuneGitCommit() + ")");
+
+  SimulateArgs sim;
+  CLI::App* sim_cmd = app.add_subcommand("simulate", "simulate one controller on one scenario");
+  sim_cmd->add_option("--scenario", sim.scenario, "paper-4.1 | paper-4.2 | scenario JSON file")
+      ->capture_default_str();
+  AddRunOptions(sim_cmd, sim.run);
+  sim_cmd->add_option("--out", sim.out_dir, "write DIR/summary.json and DIR/trajectory.csv");
+
+  std::optional<std::string> paper_out;
+  RunArgs paper_run;
+  CLI::App* paper_cmd =
+      app.add_subcommand("paper", "regenerate the paper's Table 3 and the paper-4.2 comparison");
+  paper_cmd->add_option("--out", paper_out, "write DIR/table3.json and DIR/table3.md");
+  paper_cmd->add_option("--integrator", paper_run.integrator, "rk4 | dopri5")
+      ->capture_default_str();
+  paper_cmd->add_option("--substeps", paper_run.substeps, "RK4 steps per control period")
+      ->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "smctune: error: " << e.what() << " (see --help)\n";
+    return 2;
+  }
+
+  try {
+    if (*sim_cmd) {
+      RunSimulate(sim, std::cout);
+    } else if (*paper_cmd) {
+      const SimOptions o = ResolveSimOptions(paper_run);
+      if (paper_out) EnsureOutputDir(*paper_out);
+      const PaperReport rep = RunPaperReport(o);
+      const std::string md = PaperReportMarkdown(rep);
+      std::cout << md;
+      if (paper_out) {
+        WriteFileAtomic(*paper_out + "/table3.json", PaperReportJson(rep).dump(2) + "\n");
+        WriteFileAtomic(*paper_out + "/table3.md", md);
+        std::cout << "\nwrote " << *paper_out << "/table3.json and " << *paper_out
+                  << "/table3.md\n";
+      }
+    }
+  } catch (const InputError& e) {
+    std::cerr << "smctune: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "smctune: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace smctune

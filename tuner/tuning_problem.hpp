@@ -1,0 +1,85 @@
+#pragma once
+// The gain-tuning problem as a Problem (tuner/problem.hpp): coordinates u in [0, 1]^n map to a
+// gain set through a ParameterSpace; the cost is the composite cost of objectives/cost.hpp over
+// the scenarios, normalised by the paper's gains (the space's base); the constraints are the
+// metric constraints, one per scenario. Before simulating, every candidate passes the a-priori
+// stiffness check; a candidate that fails it, or whose simulation fails on any scenario
+// (diverged, fell over, non-finite, b_hat floor, step size, saturated), is a typed failure
+// (ok = false, failure = the outcome's name, "step_size_check" for the a-priori check).
+//
+// Least-squares form (for Ceres), per scenario s of S and per cost term i with weight w_i and
+// paper value P_i:
+//   sum-type metrics (ise, iae, itae, ise_given, iae_given, effort, tv_u, observer_ise):
+//     one residual per control instant, sqrt(w_i / (S P_i) * term_k), term_k = e1^2 Ts,
+//     |e1| Ts, t |e1| Ts, ..., u^2 Ts, |u_k - u_{k-1}|, (d_hat - d)^2 Ts;
+//   u_max, arrival_time: one residual sqrt(w_i m_i / (S P_i));
+//   constraints: one residual sqrt(mu) max(0, g_j) each.
+// so that sum r^2 = J + mu sum max(0, g)^2 (the penalty form of the other back-ends).
+
+#include <string>
+#include <vector>
+
+#include "core/scenario.hpp"
+#include "core/simulator.hpp"
+#include "objectives/cost.hpp"
+#include "objectives/evaluate.hpp"
+#include "tuner/checks.hpp"
+#include "tuner/parameter_space.hpp"
+#include "tuner/problem.hpp"
+
+namespace smctune {
+
+struct TuningSetup {
+  ParameterSpace space;
+  std::vector<Scenario> scenarios;
+  SimOptions sim;  ///< numerical settings of every evaluation
+  CostSpec cost;
+  double stiffness_margin = 0.5;  ///< in (0, 1]
+  int scenario_threads = 1;       ///< threads for the scenarios of one evaluation, >= 1
+  double penalty_mu = 1e3;        ///< weight of constraint residuals in the least-squares form
+};
+
+/// Result of one candidate in the problem's own terms.
+struct CandidateResult {
+  ControllerConfig config;
+  StiffnessReport stiffness;
+  std::vector<Evaluation> runs;  ///< one per scenario (empty if the stiffness check failed)
+  ProblemEvaluation eval;
+};
+
+class SimulationTuningProblem final : public Problem {
+ public:
+  /// Simulates the base (paper) gains on every scenario to normalise the cost; throws
+  /// InputError if that fails or a normalising metric is zero.
+  explicit SimulationTuningProblem(TuningSetup setup);
+
+  std::size_t dim() const override { return setup_.space.dim(); }
+  std::vector<double> lower_bounds() const override;
+  std::vector<double> upper_bounds() const override;
+  std::size_t num_constraints() const override;
+  std::vector<std::string> extra_names() const override;
+  ProblemEvaluation Evaluate(const std::vector<double>& u) const override;
+  bool has_residuals() const override { return true; }
+  std::size_t num_residuals() const override { return num_residuals_; }
+  bool Residuals(const std::vector<double>& u, std::vector<double>* r) const override;
+
+  /// Evaluates an explicit gain set (the paper's, a replayed one) with all its runs.
+  CandidateResult EvaluateConfig(const ControllerConfig& c) const;
+
+  const TuningSetup& setup() const { return setup_; }
+  const std::vector<Metrics>& paper_metrics() const { return paper_; }
+  double paper_cost() const { return paper_cost_; }
+  /// Metric names the cost and the constraints use (for validity and sensitivity checks).
+  std::vector<std::string> objective_metrics() const;
+  /// Constraint labels, in the order of ProblemEvaluation::constraints.
+  std::vector<std::string> constraint_names() const;
+
+ private:
+  TuningSetup setup_;
+  std::vector<Metrics> paper_;
+  std::vector<double> durations_;
+  double paper_cost_ = 0.0;
+  std::size_t num_residuals_ = 0;
+};
+
+}  // namespace smctune
