@@ -9,6 +9,8 @@
 #include "results/json_io.hpp"
 #include "results/paper_table.hpp"
 #include "results/run_io.hpp"
+#include "tuner/tune.hpp"
+#include "tuner/tuning_problem.hpp"
 
 namespace smctune {
 
@@ -138,6 +140,47 @@ int SmctuneMain(int argc, char** argv) {
   paper_cmd->add_option("--substeps", paper_run.substeps, "RK4 steps per control period")
       ->capture_default_str();
 
+  TuneArgs tune;
+  CLI::App* tune_cmd = app.add_subcommand(
+      "tune", "tune the gains with NLopt/Ceres under constraint and stiffness checks");
+  tune_cmd->add_option("--scenario", tune.scenarios, "scenario(s): paper-4.1, paper-4.2 or FILE")
+      ->capture_default_str();
+  AddRunOptions(tune_cmd, tune.run);
+  tune_cmd->add_option("--free", tune.free,
+                       "comma-separated free parameters (default per controller; e.g. "
+                       "alpha1,alpha2,k3,k4,c2,c3,k,observer.R,...; gamma is searched as "
+                       "q_over_p + delta)");
+  tune_cmd->add_option("--bounds", tune.bounds,
+                       "NAME=LO:HI[:log|:linear] (repeatable; for gamma the bounds apply to "
+                       "gamma - q_over_p)");
+  tune_cmd
+      ->add_option("--objective", tune.objective,
+                   "weighted metrics, each normalised by the paper's value")
+      ->capture_default_str();
+  tune_cmd->add_option("--constraint", tune.constraints,
+                       "METRIC<=LIMIT or METRIC<=FACTORx (x: times the paper's value); default "
+                       "u_max<=50, tv_u<=1x, effort<=1x");
+  tune_cmd->add_flag("--no-constraints", tune.no_constraints, "drop the metric constraints");
+  tune_cmd
+      ->add_option("--algorithm", tune.algorithm,
+                   "pipeline of stages, e.g. GN_CRS2_LM,LN_BOBYQA or GN_ISRES@2000,ceres")
+      ->capture_default_str();
+  tune_cmd->add_option("--budget", tune.budget, "evaluations over all starts")
+      ->capture_default_str();
+  tune_cmd->add_option("--max-seconds", tune.max_seconds, "wall-time limit (0: none)");
+  tune_cmd->add_option("--seed", tune.seed, "seed of starts and stochastic algorithms")
+      ->capture_default_str();
+  tune_cmd->add_option("--starts", tune.starts, "independent starts")->capture_default_str();
+  tune_cmd->add_option("--threads", tune.threads, "worker threads")->capture_default_str();
+  tune_cmd
+      ->add_option("--validity-tol", tune.validity_tol, "integrator-validity tolerance (relative)")
+      ->capture_default_str();
+  tune_cmd
+      ->add_option("--stiffness-margin", tune.stiffness_margin,
+                   "fraction of RK4's stability limit allowed for |lambda h|")
+      ->capture_default_str();
+  tune_cmd->add_option("--out", tune.out_dir, "output directory")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -154,6 +197,8 @@ int SmctuneMain(int argc, char** argv) {
   try {
     if (*sim_cmd) {
       RunSimulate(sim, std::cout);
+    } else if (*tune_cmd) {
+      return RunTuneCommand(tune, std::cout, std::cerr);
     } else if (*paper_cmd) {
       const SimOptions o = ResolveSimOptions(paper_run);
       if (paper_out) EnsureOutputDir(*paper_out);

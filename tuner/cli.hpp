@@ -36,6 +36,29 @@ struct SimulateArgs {
   std::optional<std::string> out_dir;
 };
 
+struct TuneArgs {
+  RunArgs run;
+  std::vector<std::string> scenarios = {"paper-4.1", "paper-4.2"};
+  std::optional<std::string> free;  ///< comma-separated parameter names
+  std::vector<std::string> bounds;  ///< name=lo:hi[:log|:linear]
+  std::string objective = "iae=1,ise=1";
+  std::vector<std::string> constraints;  ///< empty: the defaults below
+  bool no_constraints = false;
+  std::string algorithm = kDefaultPipeline;
+  long budget = 3000;
+  double max_seconds = 0.0;
+  unsigned long long seed = 1;
+  int starts = 2;
+  int threads = 2;
+  double validity_tol = 0.01;
+  double stiffness_margin = 0.5;
+  std::string out_dir = "out/tune";
+  static constexpr const char* kDefaultPipeline = "GN_CRS2_LM,LN_BOBYQA";
+  static std::vector<std::string> DefaultConstraints() {
+    return {"u_max<=50", "tv_u<=1x", "effort<=1x"};
+  }
+};
+
 /// The gain set a run uses: preset or file, then --reference-filter, then --set. Validated.
 ControllerConfig ResolveController(const RunArgs& a);
 /// Scenario with --sample-time / --duration applied. Validated.
@@ -44,6 +67,15 @@ SimOptions ResolveSimOptions(const RunArgs& a);
 
 /// Runs `simulate`; prints the metrics table to out. Throws InputError.
 void RunSimulate(const SimulateArgs& a, std::ostream& out);
+
+/// Builds the tuning problem a `tune` command describes (validated; throws InputError).
+class SimulationTuningProblem;
+struct TuneOptions;
+SimulationTuningProblem MakeTuningProblem(const TuneArgs& a);
+TuneOptions MakeTuneOptions(const TuneArgs& a);
+/// Runs `tune`: writes DIR/gains.json and DIR/history.csv; prints the result to out and
+/// progress to err. Returns the process exit code.
+int RunTuneCommand(const TuneArgs& a, std::ostream& out, std::ostream& err);
 
 /// Entry point of the smctune executable.
 int SmctuneMain(int argc, char** argv);

@@ -1,0 +1,164 @@
+// `smctune tune`: builds the tuning problem from the command line and runs it.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "core/math.hpp"
+#include "results/run_io.hpp"
+#include "tuner/cli.hpp"
+#include "tuner/tune.hpp"
+#include "tuner/tune_report.hpp"
+#include "tuner/tuning_problem.hpp"
+
+namespace smctune {
+
+namespace {
+
+// The only process-wide state: set by SIGINT, polled by the tuner between evaluations.
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnSigint(int) { g_interrupted.store(true); }
+
+std::vector<std::string> SplitComma(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+double ParseBound(const std::string& text, const std::string& whole) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v))
+    throw InputError("--bounds " + whole + ": \"" + text + "\" is not a finite number");
+  return v;
+}
+
+}  // namespace
+
+SimulationTuningProblem MakeTuningProblem(const TuneArgs& a) {
+  RunArgs run = a.run;
+  if (!run.reference_filter && !run.gains_file) run.reference_filter = "atd";
+  const ControllerConfig base = ResolveController(run);
+  std::vector<std::string> names = a.free ? SplitComma(*a.free) : ParameterSpace::DefaultFree(base);
+  if (names.empty()) throw InputError("--free names no parameter");
+  std::vector<FreeParameter> free;
+  for (const std::string& n : names) free.push_back(ParameterSpace::DefaultBounds(n));
+  for (const std::string& b : a.bounds) {
+    const auto eq = b.find('=');
+    if (eq == std::string::npos)
+      throw InputError("--bounds " + b + " must read NAME=LO:HI[:log|:linear]");
+    const std::string name = ParameterSpace::Canonical(b.substr(0, eq));
+    std::vector<std::string> parts;
+    std::stringstream ss(b.substr(eq + 1));
+    std::string item;
+    while (std::getline(ss, item, ':')) parts.push_back(item);
+    if (parts.size() < 2 || parts.size() > 3)
+      throw InputError("--bounds " + b + " must read NAME=LO:HI[:log|:linear]");
+    auto it = std::find_if(free.begin(), free.end(),
+                           [&](const FreeParameter& f) { return f.name == name; });
+    if (it == free.end())
+      throw InputError("--bounds " + b + ": parameter " + name + " is not free (see --free)");
+    it->lo = ParseBound(parts[0], b);
+    it->hi = ParseBound(parts[1], b);
+    if (parts.size() == 3) {
+      if (parts[2] == "log")
+        it->scale = Scale::kLog;
+      else if (parts[2] == "linear")
+        it->scale = Scale::kLinear;
+      else
+        throw InputError("--bounds " + b + ": scale must be log or linear");
+    }
+  }
+  ParameterSpace space(base, free);
+  std::vector<Scenario> scenarios;
+  for (const std::string& s : a.scenarios) scenarios.push_back(ResolveScenario(s, run));
+  if (scenarios.empty()) throw InputError("--scenario names no scenario");
+  for (std::size_t i = 0; i < scenarios.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (scenarios[i].name == scenarios[j].name)
+        throw InputError("scenario " + scenarios[i].name + " is given twice");
+  SimOptions sim = ResolveSimOptions(run);
+  sim.fail_on_b_floor = true;  // a tuned set must not lean on the b_hat floor
+  CostSpec cost;
+  cost.terms = ParseObjective(a.objective);
+  if (!a.no_constraints) {
+    const auto cons = a.constraints.empty() ? TuneArgs::DefaultConstraints() : a.constraints;
+    for (const std::string& c : cons) cost.constraints.push_back(ParseConstraint(c));
+  }
+  TuningSetup setup{std::move(space), std::move(scenarios), sim, cost, a.stiffness_margin, 1, 1e3};
+  const int starts = std::max(1, a.starts);
+  setup.scenario_threads = std::max(1, a.threads / std::min(a.threads, starts));
+  return SimulationTuningProblem(std::move(setup));
+}
+
+TuneOptions MakeTuneOptions(const TuneArgs& a) {
+  TuneOptions o;
+  o.pipeline = ParsePipeline(a.algorithm);
+  o.budget = a.budget;
+  o.max_seconds = a.max_seconds;
+  o.seed = a.seed;
+  o.starts = a.starts;
+  o.threads = a.threads;
+  o.validity_tol = a.validity_tol;
+  std::string err;
+  if (!o.IsValid(&err)) throw InputError(err);
+  return o;
+}
+
+int RunTuneCommand(const TuneArgs& a, std::ostream& out, std::ostream& err) {
+  const TuneOptions opt = MakeTuneOptions(a);
+  EnsureOutputDir(a.out_dir);  // fail before any work
+  const SimulationTuningProblem problem = MakeTuningProblem(a);
+  TuneProvenance prov;
+  prov.pipeline = a.algorithm;
+  prov.objective = problem.setup().cost.ObjectiveString();
+  for (const auto& c : problem.setup().cost.constraints) prov.constraints.push_back(c.ToString());
+  prov.seed = a.seed;
+  prov.threads = a.threads;
+  prov.starts = a.starts;
+  prov.budget = a.budget;
+  prov.max_seconds = a.max_seconds;
+
+  g_interrupted = false;
+  auto previous = std::signal(SIGINT, OnSigint);
+  const bool tty = isatty(STDERR_FILENO);
+  long last_logged = -1;
+  const auto t0 = std::chrono::steady_clock::now();
+  ProgressFn progress = [&](long done, long total, double best) {
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double eta = done > 0 ? el * (static_cast<double>(total) / done - 1.0) : 0.0;
+    char line[160];
+    std::snprintf(
+        line, sizeof line, "[tune] %ld/%ld evaluations  best cost %s  %.0f s elapsed  ETA %.0f s",
+        done, total, std::isnan(best) ? "-" : std::to_string(best).c_str(), el, std::max(0.0, eta));
+    if (tty) {
+      err << "\r" << line << "   " << std::flush;
+    } else if (done / std::max(1L, total / 10) != last_logged) {
+      last_logged = done / std::max(1L, total / 10);
+      err << line << "\n";
+    }
+  };
+  err << "[tune] " << problem.setup().space.base().name << ", " << problem.dim()
+      << " free parameters, " << problem.setup().scenarios.size() << " scenario(s), pipeline "
+      << a.algorithm << ", budget " << a.budget << ", " << a.starts << " start(s) on " << a.threads
+      << " thread(s); paper cost " << problem.paper_cost() << "\n";
+  TuneResult r = RunTune(problem, opt, &g_interrupted, progress);
+  std::signal(SIGINT, previous);
+  if (tty) err << "\n";
+  if (r.interrupted) err << "[tune] interrupted: writing the best valid set so far\n";
+  WriteFileAtomic(a.out_dir + "/gains.json", TuneResultJson(problem, opt, prov, r).dump(2) + "\n");
+  WriteFileAtomic(a.out_dir + "/history.csv", HistoryCsv(problem, r));
+  out << TuneResultMarkdown(problem, r);
+  out << "\nwrote " << a.out_dir << "/gains.json and " << a.out_dir << "/history.csv\n";
+  return r.interrupted ? 130 : 0;
+}
+
+}  // namespace smctune

@@ -1,0 +1,285 @@
+#include "tuner/tune.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "core/math.hpp"
+#include "core/reference.hpp"
+
+namespace smctune {
+
+std::vector<PipelineStage> ParsePipeline(const std::string& text) {
+  std::vector<PipelineStage> out;
+  std::stringstream ss(text);
+  std::string item;
+  const auto& known = KnownAlgorithms();
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    PipelineStage st;
+    const auto at = item.find('@');
+    st.algorithm = item.substr(0, at);
+    if (at != std::string::npos) {
+      char* end = nullptr;
+      const std::string b = item.substr(at + 1);
+      st.budget = std::strtol(b.c_str(), &end, 10);
+      if (b.empty() || *end != '\0' || st.budget <= 0)
+        throw InputError("--algorithm stage \"" + item +
+                         "\": budget after @ must be an integer > 0");
+    }
+    const bool composite =
+        st.algorithm.rfind("MLSL:", 0) == 0 || st.algorithm.rfind("AUGLAG:", 0) == 0;
+    if (!composite && std::find(known.begin(), known.end(), st.algorithm) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw InputError("algorithm \"" + st.algorithm + "\" is not one of: " + list +
+                       " (MLSL:<local> and AUGLAG:<local> take a local LN_ algorithm)");
+    }
+    out.push_back(st);
+  }
+  if (out.empty()) throw InputError("--algorithm \"" + text + "\" names no stage");
+  return out;
+}
+
+bool TuneOptions::IsValid(std::string* error) const {
+  if (pipeline.empty()) {
+    if (error) *error = "algorithm pipeline is empty";
+    return false;
+  }
+  if (budget <= 0) return Fail(error, "budget", budget, "budget > 0");
+  if (!(max_seconds >= 0.0)) return Fail(error, "max_seconds", max_seconds, "max_seconds >= 0");
+  if (starts < 1) return Fail(error, "starts", starts, "starts >= 1");
+  if (threads < 1) return Fail(error, "threads", threads, "threads >= 1");
+  if (!(validity_tol > 0.0)) return Fail(error, "validity_tol", validity_tol, "validity_tol > 0");
+  return true;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Per-start bookkeeping: history rows, the accepted best, and the checks on new bests.
+class StartListener final : public EvaluationListener {
+ public:
+  StartListener(const SimulationTuningProblem& p, const TuneOptions& o, int start,
+                Clock::time_point t0, const std::atomic<bool>* stop, std::atomic<long>* total,
+                const std::function<void(double)>& on_best)
+      : p_(p), o_(o), start_(start), t0_(t0), stop_(stop), total_(total), on_best_(on_best) {}
+
+  void OnEvaluation(const EvaluationRecord& rec) override {
+    HistoryRow row;
+    row.start = start_;
+    row.stage = stage_;
+    row.index = index_++;
+    row.eval = rec.eval;
+    try {
+      row.values = p_.setup().space.Values(p_.setup().space.Decode(rec.x));
+    } catch (const std::exception&) {
+    }
+    row.wall_seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
+    total_->fetch_add(1);
+    if (!rec.eval.ok) {
+      ++failures[rec.eval.failure];
+    } else if (rec.eval.Feasible(1e-9) && (!found || rec.eval.cost < best_cost)) {
+      // A new best so far: accept it only if the integrator does not make it.
+      const ValidityReport v =
+          CheckIntegratorValidity(p_.setup().space.Decode(rec.x), p_.setup().scenarios,
+                                  p_.setup().sim, p_.objective_metrics(), o_.validity_tol);
+      check_simulations += 3 * static_cast<long>(p_.setup().scenarios.size());
+      if (v.pass) {
+        found = true;
+        best_cost = rec.eval.cost;
+        best_u = rec.x;
+        row.accepted_best = true;
+        if (on_best_) on_best_(best_cost);
+      } else {
+        row.artefact = true;
+        ++artefacts;
+      }
+    }
+    history.push_back(std::move(row));
+  }
+
+  bool ShouldStop() const override {
+    if (stop_ && stop_->load()) return true;
+    if (o_.max_seconds > 0.0 &&
+        std::chrono::duration<double>(Clock::now() - t0_).count() > o_.max_seconds)
+      return true;
+    return false;
+  }
+
+  void SetStage(int s) { stage_ = s; }
+
+  std::vector<HistoryRow> history;
+  std::map<std::string, long> failures;
+  long artefacts = 0, check_simulations = 0;
+  bool found = false;
+  double best_cost = 0.0;
+  std::vector<double> best_u;
+
+ private:
+  const SimulationTuningProblem& p_;
+  const TuneOptions& o_;
+  int start_;
+  int stage_ = 0;
+  long index_ = 0;
+  Clock::time_point t0_;
+  const std::atomic<bool>* stop_;
+  std::atomic<long>* total_;
+  std::function<void(double)> on_best_;
+};
+
+struct StartOutput {
+  StartSummary summary;
+  std::vector<HistoryRow> history;
+  std::map<std::string, long> failures;
+  long artefacts = 0, check_simulations = 0;
+};
+
+std::vector<double> StartPoint(const SimulationTuningProblem& p, unsigned long long seed,
+                               int start) {
+  if (start == 0) return p.setup().space.Encode(p.setup().space.base());
+  NoiseSource rng(seed * 0x9E3779B97F4A7C15ULL + static_cast<unsigned long long>(start));
+  std::vector<double> u(p.dim());
+  for (double& x : u) x = 0.5 * (rng.Next() + 1.0);
+  return u;
+}
+
+StartOutput RunOneStart(const SimulationTuningProblem& p, const TuneOptions& o, int start,
+                        long budget, Clock::time_point t0, const std::atomic<bool>* stop,
+                        std::atomic<long>* total, const std::function<void(double)>& on_best) {
+  StartOutput out;
+  out.summary.start = start;
+  StartListener lis(p, o, start, t0, stop, total, on_best);
+  std::vector<double> x = StartPoint(p, o.seed, start);
+  long remaining = budget;
+  const int n = static_cast<int>(o.pipeline.size());
+  for (int si = 0; si < n && remaining > 0 && !lis.ShouldStop(); ++si) {
+    const PipelineStage& st = o.pipeline[si];
+    StageOptions so;
+    so.algorithm = st.algorithm;
+    so.max_evaluations = st.budget > 0 ? std::min(st.budget, remaining) : remaining / (n - si);
+    if (so.max_evaluations <= 0) continue;
+    so.seed = o.seed * 1000003ULL + static_cast<unsigned long long>(start) * 101ULL +
+              static_cast<unsigned long long>(si);
+    so.xtol_rel = o.xtol_rel;
+    so.ftol_rel = o.ftol_rel;
+    so.penalty_mu = p.setup().penalty_mu;
+    lis.SetStage(si);
+    const long before = static_cast<long>(lis.history.size());
+    StageResult r = RunStage(p, so, x, &lis);
+    remaining -= static_cast<long>(lis.history.size()) - before;
+    out.summary.stages.push_back(r);
+    if (lis.found)
+      x = lis.best_u;  // continue from the best accepted point
+    else if (!r.best_x.empty())
+      x = r.best_x;
+  }
+  out.summary.evaluations = static_cast<long>(lis.history.size());
+  out.summary.found = lis.found;
+  out.summary.best_u = lis.best_u;
+  out.summary.best_cost = lis.best_cost;
+  out.history = std::move(lis.history);
+  out.failures = std::move(lis.failures);
+  out.artefacts = lis.artefacts;
+  out.check_simulations = lis.check_simulations;
+  return out;
+}
+
+}  // namespace
+
+TuneResult RunTune(const SimulationTuningProblem& problem, const TuneOptions& options,
+                   const std::atomic<bool>* stop, const ProgressFn& progress) {
+  std::string err;
+  if (!options.IsValid(&err)) throw InputError(err);
+  for (const PipelineStage& st : options.pipeline)
+    if (st.algorithm == "ceres" && !problem.has_residuals())
+      throw InputError("algorithm ceres needs a least-squares problem");
+
+  const auto t0 = Clock::now();
+  TuneResult res;
+  const int S = options.starts;
+  // Budget per start: an equal share, the first starts taking the remainder.
+  std::vector<long> budgets(S, options.budget / S);
+  for (long i = 0; i < options.budget % S; ++i) ++budgets[i];
+
+  std::atomic<long> total{0};
+  std::mutex best_mu;
+  double best_seen = std::numeric_limits<double>::quiet_NaN();
+  auto on_best = [&](double c) {
+    std::lock_guard<std::mutex> lk(best_mu);
+    if (std::isnan(best_seen) || c < best_seen) best_seen = c;
+  };
+
+  std::vector<StartOutput> outs(S);
+  std::atomic<int> next{0};
+  const int workers = std::min(options.threads, S);
+  auto worker = [&] {
+    for (int s = next.fetch_add(1); s < S; s = next.fetch_add(1))
+      outs[s] = RunOneStart(problem, options, s, budgets[s], t0, stop, &total, on_best);
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(worker);
+  std::atomic<bool> done{false};
+  std::thread reporter;
+  if (progress) {
+    reporter = std::thread([&] {
+      while (!done.load()) {
+        double b;
+        {
+          std::lock_guard<std::mutex> lk(best_mu);
+          b = best_seen;
+        }
+        progress(total.load(), options.budget, b);
+        for (int i = 0; i < 5 && !done.load(); ++i)
+          std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    });
+  }
+  worker();
+  for (auto& t : pool) t.join();
+  done = true;
+  if (reporter.joinable()) reporter.join();
+  if (progress) progress(total.load(), options.budget, best_seen);
+
+  // Merge in start order: deterministic for any thread count.
+  int best_start = -1;
+  for (int s = 0; s < S; ++s) {
+    StartOutput& o = outs[s];
+    res.evaluations += o.summary.evaluations;
+    res.artefacts += o.artefacts;
+    res.check_simulations += o.check_simulations;
+    for (const auto& [k, v] : o.failures) res.failures[k] += v;
+    for (auto& row : o.history) res.history.push_back(std::move(row));
+    if (o.summary.found &&
+        (best_start < 0 || o.summary.best_cost < outs[best_start].summary.best_cost))
+      best_start = s;
+    res.starts.push_back(o.summary);
+  }
+  res.interrupted = stop && stop->load();
+  const ControllerConfig& base = problem.setup().space.base();
+  res.paper = problem.EvaluateConfig(base);
+  const std::vector<std::string> metrics = problem.objective_metrics();
+  if (best_start >= 0) {
+    res.found = true;
+    res.best = problem.setup().space.Decode(outs[best_start].summary.best_u);
+  } else {
+    res.best = base;
+  }
+  res.tuned = problem.EvaluateConfig(res.best);
+  res.validity = CheckIntegratorValidity(res.best, problem.setup().scenarios, problem.setup().sim,
+                                         metrics, options.validity_tol);
+  res.jacobian = ProbeJacobian(res.best, problem.setup().scenarios, problem.setup().sim);
+  res.sensitivity =
+      SampleRateSensitivity(res.best, problem.setup().scenarios, problem.setup().sim, metrics);
+  res.paper_sensitivity =
+      SampleRateSensitivity(base, problem.setup().scenarios, problem.setup().sim, metrics);
+  res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace smctune

@@ -1,0 +1,94 @@
+#pragma once
+// The tuning run: a pipeline of stages (e.g. GN_CRS2_LM then LN_BOBYQA) executed from several
+// independent starts, on a pool of threads, under an evaluation budget and/or wall time.
+//
+//  - Start 0 begins at the base (paper) gains; start s > 0 at a point drawn uniformly in the
+//    unit cube from a generator seeded by (seed, s). Each stage starts from the best point of
+//    the previous stage. Stage seeds derive from (seed, start, stage).
+//  - Every candidate that becomes the best so far of its start (feasible, lower cost) is checked
+//    for integrator validity (tuner/checks.hpp) before it is accepted; one that fails is counted
+//    as an integrator artefact and the start keeps its previous best.
+//  - Starts are independent and each runs on one thread, so the result is identical for any
+//    number of threads with the same seed; spare threads evaluate the scenarios of one candidate
+//    in parallel. The final set is the lowest-cost accepted one (ties: lowest start index).
+//  - Stopping (Ctrl-C, via the stop flag) ends every stage cleanly; the best accepted set so far
+//    is returned.
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tuner/checks.hpp"
+#include "tuner/problem.hpp"
+#include "tuner/tuning_problem.hpp"
+
+namespace smctune {
+
+struct PipelineStage {
+  std::string algorithm;
+  long budget = 0;  ///< evaluations for this stage per start; 0: an equal share of the rest
+};
+/// "GN_CRS2_LM,LN_BOBYQA" or with explicit budgets "GN_CRS2_LM@1500,LN_BOBYQA@500".
+/// Throws InputError for an unknown algorithm (listing the valid ones) or a bad budget.
+std::vector<PipelineStage> ParsePipeline(const std::string& text);
+
+struct TuneOptions {
+  std::vector<PipelineStage> pipeline;  ///< at least one stage
+  long budget = 3000;                   ///< evaluations over all starts (checks not included), > 0
+  double max_seconds = 0.0;             ///< wall time over the whole run, 0: none
+  unsigned long long seed = 1;
+  int starts = 2;              ///< independent starts, >= 1
+  int threads = 1;             ///< >= 1
+  double validity_tol = 0.01;  ///< relative tolerance of the integrator-validity check
+  double xtol_rel = 1e-6, ftol_rel = 1e-8;
+  bool IsValid(std::string* error) const;
+};
+
+struct HistoryRow {
+  int start = 0;
+  int stage = 0;
+  long index = 0;              ///< evaluation index within the start
+  std::vector<double> values;  ///< free parameters in gain units
+  ProblemEvaluation eval;
+  bool accepted_best = false;  ///< became the start's accepted best
+  bool artefact = false;       ///< was a best-so-far that failed the validity check
+  double wall_seconds = 0.0;   ///< since the start of the run (differs between runs)
+};
+
+struct StartSummary {
+  int start = 0;
+  std::vector<StageResult> stages;
+  long evaluations = 0;
+  bool found = false;
+  std::vector<double> best_u;
+  double best_cost = 0.0;
+};
+
+struct TuneResult {
+  bool found = false;  ///< a feasible, valid set was found
+  bool interrupted = false;
+  ControllerConfig best;    ///< the tuned set (the base gains if !found)
+  CandidateResult tuned;    ///< its runs
+  CandidateResult paper;    ///< the base gains' runs
+  ValidityReport validity;  ///< of the returned set
+  JacobianReport jacobian;
+  std::vector<SensitivityEntry> sensitivity;  ///< tuned set at Ts/2
+  std::vector<SensitivityEntry> paper_sensitivity;
+  long evaluations = 0;
+  long check_simulations = 0;  ///< validity re-simulations of best-so-far candidates
+  long artefacts = 0;
+  std::map<std::string, long> failures;  ///< typed failures by kind
+  double seconds = 0.0;
+  std::vector<StartSummary> starts;
+  std::vector<HistoryRow> history;  ///< ordered by (start, index)
+};
+
+/// Progress callback: evaluations so far, total budget, best cost so far (NaN if none).
+using ProgressFn = std::function<void(long, long, double)>;
+
+TuneResult RunTune(const SimulationTuningProblem& problem, const TuneOptions& options,
+                   const std::atomic<bool>* stop = nullptr, const ProgressFn& progress = {});
+
+}  // namespace smctune

@@ -1,0 +1,232 @@
+#include "tuner/tune_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "results/run_io.hpp"
+
+namespace smctune {
+
+namespace {
+Json Num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json RunsJson(const SimulationTuningProblem& p, const CandidateResult& c) {
+  Json j = Json::object();
+  for (std::size_t s = 0; s < c.runs.size(); ++s) {
+    Json o;
+    o["outcome"] = ToString(c.runs[s].sim.outcome);
+    o["metrics"] = MetricsToJson(c.runs[s].metrics);
+    j[p.setup().scenarios[s].name] = o;
+  }
+  return j;
+}
+
+Json StiffnessJson(const StiffnessReport& s) {
+  Json j;
+  j["pass"] = s.pass;
+  j["applies"] = s.applies;
+  j["rk4_step"] = s.step;
+  j["observer_max_abs_lambda_h"] = s.observer_lambda_h;
+  j["differentiator_max_abs_lambda_h"] = s.differentiator_lambda_h;
+  j["limit"] = s.limit;
+  return j;
+}
+
+Json ValidityJson(const ValidityReport& v) {
+  Json j;
+  j["pass"] = v.pass;
+  j["tolerance"] = v.tolerance;
+  j["max_rel_dev"] = v.max_rel_dev;
+  if (!v.failure.empty()) j["failure"] = v.failure;
+  Json e = Json::array();
+  for (const ValidityEntry& x : v.entries) {
+    Json o;
+    o["scenario"] = x.scenario;
+    o["integrator"] = x.integrator;
+    o["metric"] = x.metric;
+    o["reference"] = x.reference;
+    o["refined"] = x.refined;
+    o["rel_dev"] = x.rel_dev;
+    e.push_back(o);
+  }
+  j["entries"] = e;
+  return j;
+}
+
+Json SensitivityJson(const std::vector<SensitivityEntry>& v) {
+  Json a = Json::array();
+  for (const SensitivityEntry& e : v) {
+    Json o;
+    o["scenario"] = e.scenario;
+    o["metric"] = e.metric;
+    o["value"] = e.value;
+    o["value_half_ts"] = Num(e.value_half_ts);
+    o["rel_change"] = Num(e.rel_change);
+    a.push_back(o);
+  }
+  return a;
+}
+
+std::string Fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+}  // namespace
+
+Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
+                    const TuneProvenance& prov, const TuneResult& r) {
+  Json j = GainSetToJson(r.best);
+  Json t;
+  t["found"] = r.found;
+  t["interrupted"] = r.interrupted;
+  t["scenarios"] = Json::array();
+  for (const Scenario& sc : p.setup().scenarios) t["scenarios"].push_back(ScenarioToJson(sc));
+  t["simulation"] = SimOptionsToJson(p.setup().sim);
+  Json fp = Json::array();
+  const auto values = p.setup().space.Values(r.best);
+  const auto paper_values = p.setup().space.Values(p.setup().space.base());
+  for (std::size_t i = 0; i < p.dim(); ++i) {
+    const FreeParameter& f = p.setup().space.parameters()[i];
+    Json x;
+    x["name"] = f.name;
+    x["lo"] = f.lo;
+    x["hi"] = f.hi;
+    x["scale"] = ToString(f.scale);
+    if (f.name == "gamma") x["bounds_apply_to"] = "gamma - q_over_p";
+    x["paper"] = paper_values[i];
+    x["tuned"] = values[i];
+    fp.push_back(x);
+  }
+  t["free_parameters"] = fp;
+  t["objective"] = prov.objective;
+  t["constraints"] = prov.constraints;
+  t["cost"] = {{"tuned", r.tuned.eval.ok ? Json(r.tuned.eval.cost) : Json(nullptr)},
+               {"paper", p.paper_cost()}};
+  Json cons = Json::array();
+  const auto names = p.constraint_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    Json c;
+    c["constraint"] = names[i];
+    c["g_tuned"] = r.tuned.eval.ok ? Json(r.tuned.eval.constraints[i]) : Json(nullptr);
+    c["g_paper"] = r.paper.eval.ok ? Json(r.paper.eval.constraints[i]) : Json(nullptr);
+    cons.push_back(c);
+  }
+  t["constraint_values"] = cons;
+  t["metrics"] = {{"tuned", RunsJson(p, r.tuned)}, {"paper", RunsJson(p, r.paper)}};
+  Json checks;
+  checks["stiffness"] = StiffnessJson(r.tuned.stiffness);
+  checks["integrator_validity"] = ValidityJson(r.validity);
+  checks["jacobian"] = {{"max_spectral_radius", r.jacobian.max_radius},
+                        {"at_t", r.jacobian.max_radius_t},
+                        {"scenario", r.jacobian.scenario},
+                        {"radius_times_h", r.jacobian.radius_times_h},
+                        {"rk4_limit", kRk4RealStabilityLimit}};
+  checks["sample_rate_sensitivity"] = {{"tuned", SensitivityJson(r.sensitivity)},
+                                       {"paper", SensitivityJson(r.paper_sensitivity)}};
+  checks["all_passed"] =
+      r.found && r.tuned.eval.Feasible(1e-9) && r.tuned.stiffness.pass && r.validity.pass;
+  t["checks"] = checks;
+  Json pv;
+  pv["smctune"] = ProvenanceJson();
+  pv["pipeline"] = prov.pipeline;
+  Json stages = Json::array();
+  for (const PipelineStage& s : o.pipeline)
+    stages.push_back({{"algorithm", s.algorithm}, {"budget", s.budget}});
+  pv["stages"] = stages;
+  pv["xtol_rel"] = o.xtol_rel;
+  pv["ftol_rel"] = o.ftol_rel;
+  pv["seed"] = prov.seed;
+  pv["threads"] = prov.threads;
+  pv["starts"] = prov.starts;
+  pv["budget"] = prov.budget;
+  pv["max_seconds"] = prov.max_seconds;
+  pv["evaluations"] = r.evaluations;
+  pv["check_simulations"] = r.check_simulations;
+  pv["integrator_artefacts"] = r.artefacts;
+  Json fails = Json::object();
+  for (const auto& [k, v] : r.failures) fails[k] = v;
+  pv["failures"] = fails;
+  pv["wall_seconds"] = r.seconds;
+  Json st = Json::array();
+  for (const StartSummary& s : r.starts) {
+    Json x;
+    x["start"] = s.start;
+    x["evaluations"] = s.evaluations;
+    x["found"] = s.found;
+    x["best_cost"] = s.found ? Json(s.best_cost) : Json(nullptr);
+    Json sr = Json::array();
+    for (const StageResult& g : s.stages)
+      sr.push_back({{"termination", ToString(g.termination)},
+                    {"message", g.message},
+                    {"evaluations", g.evaluations},
+                    {"seconds", g.seconds}});
+    x["stages"] = sr;
+    st.push_back(x);
+  }
+  pv["starts_detail"] = st;
+  t["provenance"] = pv;
+  j[kGainSetAnnotationKey] = t;
+  return j;
+}
+
+std::string HistoryCsv(const SimulationTuningProblem& p, const TuneResult& r) {
+  std::string out = "start,stage,index";
+  for (const FreeParameter& f : p.setup().space.parameters()) out += "," + f.name;
+  out += ",cost,feasible,outcome";
+  for (const std::string& n : p.extra_names()) out += "," + n;
+  out += ",accepted_best,artefact,wall_seconds\n";
+  char buf[64];
+  auto num = [&](double v) {
+    if (!std::isfinite(v)) return std::string("");
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  const std::size_t nextra = p.extra_names().size();
+  for (const HistoryRow& h : r.history) {
+    out += std::to_string(h.start) + "," + std::to_string(h.stage) + "," + std::to_string(h.index);
+    for (std::size_t i = 0; i < p.dim(); ++i)
+      out += "," + (i < h.values.size() ? num(h.values[i]) : std::string());
+    out += "," + (h.eval.ok ? num(h.eval.cost) : std::string());
+    out += std::string(",") + (h.eval.Feasible(1e-9) ? "1" : "0");
+    out += "," + (h.eval.ok ? std::string("ok") : h.eval.failure);
+    for (std::size_t i = 0; i < nextra; ++i)
+      out += "," + (i < h.eval.extras.size() ? num(h.eval.extras[i]) : std::string());
+    out += std::string(",") + (h.accepted_best ? "1" : "0") + "," + (h.artefact ? "1" : "0");
+    std::snprintf(buf, sizeof buf, ",%.3f\n", h.wall_seconds);
+    out += buf;
+  }
+  return out;
+}
+
+std::string TuneResultMarkdown(const SimulationTuningProblem& p, const TuneResult& r) {
+  std::string md =
+      "## Tuned " + r.best.name + (r.found ? "" : " (no better valid set found)") + "\n\n";
+  md += "cost " + (r.tuned.eval.ok ? Fmt("%.4f", r.tuned.eval.cost) : std::string("n/a")) +
+        " (paper " + Fmt("%.4f", p.paper_cost()) + "), " + std::to_string(r.evaluations) +
+        " evaluations, " + Fmt("%.1f", r.seconds) + " s\n\n";
+  md += "| scenario | metric | paper | tuned | ratio |\n|---|---|---|---|---|\n";
+  for (std::size_t s = 0; s < p.setup().scenarios.size(); ++s) {
+    const Scenario& sc = p.setup().scenarios[s];
+    for (const std::string& m : p.objective_metrics()) {
+      if (s >= r.tuned.runs.size() || s >= r.paper.runs.size()) continue;
+      const double a = r.paper.runs[s].metrics.Get(m, sc.duration);
+      const double b = r.tuned.runs[s].metrics.Get(m, sc.duration);
+      md += "| " + sc.name + " | " + m + " | " + Fmt("%.5g", a) + " | " + Fmt("%.5g", b) + " | " +
+            Fmt("%.3f", b / a) + " |\n";
+    }
+  }
+  md += "\nchecks: stiffness " + std::string(r.tuned.stiffness.pass ? "pass" : "FAIL") +
+        ", integrator validity " + (r.validity.pass ? "pass" : "FAIL") + " (max dev " +
+        Fmt("%.2e", r.validity.max_rel_dev) + "), Jacobian rho*h " +
+        Fmt("%.3g", r.jacobian.radius_times_h) + "\n";
+  if (!r.failures.empty()) {
+    md += "failures:";
+    for (const auto& [k, v] : r.failures) md += " " + k + "=" + std::to_string(v);
+    md += "\n";
+  }
+  if (r.artefacts > 0) md += "integrator artefacts rejected: " + std::to_string(r.artefacts) + "\n";
+  return md;
+}
+
+}  // namespace smctune

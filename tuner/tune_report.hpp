@@ -1,0 +1,36 @@
+#pragma once
+// What `smctune tune` writes:
+//   gains.json  - the tuned gain set (replayable with `simulate --gains`), plus a "tuning"
+//                 annotation: metrics of the tuned and the paper's gains per scenario, costs,
+//                 constraint values, every check with its figures, and provenance (version,
+//                 commit, algorithms and settings, seed, threads, evaluations, failures by kind,
+//                 wall time);
+//   history.csv - one row per evaluation: start, stage, index, free parameters, cost, feasible,
+//                 outcome, metrics per scenario, accepted_best, artefact, wall_seconds (last, so
+//                 that two runs compare equal apart from that column).
+
+#include <string>
+
+#include "results/json_io.hpp"
+#include "tuner/tune.hpp"
+
+namespace smctune {
+
+struct TuneProvenance {
+  std::string pipeline;  ///< as given
+  std::string objective;
+  std::vector<std::string> constraints;
+  unsigned long long seed = 1;
+  int threads = 1;
+  int starts = 1;
+  long budget = 0;
+  double max_seconds = 0.0;
+};
+
+Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
+                    const TuneProvenance& prov, const TuneResult& r);
+std::string HistoryCsv(const SimulationTuningProblem& p, const TuneResult& r);
+/// A short human summary (Markdown) of the result for stdout.
+std::string TuneResultMarkdown(const SimulationTuningProblem& p, const TuneResult& r);
+
+}  // namespace smctune
