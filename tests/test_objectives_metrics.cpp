@@ -1,0 +1,212 @@
+// Unit tests of objectives/metrics.hpp: MetricAccumulator on synthetic samples whose rectangle
+// sums have closed forms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/math.hpp"
+#include "core/scenario.hpp"
+#include "core/simulator.hpp"
+#include "objectives/metrics.hpp"
+
+namespace smctune {
+namespace {
+
+constexpr double kTs = 1e-3;
+constexpr long kN = 8000;  // t_k = k Ts, k = 0 .. N-1 (T = 8 s)
+// N terms summed in sequence: rounding grows like N eps |sum| in the worst case (~2e-12).
+constexpr double kSumRel = 4.0 * kN * std::numeric_limits<double>::epsilon();
+
+Sample At(long k) {
+  Sample s;
+  s.k = k;
+  s.t = static_cast<double>(k) * kTs;
+  return s;
+}
+
+template <class F>
+Metrics Feed(F fill, MetricWindow w = {}, bool has_observer = false, long n = kN) {
+  MetricAccumulator acc(kTs, w, has_observer);
+  for (long k = 0; k < n; ++k) {
+    Sample s = At(k);
+    fill(s);
+    acc.OnSample(s);
+  }
+  return acc.Result();
+}
+
+TEST(ObjectivesMetrics, IseIaeItaeOfExponentialMatchClosedFormRectangleSums) {
+  const Metrics m = Feed([](Sample& s) { s.x1 = std::exp(-s.t); });
+  // Geometric sums: sum_{k<N} q^k = (1 - q^N)/(1 - q), sum k q^k = q (1 - N q^{N-1} + (N-1) q^N)
+  // / (1 - q)^2. ISE: q = e^{-2 Ts}; IAE: q = e^{-Ts}; ITAE = Ts^2 sum k q^k with q = e^{-Ts}.
+  const double q1 = std::exp(-kTs);
+  const double ise = kTs * -std::expm1(-2 * kTs * kN) / -std::expm1(-2 * kTs);
+  const double iae = kTs * -std::expm1(-kTs * kN) / -std::expm1(-kTs);
+  const double itae = kTs * kTs * q1 *
+                      (1 - kN * std::pow(q1, kN - 1) + (kN - 1) * std::pow(q1, kN)) /
+                      std::pow(-std::expm1(-kTs), 2);
+  EXPECT_NEAR(m.ise, ise, kSumRel * ise);
+  EXPECT_NEAR(m.iae, iae, kSumRel * iae);
+  // In the closed form q^N carries N times q's rounding (N eps ~ 2e-12) and the bracket
+  // 1 - N q^{N-1} + (N-1) q^N ~ 0.997 has no cancellation: 1e-10 relative is ample.
+  EXPECT_NEAR(m.itae, itae, 1e-10 * itae);
+  // Against the integrals: the rectangle (left) rule exceeds the integral by Ts/2 (f(0) - f(T))
+  // - Ts^2/12 (f'(T) - f'(0)) + ... (Euler-Maclaurin). |f'| <= 2 for these integrands, so the
+  // Ts^2 term is <= Ts^2/3: tolerance Ts^2. ISE integral (1 - e^{-16})/2.
+  const double ise_int = 0.5 * (1 - std::exp(-16.0)), iae_int = 1 - std::exp(-8.0);
+  EXPECT_NEAR(m.ise, ise_int + kTs / 2 * (1 - std::exp(-16.0)), kTs * kTs);
+  EXPECT_NEAR(m.iae, iae_int + kTs / 2 * (1 - std::exp(-8.0)), kTs * kTs);
+  // ITAE integral of t e^{-t} over [0, 8] = 1 - 9 e^{-8}; f(0) = 0, f(T) = 8 e^{-8}.
+  EXPECT_NEAR(m.itae, 1 - 9 * std::exp(-8.0) - kTs / 2 * 8 * std::exp(-8.0), kTs * kTs);
+  // Errors against the clean reference r and against the controller's x_d coincide here.
+  EXPECT_EQ(m.ise_given, m.ise);
+  EXPECT_EQ(m.iae_given, m.iae);
+  EXPECT_EQ(m.samples, kN);
+}
+
+TEST(ObjectivesMetrics, GivenErrorUsesControllerReference) {
+  // x1 = 0.3, r = 0.1, x_d = 0.2: e1 = 0.2, given error 0.1, constant: sums are N Ts e^2.
+  const Metrics m = Feed([](Sample& s) {
+    s.x1 = 0.3;
+    s.r = 0.1;
+    s.xd = 0.2;
+  });
+  const double e = 0.3 - 0.1, eg = 0.3 - 0.2;
+  EXPECT_NEAR(m.ise, kN * kTs * e * e, kSumRel * kN * kTs * e * e);
+  EXPECT_NEAR(m.iae, kN * kTs * e, kSumRel * kN * kTs * e);
+  EXPECT_NEAR(m.ise_given, kN * kTs * eg * eg, kSumRel * kN * kTs * eg * eg);
+  EXPECT_NEAR(m.iae_given, kN * kTs * eg, kSumRel * kN * kTs * eg);
+}
+
+TEST(ObjectivesMetrics, EffortAndUMaxOfSine) {
+  const Metrics m = Feed([](Sample& s) { s.u = std::sin(s.t); });
+  // sum_{k<N} sin^2(k Ts) = N/2 - (1/2) sum cos(2 k Ts), and
+  // sum_{k<N} cos(k th) = sin(N th / 2) cos((N - 1) th / 2) / sin(th / 2), th = 2 Ts.
+  const double th = 2 * kTs;
+  const double sum_cos = std::sin(kN * th / 2) * std::cos((kN - 1) * th / 2) / std::sin(th / 2);
+  const double effort = kTs * (kN / 2.0 - 0.5 * sum_cos);
+  EXPECT_NEAR(m.effort, effort, kSumRel * effort);
+  // Integral T/2 - sin(2T)/4 plus the Euler-Maclaurin end correction Ts/2 (f(0) - f(T)).
+  const double T = kN * kTs;
+  EXPECT_NEAR(m.effort, T / 2 - std::sin(2 * T) / 4 - kTs / 2 * std::pow(std::sin(T), 2),
+              kTs * kTs);
+  // The sample closest to pi/2 is within Ts/2, so max |sin| >= cos(Ts/2) >= 1 - Ts^2/8.
+  EXPECT_LE(m.u_max, 1.0);
+  EXPECT_GE(m.u_max, 1.0 - kTs * kTs / 8);
+  // Negative inputs count by magnitude.
+  EXPECT_EQ(Feed([](Sample& s) { s.u = s.k == 17 ? -3.5 : 0.0; }).u_max, 3.5);
+}
+
+TEST(ObjectivesMetrics, TotalVariation) {
+  // Monotone u = t^2: the variation telescopes to u_end - u_start (N-1 rounded differences).
+  const Metrics mono = Feed([](Sample& s) { s.u = s.t * s.t; });
+  const double span = std::pow((kN - 1) * kTs, 2);
+  EXPECT_NEAR(mono.tv_u, span, kSumRel * span);
+  // Alternating +-1: every one of the N-1 differences is 2 (exact in binary).
+  const Metrics alt = Feed([](Sample& s) { s.u = s.k % 2 == 0 ? 1.0 : -1.0; });
+  EXPECT_EQ(alt.tv_u, 2.0 * (kN - 1));
+  // The first sample in the window contributes no difference: a constant has zero variation.
+  EXPECT_EQ(Feed([](Sample& s) { s.u = 5.0; }).tv_u, 0.0);
+}
+
+TEST(ObjectivesMetrics, ArrivalTime) {
+  MetricWindow w;
+  w.arrival_band = 1e-3;
+  // |e1| = 1 before t = 2.5 s and 1e-4 after: the last excursion is at 2.499, arrival 2.5
+  // (2499 Ts + Ts in floating point: 1 ulp of 2.5 ~ 4e-16).
+  const Metrics m = Feed([](Sample& s) { s.x1 = s.k < 2500 ? 1.0 : 1e-4; }, w);
+  ASSERT_TRUE(m.arrival_time.has_value());
+  EXPECT_NEAR(*m.arrival_time, 2.5, 1e-12);
+  EXPECT_NEAR(m.Get("arrival_time", 8.0), 2.5, 1e-12);
+  // Negative errors count by magnitude; an excursion late in the run moves the arrival.
+  const Metrics late = Feed([](Sample& s) { s.x1 = (s.k < 100 || s.k == 6000) ? -0.5 : 0.0; }, w);
+  ASSERT_TRUE(late.arrival_time.has_value());
+  EXPECT_NEAR(*late.arrival_time, 6.001, 1e-12);
+  // Outside the band at the last sample: it never settled.
+  const Metrics never = Feed([](Sample& s) { s.x1 = s.k == kN - 1 ? 1.0 : 0.0; }, w);
+  EXPECT_FALSE(never.arrival_time.has_value());
+  EXPECT_EQ(never.Get("arrival_time", 8.0), 8.0);  // counts as the window's end
+  // Inside the band from the start: the window's first instant.
+  const Metrics always = Feed([](Sample& s) { s.x1 = 0.0; }, w);
+  ASSERT_TRUE(always.arrival_time.has_value());
+  EXPECT_EQ(*always.arrival_time, 0.0);
+  // Exactly on the band counts as inside (|e1| <= band).
+  const Metrics edge = Feed([](Sample& s) { s.x1 = 1e-3; }, w);
+  ASSERT_TRUE(edge.arrival_time.has_value());
+  EXPECT_EQ(*edge.arrival_time, 0.0);
+}
+
+TEST(ObjectivesMetrics, ObserverIseOnlyWithObserver) {
+  auto fill = [](Sample& s) {
+    s.d = 5.0 * std::sin(M_PI * s.t);
+    s.d_hat = s.d + 0.1;  // constant estimation error 0.1
+  };
+  const Metrics without = Feed(fill, {}, false);
+  EXPECT_FALSE(without.observer_ise.has_value());
+  EXPECT_FALSE(without.Has("observer_ise"));
+  EXPECT_THROW(without.Get("observer_ise", 8.0), InputError);
+  const Metrics with = Feed(fill, {}, true);
+  ASSERT_TRUE(with.observer_ise.has_value());
+  EXPECT_TRUE(with.Has("observer_ise"));
+  // sum 0.1^2 Ts over N samples; (d + 0.1) - d rounds to 0.1 within ulp(5) ~ 9e-16, i.e. 1e-14
+  // relative on the square.
+  EXPECT_NEAR(*with.observer_ise, kN * kTs * 0.01, (kSumRel + 1e-13) * kN * kTs * 0.01);
+  EXPECT_EQ(with.Get("observer_ise", 8.0), *with.observer_ise);
+}
+
+TEST(ObjectivesMetrics, WindowStartExcludesEarlierSamples) {
+  MetricWindow w;
+  w.t0 = 1.0;  // = 1000 Ts: the instant k = 1000 is included despite rounding of k * Ts
+  const Metrics m = Feed(
+      [](Sample& s) {
+        s.x1 = std::exp(-s.t);
+        s.u = s.k < 1000 ? 1e6 : 1.0;
+      },
+      w);
+  EXPECT_EQ(m.samples, kN - 1000);
+  // ISE over k = 1000 .. N-1: e^{-2} times the geometric sum with N - 1000 terms.
+  const double ise =
+      kTs * std::exp(-2.0) * -std::expm1(-2 * kTs * (kN - 1000)) / -std::expm1(-2 * kTs);
+  EXPECT_NEAR(m.ise, ise, kSumRel * ise);
+  EXPECT_EQ(m.u_max, 1.0);  // the huge early inputs are outside the window
+  EXPECT_EQ(m.tv_u, 0.0);   // and the jump into the window is not counted
+  // The window start is on a control instant that is not representable exactly.
+  MetricWindow w2;
+  w2.t0 = 0.3;
+  EXPECT_EQ(Feed([](Sample&) {}, w2).samples, kN - 300);
+}
+
+TEST(ObjectivesMetrics, NamesAndUnknownMetric) {
+  const std::vector<std::string> expected = {"ise",          "iae",         "itae",  "ise_given",
+                                             "iae_given",    "effort",      "u_max", "tv_u",
+                                             "arrival_time", "observer_ise"};
+  EXPECT_EQ(MetricNames(), expected);
+  const Metrics m = Feed([](Sample& s) {
+    s.x1 = 0.5;
+    s.u = 2.0;
+  });
+  EXPECT_EQ(m.Get("u_max", 8.0), 2.0);
+  EXPECT_EQ(m.Get("ise", 8.0), m.ise);
+  EXPECT_FALSE(m.Has("overshoot"));
+  try {
+    m.Get("overshoot", 8.0);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("overshoot"), std::string::npos) << msg;
+    for (const std::string& n : MetricNames())
+      EXPECT_NE(msg.find(n), std::string::npos) << "missing " << n << " in: " << msg;
+  }
+  // No samples at all: zero sums and no arrival time.
+  MetricAccumulator empty(kTs, MetricWindow{}, false);
+  const Metrics z = empty.Result();
+  EXPECT_EQ(z.samples, 0);
+  EXPECT_EQ(z.ise, 0.0);
+  EXPECT_FALSE(z.arrival_time.has_value());
+}
+
+}  // namespace
+}  // namespace smctune
