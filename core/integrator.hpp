@@ -170,9 +170,10 @@ AdvanceStatus Integrator::Dopri5(F& f, double t0, double t1, double* y) {
       const double ei =
           h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
       const double sc = opt_.atol + opt_.rtol * std::max(std::abs(y[i]), std::abs(yn[i]));
-      err = std::max(err, std::abs(ei) / sc);
+      const double q = std::abs(ei) / sc;
+      if (!(q <= err)) err = q;  // unlike std::max, lets a NaN through to the test below
     }
-    if (!std::isfinite(err)) err = 1e10;  // shrink; a truly non-finite state fails below
+    if (!std::isfinite(err)) err = 1e10;  // reject and shrink; repeated, h falls below h_min
     if (err <= 1.0) {
       t = last ? t1 : t + h;
       std::copy(yn, yn + n, y);
@@ -185,6 +186,9 @@ AdvanceStatus Integrator::Dopri5(F& f, double t0, double t1, double* y) {
       const double fac = err == 0.0 ? 5.0 : std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
       if (!last || fac < 1.0) h_next_ = h * fac;
       h *= fac;
+      // Accepted steps may shrink too: below h_min the problem is too stiff (or blowing up)
+      // for the tolerance, and grinding on would only hide it.
+      if (t < t1 && h < opt_.h_min) return AdvanceStatus::kStepTooSmall;
     } else {
       stats_.rejected += 1;
       h *= std::clamp(0.9 * std::pow(err, -0.2), 0.2, 1.0);

@@ -26,14 +26,17 @@ inline double SigPow(double v, double a) {
   return v == 0.0 ? 0.0 : std::copysign(std::pow(std::abs(v), a), v);
 }
 
-/// tanh(x) through one exp: sgn(x) (1 - 2/(e^{2|x|} + 1)), with a Taylor branch near 0.
-/// Absolute error below 2e-16 and relative error below 1e-13 for every x (glibc's tanh goes
-/// through expm1 and costs about four times as much; the observer calls it at every stage).
+/// tanh(x) through one exp: sgn(x) (1 - 2/(e^{2|x|} + 1)) for |x| >= 0.02, and the Taylor
+/// series x - x^3/3 + 2x^5/15 - 17x^7/315 below (truncation error < 2.2e-2 x^9, i.e. relative
+/// < 1e-17 there), which avoids the cancellation of 1 - 2/(...) near 0. Measured against a
+/// long-double reference: absolute error below 4e-16 and relative error below 2e-14 for every x
+/// (tests/test_core_math.cpp). glibc's tanh goes through expm1 and costs about four times as
+/// much; the observer and the differentiator call this at every integrator stage.
 inline double FastTanh(double x) {
   const double a = std::abs(x);
-  if (a < 1e-3) {
+  if (a < 0.02) {
     const double x2 = x * x;
-    return x * (1.0 - x2 * (1.0 / 3.0 - x2 * (2.0 / 15.0)));
+    return x * (1.0 - x2 * (1.0 / 3.0 - x2 * (2.0 / 15.0 - x2 * (17.0 / 315.0))));
   }
   return std::copysign(1.0 - 2.0 / (std::exp(2.0 * a) + 1.0), x);
 }

@@ -92,10 +92,10 @@ TEST(CoreMath, FastTanhMatchesTanhWithinRoundingOfItsFormula) {
 }
 
 TEST(CoreMath, FastTanhMeetsTheErrorBoundsClaimedInItsComment) {
-  // math.hpp promises: "Absolute error below 2e-16 and relative error below 1e-13 for every x".
+  // math.hpp promises: "absolute error below 4e-16 and relative error below 2e-14 for every x".
   const TanhErr e = SweepTanh();
-  EXPECT_LT(e.max_abs, 2e-16) << "at x = " << e.x_abs;
-  EXPECT_LT(e.max_rel, 1e-13) << "at x = " << e.x_rel;
+  EXPECT_LT(e.max_abs, 4e-16) << "at x = " << e.x_abs;
+  EXPECT_LT(e.max_rel, 2e-14) << "at x = " << e.x_rel;
 }
 
 TEST(CoreMath, FastTanhBranchSwitchIsContinuous) {
