@@ -115,8 +115,8 @@ TuneOptions MakeTuneOptions(const TuneArgs& a) {
 
 int RunTuneCommand(const TuneArgs& a, std::ostream& out, std::ostream& err) {
   const TuneOptions opt = MakeTuneOptions(a);
-  EnsureOutputDir(a.out_dir);  // fail before any work
-  const SimulationTuningProblem problem = MakeTuningProblem(a);
+  const SimulationTuningProblem problem = MakeTuningProblem(a);  // validates all input
+  EnsureOutputDir(a.out_dir);  // then fail on the output before any tuning work
   TuneProvenance prov;
   prov.pipeline = a.algorithm;
   prov.objective = problem.setup().cost.ObjectiveString();

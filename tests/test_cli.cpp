@@ -1,0 +1,207 @@
+// End-to-end tests of the smctune executable: exit codes, one-line errors, nothing written on
+// bad input, replay of written summaries and tuned gain sets, determinism across threads.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "results/json_io.hpp"
+
+#ifndef SMCTUNE_EXE
+#error "SMCTUNE_EXE must name the smctune executable"
+#endif
+
+namespace smctune {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct CmdResult {
+  int code = -1;
+  std::string out, err;
+};
+
+// Runs smctune with args (a shell-quoted string), capturing stdout and stderr.
+CmdResult Smctune(const std::string& args, const fs::path& tmp) {
+  const fs::path o = tmp / "stdout.txt", e = tmp / "stderr.txt";
+  const std::string cmd = std::string(SMCTUNE_EXE) + " " + args + " >" + o.string() + " 2>" +
+                          e.string() + " </dev/null";
+  const int st = std::system(cmd.c_str());
+  CmdResult r;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  r.out = slurp(o);
+  r.err = slurp(e);
+  return r;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    tmp_ = fs::temp_directory_path() /
+           ("smctune_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_);
+  }
+  void TearDown() override { fs::remove_all(tmp_); }
+  void Write(const std::string& name, const std::string& text) {
+    std::ofstream(tmp_ / name) << text;
+  }
+  // A one-second paper-4.1 (and paper-4.2) to keep the end-to-end runs short.
+  void WriteShortScenarios() {
+    Write("s41.json", R"({"name": "short-4.1", "duration": 1.0})");
+    Write("s42.json",
+          R"({"name": "short-4.2", "duration": 1.0, "reference": {"type": "paper-eq58"},
+              "noise": {"eta": 1e-4, "seed": 1}})");
+  }
+  fs::path tmp_;
+};
+
+void ExpectBadInput(const CmdResult& r, const std::string& needle) {
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(needle));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;  // one line
+}
+
+TEST_F(CliTest, BadInputExitsTwoWithOneLineAndWritesNothing) {
+  const std::string out = (tmp_ / "out").string();
+  ExpectBadInput(Smctune("simulate --controller foo --out " + out, tmp_), "controller \"foo\"");
+  Write("bad.json", "{\"controller\": \"SPNFTSM\", ");
+  ExpectBadInput(
+      Smctune("simulate --gains " + (tmp_ / "bad.json").string() + " --out " + out, tmp_),
+      "malformed JSON");
+  Write("unknown.json", R"({"controller": "SPNFTSM", "gains": {"k5": 1}})");
+  ExpectBadInput(
+      Smctune("simulate --gains " + (tmp_ / "unknown.json").string() + " --out " + out, tmp_),
+      "gains.k5 is not a known key");
+  ExpectBadInput(Smctune("simulate --set gains.c2=1.2 --out " + out, tmp_),
+                 "gains.c2 = 1.2 violates 0 < c2 < 1");
+  ExpectBadInput(Smctune("simulate --set gains.k3=NaN --out " + out, tmp_), "gains.k3 = nan");
+  ExpectBadInput(Smctune("simulate --sample-time 0 --out " + out, tmp_),
+                 "scenario.sample_time = 0 violates");
+  ExpectBadInput(Smctune("simulate --scenario nowhere.json", tmp_), "scenario \"nowhere.json\"");
+  ExpectBadInput(Smctune("simulate --integrator euler", tmp_), "integrator = \"euler\"");
+  ExpectBadInput(Smctune("simulate --substeps 0", tmp_), "integrator.substeps = 0");
+  EXPECT_FALSE(fs::exists(out));
+  // An output directory that cannot be created: under a regular file.
+  Write("file", "x");
+  const std::string bad_out = (tmp_ / "file" / "out").string();
+  ExpectBadInput(Smctune("simulate --out " + bad_out, tmp_), "cannot write to output directory");
+  ExpectBadInput(Smctune("paper --out " + bad_out, tmp_), "cannot write to output directory");
+  ExpectBadInput(Smctune("tune --budget 10 --out " + bad_out, tmp_),
+                 "cannot write to output directory");
+  ExpectBadInput(Smctune("tune --algorithm LN_FOO --out " + out, tmp_), "LN_BOBYQA");
+  ExpectBadInput(Smctune("tune --objective iae=1,bogus=2 --out " + out, tmp_), "bogus");
+  ExpectBadInput(Smctune("tune --free k3,beta --out " + out, tmp_), "beta does not apply");
+  ExpectBadInput(Smctune("tune --bounds k3=10:1 --out " + out, tmp_), "violates lo < hi");
+  EXPECT_FALSE(fs::exists(out));
+  // Unknown options are parse errors: exit 2 too.
+  EXPECT_EQ(Smctune("simulate --no-such-flag", tmp_).code, 2);
+}
+
+TEST_F(CliTest, HelpOnEverySubcommand) {
+  for (const char* sub : {"simulate", "paper", "tune", "compare"}) {
+    const CmdResult r = Smctune(std::string(sub) + " --help", tmp_);
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_THAT(r.out, HasSubstr("--")) << sub;
+  }
+}
+
+TEST_F(CliTest, SimulateWritesASummaryThatReplays) {
+  const fs::path a = tmp_ / "a", b = tmp_ / "b";
+  const CmdResult r =
+      Smctune("simulate --controller rbfdospnftsm --set gains.k3=80 --out " + a.string(), tmp_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("| ise |"));
+  const Json s = ReadJsonFile((a / "summary.json").string());
+  for (const char* k :
+       {"ise", "iae", "itae", "effort", "u_max", "tv_u", "arrival_time", "observer_ise"})
+    EXPECT_TRUE(s["metrics"].contains(k)) << k;
+  EXPECT_EQ(s["gain_set"]["gains"]["k3"].get<double>(), 80.0);
+  std::ifstream csv(a / "trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "t,x1,x2,r,v,xd,xd_dot,xd_ddot,e1,e2,u,s,d,d_hat,f_hat,b_hat");
+  long rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 8000);
+  // The summary is the fully resolved configuration: it replays to the same metrics.
+  const CmdResult r2 = Smctune("simulate --gains " + (a / "summary.json").string() + " --scenario " +
+                             (a / "summary.json").string() + " --out " + b.string(),
+                         tmp_);
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  const Json s2 = ReadJsonFile((b / "summary.json").string());
+  EXPECT_EQ(s2["metrics"], s["metrics"]);
+}
+
+TEST_F(CliTest, PaperWritesTable3Rows) {
+  const CmdResult r = Smctune("paper --out " + (tmp_ / "p").string(), tmp_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json t = ReadJsonFile((tmp_ / "p" / "table3.json").string());
+  ASSERT_EQ(t["rows"].size(), 5u);
+  for (const auto& row : t["rows"]) {
+    for (const char* k : {"controller", "ise", "iae", "paper_ise", "paper_iae"})
+      EXPECT_TRUE(row.contains(k)) << k;
+    // Every Table 3 number reproduces within 2%.
+    EXPECT_LT(std::abs(row["ise"].get<double>() / row["paper_ise"].get<double>() - 1.0), 0.02);
+    EXPECT_LT(std::abs(row["iae"].get<double>() / row["paper_iae"].get<double>() - 1.0), 0.02);
+  }
+  EXPECT_THAT(r.out, HasSubstr("| RBFDOSPNFTSM |"));
+}
+
+TEST_F(CliTest, TunedGainsReplayExactlyAndThreadsDoNotChangeTheResult) {
+  WriteShortScenarios();
+  const std::string common = "tune --scenario " + (tmp_ / "s41.json").string() + " --scenario " +
+                             (tmp_ / "s42.json").string() +
+                             " --free alpha1,k3,k4,k --budget 60 --seed 5 --starts 2";
+  const CmdResult r1 = Smctune(common + " --threads 1 --out " + (tmp_ / "t1").string(), tmp_);
+  ASSERT_EQ(r1.code, 0) << r1.err;
+  const CmdResult r2 = Smctune(common + " --threads 2 --out " + (tmp_ / "t2").string(), tmp_);
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  Json g1 = ReadJsonFile((tmp_ / "t1" / "gains.json").string());
+  Json g2 = ReadJsonFile((tmp_ / "t2" / "gains.json").string());
+  // Same gains bit for bit (JSON prints round-trippable doubles).
+  EXPECT_EQ(g1["gains"].dump(), g2["gains"].dump());
+  EXPECT_EQ(g1["observer"].dump(), g2["observer"].dump());
+  EXPECT_EQ(g1["tuning"]["metrics"].dump(), g2["tuning"]["metrics"].dump());
+  // Same history apart from the wall-time column (the last one).
+  auto strip = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::string all, line;
+    while (std::getline(in, line)) all += line.substr(0, line.rfind(',')) + "\n";
+    return all;
+  };
+  EXPECT_EQ(strip(tmp_ / "t1" / "history.csv"), strip(tmp_ / "t2" / "history.csv"));
+  // Replay: simulate --gains reproduces the recorded metrics on each scenario.
+  for (const char* sc : {"s41.json", "s42.json"}) {
+    const fs::path o = tmp_ / (std::string("replay_") + sc);
+    const CmdResult r = Smctune("simulate --gains " + (tmp_ / "t1" / "gains.json").string() +
+                              " --scenario " + (tmp_ / sc).string() + " --out " + o.string(),
+                          tmp_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Json rep = ReadJsonFile((o / "summary.json").string());
+    const std::string name = rep["scenario"]["name"];
+    const Json& rec = g1["tuning"]["metrics"]["tuned"][name]["metrics"];
+    for (const auto& [k, v] : rec.items()) {
+      if (!v.is_number()) continue;
+      const double a = v.get<double>(), b = rep["metrics"][k].get<double>();
+      EXPECT_LE(std::abs(a - b), 1e-12 * std::abs(a)) << name << " " << k;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace smctune
