@@ -79,13 +79,15 @@ enum class StageTermination {
 std::string ToString(StageTermination t);
 
 struct StageOptions {
-  std::string algorithm = "LN_BOBYQA";  ///< NLopt name (GN_..., LN_..., AUGLAG..., MLSL) or "ceres"
-  long max_evaluations = 1000;          ///< > 0
-  double max_seconds = 0.0;             ///< wall time limit, 0: none
-  unsigned long long seed = 1;          ///< for stochastic algorithms
-  double xtol_rel = 1e-6;               ///< relative tolerance on x, >= 0
-  double ftol_rel = 1e-8;               ///< relative tolerance on the cost, >= 0
-  double constraint_tol = 1e-6;         ///< tolerance of g(x) <= 0
+  /// NLopt name (GN_..., LN_..., "MLSL:<LN_...>", "AUGLAG:<LN_...>") or "ceres"; see
+  /// KnownAlgorithms() and tuner/backend_nlopt.cpp for how each one treats constraints.
+  std::string algorithm = "LN_BOBYQA";
+  long max_evaluations = 1000;   ///< > 0
+  double max_seconds = 0.0;      ///< wall time limit, 0: none
+  unsigned long long seed = 1;   ///< for stochastic algorithms
+  double xtol_rel = 1e-6;        ///< relative tolerance on x, >= 0
+  double ftol_rel = 1e-8;        ///< relative tolerance on the cost, >= 0
+  double constraint_tol = 1e-6;  ///< tolerance of g(x) <= 0
   /// Penalty weight for back-ends that cannot take constraints: cost + mu * sum max(0, g)^2.
   double penalty_mu = 1e3;
   /// Value passed to a back-end for a point that could not be evaluated (ok == false) when the
@@ -97,8 +99,10 @@ struct StageOptions {
 struct StageResult {
   StageTermination termination = StageTermination::kFailure;
   std::string message;
-  std::vector<double> best_x;  ///< best feasible point (empty if none)
-  ProblemEvaluation best;      ///< its evaluation
+  /// Best feasible point: lowest cost with every g_i <= constraint_tol, ties keep the earlier
+  /// one; empty if none (then termination is kNoFeasible, unless kStopped or kFailure).
+  std::vector<double> best_x;
+  ProblemEvaluation best;  ///< its evaluation
   long evaluations = 0;
   double seconds = 0.0;
 };

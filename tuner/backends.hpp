@@ -1,0 +1,76 @@
+#pragma once
+// Internal to the tuner library: the two back-end adapters behind RunStage() and the
+// bookkeeping they share (evaluation counting, listener notification, best-point tracking).
+// Not part of the public interface; code against tuner/problem.hpp.
+
+#include <string>
+#include <vector>
+
+#include "tuner/problem.hpp"
+
+namespace smctune::backends {
+
+/// Counts, reports and judges the evaluations of one stage run. Single-threaded: it lives on
+/// the thread that runs the back-end, which is also the thread the listener is called from.
+class StageTracker {
+ public:
+  StageTracker(const Problem& problem, const StageOptions& options, EvaluationListener* listener);
+
+  /// Evaluates the problem at x (which must be inside the bounds), counts it, reports it to the
+  /// listener and updates the best point. Never throws: an exception from Problem::Evaluate
+  /// becomes a failure "exception: <what>"; a non-finite cost or a wrong number of constraints
+  /// becomes a failure too (back-ends must never see NaN). The returned reference stays valid
+  /// until the next call.
+  const ProblemEvaluation& Evaluate(const std::vector<double>& x);
+
+  /// Counts one evaluation of the least-squares form (Ceres residuals, finite-difference
+  /// perturbations included). It uses up the budget and a record index; a successful one is not
+  /// shown to the listener (it has no cost/constraint evaluation), a failed one is, as a record
+  /// with ok == false and the given failure label.
+  void CountResidualEvaluation(const std::vector<double>& x, bool ok, const std::string& failure);
+
+  long evaluations() const { return evaluations_; }
+  /// True if n more evaluations fit into options.max_evaluations.
+  bool BudgetAllows(long n = 1) const { return evaluations_ + n <= max_evaluations_; }
+  /// Polls listener->ShouldStop() (and latches a listener exception as a stop).
+  bool PollStop();
+  bool stop_requested() const { return stop_requested_; }
+  /// Non-empty if the listener threw; the stage then ends as kFailure with this message.
+  const std::string& listener_error() const { return listener_error_; }
+
+  bool has_best() const { return has_best_; }
+  /// Copies best_x, best and evaluations into *result (best_x stays empty without a best).
+  void FillResult(StageResult* result) const;
+
+ private:
+  const Problem& problem_;
+  EvaluationListener* listener_;
+  double constraint_tol_;
+  long max_evaluations_;
+  std::size_t num_constraints_;
+  long evaluations_ = 0;
+  bool stop_requested_ = false;
+  std::string listener_error_;
+  EvaluationRecord record_;  // reused to avoid an allocation per evaluation
+  bool has_best_ = false;
+  std::vector<double> best_x_;
+  ProblemEvaluation best_;
+};
+
+/// Checked, clamped starting point: x0 must have dim() finite entries; it is clamped into the
+/// bounds. Throws InputError otherwise, or if the bounds are inconsistent.
+std::vector<double> PrepareStart(const Problem& problem, const std::vector<double>& x0);
+
+/// NLopt names accepted by RunNloptStage (plain and composite "MLSL:<local>", "AUGLAG:<local>").
+const std::vector<std::string>& NloptAlgorithmNames();
+
+/// NLopt adapter; options.algorithm must be one of NloptAlgorithmNames() and options valid.
+StageResult RunNloptStage(const Problem& problem, const StageOptions& options,
+                          const std::vector<double>& x0, EvaluationListener* listener);
+
+/// Ceres adapter (Levenberg-Marquardt on the problem's residuals, bounded, own finite
+/// differences). Throws InputError if the problem has no least-squares form.
+StageResult RunCeresStage(const Problem& problem, const StageOptions& options,
+                          const std::vector<double>& x0, EvaluationListener* listener);
+
+}  // namespace smctune::backends
