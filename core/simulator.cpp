@@ -82,10 +82,47 @@ struct ClosedLoopRhs {
   // Held over the period: input, reference sample, and the adaptation drive G(e_k) s_k.
   double u = 0.0, v = 0.0, gs = 0.0;
   double t_cached = std::numeric_limits<double>::quiet_NaN(), d_time_cached = 0.0;
+  // Single-substep RK4 evaluates the time part at t_k, t_k + Ts/2 (twice) and t_k + Ts. One
+  // sincos at t_k and a rotation by the constant angle omega Ts / 2 give all three (absolute
+  // error ~1e-16, below the rounding of sin itself).
+  bool rotate = false;
+  double rot_c = 1.0, rot_s = 0.0;
+  double tk[3] = {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0}, dk[3] = {0.0, 0.0, 0.0};
 
-  /// amplitude sin(omega t), cached: RK4 stages 2 and 3 share a time, stage 4 is the next
-  /// period's stage 1, and the sample at t_k reuses it too.
+  // sin and cos of the last x1 seen: RK4's first stage sees the sampled state again.
+  double x1_cached = std::numeric_limits<double>::quiet_NaN(), sin_x1 = 0.0, cos_x1 = 1.0;
+  void SinCos(double x1) {
+    if (x1 != x1_cached) {
+      x1_cached = x1;
+      sin_x1 = std::sin(x1);
+      cos_x1 = std::cos(x1);
+    }
+  }
+
+  void SetupRotation(double ts, const IntegratorOptions& io) {
+    rotate = io.kind == IntegratorKind::kRk4 && io.substeps == 1 && dist.amplitude != 0.0;
+    rot_c = std::cos(0.5 * dist.omega * ts);
+    rot_s = std::sin(0.5 * dist.omega * ts);
+  }
+  void BeginPeriod(double t0, double t1) {
+    if (!rotate) return;
+    const double a = dist.omega * t0;
+    const double s0 = std::sin(a), c0 = std::cos(a);
+    const double sm = s0 * rot_c + c0 * rot_s, cm = c0 * rot_c - s0 * rot_s;
+    tk[0] = t0;
+    tk[1] = t0 + 0.5 * (t1 - t0);  // the integrator's own expression for the midpoint
+    tk[2] = t1;
+    dk[0] = dist.amplitude * s0;
+    dk[1] = dist.amplitude * sm;
+    dk[2] = dist.amplitude * (sm * rot_c + cm * rot_s);
+  }
+
+  /// amplitude sin(omega t), cached (RK4 stages 2 and 3 share a time, the sample at t_k
+  /// reuses stage 1's value).
   double TimePart(double t) {
+    if (t == tk[0]) return dk[0];
+    if (t == tk[1]) return dk[1];
+    if (t == tk[2]) return dk[2];
     if (t != t_cached) {
       t_cached = t;
       d_time_cached = dist.TimePart(t);
@@ -98,9 +135,9 @@ struct ClosedLoopRhs {
     PlantTerms pt;
     double d_state;
     if constexpr (std::is_same_v<P, InvertedPendulum>) {
-      const double sn = std::sin(x1), cs = std::cos(x1);  // one sincos for plant and disturbance
-      pt = plant.EvalWithSin(x1, x2, sn, cs);
-      d_state = dist.StatePartFromSin(sn);
+      SinCos(x1);  // one sincos for plant and disturbance (and shared with the sample)
+      pt = plant.EvalWithSin(x1, x2, sin_x1, cos_x1);
+      d_state = dist.StatePartFromSin(sin_x1);
     } else {
       pt = plant.Eval(x1, x2);
       d_state = dist.StatePart(x1);
@@ -171,6 +208,7 @@ SimResult SimulateImpl(const P& plant, const ControllerConfig& c, const Scenario
   // Differentiator states start at zero.
 
   ClosedLoopRhs<P> rhs{plant, sc.disturbance, c, L, std::vector<double>(L.m), 0, 0, 0};
+  rhs.SetupRotation(sc.sample_time, opt.integrator);
   Integrator integ(opt.integrator, L.n);
   NoiseSource noise(sc.noise_seed);
   const bool noisy = sc.noise_eta > 0.0;
@@ -188,6 +226,8 @@ SimResult SimulateImpl(const P& plant, const ControllerConfig& c, const Scenario
   Sample smp;
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * ts;
+    const double t_next = static_cast<double>(k + 1) * ts;
+    rhs.BeginPeriod(t, t_next);
     const RefSample ref = sc.reference.Eval(t);
     const double v = ref.r + (noisy ? sc.noise_eta * noise.Next() : 0.0);
     double xd = v, xd_dot = 0.0, xd_ddot = 0.0;
@@ -225,8 +265,9 @@ SimResult SimulateImpl(const P& plant, const ControllerConfig& c, const Scenario
     } else {
       PlantTerms pt;
       if constexpr (std::is_same_v<P, InvertedPendulum>) {
-        sin_x1 = std::sin(x1);  // shared with the sample's disturbance below
-        pt = plant.EvalWithSin(x1, x2, sin_x1, std::cos(x1));
+        rhs.SinCos(x1);  // shared with the sample's disturbance and RK4's first stage
+        sin_x1 = rhs.sin_x1;
+        pt = plant.EvalWithSin(x1, x2, sin_x1, rhs.cos_x1);
       } else {
         pt = plant.Eval(x1, x2);
       }
@@ -301,7 +342,6 @@ SimResult SimulateImpl(const P& plant, const ControllerConfig& c, const Scenario
         res.max_jacobian_radius_t = t;
       }
     }
-    const double t_next = static_cast<double>(k + 1) * ts;
     const AdvanceStatus st = integ.Advance(rhs, t, t_next, y.data());
     if (st != AdvanceStatus::kOk) {
       stop(Outcome::kStepSizeFailure, t,

@@ -28,7 +28,7 @@ SurfaceEval EvalSurface(const SurfaceParams& p, double e1, double e2, bool with_
     const double l = std::log(a2);
     pow_qp = std::exp(p.q_over_p * l);
     pow_qp_m1 = pow_qp / a2;
-    if (with_n) pow_2mqp = std::exp((2.0 - p.q_over_p) * l);
+    if (with_n) pow_2mqp = a2 * a2 / pow_qp;  // |e2|^{2-q/p} without another exp
   }
   const double sg2 = Sgn(e2);
   if (p.kind == SurfaceKind::kNtsm) {
