@@ -597,7 +597,7 @@ TEST(ScenarioJson, RejectsBadInputNamingTheField) {
       {R"({"noise": {"seed": 1.5}})", "scenario.noise.seed = 1.5 must be a non-negative integer"},
       {R"({"noise": {"seed": "7"}})",
        "scenario.noise.seed must be a non-negative integer, got string"},
-      {R"({"noise": {"eta": -1e-4}})", "scenario.noise_eta = -0.0001 violates"},
+      {R"({"noise": {"eta": -1e-4}})", "scenario.noise.eta = -0.0001 violates"},
       {R"({"noise": {"sigma": 1}})", "scenario.noise.sigma is not a known key (valid: eta, seed)"},
       {R"({"durations": 8})", "scenario.durations is not a known key (valid: name, plant"},
       {R"({"name": 4})", "scenario.name must be a string, got number"},
