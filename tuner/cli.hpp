@@ -53,7 +53,7 @@ struct TuneArgs {
   double validity_tol = 0.01;
   double stiffness_margin = 0.5;
   std::string out_dir = "out/tune";
-  static constexpr const char* kDefaultPipeline = "GN_CRS2_LM,LN_BOBYQA";
+  static constexpr const char* kDefaultPipeline = "GN_CRS2_LM,AUGLAG:LN_BOBYQA";
   static std::vector<std::string> DefaultConstraints() {
     return {"u_max<=50", "tv_u<=1x", "effort<=1x"};
   }

@@ -158,6 +158,11 @@ StartOutput RunOneStart(const SimulationTuningProblem& p, const TuneOptions& o, 
   std::vector<double> x = StartPoint(p, o.seed, start);
   long remaining = budget;
   const int n = static_cast<int>(o.pipeline.size());
+  // The last stage restarts from the best point while budget remains and its run improved
+  // the best: a converged local solver restarted with a fresh model often finds more, and the
+  // budget of stages that converge early would otherwise go unused.
+  constexpr long kMinRestartBudget = 20;
+  unsigned long long restarts = 0;
   for (int si = 0; si < n && remaining > 0 && !lis.ShouldStop(); ++si) {
     const PipelineStage& st = o.pipeline[si];
     StageOptions so;
@@ -165,7 +170,8 @@ StartOutput RunOneStart(const SimulationTuningProblem& p, const TuneOptions& o, 
     so.max_evaluations = st.budget > 0 ? std::min(st.budget, remaining) : remaining / (n - si);
     if (so.max_evaluations <= 0) continue;
     so.seed = o.seed * 1000003ULL + static_cast<unsigned long long>(start) * 101ULL +
-              static_cast<unsigned long long>(si);
+              static_cast<unsigned long long>(si) + 7919ULL * restarts;
+    const double best_before = lis.found ? lis.best_cost : std::numeric_limits<double>::infinity();
     so.xtol_rel = o.xtol_rel;
     so.ftol_rel = o.ftol_rel;
     so.penalty_mu = p.setup().penalty_mu;
@@ -178,6 +184,12 @@ StartOutput RunOneStart(const SimulationTuningProblem& p, const TuneOptions& o, 
       x = lis.best_u;  // continue from the best accepted point
     else if (!r.best_x.empty())
       x = r.best_x;
+    const bool improved = lis.found && lis.best_cost < best_before * (1.0 - 1e-6);
+    if (si == n - 1 && improved && remaining >= kMinRestartBudget &&
+        r.termination == StageTermination::kConverged) {
+      ++restarts;
+      --si;  // run the last stage again from the new best
+    }
   }
   out.summary.evaluations = static_cast<long>(lis.history.size());
   out.summary.found = lis.found;
