@@ -8,7 +8,9 @@
 #include "core/math.hpp"
 #include "results/json_io.hpp"
 #include "results/paper_table.hpp"
+#include "results/plots.hpp"
 #include "results/run_io.hpp"
+#include "tuner/cli_compare.hpp"
 #include "tuner/tune.hpp"
 #include "tuner/tuning_problem.hpp"
 
@@ -139,6 +141,9 @@ int SmctuneMain(int argc, char** argv) {
       ->capture_default_str();
   paper_cmd->add_option("--substeps", paper_run.substeps, "RK4 steps per control period")
       ->capture_default_str();
+  bool paper_plots = false;
+  paper_cmd->add_flag("--plots", paper_plots,
+                      "also regenerate figures 3-15 with gnuplot into DIR/plots (needs --out)");
 
   TuneArgs tune;
   CLI::App* tune_cmd = app.add_subcommand(
@@ -181,6 +186,15 @@ int SmctuneMain(int argc, char** argv) {
       ->capture_default_str();
   tune_cmd->add_option("--out", tune.out_dir, "output directory")->capture_default_str();
 
+  CompareArgs cmp;
+  CLI::App* cmp_cmd = app.add_subcommand(
+      "compare", "compare tuned gain sets with the paper's gains: report, JSON and plots");
+  cmp_cmd->add_option("--gains", cmp.gains_files, "gain-set JSON file (repeatable)")->required();
+  cmp_cmd->add_option("--scenario", cmp.scenarios,
+                      "variant NAME[:none|fd|atd] (repeatable; default paper-4.1, "
+                      "paper-4.2:atd, paper-4.2:fd)");
+  cmp_cmd->add_option("--out", cmp.out_dir, "output directory")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -199,8 +213,11 @@ int SmctuneMain(int argc, char** argv) {
       RunSimulate(sim, std::cout);
     } else if (*tune_cmd) {
       return RunTuneCommand(tune, std::cout, std::cerr);
+    } else if (*cmp_cmd) {
+      return RunCompareCommand(cmp, std::cout, std::cerr);
     } else if (*paper_cmd) {
       const SimOptions o = ResolveSimOptions(paper_run);
+      if (paper_plots && !paper_out) throw InputError("--plots needs --out DIR");
       if (paper_out) EnsureOutputDir(*paper_out);
       const PaperReport rep = RunPaperReport(o);
       const std::string md = PaperReportMarkdown(rep);
@@ -210,6 +227,7 @@ int SmctuneMain(int argc, char** argv) {
         WriteFileAtomic(*paper_out + "/table3.md", md);
         std::cout << "\nwrote " << *paper_out << "/table3.json and " << *paper_out
                   << "/table3.md\n";
+        if (paper_plots && !WritePaperFigures(*paper_out, std::cout).failures.empty()) return 1;
       }
     }
   } catch (const InputError& e) {

@@ -1,0 +1,138 @@
+#pragma once
+// `smctune compare`: tuned gain sets against the paper's gains, as data.
+//
+// The command (tuner/cli_compare.cpp) loads the sets, simulates every (variant, set) pair and
+// computes the checks; this file turns those results into
+//   - the comparison JSON (ComparisonJson): every number the report shows, at full precision;
+//   - the Markdown report (CompareReportMarkdown), rendered FROM that JSON object only, with one
+//     fixed format per kind of number, so report.md and comparison.json cannot disagree:
+//       values            %.6g      (kValueFormat)
+//       relative changes  %+.6g%%   (kPercentFormat; JSON keys ending in "_pct", in percent;
+//                         deviations and tolerances, which are magnitudes, with %.6g%%)
+//       integers          %lld     (evaluations, seeds, counts)
+//       null              "never" for arrival_time, "n/a" otherwise
+//   - the figures and their data files (CompareFigures), written by WritePlots.
+// Nothing here depends on time, wall clock or absolute paths: the same inputs give the same
+// bytes.
+//
+// comparison.json layout:
+//   {"report": "smctune compare", "provenance": {...}, "simulation": {...},
+//    "paper_controller": NAME,
+//    "sets": [{"id": "paper"|"set1"..., "label", "file" (as given, null for paper),
+//              "controller", "reference_filter"}],
+//    "variants": [{"variant": "paper-4.2:atd", "scenario": "paper-4.2", "filter": "atd"|null,
+//                  "slug", "duration", "sample_time",
+//                  "runs": [{"set", "reference_filter", "outcome", "message", "metrics": {...}}],
+//                  "metrics_table": [{"metric", "paper", "sets": [{"set", "value",
+//                                     "rel_change_pct"}]}],
+//                  "paper_table3": {"controller", "rows": [{"metric", "table3", "paper_gains",
+//                                   "diff_pct", "sets": [{"set", "value", "diff_pct"}]}]}
+//                                  (only for the built-in paper-4.1)}],
+//    "gains": {"rows": [{"key": "gains.alpha1", "paper": v, "sets": [{"set", "value",
+//                        "changed"}]}]},
+//    "checks": [{"set", "all_passed", "stiffness": {...}, "integrator_validity": {...},
+//                "sample_rate_sensitivity": {...}, "tuning": {...}|null}],
+//    "plots": {"directory": "plots", "decimation", "columns", "data_files", "figures": [{"name",
+//              "title", "variant", "script", "png", "svg"}], "gnuplot", "rendered",
+//              "failures"}}
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/controller.hpp"
+#include "core/scenario.hpp"
+#include "objectives/evaluate.hpp"
+#include "results/json_io.hpp"
+#include "results/plots.hpp"
+
+namespace smctune {
+
+inline constexpr const char* kValueFormat = "%.6g";
+inline constexpr const char* kPercentFormat = "%+.6g%%";
+inline constexpr const char* kMagnitudePercentFormat = "%.6g%%";
+
+/// A gain set in the comparison. The paper's set has id "paper" and no file.
+struct CompareSet {
+  std::string id;     ///< "paper", "set1", "set2", ...
+  std::string label;  ///< legend and report label
+  std::string file;   ///< path as given ("" for the paper set)
+  ControllerConfig config;
+  std::optional<Json> tuning;  ///< the file's "tuning" annotation, if any
+};
+
+/// One scenario variant "NAME[:FILTER]".
+struct CompareVariant {
+  std::string spec;          ///< as given
+  std::string scenario_arg;  ///< NAME
+  std::optional<ReferenceFilter> filter;
+  Scenario scenario;
+  std::string slug;   ///< file-name stem, unique among the variants
+  std::string title;  ///< for figure titles: the spec, with a scenario file's directory dropped
+};
+
+/// Parses "NAME[:FILTER]" (FILTER none|fd|atd) and loads the scenario (built-in or file).
+/// Throws InputError for an unknown scenario or filter.
+CompareVariant ParseCompareVariant(const std::string& spec);
+/// paper-4.1, paper-4.2:atd, paper-4.2:fd.
+const std::vector<std::string>& DefaultCompareVariants();
+/// The paper set a comparison uses: the Table 2 preset of the first set's controller name
+/// (RBFDOSPNFTSM when it is "custom").
+ControllerConfig PaperSetFor(const ControllerConfig& first);
+/// The configuration a set runs with in a variant (its filter overridden by the variant's).
+ControllerConfig ConfigFor(const CompareSet& set, const CompareVariant& v);
+
+/// Checks of one set, computed by the command (tuner/checks.hpp) per variant.
+struct CompareStiffness {
+  std::string variant;
+  double step = 0.0, observer_lambda_h = 0.0, differentiator_lambda_h = 0.0, limit = 0.0;
+  bool applies = true, pass = true;
+};
+struct CompareValidity {
+  std::string variant;
+  double max_rel_dev = 0.0;
+  bool pass = true;
+  std::string failure;
+};
+struct CompareSensitivity {
+  std::string variant, metric;
+  double value = 0.0, value_half_ts = 0.0, rel_change = 0.0;  ///< rel_change as a fraction
+};
+struct CompareChecks {
+  double stiffness_margin = 0.5;
+  std::vector<CompareStiffness> stiffness;
+  double validity_tolerance = 0.01;
+  std::vector<std::string> validity_metrics;
+  std::vector<CompareValidity> validity;
+  std::vector<CompareSensitivity> sensitivity;
+};
+
+/// Everything a comparison computed. runs[v][i] is set i (0: paper) on variant v.
+struct CompareData {
+  SimOptions options;
+  std::vector<CompareSet> sets;  ///< sets[0] is the paper set
+  std::vector<CompareVariant> variants;
+  std::vector<std::vector<Evaluation>> runs;  ///< trajectories recorded
+  std::vector<CompareChecks> checks;          ///< one per set
+};
+
+/// Data file name of run (v, i) inside the plots directory.
+std::string CompareDataFileName(const CompareData& d, std::size_t v, std::size_t i);
+/// The data files (name, text) and figures of a comparison: per variant the standard figures
+/// (angle, rate, s, u, phase, dhat) of every set, and per scenario that has both an :atd and an
+/// :fd variant the tracking figure SLUG_tracking_atd_vs_fd.
+std::vector<std::pair<std::string, std::string>> CompareDataFiles(const CompareData& d);
+std::vector<PlotFigure> CompareFigures(const CompareData& d);
+
+/// The comparison JSON described above. plots: the result of rendering CompareFigures.
+Json ComparisonJson(const CompareData& d, const PlotOutput& plots);
+/// report.md, from the comparison JSON alone.
+std::string CompareReportMarkdown(const Json& comparison);
+
+/// Flattens a JSON value into ("a.b.0", leaf) pairs, in document order.
+std::vector<std::pair<std::string, Json>> FlattenJson(const Json& j);
+/// How the report prints a JSON number: integers with %lld, others with kValueFormat.
+std::string FormatJsonNumber(const Json& v);
+
+}  // namespace smctune

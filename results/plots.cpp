@@ -1,0 +1,406 @@
+#include "results/plots.hpp"
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <ostream>
+#include <stdexcept>
+
+#include "core/math.hpp"
+#include "objectives/evaluate.hpp"
+#include "results/json_io.hpp"
+
+namespace smctune {
+
+int PlotColumn(const std::string& name) {
+  for (std::size_t i = 0; i < kPlotColumns.size(); ++i)
+    if (kPlotColumns[i] == name) return static_cast<int>(i) + 1;
+  throw std::logic_error("unknown plot column " + name);
+}
+
+std::vector<std::size_t> PlotDataRows(std::size_t n, int decimate) {
+  std::vector<std::size_t> rows;
+  if (n == 0) return rows;
+  const std::size_t d = static_cast<std::size_t>(decimate < 1 ? 1 : decimate);
+  for (std::size_t i = 0; i < n; i += (i < kPlotDenseHead ? 1 : d)) rows.push_back(i);
+  if (rows.back() != n - 1) rows.push_back(n - 1);
+  return rows;
+}
+
+std::string PlotDataText(const std::vector<Sample>& samples, int decimate) {
+  std::string out = "#";
+  for (const std::string& c : kPlotColumns) out += " " + c;
+  out += "\n";
+  char buf[64];
+  for (std::size_t i : PlotDataRows(samples.size(), decimate)) {
+    const Sample& s = samples[i];
+    const double v[] = {s.t,  s.x1, s.x2, s.r, s.v,     s.xd,   s.e1,
+                        s.e2, s.u,  s.s,  s.d, s.d_hat, s.r_dot};
+    for (std::size_t k = 0; k < std::size(v); ++k) {
+      // gnuplot reads "nan" as missing data; keep every row the same width.
+      std::snprintf(buf, sizeof buf, k == 0 ? "%.9g" : " %.9g", v[k]);
+      out += buf;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string PlotColor(std::size_t i) {
+  static const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                  "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+  return palette[i % std::size(palette)];
+}
+
+namespace {
+
+// A gnuplot double-quoted string.
+std::string Quote(const std::string& s) {
+  std::string q = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') q += '\\';
+    q += ch;
+  }
+  return q + "\"";
+}
+
+std::string Num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+std::string PlotBody(const PlotFigure& f) {
+  std::string b;
+  const std::size_t n = f.panels.size();
+  if (n > 1) {
+    // Stacked panels share one legend, drawn under the last panel.
+    // Room at the bottom for the legend: two entries per row, ~21 px per row at 600 px.
+    const std::size_t rows = (f.panels.back().curves.size() + 1) / 2;
+    char margins[96];
+    std::snprintf(margins, sizeof margins, " margins 0.09,0.97,%.3f,0.93 spacing 0,0.06",
+                  0.13 + 0.036 * static_cast<double>(rows));
+    b += "set multiplot layout " + std::to_string(n) + ",1 title " + Quote(f.title) +
+         " noenhanced" + margins + "\n";
+  } else {
+    b += "set title " + Quote(f.title) + " noenhanced\n";
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const PlotPanel& p = f.panels[k];
+    if (n > 1 && k + 1 < n) {
+      b += "unset key\n";
+    } else if (n > 1) {
+      b += "set key at screen 0.5,0.01 center bottom horizontal maxcols 2 box samplen 3 width 2 "
+           "spacing 1.1\n";
+    }
+    b += "set xlabel " + Quote(p.xlabel) + "\n";
+    b += "set ylabel " + Quote(p.ylabel) + "\n";
+    b += "plot \\\n";
+    for (std::size_t i = 0; i < p.curves.size(); ++i) {
+      const PlotCurve& c = p.curves[i];
+      b += "  " + (c.data_file.empty() ? c.y : Quote(c.data_file) + " using " + c.x + ":" + c.y) +
+           " with lines lw " + Num(c.width) + " dt " + std::to_string(c.dash) + " lc rgb " +
+           Quote(c.color) + " title " + Quote(c.title) + " noenhanced";
+      b += i + 1 < p.curves.size() ? ", \\\n" : "\n";
+    }
+  }
+  if (n > 1) b += "unset multiplot\n";
+  return b;
+}
+
+}  // namespace
+
+std::string GnuplotScript(const PlotFigure& f) {
+  std::string s =
+      "# smctune figure " + f.name + ": cd to this directory and run gnuplot " + f.name + ".gp\n";
+  s += "reset\n";
+  s += "set datafile commentschars \"#\"\n";
+  s += "set grid lc rgb \"#d0d0d0\"\n";
+  s += "set key below horizontal box samplen 3 spacing 1.2 height 1 width 2\n";
+  s += "set border lw 1\n";
+  s += "set xtics nomirror\nset ytics nomirror\n";
+  const std::string body = PlotBody(f);
+  s += "set terminal pngcairo size 1000,600 enhanced font \"sans,11\"\n";
+  s += "set output " + Quote(f.name + ".png") + "\n";
+  s += body;
+  s += "set terminal svg size 1000,600 dynamic enhanced font \"sans,11\" background \"white\"\n";
+  s += "set output " + Quote(f.name + ".svg") + "\n";
+  s += body;
+  s += "unset output\n";
+  return s;
+}
+
+namespace {
+
+PlotCurve Curve(const PlotRun& r, std::size_t i, const std::string& x, const std::string& y,
+                const std::string& title, int dash = 1, double width = 1.5) {
+  return PlotCurve{r.data_file, x, y, title, r.color.empty() ? PlotColor(i) : r.color, width, dash};
+}
+
+std::string Col(const std::string& name) { return std::to_string(PlotColumn(name)); }
+
+const char* kRefColor = "#000000";
+
+}  // namespace
+
+std::vector<PlotFigure> StandardFigures(const std::string& prefix, const std::string& title,
+                                        const std::vector<PlotRun>& runs,
+                                        const std::vector<std::string>& which) {
+  const std::vector<std::string> all = {"angle", "rate", "s", "u", "phase", "dhat"};
+  const std::vector<std::string>& kinds = which.empty() ? all : which;
+  std::vector<PlotFigure> figs;
+  if (runs.empty()) return figs;
+  const std::string t = Col("t");
+  for (const std::string& kind : kinds) {
+    PlotFigure f;
+    f.name = prefix + "_" + kind;
+    PlotPanel p;
+    p.xlabel = "t (s)";
+    if (kind == "angle" || kind == "rate") {
+      const bool angle = kind == "angle";
+      f.title = title + (angle ? ": pendulum angle x1 and reference" : ": angular rate x2");
+      p.ylabel = angle ? "x_1 (rad)" : "x_2 (rad/s)";
+      for (std::size_t i = 0; i < runs.size(); ++i)
+        p.curves.push_back(Curve(runs[i], i, t, Col(angle ? "x1" : "x2"),
+                                 (angle ? "x1 " : "x2 ") + runs[i].label));
+      PlotCurve ref{runs[0].data_file,
+                    t,
+                    Col(angle ? "r" : "r_dot"),
+                    angle ? "reference r" : "reference rate dr/dt",
+                    kRefColor,
+                    1.2,
+                    2};
+      p.curves.push_back(ref);
+    } else if (kind == "s") {
+      f.title = title + ": sliding variable s";
+      p.ylabel = "s";
+      for (std::size_t i = 0; i < runs.size(); ++i)
+        p.curves.push_back(Curve(runs[i], i, t, Col("s"), runs[i].label));
+    } else if (kind == "u") {
+      f.title = title + ": control input u";
+      p.ylabel = "u (input unit)";
+      for (std::size_t i = 0; i < runs.size(); ++i)
+        p.curves.push_back(Curve(runs[i], i, t, Col("u"), runs[i].label));
+    } else if (kind == "phase") {
+      f.title = title + ": phase portrait of the tracking errors (e1, e2)";
+      p.xlabel = "e_1 (rad)";
+      p.ylabel = "e_2 (rad/s)";
+      for (std::size_t i = 0; i < runs.size(); ++i)
+        p.curves.push_back(Curve(runs[i], i, Col("e1"), Col("e2"), runs[i].label));
+    } else if (kind == "dhat") {
+      // Top: the estimates with the true d; bottom: each run's estimation error d_hat - d
+      // (the estimates nearly coincide, so the error is what tells them apart).
+      f.title = title + ": disturbance observer estimate d_hat against the true d";
+      p.xlabel = "";
+      p.ylabel = "d, d_{hat} (input unit)";
+      PlotPanel err;
+      err.xlabel = "t (s)";
+      err.ylabel = "d_{hat} - d (input unit)";
+      const PlotRun* first = nullptr;
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        if (!runs[i].has_observer) continue;
+        if (first == nullptr) first = &runs[i];
+        p.curves.push_back(Curve(runs[i], i, t, Col("d_hat"), "d_hat " + runs[i].label));
+        err.curves.push_back(
+            Curve(runs[i], i, t, "($" + Col("d_hat") + "-$" + Col("d") + ")", runs[i].label));
+      }
+      if (first == nullptr) continue;
+      p.curves.push_back(PlotCurve{first->data_file, t, Col("d"), "true d", kRefColor, 1.2, 2});
+      err.curves.push_back(PlotCurve{"", "", "0", "true d, zero error", kRefColor, 1.2, 2});
+      f.panels.push_back(p);
+      f.panels.push_back(err);
+      figs.push_back(f);
+      continue;
+    } else {
+      throw std::logic_error("unknown figure kind " + kind);
+    }
+    f.panels.push_back(p);
+    figs.push_back(f);
+  }
+  return figs;
+}
+
+PlotFigure TrackingFigure(const std::string& name, const std::string& title,
+                          const std::vector<PlotRun>& runs) {
+  PlotFigure f;
+  f.name = name;
+  f.title = title;
+  PlotPanel top, bottom;
+  top.xlabel = "";  // shares the time axis of the panel below
+  top.ylabel = "x_1 (rad)";
+  bottom.xlabel = "t (s)";
+  bottom.ylabel = "e_1 = x_1 - r (rad)";
+  const std::string t = Col("t");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    top.curves.push_back(Curve(runs[i], i, t, Col("x1"), runs[i].label));
+    bottom.curves.push_back(
+        Curve(runs[i], i, t, "($" + Col("x1") + "-$" + Col("r") + ")", runs[i].label));
+  }
+  if (!runs.empty()) {
+    top.curves.push_back(
+        PlotCurve{runs[0].data_file, t, Col("r"), "clean reference r", kRefColor, 1.2, 2});
+    // The shared legend is the bottom panel's: the zero line there stands for r above.
+    bottom.curves.push_back(PlotCurve{"", "", "0", "reference r, zero error", kRefColor, 1.2, 2});
+  }
+  f.panels = {top, bottom};
+  return f;
+}
+
+bool GnuplotOnPath() {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return false;
+  std::string p = path;
+  std::size_t start = 0;
+  while (start <= p.size()) {
+    std::size_t end = p.find(':', start);
+    if (end == std::string::npos) end = p.size();
+    std::string dir = p.substr(start, end - start);
+    if (dir.empty()) dir = ".";
+    const std::string exe = dir + "/gnuplot";
+    struct stat st {};
+    if (::stat(exe.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(exe.c_str(), X_OK) == 0)
+      return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+namespace {
+
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) {
+    if (ch == '\'')
+      q += "'\\''";
+    else
+      q += ch;
+  }
+  return q + "'";
+}
+
+// Runs gnuplot on one script from inside dir; returns "" on success, else the reason.
+std::string RunGnuplot(const std::string& dir, const std::string& script) {
+  const std::string cmd = "cd " + ShellQuote(dir) + " && gnuplot " + ShellQuote(script) + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return "cannot start gnuplot";
+  std::string output;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) output += buf;
+  const int status = ::pclose(p);
+  if (status == 0) return "";
+  while (!output.empty() && (output.back() == '\n' || output.back() == ' ')) output.pop_back();
+  for (char& ch : output)
+    if (ch == '\n') ch = ' ';
+  std::string why = WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                      : "status " + std::to_string(status);
+  return why + (output.empty() ? "" : ": " + output);
+}
+
+}  // namespace
+
+PlotOutput WritePlots(const std::string& plots_dir,
+                      const std::vector<std::pair<std::string, std::string>>& data_files,
+                      const std::vector<PlotFigure>& figures, std::ostream& log) {
+  PlotOutput out;
+  for (const auto& [name, text] : data_files) WriteFileAtomic(plots_dir + "/" + name, text);
+  for (const PlotFigure& f : figures) {
+    WriteFileAtomic(plots_dir + "/" + f.name + ".gp", GnuplotScript(f));
+    out.scripts.push_back(f.name + ".gp");
+  }
+  out.gnuplot_found = GnuplotOnPath();
+  if (!out.gnuplot_found) {
+    log << "gnuplot not found: wrote data and scripts to " << plots_dir
+        << "; install gnuplot-nox to render\n";
+    return out;
+  }
+  for (const PlotFigure& f : figures) {
+    const std::string why = RunGnuplot(plots_dir, f.name + ".gp");
+    if (!why.empty()) {
+      out.failures.push_back(f.name + ".gp: gnuplot " + why);
+      continue;
+    }
+    out.pngs.push_back(f.name + ".png");
+    out.svgs.push_back(f.name + ".svg");
+  }
+  return out;
+}
+
+PlotOutput WritePaperFigures(const std::string& dir, std::ostream& log) {
+  const std::string plots = dir + "/plots";
+  EnsureOutputDir(plots);
+  const SimOptions opt;  // RK4, one step per control period
+  std::vector<std::pair<std::string, std::string>> data;
+  std::vector<PlotRun> runs41;
+  const Scenario s41 = BuiltinScenario("paper-4.1");
+  for (PaperController pc : AllPaperControllers()) {
+    const ControllerConfig c = PaperPreset(pc);
+    const Evaluation ev = Evaluate(c, s41, opt, /*record=*/true);
+    const std::string file = "paper-4.1_" + ToString(pc) + ".dat";
+    data.emplace_back(file, PlotDataText(ev.trajectory));
+    std::string label = ToString(pc);
+    if (!ev.sim.ok()) label += " (" + ToString(ev.sim.outcome) + ")";
+    runs41.push_back({label, file, c.use_observer, ""});
+  }
+  std::vector<PlotFigure> figs;
+  const std::string t41 = "paper-4.1, Table 2 gains";
+  const std::vector<std::pair<std::string, std::string>> f41 = {
+      {"fig03", "angle"}, {"fig04", "rate"}, {"fig05", "s"},
+      {"fig06", "phase"}, {"fig07", "u"},    {"fig08", "dhat"}};
+  for (const auto& [num, kind] : f41) {
+    auto f = StandardFigures(num, "Fig. " + std::to_string(std::stoi(num.substr(3))) + ": " + t41,
+                             runs41, {kind});
+    for (PlotFigure& x : f) figs.push_back(x);
+  }
+  const Scenario s42 = BuiltinScenario("paper-4.2");
+  PlotRun fd, atd;
+  for (ReferenceFilter filt : {ReferenceFilter::kFd, ReferenceFilter::kAtd}) {
+    ControllerConfig c = PaperPreset(PaperController::kRbfdospnftsm);
+    c.reference_filter = filt;
+    const Evaluation ev = Evaluate(c, s42, opt, /*record=*/true);
+    const bool is_fd = filt == ReferenceFilter::kFd;
+    const std::string file =
+        std::string("paper-4.2_RBFDOSPNFTSM_") + (is_fd ? "fd" : "atd") + ".dat";
+    data.emplace_back(file, PlotDataText(ev.trajectory));
+    std::string label =
+        is_fd ? "RBFDOSPNFTSM without filter (fd)" : "RBFDOSPNFTSM with the differentiator (atd)";
+    if (!ev.sim.ok()) label += " (" + ToString(ev.sim.outcome) + ")";
+    (is_fd ? fd : atd) = PlotRun{label, file, c.use_observer, PlotColor(is_fd ? 1 : 0)};
+  }
+  const std::string t42 = ": paper-4.2 (noisy reference)";
+  for (const auto& [num, kind] :
+       std::vector<std::pair<std::string, std::string>>{{"fig09", "angle"}, {"fig10", "rate"}}) {
+    PlotFigure f = StandardFigures(
+        num, "Fig. " + std::to_string(std::stoi(num.substr(3))) + t42 + ", without filter", {fd},
+        {kind})[0];
+    f.name += "_fd";
+    figs.push_back(f);
+  }
+  for (const auto& [num, kind] :
+       std::vector<std::pair<std::string, std::string>>{{"fig11", "angle"},
+                                                        {"fig12", "rate"},
+                                                        {"fig13", "s"},
+                                                        {"fig14", "phase"},
+                                                        {"fig15", "u"}}) {
+    PlotFigure f = StandardFigures(
+        num, "Fig. " + std::to_string(std::stoi(num.substr(3))) + t42 + ", with the differentiator",
+        {atd}, {kind})[0];
+    f.name += "_atd";
+    figs.push_back(f);
+  }
+  figs.push_back(TrackingFigure("fig09_11_tracking",
+                                "paper-4.2: RBFDOSPNFTSM tracking with and without the "
+                                "differentiator",
+                                {atd, fd}));
+  log << "[paper] rendering " << figs.size() << " figures into " << plots << "\n";
+  PlotOutput out = WritePlots(plots, data, figs, log);
+  for (const std::string& f : out.failures) log << "[paper] " << f << "\n";
+  if (out.gnuplot_found)
+    log << "[paper] wrote " << out.pngs.size() << " PNG and " << out.svgs.size() << " SVG files to "
+        << plots << "\n";
+  return out;
+}
+
+}  // namespace smctune

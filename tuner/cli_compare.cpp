@@ -1,0 +1,149 @@
+#include "tuner/cli_compare.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <filesystem>
+#include <functional>
+#include <ostream>
+#include <set>
+#include <thread>
+
+#include "core/math.hpp"
+#include "results/run_io.hpp"
+#include "tuner/checks.hpp"
+
+namespace smctune {
+
+const std::vector<std::string>& CompareValidityMetrics() {
+  static const std::vector<std::string> m = {"ise", "iae", "effort", "tv_u", "u_max"};
+  return m;
+}
+
+CompareData PrepareCompare(const CompareArgs& a) {
+  if (a.gains_files.empty()) throw InputError("compare needs at least one --gains FILE");
+  CompareData d;
+  std::vector<CompareSet> given;
+  for (std::size_t i = 0; i < a.gains_files.size(); ++i) {
+    const std::string& path = a.gains_files[i];
+    CompareSet s;
+    s.id = "set" + std::to_string(i + 1);
+    s.file = path;
+    s.label = s.id + " (" + std::filesystem::path(path).filename().string() + ")";
+    s.config = LoadGainSetFile(path);
+    std::string err;
+    if (!s.config.IsValid(&err)) throw InputError(path + ": " + err);
+    const Json j = ReadJsonFile(path);
+    if (j.is_object() && j.contains(kGainSetAnnotationKey)) s.tuning = j[kGainSetAnnotationKey];
+    given.push_back(std::move(s));
+  }
+  CompareSet paper;
+  paper.id = "paper";
+  paper.config = PaperSetFor(given[0].config);
+  paper.label = "paper (" + paper.config.name + ")";
+  d.sets.push_back(std::move(paper));
+  for (CompareSet& s : given) d.sets.push_back(std::move(s));
+
+  const std::vector<std::string>& specs =
+      a.scenarios.empty() ? DefaultCompareVariants() : a.scenarios;
+  std::set<std::string> specs_seen, slugs;
+  for (const std::string& spec : specs) {
+    if (!specs_seen.insert(spec).second)
+      throw InputError("scenario variant " + spec + " is given twice");
+    CompareVariant v = ParseCompareVariant(spec);
+    const std::string base = v.slug;
+    for (int k = 2; slugs.count(v.slug); ++k) v.slug = base + "-" + std::to_string(k);
+    slugs.insert(v.slug);
+    d.variants.push_back(std::move(v));
+  }
+  // Every configuration must be simulable on every variant (e.g. a filter override).
+  for (const CompareVariant& v : d.variants)
+    for (const CompareSet& s : d.sets) {
+      std::string err;
+      if (!ConfigFor(s, v).IsValid(&err))
+        throw InputError((s.file.empty() ? s.id : s.file) + " on " + v.spec + ": " + err);
+    }
+  return d;
+}
+
+namespace {
+
+CompareChecks ChecksOf(const CompareSet& s, const std::vector<CompareVariant>& variants,
+                       const SimOptions& o) {
+  CompareChecks c;
+  c.stiffness_margin = kCompareStiffnessMargin;
+  c.validity_tolerance = kCompareValidityTolerance;
+  c.validity_metrics = CompareValidityMetrics();
+  for (const CompareVariant& v : variants) {
+    const ControllerConfig cfg = ConfigFor(s, v);
+    const StiffnessReport st =
+        CheckStiffness(cfg, v.scenario.sample_time, o.integrator, kCompareStiffnessMargin);
+    c.stiffness.push_back({v.spec, st.step, st.observer_lambda_h, st.differentiator_lambda_h,
+                           st.limit, st.applies, st.pass});
+    const ValidityReport val = CheckIntegratorValidity(
+        cfg, {v.scenario}, o, CompareValidityMetrics(), kCompareValidityTolerance);
+    c.validity.push_back({v.spec, val.max_rel_dev, val.pass, val.failure});
+    for (const SensitivityEntry& e : SampleRateSensitivity(cfg, {v.scenario}, o, {"ise", "iae"}))
+      c.sensitivity.push_back({v.spec, e.metric, e.value, e.value_half_ts, e.rel_change});
+  }
+  return c;
+}
+
+}  // namespace
+
+void RunCompareSimulations(CompareData& d) {
+  const std::size_t nv = d.variants.size(), ns = d.sets.size();
+  d.runs.assign(nv, std::vector<Evaluation>(ns));
+  d.checks.assign(ns, CompareChecks{});
+  // Independent pure runs: spread over a few threads; results do not depend on the order.
+  std::vector<std::function<void()>> jobs;
+  for (std::size_t v = 0; v < nv; ++v)
+    for (std::size_t i = 0; i < ns; ++i)
+      jobs.push_back([&d, v, i] {
+        d.runs[v][i] =
+            Evaluate(ConfigFor(d.sets[i], d.variants[v]), d.variants[v].scenario, d.options, true);
+      });
+  for (std::size_t i = 0; i < ns; ++i)
+    jobs.push_back([&d, i] { d.checks[i] = ChecksOf(d.sets[i], d.variants, d.options); });
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t nthreads = std::min<std::size_t>(std::min(hw, 4u), jobs.size());
+  std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> errors(jobs.size());
+  auto worker = [&] {
+    for (std::size_t k; (k = next.fetch_add(1)) < jobs.size();) {
+      try {
+        jobs[k]();
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < nthreads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+int RunCompareCommand(const CompareArgs& a, std::ostream& out, std::ostream& err) {
+  CompareData d = PrepareCompare(a);
+  const std::string plots_dir = a.out_dir + "/plots";
+  EnsureOutputDir(a.out_dir);  // fail before any work
+  EnsureOutputDir(plots_dir);
+  err << "[compare] " << d.sets.size() - 1 << " set(s) and the paper's " << d.sets[0].config.name
+      << " on " << d.variants.size() << " variant(s)\n";
+  RunCompareSimulations(d);
+  const PlotOutput plots = WritePlots(plots_dir, CompareDataFiles(d), CompareFigures(d), err);
+  const Json j = ComparisonJson(d, plots);
+  WriteFileAtomic(a.out_dir + "/comparison.json", j.dump(2) + "\n");
+  WriteFileAtomic(a.out_dir + "/report.md", CompareReportMarkdown(j));
+  for (const std::string& f : plots.failures) err << "[compare] " << f << "\n";
+  out << "wrote " << a.out_dir << "/report.md, " << a.out_dir << "/comparison.json and "
+      << plots.scripts.size() << " figure script(s) in " << plots_dir;
+  if (plots.gnuplot_found) out << " (" << plots.pngs.size() << " PNG rendered)";
+  out << "\n";
+  return plots.failures.empty() ? 0 : 1;
+}
+
+}  // namespace smctune
