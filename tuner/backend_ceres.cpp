@@ -326,18 +326,7 @@ StageResult RunCeresStage(const Problem& problem, const StageOptions& options,
     message = std::string("ceres: ") + ex.what();
   }
 
-  StageResult result;
-  tracker.FillResult(&result);
-  if (!tracker.has_best() && term != StageTermination::kFailure &&
-      term != StageTermination::kStopped) {
-    message +=
-        "; no feasible point among " + std::to_string(tracker.evaluations()) + " evaluations";
-    term = StageTermination::kNoFeasible;
-  }
-  result.termination = term;
-  result.message = message;
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return result;
+  return tracker.Finish(term, message, t0);
 }
 
 }  // namespace smctune::backends

@@ -258,7 +258,6 @@ StageResult RunNloptStage(const Problem& problem, const StageOptions& options,
   const std::size_t m = problem.num_constraints();
 
   StageTracker tracker(problem, options, listener);
-  StageResult result;
   StageTermination term = StageTermination::kFailure;
   std::string message;
 
@@ -359,17 +358,7 @@ StageResult RunNloptStage(const Problem& problem, const StageOptions& options,
     message = "NLopt " + options.algorithm + ": setup failed: " + ex.what();
   }
 
-  tracker.FillResult(&result);
-  if (!tracker.has_best() && term != StageTermination::kFailure &&
-      term != StageTermination::kStopped) {
-    message +=
-        "; no feasible point among " + std::to_string(tracker.evaluations()) + " evaluations";
-    term = StageTermination::kNoFeasible;
-  }
-  result.termination = term;
-  result.message = message;
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return result;
+  return tracker.Finish(term, message, t0);
 }
 
 }  // namespace smctune::backends

@@ -3,6 +3,7 @@
 // bookkeeping they share (evaluation counting, listener notification, best-point tracking).
 // Not part of the public interface; code against tuner/problem.hpp.
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -39,8 +40,11 @@ class StageTracker {
   const std::string& listener_error() const { return listener_error_; }
 
   bool has_best() const { return has_best_; }
-  /// Copies best_x, best and evaluations into *result (best_x stays empty without a best).
-  void FillResult(StageResult* result) const;
+  /// The stage's result: best_x, best and evaluations (best_x empty without a best), the
+  /// termination (kNoFeasible when nothing feasible was seen, unless the stage failed or was
+  /// stopped; the message then says so), and the wall time since t0.
+  StageResult Finish(StageTermination term, std::string message,
+                     std::chrono::steady_clock::time_point t0) const;
 
  private:
   const Problem& problem_;

@@ -183,15 +183,21 @@ bool StageTracker::PollStop() {
   return stop_requested_;
 }
 
-void StageTracker::FillResult(StageResult* result) const {
-  result->evaluations = evaluations_;
+StageResult StageTracker::Finish(StageTermination term, std::string message,
+                                 std::chrono::steady_clock::time_point t0) const {
+  StageResult result;
+  result.evaluations = evaluations_;
   if (has_best_) {
-    result->best_x = best_x_;
-    result->best = best_;
-  } else {
-    result->best_x.clear();
-    result->best = ProblemEvaluation{};
+    result.best_x = best_x_;
+    result.best = best_;
+  } else if (term != StageTermination::kFailure && term != StageTermination::kStopped) {
+    message += "; no feasible point among " + std::to_string(evaluations_) + " evaluations";
+    term = StageTermination::kNoFeasible;
   }
+  result.termination = term;
+  result.message = std::move(message);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
 }
 
 std::vector<double> PrepareStart(const Problem& problem, const std::vector<double>& x0) {
