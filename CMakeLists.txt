@@ -28,15 +28,6 @@ else()
   set(SMCTUNE_NLOPT_TARGET NLopt::nlopt)
 endif()
 
-# Version and commit are baked in for the provenance block of every summary.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SMCTUNE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT SMCTUNE_GIT_COMMIT)
-  set(SMCTUNE_GIT_COMMIT "unknown")
-endif()
-
 add_subdirectory(core)
 add_subdirectory(objectives)
 add_subdirectory(results)

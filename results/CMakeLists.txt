@@ -1,6 +1,15 @@
 file(GLOB SMCTUNE_RESULTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(smctune_results ${SMCTUNE_RESULTS_SOURCES})
 add_library(smctune::results ALIAS smctune_results)
-target_link_libraries(smctune_results PUBLIC smctune::core smctune::objectives nlohmann_json::nlohmann_json)
-target_compile_definitions(smctune_results PRIVATE SMCTUNE_VERSION="${PROJECT_VERSION}"
-                                                   SMCTUNE_GIT_COMMIT="${SMCTUNE_GIT_COMMIT}")
+target_link_libraries(smctune_results PUBLIC smctune::core smctune::objectives
+                                              nlohmann_json::nlohmann_json)
+
+# Version and commit for the provenance of every summary, refreshed at every build.
+set(SMCTUNE_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/smctune_git_version.h)
+add_custom_target(smctune_git_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${SMCTUNE_VERSION_HEADER}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/git_version.cmake
+  BYPRODUCTS ${SMCTUNE_VERSION_HEADER}
+  COMMENT "smctune version header")
+add_dependencies(smctune_results smctune_git_version)
+target_include_directories(smctune_results PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

@@ -6,12 +6,7 @@
 
 #include "core/math.hpp"
 
-#ifndef SMCTUNE_VERSION
-#define SMCTUNE_VERSION "0.0.0"
-#endif
-#ifndef SMCTUNE_GIT_COMMIT
-#define SMCTUNE_GIT_COMMIT "unknown"
-#endif
+#include "smctune_git_version.h"  // generated at build time by results/git_version.cmake
 
 namespace smctune {
 
