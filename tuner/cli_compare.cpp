@@ -29,7 +29,17 @@ CompareData PrepareCompare(const CompareArgs& a) {
     CompareSet s;
     s.id = "set" + std::to_string(i + 1);
     s.file = path;
-    s.label = s.id + " (" + std::filesystem::path(path).filename().string() + ")";
+    // The file name identifies a set unless several share it (every tune writes gains.json):
+    // then the name of the folder it is in is added.
+    const std::filesystem::path fp(path);
+    std::string name = fp.filename().string();
+    for (std::size_t k = 0; k < a.gains_files.size(); ++k)
+      if (k != i && std::filesystem::path(a.gains_files[k]).filename() == fp.filename() &&
+          fp.has_parent_path()) {
+        name = (fp.parent_path().filename() / fp.filename()).string();
+        break;
+      }
+    s.label = s.id + " (" + name + ")";
     s.config = LoadGainSetFile(path);
     std::string err;
     if (!s.config.IsValid(&err)) throw InputError(path + ": " + err);
