@@ -56,7 +56,9 @@ class InvertedPendulum final : public Plant {
   explicit InvertedPendulum(const Params& p);
   /// Inline so that the simulator's devirtualised path can fuse sin/cos with the disturbance.
   PlantTerms Eval(double x1, double x2) const override {
-    return EvalWithSin(x1, x2, std::sin(x1), std::cos(x1));
+    double sn, cs;
+    SinCosSmall(x1, &sn, &cs);
+    return EvalWithSin(x1, x2, sn, cs);
   }
   /// Eval() given sin x1 and cos x1 (the simulator shares sin x1 with the disturbance).
   PlantTerms EvalWithSin(double, double x2, double s, double c) const {

@@ -94,8 +94,7 @@ struct ClosedLoopRhs {
   void SinCos(double x1) {
     if (x1 != x1_cached) {
       x1_cached = x1;
-      sin_x1 = std::sin(x1);
-      cos_x1 = std::cos(x1);
+      SinCosSmall(x1, &sin_x1, &cos_x1);
     }
   }
 
