@@ -47,6 +47,9 @@ class StageTracker {
                      std::chrono::steady_clock::time_point t0) const;
 
  private:
+  /// Shows record_ to the listener; a listener exception is latched, never propagated.
+  void Notify();
+
   const Problem& problem_;
   EvaluationListener* listener_;
   double constraint_tol_;

@@ -134,16 +134,19 @@ const ProblemEvaluation& StageTracker::Evaluate(const std::vector<double>& x) {
     best_x_ = x;
     best_ = e;
   }
-  if (listener_ && listener_error_.empty()) {
-    try {
-      listener_->OnEvaluation(record_);
-    } catch (const std::exception& ex) {
-      listener_error_ = std::string("listener threw: ") + ex.what();
-    } catch (...) {
-      listener_error_ = "listener threw";
-    }
-  }
+  Notify();
   return e;
+}
+
+void StageTracker::Notify() {
+  if (!listener_ || !listener_error_.empty()) return;
+  try {
+    listener_->OnEvaluation(record_);
+  } catch (const std::exception& ex) {
+    listener_error_ = std::string("listener threw: ") + ex.what();
+  } catch (...) {
+    listener_error_ = "listener threw";
+  }
 }
 
 void StageTracker::CountResidualEvaluation(const std::vector<double>& x, bool ok,
@@ -154,13 +157,7 @@ void StageTracker::CountResidualEvaluation(const std::vector<double>& x, bool ok
   record_.x = x;
   record_.eval = ProblemEvaluation{};
   record_.eval.failure = failure;
-  try {
-    listener_->OnEvaluation(record_);
-  } catch (const std::exception& ex) {
-    listener_error_ = std::string("listener threw: ") + ex.what();
-  } catch (...) {
-    listener_error_ = "listener threw";
-  }
+  Notify();
 }
 
 bool StageTracker::PollStop() {
