@@ -22,33 +22,47 @@ long WindowSamples(const Scenario& sc) {
   return n;
 }
 
-// Streams the per-instant residuals of the sum-type cost terms of one scenario.
+// Streams the per-instant residuals of the sum-type cost terms of one scenario. Metric names
+// are resolved once, not per sample.
 class ResidualSink final : public SampleSink {
  public:
+  enum class Term { kIse, kIae, kItae, kIseGiven, kIaeGiven, kEffort, kTvU, kObserverIse };
   ResidualSink(const std::vector<std::pair<std::string, double>>& terms, double ts, double t0,
                double* out)
-      : terms_(terms), ts_(ts), t0_(t0), out_(out) {}
+      : ts_(ts), t0_(t0), out_(out) {
+    for (const auto& [m, scale] : terms) terms_.push_back({Resolve(m), scale});
+  }
   void OnSample(const Sample& s) override {
     if (s.t < t0_ - 1e-9 * ts_) return;
     const double e = s.x1 - s.r, eg = s.x1 - s.xd;
-    for (const auto& [m, scale] : terms_) {
+    for (const auto& [kind, scale] : terms_) {
       double term = 0.0;
-      if (m == "ise")
-        term = e * e * ts_;
-      else if (m == "iae")
-        term = std::abs(e) * ts_;
-      else if (m == "itae")
-        term = s.t * std::abs(e) * ts_;
-      else if (m == "ise_given")
-        term = eg * eg * ts_;
-      else if (m == "iae_given")
-        term = std::abs(eg) * ts_;
-      else if (m == "effort")
-        term = s.u * s.u * ts_;
-      else if (m == "tv_u")
-        term = first_ ? 0.0 : std::abs(s.u - u_prev_);
-      else if (m == "observer_ise")
-        term = (s.d_hat - s.d) * (s.d_hat - s.d) * ts_;
+      switch (kind) {
+        case Term::kIse:
+          term = e * e * ts_;
+          break;
+        case Term::kIae:
+          term = std::abs(e) * ts_;
+          break;
+        case Term::kItae:
+          term = s.t * std::abs(e) * ts_;
+          break;
+        case Term::kIseGiven:
+          term = eg * eg * ts_;
+          break;
+        case Term::kIaeGiven:
+          term = std::abs(eg) * ts_;
+          break;
+        case Term::kEffort:
+          term = s.u * s.u * ts_;
+          break;
+        case Term::kTvU:
+          term = first_ ? 0.0 : std::abs(s.u - u_prev_);
+          break;
+        case Term::kObserverIse:
+          term = (s.d_hat - s.d) * (s.d_hat - s.d) * ts_;
+          break;
+      }
       *out_++ = std::sqrt(scale * term);
     }
     first_ = false;
@@ -58,7 +72,18 @@ class ResidualSink final : public SampleSink {
   long written() const { return written_; }
 
  private:
-  const std::vector<std::pair<std::string, double>>& terms_;
+  static Term Resolve(const std::string& m) {
+    if (m == "ise") return Term::kIse;
+    if (m == "iae") return Term::kIae;
+    if (m == "itae") return Term::kItae;
+    if (m == "ise_given") return Term::kIseGiven;
+    if (m == "iae_given") return Term::kIaeGiven;
+    if (m == "effort") return Term::kEffort;
+    if (m == "tv_u") return Term::kTvU;
+    if (m == "observer_ise") return Term::kObserverIse;
+    throw InputError("metric " + m + " has no per-instant residual form");
+  }
+  std::vector<std::pair<Term, double>> terms_;
   double ts_, t0_;
   double* out_;
   bool first_ = true;
