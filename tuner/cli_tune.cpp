@@ -94,8 +94,9 @@ SimulationTuningProblem MakeTuningProblem(const TuneArgs& a) {
     for (const std::string& c : cons) cost.constraints.push_back(ParseConstraint(c));
   }
   TuningSetup setup{std::move(space), std::move(scenarios), sim, cost, a.stiffness_margin, 1, 1e3};
-  const int starts = std::max(1, a.starts);
-  setup.scenario_threads = std::max(1, a.threads / std::min(a.threads, starts));
+  // Threads beyond one per start evaluate a candidate's scenarios in parallel.
+  const int starts = std::max(1, a.starts), threads = std::max(1, a.threads);
+  setup.scenario_threads = std::max(1, threads / std::min(threads, starts));
   return SimulationTuningProblem(std::move(setup));
 }
 
