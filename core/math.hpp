@@ -7,6 +7,7 @@
 // v^(q/p) literally is only real for odd p, q; sig^a is real for every a > 0.
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <numbers>
 #include <sstream>
@@ -117,6 +118,13 @@ inline std::string FormatValue(double v) {
     if (std::strtod(o2.str().c_str(), nullptr) == v || std::isnan(v)) return o2.str();
   }
   return s;
+}
+
+/// printf-style formatting of one double (for tables and reports), e.g. FormatNumber("%.4e", v).
+inline std::string FormatNumber(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
 }
 
 /// Appends "field = value violates rule" to *error and returns false; used by IsValid() methods.

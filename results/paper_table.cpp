@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "core/math.hpp"
 #include "results/run_io.hpp"
 
 namespace smctune {
@@ -41,13 +42,8 @@ PaperReport RunPaperReport(const SimOptions& options) {
 }
 
 namespace {
-std::string Fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 double Rel(double a, double b) { return (a - b) / b; }
-std::string Pct(double r) { return Fmt("%+.2f%%", 100.0 * r); }
+std::string Pct(double r) { return FormatNumber("%+.2f%%", 100.0 * r); }
 
 std::string FilterLabel(ReferenceFilter f) {
   switch (f) {
@@ -70,9 +66,9 @@ std::string PaperReportMarkdown(const PaperReport& r) {
       "| outcome |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Table3Row& row : r.table3) {
-    md += "| " + ToString(row.controller) + " | " + Fmt("%.4e", row.ise) + " | " +
-          Fmt("%.4e", row.paper_ise) + " | " + Pct(Rel(row.ise, row.paper_ise)) + " | " +
-          Fmt("%.4f", row.iae) + " | " + Fmt("%.4f", row.paper_iae) + " | " +
+    md += "| " + ToString(row.controller) + " | " + FormatNumber("%.4e", row.ise) + " | " +
+          FormatNumber("%.4e", row.paper_ise) + " | " + Pct(Rel(row.ise, row.paper_ise)) + " | " +
+          FormatNumber("%.4f", row.iae) + " | " + FormatNumber("%.4f", row.paper_iae) + " | " +
           Pct(Rel(row.iae, row.paper_iae)) + " | " + Pct(Rel(row.ise_half_ts, row.ise)) + " | " +
           Pct(Rel(row.iae_half_ts, row.iae)) + " | " + ToString(row.outcome) + " |\n";
   }
@@ -86,10 +82,11 @@ std::string PaperReportMarkdown(const PaperReport& r) {
       "tv_u | outcome |\n";
   md += "|---|---|---|---|---|---|---|---|\n";
   for (const TrackingRow& t : r.tracking) {
-    md += "| " + FilterLabel(t.filter) + " | " + Fmt("%.4e", t.metrics.ise) + " | " +
-          Fmt("%.4e", t.metrics.iae) + " | " + Fmt("%.4e", t.metrics.ise_given) + " | " +
-          Fmt("%.4e", t.metrics.iae_given) + " | " + Fmt("%.4g", t.metrics.u_max) + " | " +
-          Fmt("%.4g", t.metrics.tv_u) + " | " + ToString(t.outcome) + " |\n";
+    md += "| " + FilterLabel(t.filter) + " | " + FormatNumber("%.4e", t.metrics.ise) + " | " +
+          FormatNumber("%.4e", t.metrics.iae) + " | " + FormatNumber("%.4e", t.metrics.ise_given) +
+          " | " + FormatNumber("%.4e", t.metrics.iae_given) + " | " +
+          FormatNumber("%.4g", t.metrics.u_max) + " | " + FormatNumber("%.4g", t.metrics.tv_u) +
+          " | " + ToString(t.outcome) + " |\n";
   }
   md +=
       "\n\"vs clean\" is against eq. 58 without noise (what the user wants tracked); \"vs given\" "

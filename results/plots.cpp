@@ -67,11 +67,7 @@ std::string Quote(const std::string& s) {
   return q + "\"";
 }
 
-std::string Num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
+std::string Num(double v) { return FormatNumber("%g", v); }
 
 std::string PlotBody(const PlotFigure& f) {
   std::string b;

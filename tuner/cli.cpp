@@ -56,11 +56,7 @@ SimOptions ResolveSimOptions(const RunArgs& a) {
 
 namespace {
 
-std::string Num(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+std::string Num(double v) { return FormatNumber("%.6g", v); }
 
 void PrintMetrics(std::ostream& out, const ControllerConfig& c, const Scenario& sc,
                   const SimOptions& o, const Evaluation& ev) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/math.hpp"
 #include "results/run_io.hpp"
 
 namespace smctune {
@@ -67,11 +68,6 @@ Json SensitivityJson(const std::vector<SensitivityEntry>& v) {
   return a;
 }
 
-std::string Fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 }  // namespace
 
 Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
@@ -202,9 +198,9 @@ std::string HistoryCsv(const SimulationTuningProblem& p, const TuneResult& r) {
 std::string TuneResultMarkdown(const SimulationTuningProblem& p, const TuneResult& r) {
   std::string md =
       "## Tuned " + r.best.name + (r.found ? "" : " (no better valid set found)") + "\n\n";
-  md += "cost " + (r.tuned.eval.ok ? Fmt("%.4f", r.tuned.eval.cost) : std::string("n/a")) +
-        " (paper " + Fmt("%.4f", p.paper_cost()) + "), " + std::to_string(r.evaluations) +
-        " evaluations, " + Fmt("%.1f", r.seconds) + " s\n\n";
+  md += "cost " + (r.tuned.eval.ok ? FormatNumber("%.4f", r.tuned.eval.cost) : std::string("n/a")) +
+        " (paper " + FormatNumber("%.4f", p.paper_cost()) + "), " + std::to_string(r.evaluations) +
+        " evaluations, " + FormatNumber("%.1f", r.seconds) + " s\n\n";
   md += "| scenario | metric | paper | tuned | ratio |\n|---|---|---|---|---|\n";
   for (std::size_t s = 0; s < p.setup().scenarios.size(); ++s) {
     const Scenario& sc = p.setup().scenarios[s];
@@ -212,14 +208,14 @@ std::string TuneResultMarkdown(const SimulationTuningProblem& p, const TuneResul
       if (s >= r.tuned.runs.size() || s >= r.paper.runs.size()) continue;
       const double a = r.paper.runs[s].metrics.Get(m, sc.duration);
       const double b = r.tuned.runs[s].metrics.Get(m, sc.duration);
-      md += "| " + sc.name + " | " + m + " | " + Fmt("%.5g", a) + " | " + Fmt("%.5g", b) + " | " +
-            Fmt("%.3f", b / a) + " |\n";
+      md += "| " + sc.name + " | " + m + " | " + FormatNumber("%.5g", a) + " | " +
+            FormatNumber("%.5g", b) + " | " + FormatNumber("%.3f", b / a) + " |\n";
     }
   }
   md += "\nchecks: stiffness " + std::string(r.tuned.stiffness.pass ? "pass" : "FAIL") +
         ", integrator validity " + (r.validity.pass ? "pass" : "FAIL") + " (max dev " +
-        Fmt("%.2e", r.validity.max_rel_dev) + "), Jacobian rho*h " +
-        Fmt("%.3g", r.jacobian.radius_times_h) + "\n";
+        FormatNumber("%.2e", r.validity.max_rel_dev) + "), Jacobian rho*h " +
+        FormatNumber("%.3g", r.jacobian.radius_times_h) + "\n";
   if (!r.failures.empty()) {
     md += "failures:";
     for (const auto& [k, v] : r.failures) md += " " + k + "=" + std::to_string(v);

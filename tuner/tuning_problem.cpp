@@ -125,6 +125,7 @@ SimulationTuningProblem::SimulationTuningProblem(TuningSetup setup) : setup_(std
   paper_cost_ = CompositeCost(setup_.cost, paper_, paper_, durations_);
   for (const Scenario& sc : setup_.scenarios) {
     const long n = WindowSamples(sc);
+    window_samples_.push_back(n);
     for (const auto& t : setup_.cost.terms) num_residuals_ += IsSumMetric(t.metric) ? n : 1;
   }
   num_residuals_ += num_constraints();
@@ -173,15 +174,7 @@ CandidateResult SimulationTuningProblem::EvaluateConfig(const ControllerConfig& 
     pe.failure = "invalid";
     return res;
   }
-  const double ts = setup_.scenarios.front().sample_time;
-  res.stiffness = CheckStiffness(c, ts, setup_.sim.integrator, setup_.stiffness_margin);
-  for (const Scenario& sc : setup_.scenarios)
-    if (sc.sample_time != ts)
-      res.stiffness = [&] {
-        StiffnessReport r =
-            CheckStiffness(c, sc.sample_time, setup_.sim.integrator, setup_.stiffness_margin);
-        return r.pass ? res.stiffness : r;
-      }();
+  res.stiffness = Stiffness(c);
   if (!res.stiffness.pass) {
     pe.ok = false;
     pe.failure = "step_size_check";
@@ -220,6 +213,16 @@ CandidateResult SimulationTuningProblem::EvaluateConfig(const ControllerConfig& 
   return res;
 }
 
+StiffnessReport SimulationTuningProblem::Stiffness(const ControllerConfig& c) const {
+  // The RK4 step is each scenario's Ts / substeps; the first failing scenario is reported.
+  StiffnessReport r;
+  for (const Scenario& sc : setup_.scenarios) {
+    r = CheckStiffness(c, sc.sample_time, setup_.sim.integrator, setup_.stiffness_margin);
+    if (!r.pass) break;
+  }
+  return r;
+}
+
 ProblemEvaluation SimulationTuningProblem::Evaluate(const std::vector<double>& u) const {
   try {
     return EvaluateConfig(setup_.space.Decode(u)).eval;
@@ -236,8 +239,7 @@ bool SimulationTuningProblem::Residuals(const std::vector<double>& u,
   try {
     const ControllerConfig c = setup_.space.Decode(u);
     const std::size_t S = setup_.scenarios.size();
-    const double ts = setup_.scenarios.front().sample_time;
-    if (!CheckStiffness(c, ts, setup_.sim.integrator, setup_.stiffness_margin).pass) return false;
+    if (!Stiffness(c).pass) return false;
     r->assign(num_residuals_, 0.0);
     double* out = r->data();
     std::vector<Metrics> m;
@@ -247,7 +249,7 @@ bool SimulationTuningProblem::Residuals(const std::vector<double>& u,
       for (const auto& t : setup_.cost.terms)
         if (IsSumMetric(t.metric))
           sum_terms.push_back({t.metric, t.weight / (S * paper_[s].Get(t.metric, sc.duration))});
-      const long n = WindowSamples(sc);
+      const long n = window_samples_[s];
       ResidualSink rs(sum_terms, sc.sample_time, sc.metrics.t0, out);
       MetricAccumulator acc(sc.sample_time, sc.metrics, c.use_observer);
       SinkList both({&rs, &acc});

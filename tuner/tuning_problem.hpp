@@ -75,11 +75,15 @@ class SimulationTuningProblem final : public Problem {
   std::vector<std::string> constraint_names() const;
 
  private:
+  /// A-priori stiffness check over every scenario's step.
+  StiffnessReport Stiffness(const ControllerConfig& c) const;
+
   TuningSetup setup_;
   std::vector<Metrics> paper_;
   std::vector<double> durations_;
   double paper_cost_ = 0.0;
   std::size_t num_residuals_ = 0;
+  std::vector<long> window_samples_;  ///< control instants inside each scenario's window
 };
 
 }  // namespace smctune
