@@ -32,6 +32,7 @@ add_subdirectory(core)
 add_subdirectory(objectives)
 add_subdirectory(results)
 add_subdirectory(tuner)
+add_subdirectory(cli)
 
 if(SMCTUNE_BUILD_TESTS)
   enable_testing()

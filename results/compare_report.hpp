@@ -1,7 +1,7 @@
 #pragma once
 // `smctune compare`: tuned gain sets against the paper's gains, as data.
 //
-// The command (tuner/cli_compare.cpp) loads the sets, simulates every (variant, set) pair and
+// The command (cli/cli_compare.cpp) loads the sets, simulates every (variant, set) pair and
 // computes the checks; this file turns those results into
 //   - the comparison JSON (ComparisonJson): every number the report shows, at full precision;
 //   - the Markdown report (CompareReportMarkdown), rendered FROM that JSON object only, with one

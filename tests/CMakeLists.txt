@@ -5,7 +5,9 @@ add_executable(smctune_tests ${SMCTUNE_TEST_SOURCES})
 target_link_libraries(smctune_tests PRIVATE smctune::core smctune::objectives smctune::results
                                             GTest::gtest GTest::gmock GTest::gtest_main)
 if(TARGET smctune_tuner)
-  target_link_libraries(smctune_tests PRIVATE smctune::tuner)
+  target_link_libraries(smctune_tests PRIVATE smctune::tuner smctune::cli)
+  # The back-end tests drive NLopt and Ceres directly (the tuner links them PRIVATE).
+  target_link_libraries(smctune_tests PRIVATE ${SMCTUNE_NLOPT_TARGET} Ceres::ceres)
 endif()
 if(TARGET smctune)
   # Tests that run the CLI find the executable through this definition.
@@ -21,6 +23,6 @@ if(SMCTUNE_BUILD_BENCHMARKS)
   target_link_libraries(smctune_bench PRIVATE smctune::core smctune::objectives smctune::results
                                               benchmark::benchmark)
   if(TARGET smctune_tuner)
-    target_link_libraries(smctune_bench PRIVATE smctune::tuner)
+    target_link_libraries(smctune_bench PRIVATE smctune::tuner smctune::cli)
   endif()
 endif()

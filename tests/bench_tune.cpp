@@ -7,7 +7,7 @@
 //       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include "tuner/cli.hpp"
+#include "cli/cli.hpp"
 #include "tuner/tuning_problem.hpp"
 
 namespace {

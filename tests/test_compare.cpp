@@ -19,7 +19,7 @@
 #include "results/json_io.hpp"
 #include "results/plots.hpp"
 #include "results/run_io.hpp"
-#include "tuner/cli_compare.hpp"
+#include "cli/cli_compare.hpp"
 
 namespace smctune {
 namespace {

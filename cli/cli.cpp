@@ -1,4 +1,4 @@
-#include "tuner/cli.hpp"
+#include "cli/cli.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -10,7 +10,7 @@
 #include "results/paper_table.hpp"
 #include "results/plots.hpp"
 #include "results/run_io.hpp"
-#include "tuner/cli_compare.hpp"
+#include "cli/cli_compare.hpp"
 #include "tuner/tune.hpp"
 #include "tuner/tuning_problem.hpp"
 

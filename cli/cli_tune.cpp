@@ -11,7 +11,7 @@
 
 #include "core/math.hpp"
 #include "results/run_io.hpp"
-#include "tuner/cli.hpp"
+#include "cli/cli.hpp"
 #include "tuner/tune.hpp"
 #include "tuner/tune_report.hpp"
 #include "tuner/tuning_problem.hpp"

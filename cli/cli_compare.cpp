@@ -1,4 +1,4 @@
-#include "tuner/cli_compare.hpp"
+#include "cli/cli_compare.hpp"
 
 #include <algorithm>
 #include <atomic>
