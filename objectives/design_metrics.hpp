@@ -1,0 +1,47 @@
+#pragma once
+// Design metrics: properties of a gain set that need no simulation, computed from the
+// linearisations of the observer and the tracking differentiator (docs/spec.md, sections on the
+// observer and the differentiator). They name the two ways a fast, lightly damped filter fails in
+// practice: it rings as soon as the model is wrong (low damping), and it outruns the digital
+// controller that samples it (natural frequency close to the sample rate).
+//
+// For the linear poles lambda_i of a part (ObserverParams::LinearPoles,
+// DifferentiatorParams::LinearPoles):
+//
+//   <part>_damping = min_i  -Re(lambda_i) / |lambda_i|      dimensionless, in (0, 1] when stable
+//   <part>_wn_ts   = max_i |lambda_i| * Ts                  dimensionless (rad per sample period)
+//
+// For the observer's second-order polynomial s^2 + R a2 b2 s + R^2 a1 b1 the first is the usual
+// damping ratio a2 b2 / (2 sqrt(a1 b1)) while that is below 1 (two real poles give 1), and
+// max |lambda| is the natural frequency R sqrt(a1 b1). For the fourth-order differentiator it is
+// the damping of its least damped pole pair. A metric of a part the controller does not use has
+// no value (nullopt).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/controller.hpp"
+
+namespace smctune {
+
+struct DesignMetricDef {
+  const char* name;
+  const char* unit;
+  const char* meaning;
+  /// Value for controller c sampled at Ts, or nullopt if c does not use the part.
+  std::optional<double> (*eval)(const ControllerConfig& c, double sample_time);
+};
+
+/// The design metrics, in report order: observer_damping, observer_wn_ts,
+/// differentiator_damping, differentiator_wn_ts.
+const std::vector<DesignMetricDef>& DesignMetrics();
+/// The definition named `name`, or nullptr.
+const DesignMetricDef* FindDesignMetric(const std::string& name);
+
+/// min_i -Re(p_i)/|p_i| over the poles (1 for an empty list).
+double MinDampingRatio(const std::vector<std::complex<double>>& poles);
+/// max_i |p_i| (0 for an empty list).
+double MaxPoleMagnitude(const std::vector<std::complex<double>>& poles);
+
+}  // namespace smctune
