@@ -5,12 +5,12 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli/cli_compare.hpp"
 #include "core/math.hpp"
 #include "results/json_io.hpp"
 #include "results/paper_table.hpp"
 #include "results/plots.hpp"
 #include "results/run_io.hpp"
-#include "cli/cli_compare.hpp"
 #include "tuner/tune.hpp"
 #include "tuner/tuning_problem.hpp"
 
@@ -114,6 +114,43 @@ void RunSimulate(const SimulateArgs& a, std::ostream& out) {
   }
 }
 
+void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
+  cmd->add_option("--scenario", t.scenarios, "scenario(s): paper-4.1, paper-4.2 or FILE")
+      ->capture_default_str();
+  AddRunOptions(cmd, t.run);
+  cmd->add_option("--free", t.free,
+                  "comma-separated free parameters (default per controller; e.g. "
+                  "alpha1,alpha2,k3,k4,c2,c3,k,observer.R,...; gamma is searched as "
+                  "q_over_p + delta)");
+  cmd->add_option("--bounds", t.bounds,
+                  "NAME=LO:HI[:log|:linear] (repeatable; for gamma the bounds apply to "
+                  "gamma - q_over_p)");
+  cmd->add_option("--objective", t.objective,
+                  "weighted metrics, each normalised by the paper's value")
+      ->capture_default_str();
+  cmd->add_option("--constraint", t.constraints,
+                  "METRIC<=LIMIT or METRIC<=FACTORx (x: times the paper's value); default "
+                  "u_max<=50, tv_u<=1x, effort<=1x");
+  cmd->add_flag("--no-constraints", t.no_constraints, "drop the metric constraints");
+  cmd->add_option("--algorithm", t.algorithm,
+                  "pipeline of stages, e.g. GN_CRS2_LM,LN_BOBYQA or GN_ISRES@2000,ceres")
+      ->capture_default_str();
+  cmd->add_option("--budget", t.budget, "evaluations over all starts")->capture_default_str();
+  cmd->add_option("--max-seconds", t.max_seconds, "wall-time limit (0: none)");
+  cmd->add_option("--seed", t.seed, "seed of starts and stochastic algorithms")
+      ->capture_default_str();
+  cmd->add_option("--starts", t.starts, "independent starts")->capture_default_str();
+  cmd->add_option("--threads", t.threads, "worker threads")->capture_default_str();
+  cmd->add_option("--validity-tol", t.validity_tol, "integrator-validity tolerance (relative)")
+      ->capture_default_str();
+  cmd->add_option("--stiffness-margin", t.stiffness_margin,
+                  "fraction of RK4's stability limit allowed for |lambda h|")
+      ->capture_default_str();
+  cmd->add_option("--out", t.out_dir, "output directory (must be empty, see --force)")
+      ->capture_default_str();
+  cmd->add_flag("--force", t.force, "replace a non-empty --out (or a killed study's DIR.partial)");
+}
+
 int SmctuneMain(int argc, char** argv) {
   CLI::App app{
       "smctune: simulate, evaluate and tune nonsingular fast terminal sliding-mode "
@@ -144,43 +181,9 @@ int SmctuneMain(int argc, char** argv) {
   TuneArgs tune;
   CLI::App* tune_cmd = app.add_subcommand(
       "tune", "tune the gains with NLopt/Ceres under constraint and stiffness checks");
-  tune_cmd->add_option("--scenario", tune.scenarios, "scenario(s): paper-4.1, paper-4.2 or FILE")
-      ->capture_default_str();
-  AddRunOptions(tune_cmd, tune.run);
-  tune_cmd->add_option("--free", tune.free,
-                       "comma-separated free parameters (default per controller; e.g. "
-                       "alpha1,alpha2,k3,k4,c2,c3,k,observer.R,...; gamma is searched as "
-                       "q_over_p + delta)");
-  tune_cmd->add_option("--bounds", tune.bounds,
-                       "NAME=LO:HI[:log|:linear] (repeatable; for gamma the bounds apply to "
-                       "gamma - q_over_p)");
-  tune_cmd
-      ->add_option("--objective", tune.objective,
-                   "weighted metrics, each normalised by the paper's value")
-      ->capture_default_str();
-  tune_cmd->add_option("--constraint", tune.constraints,
-                       "METRIC<=LIMIT or METRIC<=FACTORx (x: times the paper's value); default "
-                       "u_max<=50, tv_u<=1x, effort<=1x");
-  tune_cmd->add_flag("--no-constraints", tune.no_constraints, "drop the metric constraints");
-  tune_cmd
-      ->add_option("--algorithm", tune.algorithm,
-                   "pipeline of stages, e.g. GN_CRS2_LM,LN_BOBYQA or GN_ISRES@2000,ceres")
-      ->capture_default_str();
-  tune_cmd->add_option("--budget", tune.budget, "evaluations over all starts")
-      ->capture_default_str();
-  tune_cmd->add_option("--max-seconds", tune.max_seconds, "wall-time limit (0: none)");
-  tune_cmd->add_option("--seed", tune.seed, "seed of starts and stochastic algorithms")
-      ->capture_default_str();
-  tune_cmd->add_option("--starts", tune.starts, "independent starts")->capture_default_str();
-  tune_cmd->add_option("--threads", tune.threads, "worker threads")->capture_default_str();
-  tune_cmd
-      ->add_option("--validity-tol", tune.validity_tol, "integrator-validity tolerance (relative)")
-      ->capture_default_str();
-  tune_cmd
-      ->add_option("--stiffness-margin", tune.stiffness_margin,
-                   "fraction of RK4's stability limit allowed for |lambda h|")
-      ->capture_default_str();
-  tune_cmd->add_option("--out", tune.out_dir, "output directory")->capture_default_str();
+  AddTuneOptions(tune_cmd, tune);
+  tune_cmd->add_option("--resume", tune.resume,
+                       "continue the interrupted study in DIR (its own inputs, seed and budget)");
 
   CompareArgs cmp;
   CLI::App* cmp_cmd = app.add_subcommand(
@@ -208,6 +211,13 @@ int SmctuneMain(int argc, char** argv) {
     if (*sim_cmd) {
       RunSimulate(sim, std::cout);
     } else if (*tune_cmd) {
+      for (int i = 1; i < argc; ++i)
+        if (std::string(argv[i]) == "tune") {
+          tune.command.assign(argv + i + 1, argv + argc);
+          break;
+        }
+      if (tune.resume && tune.command.size() != 2)
+        throw InputError("--resume DIR takes no other option: a study continues with its own");
       return RunTuneCommand(tune, std::cout, std::cerr);
     } else if (*cmp_cmd) {
       return RunCompareCommand(cmp, std::cout, std::cerr);

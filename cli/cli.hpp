@@ -13,6 +13,10 @@
 #include "core/scenario.hpp"
 #include "core/simulator.hpp"
 
+namespace CLI {
+class App;
+}
+
 namespace smctune {
 
 /// Options shared by every subcommand that simulates: numerical settings and overrides.
@@ -53,6 +57,9 @@ struct TuneArgs {
   double validity_tol = 0.01;
   double stiffness_margin = 0.5;
   std::string out_dir = "out/tune";
+  bool force = false;                 ///< replace a non-empty --out (cli/study_dir.hpp)
+  std::optional<std::string> resume;  ///< continue the study in this folder
+  std::vector<std::string> command;   ///< the arguments after "tune", recorded in the study
   static constexpr const char* kDefaultPipeline = "GN_CRS2_LM,AUGLAG:LN_BOBYQA";
   static std::vector<std::string> DefaultConstraints() {
     return {"u_max<=50", "tv_u<=1x", "effort<=1x"};
@@ -64,6 +71,10 @@ ControllerConfig ResolveController(const RunArgs& a);
 /// Scenario with --sample-time / --duration applied. Validated.
 Scenario ResolveScenario(const std::string& name_or_path, const RunArgs& a);
 SimOptions ResolveSimOptions(const RunArgs& a);
+
+/// Registers the options of `tune` (shared by the command line and --resume, which re-parses
+/// the command a study recorded).
+void AddTuneOptions(CLI::App* cmd, TuneArgs& t);
 
 /// Runs `simulate`; prints the metrics table to out. Throws InputError.
 void RunSimulate(const SimulateArgs& a, std::ostream& out);

@@ -9,9 +9,12 @@
 #include <iostream>
 #include <sstream>
 
-#include "core/math.hpp"
-#include "results/run_io.hpp"
 #include "cli/cli.hpp"
+#include "cli/study_dir.hpp"
+#include "core/math.hpp"
+#include "results/json_io.hpp"
+#include "results/run_io.hpp"
+#include "tuner/study_store.hpp"
 #include "tuner/tune.hpp"
 #include "tuner/tune_report.hpp"
 #include "tuner/tuning_problem.hpp"
@@ -20,9 +23,14 @@ namespace smctune {
 
 namespace {
 
-// The only process-wide state: set by SIGINT, polled by the tuner between evaluations.
+// The only process-wide state: set by SIGINT or SIGTERM (what `timeout` and batch schedulers
+// send), polled by the tuner between evaluations.
 std::atomic<bool> g_interrupted{false};
-extern "C" void OnSigint(int) { g_interrupted.store(true); }
+std::atomic<int> g_signal{0};
+extern "C" void OnStopSignal(int sig) {
+  g_signal.store(sig);
+  g_interrupted.store(true);
+}
 
 std::vector<std::string> SplitComma(const std::string& s) {
   std::vector<std::string> out;
@@ -114,10 +122,25 @@ TuneOptions MakeTuneOptions(const TuneArgs& a) {
   return o;
 }
 
-int RunTuneCommand(const TuneArgs& a, std::ostream& out, std::ostream& err) {
+int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) {
+  // --resume DIR: the study's own command, replayed against its store (tuner/study_store.hpp).
+  const TuneArgs a = given.resume ? ResumedTuneArgs(*given.resume) : given;
   const TuneOptions opt = MakeTuneOptions(a);
   const SimulationTuningProblem problem = MakeTuningProblem(a);  // validates all input
-  EnsureOutputDir(a.out_dir);  // then fail on the output before any tuning work
+  const std::string inputs = StudyInputs(problem, a).dump();
+  // Only now, with every input valid, is anything created: the study lives in DIR.partial
+  // until it ends, then DIR.partial becomes DIR in one rename.
+  StudyDir dir =
+      given.resume ? ResumeStudyDir(*given.resume, inputs) : CreateStudyDir(a.out_dir, a.force);
+  auto store = std::make_unique<StudyStore>(dir.store_path());
+  if (!given.resume) {
+    store->SetMeta("command", Json(a.command).dump());
+    store->SetMeta("inputs", inputs);
+  }
+  store->SetMeta("status", "running");
+  InstallTestInterruptHook(store.get());
+  const long resumed = store->loaded();
+  const CachedProblem cached(problem, store.get());
   TuneProvenance prov;
   prov.pipeline = a.algorithm;
   prov.objective = problem.setup().cost.ObjectiveString();
@@ -129,7 +152,9 @@ int RunTuneCommand(const TuneArgs& a, std::ostream& out, std::ostream& err) {
   prov.max_seconds = a.max_seconds;
 
   g_interrupted = false;
-  auto previous = std::signal(SIGINT, OnSigint);
+  g_signal = 0;
+  auto previous_int = std::signal(SIGINT, OnStopSignal);
+  auto previous_term = std::signal(SIGTERM, OnStopSignal);
   const bool tty = isatty(STDERR_FILENO);
   long last_logged = -1;
   const auto t0 = std::chrono::steady_clock::now();
@@ -151,15 +176,27 @@ int RunTuneCommand(const TuneArgs& a, std::ostream& out, std::ostream& err) {
       << " free parameters, " << problem.setup().scenarios.size() << " scenario(s), pipeline "
       << a.algorithm << ", budget " << a.budget << ", " << a.starts << " start(s) on " << a.threads
       << " thread(s); paper cost " << problem.paper_cost() << "\n";
-  TuneResult r = RunTune(problem, opt, &g_interrupted, progress);
-  std::signal(SIGINT, previous);
+  if (resumed > 0)
+    err << "[tune] resuming " << dir.final << ": " << resumed << " stored evaluations\n";
+  TuneResult r = RunTune(problem, opt, &g_interrupted, progress, &cached);
+  std::signal(SIGINT, previous_int);
+  std::signal(SIGTERM, previous_term);
   if (tty) err << "\n";
   if (r.interrupted) err << "[tune] interrupted: writing the best valid set so far\n";
-  WriteFileAtomic(a.out_dir + "/gains.json", TuneResultJson(problem, opt, prov, r).dump(2) + "\n");
-  WriteFileAtomic(a.out_dir + "/history.csv", HistoryCsv(problem, r));
+  Json gains = TuneResultJson(problem, opt, prov, r);
+  gains[kGainSetAnnotationKey]["provenance"]["resumed_evaluations"] = resumed;
+  gains[kGainSetAnnotationKey]["provenance"]["store_hits"] = cached.hits();
+  gains[kGainSetAnnotationKey]["provenance"]["simulated_evaluations"] = cached.misses();
+  store->Flush();
+  store->SetMeta("status", r.interrupted ? "interrupted" : "done");
+  WriteFileAtomic(dir.work + "/gains.json", gains.dump(2) + "\n");
+  WriteFileAtomic(dir.work + "/history.csv", HistoryCsv(problem, r));
+  store.reset();  // closes the database (and checkpoints its WAL) before the rename
+  dir.Commit();
   out << TuneResultMarkdown(problem, r);
-  out << "\nwrote " << a.out_dir << "/gains.json and " << a.out_dir << "/history.csv\n";
-  return r.interrupted ? 130 : 0;
+  out << "\nwrote " << dir.final << "/gains.json, history.csv and study.db\n";
+  if (!r.interrupted) return 0;
+  return g_signal.load() == SIGTERM ? 143 : 130;
 }
 
 }  // namespace smctune

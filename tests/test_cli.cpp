@@ -29,12 +29,14 @@ struct CmdResult {
 };
 
 // Runs smctune with args (a shell-quoted string), capturing stdout and stderr.
-CmdResult Smctune(const std::string& args, const fs::path& tmp) {
+// env: "NAME=value " assignments put before the command.
+CmdResult Smctune(const std::string& args, const fs::path& tmp, const std::string& env = "") {
   const fs::path o = tmp / "stdout.txt", e = tmp / "stderr.txt";
-  const std::string cmd = std::string(SMCTUNE_EXE) + " " + args + " >" + o.string() + " 2>" +
+  const std::string cmd = env + std::string(SMCTUNE_EXE) + " " + args + " >" + o.string() + " 2>" +
                           e.string() + " </dev/null";
   const int st = std::system(cmd.c_str());
   CmdResult r;
+  // A child killed by a signal shows as 128 + signal (what the shell reports).
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   auto slurp = [](const fs::path& p) {
     std::ifstream in(p);
@@ -139,9 +141,10 @@ TEST_F(CliTest, SimulateWritesASummaryThatReplays) {
   for (std::string line; std::getline(csv, line);) ++rows;
   EXPECT_EQ(rows, 8000);
   // The summary is the fully resolved configuration: it replays to the same metrics.
-  const CmdResult r2 = Smctune("simulate --gains " + (a / "summary.json").string() + " --scenario " +
-                             (a / "summary.json").string() + " --out " + b.string(),
-                         tmp_);
+  const CmdResult r2 =
+      Smctune("simulate --gains " + (a / "summary.json").string() + " --scenario " +
+                  (a / "summary.json").string() + " --out " + b.string(),
+              tmp_);
   ASSERT_EQ(r2.code, 0) << r2.err;
   const Json s2 = ReadJsonFile((b / "summary.json").string());
   EXPECT_EQ(s2["metrics"], s["metrics"]);
@@ -189,8 +192,8 @@ TEST_F(CliTest, TunedGainsReplayExactlyAndThreadsDoNotChangeTheResult) {
   for (const char* sc : {"s41.json", "s42.json"}) {
     const fs::path o = tmp_ / (std::string("replay_") + sc);
     const CmdResult r = Smctune("simulate --gains " + (tmp_ / "t1" / "gains.json").string() +
-                              " --scenario " + (tmp_ / sc).string() + " --out " + o.string(),
-                          tmp_);
+                                    " --scenario " + (tmp_ / sc).string() + " --out " + o.string(),
+                                tmp_);
     ASSERT_EQ(r.code, 0) << r.err;
     const Json rep = ReadJsonFile((o / "summary.json").string());
     const std::string name = rep["scenario"]["name"];
@@ -201,6 +204,111 @@ TEST_F(CliTest, TunedGainsReplayExactlyAndThreadsDoNotChangeTheResult) {
       EXPECT_LE(std::abs(a - b), 1e-12 * std::abs(a)) << name << " " << k;
     }
   }
+}
+
+// ---- study store: interrupt, resume, output folders ------------------------------------------
+
+// gains.json without its provenance block (wall times, thread count, resumed evaluations).
+std::string WithoutProvenance(const fs::path& p) {
+  Json j = ReadJsonFile(p.string());
+  j["tuning"].erase("provenance");
+  return j.dump();
+}
+
+TEST_F(CliTest, InterruptedStudiesResumeToTheUninterruptedResult) {
+  WriteShortScenarios();
+  const std::string common = "tune --scenario " + (tmp_ / "s41.json").string() +
+                             " --free alpha1,k3,k4,k --budget 80 --seed 3 --starts 2"
+                             " --algorithm GN_CRS2_LM,LN_BOBYQA --threads 2 --out ";
+  ASSERT_EQ(Smctune(common + (tmp_ / "ref").string(), tmp_).code, 0);
+  const std::string ref = WithoutProvenance(tmp_ / "ref" / "gains.json");
+  const long ref_simulated =
+      ReadJsonFile(
+          (tmp_ / "ref" / "gains.json").string())["tuning"]["provenance"]["simulated_evaluations"]
+          .get<long>();
+  struct Case {
+    const char* hook;
+    int code;           // exit status of the interrupted run (shell convention 128 + signal)
+    bool ends_cleanly;  // writes DIR with the best set so far (SIGINT/SIGTERM) or dies (kill -9)
+  };
+  for (const Case c : {Case{"INT:10", 130, true}, Case{"TERM:45", 143, true},
+                       Case{"KILL:30", -1, false}, Case{"KILL:61:flush", -1, false}}) {
+    SCOPED_TRACE(c.hook);
+    const fs::path dir = tmp_ / (std::string("s_") + c.hook[0] + c.hook[5]);
+    const CmdResult r =
+        Smctune(common + dir.string(), tmp_, std::string("SMCTUNE_TEST_INTERRUPT=") + c.hook + " ");
+    if (c.ends_cleanly) {
+      EXPECT_EQ(r.code, c.code) << r.err;
+      ASSERT_TRUE(fs::exists(dir / "gains.json"));  // the best valid set so far
+      EXPECT_TRUE(ReadJsonFile((dir / "gains.json").string())["tuning"]["interrupted"].get<bool>());
+      EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
+    } else {
+      EXPECT_NE(r.code, 0);
+      EXPECT_FALSE(fs::exists(dir));  // nothing appears half-written
+      EXPECT_TRUE(fs::exists(dir.string() + ".partial/study.db"));
+    }
+    // A study that is not finished refuses a new run into the same place.
+    ExpectBadInput(Smctune(common + dir.string(), tmp_), c.ends_cleanly ? "--force" : "--resume");
+    const CmdResult res = Smctune("tune --resume " + dir.string(), tmp_);
+    ASSERT_EQ(res.code, 0) << res.err;
+    EXPECT_THAT(res.err, HasSubstr("stored evaluations"));
+    EXPECT_EQ(WithoutProvenance(dir / "gains.json"), ref);
+    // Every stored evaluation was answered from the store: only the rest was simulated.
+    const Json pv = ReadJsonFile((dir / "gains.json").string())["tuning"]["provenance"];
+    EXPECT_GT(pv["resumed_evaluations"].get<long>(), 0);
+    EXPECT_EQ(pv["simulated_evaluations"].get<long>() + pv["resumed_evaluations"].get<long>(),
+              ref_simulated);
+    EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
+  }
+}
+
+TEST_F(CliTest, OutputFoldersAreRefusedOrReplacedWhole) {
+  WriteShortScenarios();
+  const std::string common =
+      "tune --scenario " + (tmp_ / "s41.json").string() + " --free k3 --budget 8 --out ";
+  const fs::path out = tmp_ / "o";
+  fs::create_directories(out);
+  Write("o/stale.txt", "from another run");
+  ExpectBadInput(Smctune(common + out.string(), tmp_), "is not empty");
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+  ASSERT_EQ(Smctune(common + out.string() + " --force", tmp_).code, 0);
+  EXPECT_FALSE(fs::exists(out / "stale.txt"));
+  for (const char* f : {"gains.json", "history.csv", "study.db"}) EXPECT_TRUE(fs::exists(out / f));
+  // An empty folder is fine; bad input creates nothing at all.
+  fs::create_directories(tmp_ / "empty");
+  EXPECT_EQ(Smctune(common + (tmp_ / "empty").string(), tmp_).code, 0);
+  ExpectBadInput(Smctune("tune --free nothing --out " + (tmp_ / "n").string(), tmp_), "nothing");
+  EXPECT_FALSE(fs::exists(tmp_ / "n"));
+  EXPECT_FALSE(fs::exists(tmp_ / "n.partial"));
+  ExpectBadInput(Smctune("tune --resume " + (tmp_ / "n").string(), tmp_), "no study there");
+  ExpectBadInput(Smctune("tune --resume " + out.string() + " --budget 5", tmp_),
+                 "--resume DIR takes no other option");
+  // A study whose input files changed since it began is not resumed.
+  Write("s41.json", R"({"name": "short-4.1", "duration": 0.5})");
+  ExpectBadInput(Smctune("tune --resume " + out.string(), tmp_), "inputs changed");
+}
+
+TEST_F(CliTest, AWarmStartNeverReturnsASetWorseThanItsStart) {
+  WriteShortScenarios();
+  const std::string sc = " --scenario " + (tmp_ / "s41.json").string();
+  ASSERT_EQ(Smctune("tune" + sc + " --budget 60 --out " + (tmp_ / "a").string(), tmp_).code, 0);
+  const Json a = ReadJsonFile((tmp_ / "a" / "gains.json").string());
+  const CmdResult r = Smctune("tune" + sc + " --gains " + (tmp_ / "a" / "gains.json").string() +
+                                  " --budget 12 --out " + (tmp_ / "b").string(),
+                              tmp_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json b = ReadJsonFile((tmp_ / "b" / "gains.json").string());
+  // The start (a's tuned set) is feasible, so it is accepted first and the result can only be
+  // at least as good.
+  EXPECT_TRUE(b["tuning"]["start_feasible"].get<bool>());
+  EXPECT_TRUE(b["tuning"]["found"].get<bool>());
+  // Costs are normalised by the base gains (here a's tuned set), so the start costs the weight
+  // sum and the result at most that.
+  const double start = b["tuning"]["cost"]["paper"].get<double>();
+  const double tuned = b["tuning"]["cost"]["tuned"].get<double>();
+  EXPECT_LE(tuned, start);
+  if (!b["tuning"]["improved_on_start"].get<bool>())
+    EXPECT_THAT(r.out, HasSubstr("found nothing better than the start point"));
 }
 
 }  // namespace

@@ -4,3 +4,5 @@ add_library(smctune::tuner ALIAS smctune_tuner)
 target_link_libraries(smctune_tuner PUBLIC smctune::core smctune::objectives smctune::results
                                            Threads::Threads
                                     PRIVATE ${SMCTUNE_NLOPT_TARGET} Ceres::ceres)
+find_package(SQLite3 REQUIRED)
+target_link_libraries(smctune_tuner PRIVATE SQLite::SQLite3)

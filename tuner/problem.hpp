@@ -16,6 +16,10 @@
 
 namespace smctune {
 
+/// The one tolerance of g(x) <= 0 everywhere (stages, best-so-far, reports): a constraint
+/// counts as met when g <= 1e-6 (g is dimensionless, m / L - 1).
+inline constexpr double kConstraintTol = 1e-6;
+
 struct ProblemEvaluation {
   bool ok = false;                  ///< false: cost/constraints are meaningless, see failure
   std::string failure;              ///< typed failure label when !ok ("diverged", "stiff", ...)
@@ -82,12 +86,12 @@ struct StageOptions {
   /// NLopt name (GN_..., LN_..., "MLSL:<LN_...>", "AUGLAG:<LN_...>") or "ceres"; see
   /// KnownAlgorithms() and tuner/backend_nlopt.cpp for how each one treats constraints.
   std::string algorithm = "LN_BOBYQA";
-  long max_evaluations = 1000;   ///< > 0
-  double max_seconds = 0.0;      ///< wall time limit, 0: none
-  unsigned long long seed = 1;   ///< for stochastic algorithms
-  double xtol_rel = 1e-6;        ///< relative tolerance on x, >= 0
-  double ftol_rel = 1e-8;        ///< relative tolerance on the cost, >= 0
-  double constraint_tol = 1e-6;  ///< tolerance of g(x) <= 0
+  long max_evaluations = 1000;             ///< > 0
+  double max_seconds = 0.0;                ///< wall time limit, 0: none
+  unsigned long long seed = 1;             ///< for stochastic algorithms
+  double xtol_rel = 1e-6;                  ///< relative tolerance on x, >= 0
+  double ftol_rel = 1e-8;                  ///< relative tolerance on the cost, >= 0
+  double constraint_tol = kConstraintTol;  ///< tolerance of g(x) <= 0
   /// Penalty weight for back-ends that cannot take constraints: cost + mu * sum max(0, g)^2.
   double penalty_mu = 1e3;
   /// Value passed to a back-end for a point that could not be evaluated (ok == false) when the

@@ -84,7 +84,7 @@ class StartListener final : public EvaluationListener {
     total_->fetch_add(1);
     if (!rec.eval.ok) {
       ++failures[rec.eval.failure];
-    } else if (rec.eval.Feasible(1e-9) && (!found || rec.eval.cost < best_cost)) {
+    } else if (rec.eval.Feasible(kConstraintTol) && (!found || rec.eval.cost < best_cost)) {
       // A new best so far: accept it only if the integrator does not make it.
       const ValidityReport v =
           CheckIntegratorValidity(p_.setup().space.Decode(rec.x), p_.setup().scenarios,
@@ -149,14 +149,26 @@ std::vector<double> StartPoint(const SimulationTuningProblem& p, unsigned long l
   return u;
 }
 
-StartOutput RunOneStart(const SimulationTuningProblem& p, const TuneOptions& o, int start,
-                        long budget, Clock::time_point t0, const std::atomic<bool>* stop,
-                        std::atomic<long>* total, const std::function<void(double)>& on_best) {
+StartOutput RunOneStart(const SimulationTuningProblem& p, const Problem& eval_problem,
+                        const TuneOptions& o, int start, long budget, Clock::time_point t0,
+                        const std::atomic<bool>* stop, std::atomic<long>* total,
+                        const std::function<void(double)>& on_best) {
   StartOutput out;
   out.summary.start = start;
   StartListener lis(p, o, start, t0, stop, total, on_best);
   std::vector<double> x = StartPoint(p, o.seed, start);
   long remaining = budget;
+  if (start == 0 && remaining > 0) {
+    // The start point (the base or warm-start gains) is evaluated first, through the same
+    // listener as every other point: if it is feasible and valid it is the accepted best, so a
+    // tune never returns a set worse than the one it started from.
+    EvaluationRecord rec;
+    rec.x = x;
+    rec.eval = eval_problem.Evaluate(x);
+    lis.OnEvaluation(rec);
+    --remaining;
+    if (lis.found) out.summary.start_cost = lis.best_cost;
+  }
   const int n = static_cast<int>(o.pipeline.size());
   // The last stage restarts from the best point while budget remains and its run improved
   // the best: a converged local solver restarted with a fresh model often finds more, and the
@@ -177,7 +189,7 @@ StartOutput RunOneStart(const SimulationTuningProblem& p, const TuneOptions& o, 
     so.penalty_mu = p.setup().penalty_mu;
     lis.SetStage(si);
     const long before = static_cast<long>(lis.history.size());
-    StageResult r = RunStage(p, so, x, &lis);
+    StageResult r = RunStage(eval_problem, so, x, &lis);
     remaining -= static_cast<long>(lis.history.size()) - before;
     out.summary.stages.push_back(r);
     if (lis.found)
@@ -205,7 +217,9 @@ StartOutput RunOneStart(const SimulationTuningProblem& p, const TuneOptions& o, 
 }  // namespace
 
 TuneResult RunTune(const SimulationTuningProblem& problem, const TuneOptions& options,
-                   const std::atomic<bool>* stop, const ProgressFn& progress) {
+                   const std::atomic<bool>* stop, const ProgressFn& progress,
+                   const Problem* evaluator) {
+  const Problem& eval_problem = evaluator ? *evaluator : problem;
   std::string err;
   if (!options.IsValid(&err)) throw InputError(err);
   for (const PipelineStage& st : options.pipeline)
@@ -232,7 +246,8 @@ TuneResult RunTune(const SimulationTuningProblem& problem, const TuneOptions& op
   const int workers = std::min(options.threads, S);
   auto worker = [&] {
     for (int s = next.fetch_add(1); s < S; s = next.fetch_add(1))
-      outs[s] = RunOneStart(problem, options, s, budgets[s], t0, stop, &total, on_best);
+      outs[s] =
+          RunOneStart(problem, eval_problem, options, s, budgets[s], t0, stop, &total, on_best);
   };
   std::vector<std::thread> pool;
   for (int w = 1; w < workers; ++w) pool.emplace_back(worker);
@@ -279,6 +294,10 @@ TuneResult RunTune(const SimulationTuningProblem& problem, const TuneOptions& op
   if (best_start >= 0) {
     res.found = true;
     res.best = problem.setup().space.Decode(outs[best_start].summary.best_u);
+    const StartSummary& s0 = outs[0].summary;
+    res.start_feasible = s0.start_cost.has_value();
+    res.improved_on_start =
+        !res.start_feasible || outs[best_start].summary.best_cost < *s0.start_cost;
   } else {
     res.best = base;
   }

@@ -17,6 +17,7 @@
 #include <atomic>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,15 +65,18 @@ struct StartSummary {
   bool found = false;
   std::vector<double> best_u;
   double best_cost = 0.0;
+  std::optional<double> start_cost;  ///< start 0's point, when it was feasible and valid
 };
 
 struct TuneResult {
   bool found = false;  ///< a feasible, valid set was found
   bool interrupted = false;
-  ControllerConfig best;    ///< the tuned set (the base gains if !found)
-  CandidateResult tuned;    ///< its runs
-  CandidateResult paper;    ///< the base gains' runs
-  ValidityReport validity;  ///< of the returned set
+  bool start_feasible = false;     ///< the base (or warm-start) gains were feasible and valid
+  bool improved_on_start = false;  ///< the result is better than the start point
+  ControllerConfig best;           ///< the tuned set (the base gains if !found)
+  CandidateResult tuned;           ///< its runs
+  CandidateResult paper;           ///< the base gains' runs
+  ValidityReport validity;         ///< of the returned set
   JacobianReport jacobian;
   std::vector<SensitivityEntry> sensitivity;  ///< tuned set at Ts/2
   std::vector<SensitivityEntry> paper_sensitivity;
@@ -88,7 +92,10 @@ struct TuneResult {
 /// Progress callback: evaluations so far, total budget, best cost so far (NaN if none).
 using ProgressFn = std::function<void(long, long, double)>;
 
+/// `evaluator`, when given, answers the back-ends' evaluations instead of `problem` (e.g. a
+/// CachedProblem over a study store); it must describe the same problem.
 TuneResult RunTune(const SimulationTuningProblem& problem, const TuneOptions& options,
-                   const std::atomic<bool>* stop = nullptr, const ProgressFn& progress = {});
+                   const std::atomic<bool>* stop = nullptr, const ProgressFn& progress = {},
+                   const Problem* evaluator = nullptr);
 
 }  // namespace smctune

@@ -75,6 +75,8 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
   Json j = GainSetToJson(r.best);
   Json t;
   t["found"] = r.found;
+  t["start_feasible"] = r.start_feasible;
+  t["improved_on_start"] = r.improved_on_start;
   t["interrupted"] = r.interrupted;
   t["scenarios"] = Json::array();
   for (const Scenario& sc : p.setup().scenarios) t["scenarios"].push_back(ScenarioToJson(sc));
@@ -121,7 +123,7 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
   checks["sample_rate_sensitivity"] = {{"tuned", SensitivityJson(r.sensitivity)},
                                        {"paper", SensitivityJson(r.paper_sensitivity)}};
   checks["all_passed"] =
-      r.found && r.tuned.eval.Feasible(1e-9) && r.tuned.stiffness.pass && r.validity.pass;
+      r.found && r.tuned.eval.Feasible(kConstraintTol) && r.tuned.stiffness.pass && r.validity.pass;
   t["checks"] = checks;
   Json pv;
   pv["smctune"] = ProvenanceJson();
@@ -184,7 +186,7 @@ std::string HistoryCsv(const SimulationTuningProblem& p, const TuneResult& r) {
     for (std::size_t i = 0; i < p.dim(); ++i)
       out += "," + (i < h.values.size() ? num(h.values[i]) : std::string());
     out += "," + (h.eval.ok ? num(h.eval.cost) : std::string());
-    out += std::string(",") + (h.eval.Feasible(1e-9) ? "1" : "0");
+    out += std::string(",") + (h.eval.Feasible(kConstraintTol) ? "1" : "0");
     out += "," + (h.eval.ok ? std::string("ok") : h.eval.failure);
     for (std::size_t i = 0; i < nextra; ++i)
       out += "," + (i < h.eval.extras.size() ? num(h.eval.extras[i]) : std::string());
@@ -196,8 +198,11 @@ std::string HistoryCsv(const SimulationTuningProblem& p, const TuneResult& r) {
 }
 
 std::string TuneResultMarkdown(const SimulationTuningProblem& p, const TuneResult& r) {
-  std::string md =
-      "## Tuned " + r.best.name + (r.found ? "" : " (no better valid set found)") + "\n\n";
+  std::string md = "## Tuned " + r.best.name +
+                   (!r.found               ? " (no valid set found)"
+                    : !r.improved_on_start ? " (found nothing better than the start point)"
+                                           : "") +
+                   "\n\n";
   md += "cost " + (r.tuned.eval.ok ? FormatNumber("%.4f", r.tuned.eval.cost) : std::string("n/a")) +
         " (paper " + FormatNumber("%.4f", p.paper_cost()) + "), " + std::to_string(r.evaluations) +
         " evaluations, " + FormatNumber("%.1f", r.seconds) + " s\n\n";

@@ -1,0 +1,116 @@
+#pragma once
+// A study store: every evaluation of a tuning run recorded as it happens in an SQLite database
+// (WAL journal, one transaction per batch of evaluations), so that an interrupted study can be
+// resumed and a killed one loses at most the batch in flight.
+//
+// Resuming replays: the tuning run is started again from the beginning with the same inputs and
+// seed, and every evaluation the store already holds is answered from it instead of being
+// simulated. The algorithms are deterministic given their seed and the values they are shown,
+// and a stored evaluation is bit-identical to a fresh one (the simulation is deterministic and
+// the store keeps doubles as their IEEE bytes), so a resumed run walks the same path as an
+// uninterrupted one and ends with the same result; only the evaluations past the interruption
+// cost simulations. Evaluations are keyed by the exact bytes of the point x (and the kind:
+// cost/constraints or least-squares residuals), so the key needs neither the start nor the order
+// in which threads finished.
+//
+// Layout (schema 1):
+//   meta(key TEXT PRIMARY KEY, value TEXT)   "schema", "command" (JSON array of the tune
+//                                            command's arguments), "inputs" (resolved inputs,
+//                                            JSON), "status" (running | interrupted | done)
+//   evaluations(id INTEGER PRIMARY KEY, kind INTEGER, x BLOB, value BLOB)
+//     kind 0: value = ProblemEvaluation (ok, failure, cost, constraints, extras)
+//     kind 1: value = residuals (empty blob: the point could not be evaluated)
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "tuner/problem.hpp"
+
+struct sqlite3;
+
+namespace smctune {
+
+class StudyStore {
+ public:
+  /// Opens (creating if needed) the database at path. Throws InputError naming the path.
+  explicit StudyStore(const std::string& path);
+  ~StudyStore();
+  StudyStore(const StudyStore&) = delete;
+  StudyStore& operator=(const StudyStore&) = delete;
+
+  const std::string& path() const { return path_; }
+  std::optional<std::string> GetMeta(const std::string& key) const;
+  void SetMeta(const std::string& key, const std::string& value);
+
+  /// Stored evaluation at x, if any.
+  std::optional<ProblemEvaluation> FindEvaluation(const std::vector<double>& x) const;
+  std::optional<std::vector<double>> FindResiduals(const std::vector<double>& x, bool* ok) const;
+  /// Records an evaluation; written with the next batch. Thread-safe.
+  void AddEvaluation(const std::vector<double>& x, const ProblemEvaluation& e);
+  void AddResiduals(const std::vector<double>& x, bool ok, const std::vector<double>& r);
+  /// Writes the pending batch in one transaction. Thread-safe.
+  void Flush();
+
+  /// Evaluations held (stored and pending), and how many were loaded when the store was opened.
+  long size() const;
+  long loaded() const { return loaded_; }
+  /// Rows per transaction (>= 1; default 16).
+  void set_batch_rows(int n) { batch_rows_ = n < 1 ? 1 : n; }
+
+  /// Test hook: once `count` evaluations have been added in this process, raise `signal` (after
+  /// flushing when flush_first). Used to interrupt a study at a deterministic point.
+  void SetInterruptHook(long count, int signal, bool flush_first);
+
+ private:
+  struct Row {
+    int kind;
+    std::string x, value;
+  };
+  void AddRow(int kind, const std::vector<double>& x, std::string value);
+  void FlushLocked();
+  void Exec(const char* sql);
+
+  std::string path_;
+  sqlite3* db_ = nullptr;
+  mutable std::mutex mu_;
+  std::unordered_map<std::string, std::string> cache_[2];
+  std::vector<Row> pending_;
+  int batch_rows_ = 16;
+  long loaded_ = 0, added_ = 0;
+  long hook_count_ = 0;
+  int hook_signal_ = 0;
+  bool hook_flush_ = false;
+};
+
+/// A Problem that answers from a study store where it can and records everything it computes.
+class CachedProblem final : public Problem {
+ public:
+  CachedProblem(const Problem& inner, StudyStore* store) : inner_(inner), store_(store) {}
+  std::size_t dim() const override { return inner_.dim(); }
+  std::vector<double> lower_bounds() const override { return inner_.lower_bounds(); }
+  std::vector<double> upper_bounds() const override { return inner_.upper_bounds(); }
+  std::size_t num_constraints() const override { return inner_.num_constraints(); }
+  std::vector<std::string> extra_names() const override { return inner_.extra_names(); }
+  ProblemEvaluation Evaluate(const std::vector<double>& x) const override;
+  bool has_residuals() const override { return inner_.has_residuals(); }
+  std::size_t num_residuals() const override { return inner_.num_residuals(); }
+  bool Residuals(const std::vector<double>& x, std::vector<double>* r) const override;
+  /// Evaluations answered from the store so far.
+  long hits() const { return hits_.load(); }
+  /// Evaluations computed by the inner problem (and recorded) so far.
+  long misses() const { return misses_.load(); }
+
+ private:
+  const Problem& inner_;
+  StudyStore* store_;
+  mutable std::atomic<long> hits_{0}, misses_{0};
+};
+
+}  // namespace smctune
