@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cli/cli_compare.hpp"
+#include "core/limits.hpp"
 #include "core/math.hpp"
 #include "results/json_io.hpp"
 #include "results/paper_table.hpp"
@@ -104,6 +105,9 @@ void RunSimulate(const SimulateArgs& a, std::ostream& out) {
   const ControllerConfig c = ResolveController(a.run);
   const Scenario sc = ResolveScenario(a.scenario, a.run);
   const SimOptions o = ResolveSimOptions(a.run);
+  std::string err;
+  if (!CheckRunSize(sc.duration, sc.sample_time, o.integrator, a.out_dir.has_value(), &err))
+    throw InputError(err);
   if (a.out_dir) EnsureOutputDir(*a.out_dir);  // fail before any work
   const Evaluation ev = Evaluate(c, sc, o, /*record=*/a.out_dir.has_value());
   PrintMetrics(out, c, sc, o, ev);
@@ -113,6 +117,14 @@ void RunSimulate(const SimulateArgs& a, std::ostream& out) {
     out << "\nwrote " << *a.out_dir << "/summary.json and " << *a.out_dir << "/trajectory.csv\n";
   }
 }
+
+// CLI11 reads "-1" into an unsigned option as 2^64 - 1; this refuses it by name.
+const CLI::Validator kNonNegativeInteger(
+    [](std::string& v) {
+      const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+      return digits ? std::string() : "\"" + v + "\" is not a non-negative integer";
+    },
+    "UINT");
 
 void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--scenario", t.scenarios, "scenario(s): paper-4.1, paper-4.2 or FILE")
@@ -138,6 +150,7 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--budget", t.budget, "evaluations over all starts")->capture_default_str();
   cmd->add_option("--max-seconds", t.max_seconds, "wall-time limit (0: none)");
   cmd->add_option("--seed", t.seed, "seed of starts and stochastic algorithms")
+      ->check(kNonNegativeInteger)
       ->capture_default_str();
   cmd->add_option("--starts", t.starts, "independent starts")->capture_default_str();
   cmd->add_option("--threads", t.threads, "worker threads")->capture_default_str();
@@ -194,6 +207,20 @@ int SmctuneMain(int argc, char** argv) {
                       "paper-4.2:atd, paper-4.2:fd)");
   cmp_cmd->add_option("--out", cmp.out_dir, "output directory")->capture_default_str();
 
+  // A first word that is no subcommand is named (CLI11 would only say one is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->get_name() == argv[1];
+    }
+    if (!known) {
+      std::cerr << "smctune: error: unknown subcommand \"" << argv[1] << "\" (valid: " << names
+                << ")\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <type_traits>
 
+#include "core/limits.hpp"
 #include "core/math.hpp"
 
 namespace smctune {
@@ -190,7 +191,9 @@ template <class P>
 SimResult SimulateImpl(const P& plant, const ControllerConfig& c, const Scenario& sc,
                        const SimOptions& opt, SampleSink* sink) {
   std::string err;
-  if (!c.IsValid(&err) || !sc.IsValid(&err) || !opt.IsValid(&err)) throw InputError(err);
+  if (!c.IsValid(&err) || !sc.IsValid(&err) || !opt.IsValid(&err) ||
+      !CheckRunSize(sc.duration, sc.sample_time, opt.integrator, false, &err))
+    throw InputError(err);
 
   const StateLayout L = StateLayout::For(c);
   std::vector<double> y(L.n, 0.0);

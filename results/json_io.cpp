@@ -528,13 +528,130 @@ Scenario ScenarioFromJson(const Json& j) {
 
 // ---- files -----------------------------------------------------------------------------------
 
+namespace {
+
+// Where a parse error happened, as a dotted path ("gains.k3"), for the message.
+class PathTracker final : public nlohmann::json_sax<Json> {
+ public:
+  bool null() override { return Value(); }
+  bool boolean(bool) override { return Value(); }
+  bool number_integer(number_integer_t) override { return Value(); }
+  bool number_unsigned(number_unsigned_t) override { return Value(); }
+  bool number_float(number_float_t, const string_t&) override { return Value(); }
+  bool string(string_t&) override { return Value(); }
+  bool binary(binary_t&) override { return Value(); }
+  bool start_object(std::size_t) override {
+    Value();
+    stack_.push_back({false, 0, ""});
+    return true;
+  }
+  bool key(string_t& k) override {
+    stack_.back().key = k;
+    return true;
+  }
+  bool end_object() override { return Pop(); }
+  bool start_array(std::size_t) override {
+    Value();
+    stack_.push_back({true, 0, ""});
+    return true;
+  }
+  bool end_array() override { return Pop(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+  /// The path of the value being read when the parser stopped ("" at the top level).
+  std::string Path() const {
+    std::string p;
+    for (std::size_t i = 0; i < stack_.size(); ++i) {
+      const Level& l = stack_[i];
+      if (l.array) {
+        // An enclosing array counted the element being read; the innermost one has not yet
+        // counted the element that failed to parse.
+        const std::size_t index = i + 1 < stack_.size() ? l.index - 1 : l.index;
+        p += "[" + std::to_string(index) + "]";
+      } else if (!l.key.empty()) {
+        p += (p.empty() ? "" : ".") + l.key;
+      }
+    }
+    return p;
+  }
+
+ private:
+  struct Level {
+    bool array;
+    std::size_t index;
+    std::string key;
+  };
+  bool Value() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
+    return true;
+  }
+  bool Pop() {
+    stack_.pop_back();
+    return true;
+  }
+  std::vector<Level> stack_;
+};
+
+}  // namespace
+
+void CheckJsonDepth(const std::string& text, const std::string& what) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : text) {
+    if (in_string) {
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        Throw(what + ": JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
+Json ParseJsonText(const std::string& text, const std::string& what) {
+  CheckJsonDepth(text, what);
+  try {
+    return Json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    // Drop nlohmann's "[json.exception.parse_error.101] " prefix; name the field if the
+    // document got that far (e.g. a number that overflows a double).
+    std::string why = e.what();
+    if (!why.empty() && why.front() == '[') {
+      if (auto close = why.find("] "); close != std::string::npos) why.erase(0, close + 2);
+    }
+    PathTracker tracker;
+    Json::sax_parse(text, &tracker);
+    const std::string at = tracker.Path();
+    Throw(what + ": malformed JSON" + (at.empty() ? "" : " at " + at) + ": " + why);
+  }
+}
+
 Json ReadJsonFile(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) Throw("cannot open " + path + ": " + ErrnoText(errno));
   struct stat st {};
-  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    const int err = errno;
     ::close(fd);
-    Throw("cannot open " + path + ": " + ErrnoText(EISDIR));
+    // Directories, FIFOs, devices (/dev/zero) and sockets: none is an input file.
+    Throw("cannot read " + path + ": " +
+          (S_ISDIR(st.st_mode) ? ErrnoText(EISDIR)
+           : st.st_mode        ? std::string("not a regular file")
+                               : ErrnoText(err)));
+  }
+  if (st.st_size > kMaxInputFileBytes) {
+    ::close(fd);
+    Throw("cannot read " + path + ": " + std::to_string(st.st_size) + " bytes exceeds the " +
+          std::to_string(kMaxInputFileBytes) + "-byte limit of an input file");
   }
   std::string text;
   char buf[65536];
@@ -542,6 +659,11 @@ Json ReadJsonFile(const std::string& path) {
     const ssize_t n = ::read(fd, buf, sizeof buf);
     if (n > 0) {
       text.append(buf, static_cast<std::size_t>(n));
+      if (static_cast<long long>(text.size()) > kMaxInputFileBytes) {
+        ::close(fd);
+        Throw("cannot read " + path + ": it grew past the " + std::to_string(kMaxInputFileBytes) +
+              "-byte limit of an input file");
+      }
     } else if (n == 0) {
       break;
     } else if (errno != EINTR) {
@@ -551,16 +673,7 @@ Json ReadJsonFile(const std::string& path) {
     }
   }
   ::close(fd);
-  try {
-    return Json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    // Drop nlohmann's "[json.exception.parse_error.101] " prefix.
-    std::string what = e.what();
-    if (!what.empty() && what.front() == '[') {
-      if (auto close = what.find("] "); close != std::string::npos) what.erase(0, close + 2);
-    }
-    Throw(path + ": malformed JSON: " + what);
-  }
+  return ParseJsonText(text, path);
 }
 
 void ApplySetOverride(Json& j, const std::string& assignment) {

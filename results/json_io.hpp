@@ -53,8 +53,20 @@ Json ScenarioToJson(const Scenario& s);
 /// Throws InputError naming the offending field.
 Scenario ScenarioFromJson(const Json& j);
 
-/// Reads and parses a JSON file. Throws InputError ("cannot open FILE: reason" or
-/// "FILE: malformed JSON: <parser message>").
+/// Limits on JSON input: nesting depth (objects and arrays; every smctune file needs fewer than
+/// 10 levels, and a deeper document is rejected before anything recursive touches it) and the
+/// size of an input file.
+inline constexpr int kMaxJsonDepth = 64;
+inline constexpr long long kMaxInputFileBytes = 16LL << 20;  // 16 MiB
+
+/// Throws InputError ("WHAT: JSON nested deeper than 64 levels") for a deeper text.
+void CheckJsonDepth(const std::string& text, const std::string& what);
+/// Parses JSON text within the depth limit. Throws InputError ("WHAT: malformed JSON at
+/// gains.k3: <parser message>", the path where the document got that far).
+Json ParseJsonText(const std::string& text, const std::string& what);
+/// Reads and parses a JSON file: a regular file (not a directory, FIFO or device) of at most
+/// kMaxInputFileBytes. Throws InputError ("cannot open FILE: reason", "cannot read FILE: ...",
+/// or ParseJsonText's message).
 Json ReadJsonFile(const std::string& path);
 
 /// Applies one "dotted.path=value" assignment to j. Every path component must already exist

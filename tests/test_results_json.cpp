@@ -3,6 +3,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -498,16 +499,53 @@ TEST_F(ReadJsonFileTest, ReportsMalformedJsonWithThePath) {
   const fs::path p = dir_ / "bad.json";
   Spit(p, "{\"controller\": \"NTSM\",\n \"gains\": {\"w\": }\n}");
   const std::string msg = InputErrorOf([&] { ReadJsonFile(p.string()); });
-  EXPECT_THAT(msg, StartsWith(p.string() + ": malformed JSON: "));
+  // The message names the field the parser was reading, and the line.
+  EXPECT_THAT(msg, StartsWith(p.string() + ": malformed JSON at gains.w: "));
   EXPECT_THAT(msg, HasSubstr("line 2"));
   EXPECT_THAT(msg, Not(HasSubstr("[json.exception")));
 
   Spit(p, "");
   EXPECT_THAT(InputErrorOf([&] { ReadJsonFile(p.string()); }),
               StartsWith(p.string() + ": malformed JSON: "));
+  // A number a double cannot hold is a parse error; it names its field, array indices included.
   Spit(p, "{\"a\": 1e999}");
   EXPECT_THAT(InputErrorOf([&] { ReadJsonFile(p.string()); }),
-              StartsWith(p.string() + ": malformed JSON: "));
+              StartsWith(p.string() + ": malformed JSON at a: number overflow"));
+  Spit(p, "{\"rbf\": {\"centres\": [[1, 2], [3, -1e400]]}}");
+  EXPECT_THAT(InputErrorOf([&] { ReadJsonFile(p.string()); }),
+              StartsWith(p.string() + ": malformed JSON at rbf.centres[1][1]: number overflow"));
+}
+
+TEST_F(ReadJsonFileTest, RejectsDeepNestingBeforeParsing) {
+  const fs::path p = dir_ / "deep.json";
+  // 10^6 nested arrays would overflow the stack of anything recursive that touched them.
+  Spit(p, "{\"tuning\": " + std::string(1000000, '[') + std::string(1000000, ']') + "}");
+  EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(p.string()); }),
+            p.string() + ": JSON nested deeper than 64 levels");
+  // Brackets inside strings do not count; exactly the limit is fine.
+  Spit(p, "{\"a\": \"[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[\"}");
+  EXPECT_NO_THROW(ReadJsonFile(p.string()));
+  Spit(p, std::string(64, '[') + std::string(64, ']'));
+  EXPECT_NO_THROW(ReadJsonFile(p.string()));
+  Spit(p, std::string(65, '[') + std::string(65, ']'));
+  EXPECT_THAT(InputErrorOf([&] { ReadJsonFile(p.string()); }), HasSubstr("deeper than 64"));
+}
+
+TEST_F(ReadJsonFileTest, ReadsOnlyRegularFilesOfBoundedSize) {
+  EXPECT_EQ(InputErrorOf([&] { ReadJsonFile("/dev/zero"); }),
+            "cannot read /dev/zero: not a regular file");
+  const fs::path fifo = dir_ / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // Opened without blocking and refused: a FIFO would otherwise wait for a writer forever.
+  EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(fifo.string()); }),
+            "cannot read " + fifo.string() + ": not a regular file");
+  const fs::path big = dir_ / "big.json";
+  {
+    std::ofstream out(big);
+    out << "[" << std::string(kMaxInputFileBytes, ' ') << "]";
+  }
+  EXPECT_THAT(InputErrorOf([&] { ReadJsonFile(big.string()); }),
+              HasSubstr("exceeds the 16777216-byte limit of an input file"));
 }
 
 TEST_F(ReadJsonFileTest, ReportsMissingFilesAndDirectories) {
@@ -515,7 +553,7 @@ TEST_F(ReadJsonFileTest, ReportsMissingFilesAndDirectories) {
   EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(missing.string()); }),
             "cannot open " + missing.string() + ": No such file or directory");
   EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(dir_.string()); }),
-            "cannot open " + dir_.string() + ": Is a directory");
+            "cannot read " + dir_.string() + ": Is a directory");
 }
 
 // ---- scenarios -------------------------------------------------------------------------------
