@@ -5,12 +5,13 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli/cli_compare.hpp"
 #include "core/math.hpp"
+#include "core/parameters.hpp"
 #include "results/json_io.hpp"
 #include "results/paper_table.hpp"
 #include "results/plots.hpp"
 #include "results/run_io.hpp"
-#include "cli/cli_compare.hpp"
 #include "tuner/tune.hpp"
 #include "tuner/tuning_problem.hpp"
 
@@ -25,7 +26,7 @@ ControllerConfig ResolveController(const RunArgs& a) {
   if (a.reference_filter) c.reference_filter = ReferenceFilterFromString(*a.reference_filter);
   if (!a.set.empty()) {
     Json j = GainSetToJson(c);
-    for (const std::string& s : a.set) ApplySetOverride(j, s);
+    for (const std::string& s : a.set) ApplyGainSetOverride(j, s);
     c = GainSetFromJson(j);
   }
   std::string err;
@@ -114,6 +115,16 @@ void RunSimulate(const SimulateArgs& a, std::ostream& out) {
   }
 }
 
+void PrintParameters(bool markdown, std::ostream& out) {
+  if (markdown) {
+    out << ParametersMarkdown();
+    return;
+  }
+  for (const ParameterInfo& p : GainParameters())
+    out << p.path << "  (" << p.name << ", " << p.unit << "): " << p.RuleText() << "; used by "
+        << UsedByText(p.used_by) << "\n";
+}
+
 int SmctuneMain(int argc, char** argv) {
   CLI::App app{
       "smctune: simulate, evaluate and tune nonsingular fast terminal sliding-mode "
@@ -191,6 +202,12 @@ int SmctuneMain(int argc, char** argv) {
                       "paper-4.2:atd, paper-4.2:fd)");
   cmp_cmd->add_option("--out", cmp.out_dir, "output directory")->capture_default_str();
 
+  bool params_markdown = false;
+  CLI::App* params_cmd = app.add_subcommand(
+      "params", "list the gain-set parameters (names, JSON paths, rules, bounds)");
+  params_cmd->add_flag("--markdown", params_markdown,
+                       "print docs/parameters.md (the generated parameter reference)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -211,6 +228,8 @@ int SmctuneMain(int argc, char** argv) {
       return RunTuneCommand(tune, std::cout, std::cerr);
     } else if (*cmp_cmd) {
       return RunCompareCommand(cmp, std::cout, std::cerr);
+    } else if (*params_cmd) {
+      PrintParameters(params_markdown, std::cout);
     } else if (*paper_cmd) {
       const SimOptions o = ResolveSimOptions(paper_run);
       if (paper_plots && !paper_out) throw InputError("--plots needs --out DIR");

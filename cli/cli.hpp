@@ -77,6 +77,9 @@ TuneOptions MakeTuneOptions(const TuneArgs& a);
 /// progress to err. Returns the process exit code.
 int RunTuneCommand(const TuneArgs& a, std::ostream& out, std::ostream& err);
 
+/// Runs `params`: the parameter table as docs/parameters.md (markdown) or one line per entry.
+void PrintParameters(bool markdown, std::ostream& out);
+
 /// Entry point of the smctune executable.
 int SmctuneMain(int argc, char** argv);
 

@@ -4,16 +4,14 @@
 #include <cctype>
 
 #include "core/math.hpp"
+#include "core/parameters.hpp"
 
 namespace smctune {
 
 bool ControllerConfig::IsValid(std::string* error) const {
-  if (!surface.IsValid(error) || !reaching.IsValid(error)) return false;
-  if (model == ModelKind::kRbf && !rbf.IsValid(error)) return false;
-  if (use_observer && (!observer.IsValid(error) || !CheckPositive(error, "gains.k", k)))
-    return false;
-  if (reference_filter == ReferenceFilter::kAtd && !differentiator.IsValid(error)) return false;
-  return true;
+  // Every scalar rule lives in the parameter table; the RBF node arrays are not scalars.
+  if (model == ModelKind::kRbf && !rbf.NodesAreValid(error)) return false;
+  return ValidateParameters(*this, error);
 }
 
 ControlOutput ControlLaw(const ControllerConfig& c, const ControlInputs& in) {

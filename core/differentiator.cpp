@@ -4,16 +4,15 @@
 #include <cmath>
 
 #include "core/math.hpp"
+#include "core/parameters.hpp"
 
 namespace smctune {
 
 bool DifferentiatorParams::IsValid(std::string* error) const {
-  return CheckPositive(error, "differentiator.R", R) &&
-         CheckPositive(error, "differentiator.a0", a0) &&
-         CheckPositive(error, "differentiator.a1", a1) &&
-         CheckPositive(error, "differentiator.a2", a2) &&
-         CheckPositive(error, "differentiator.a3", a3) &&
-         CheckPositive(error, "differentiator.b", b);
+  ControllerConfig c;
+  c.reference_filter = ReferenceFilter::kAtd;
+  c.differentiator = *this;
+  return ValidateParameters(c, error, Part::kDifferentiator);  // rules: core/parameters.cpp
 }
 
 std::vector<std::complex<double>> DifferentiatorParams::LinearPoles() const {

@@ -1,13 +1,15 @@
 #include "core/observer.hpp"
 
 #include "core/math.hpp"
+#include "core/parameters.hpp"
 
 namespace smctune {
 
 bool ObserverParams::IsValid(std::string* error) const {
-  return CheckPositive(error, "observer.R", R) && CheckPositive(error, "observer.a1", a1) &&
-         CheckPositive(error, "observer.a2", a2) && CheckPositive(error, "observer.b1", b1) &&
-         CheckPositive(error, "observer.b2", b2);
+  ControllerConfig c;
+  c.use_observer = true;
+  c.observer = *this;
+  return ValidateParameters(c, error, Part::kObserver);  // rules: core/parameters.cpp
 }
 
 std::vector<std::complex<double>> ObserverParams::LinearPoles() const {

@@ -3,10 +3,11 @@
 #include <cmath>
 
 #include "core/math.hpp"
+#include "core/parameters.hpp"
 
 namespace smctune {
 
-bool RbfParams::IsValid(std::string* error) const {
+bool RbfParams::NodesAreValid(std::string* error) const {
   if (centres.empty()) {
     if (error) *error = "rbf.centres must hold at least one node";
     return false;
@@ -24,9 +25,15 @@ bool RbfParams::IsValid(std::string* error) const {
         !CheckPositive(error, "rbf.widths" + idx, widths[j]))
       return false;
   }
-  return CheckFinite(error, "rbf.w0", w0) && CheckFinite(error, "rbf.v0", v0) &&
-         CheckNonNegative(error, "rbf.r1", r1) && CheckNonNegative(error, "rbf.r2", r2) &&
-         CheckPositive(error, "rbf.b_floor", b_floor);
+  return true;
+}
+
+bool RbfParams::IsValid(std::string* error) const {
+  if (!NodesAreValid(error)) return false;
+  ControllerConfig c;
+  c.model = ModelKind::kRbf;
+  c.rbf = *this;
+  return ValidateParameters(c, error, Part::kRbf);  // scalar rules: core/parameters.cpp
 }
 
 void RbfBasis(const RbfParams& p, double x1, double x2, std::span<double> h) {

@@ -32,7 +32,10 @@ struct RbfParams {
   double b_floor = 0.1;                                    ///< lower bound applied to b_hat, > 0
 
   std::size_t nodes() const { return centres.size(); }
+  /// Node arrays (centres, widths) and the scalars' rules of the parameter table.
   bool IsValid(std::string* error) const;
+  /// The node arrays alone: at least one node, one width per centre, finite centres, widths > 0.
+  bool NodesAreValid(std::string* error) const;
 };
 
 /// Writes h(x) into h (size nodes()).

@@ -3,18 +3,14 @@
 #include <cmath>
 
 #include "core/math.hpp"
+#include "core/parameters.hpp"
 
 namespace smctune {
 
 bool ReachingLawParams::IsValid(std::string* error) const {
-  if (kind == ReachingKind::kExponential)
-    return CheckPositive(error, "gains.w", w) && CheckPositive(error, "gains.rho", rho);
-  if (!CheckPositive(error, "gains.k3", k3) || !CheckPositive(error, "gains.k4", k4) ||
-      !CheckFinite(error, "gains.c2", c2) || !CheckFinite(error, "gains.c3", c3))
-    return false;
-  if (!(c2 > 0.0 && c2 < 1.0)) return Fail(error, "gains.c2", c2, "0 < c2 < 1");
-  if (!(c3 > 1.0)) return Fail(error, "gains.c3", c3, "c3 > 1");
-  return true;
+  ControllerConfig c;
+  c.reaching = *this;
+  return ValidateParameters(c, error, Part::kReachingLaw);  // rules: core/parameters.cpp
 }
 
 double ReachingTerm(const ReachingLawParams& p, double s) {

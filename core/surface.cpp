@@ -3,20 +3,14 @@
 #include <cmath>
 
 #include "core/math.hpp"
+#include "core/parameters.hpp"
 
 namespace smctune {
 
 bool SurfaceParams::IsValid(std::string* error) const {
-  if (!CheckFinite(error, "gains.q_over_p", q_over_p)) return false;
-  if (!(q_over_p > 1.0 && q_over_p < 2.0))
-    return Fail(error, "gains.q_over_p", q_over_p, "1 < q_over_p < 2");
-  if (kind == SurfaceKind::kNtsm) return CheckPositive(error, "gains.beta", beta);
-  if (!CheckPositive(error, "gains.alpha1", alpha1) ||
-      !CheckPositive(error, "gains.alpha2", alpha2) || !CheckFinite(error, "gains.gamma", gamma))
-    return false;
-  if (!(gamma > q_over_p))
-    return Fail(error, "gains.gamma", gamma, "gamma > q_over_p (= " + FormatValue(q_over_p) + ")");
-  return true;
+  ControllerConfig c;
+  c.surface = *this;
+  return ValidateParameters(c, error, Part::kSurface);  // rules: core/parameters.cpp
 }
 
 SurfaceEval EvalSurface(const SurfaceParams& p, double e1, double e2, bool with_n) {

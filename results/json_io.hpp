@@ -1,5 +1,8 @@
 #pragma once
-// JSON for gain sets and scenarios (nlohmann_json), strict in what it reads:
+// JSON for gain sets and scenarios (nlohmann_json), strict in what it reads. Code: gain sets in
+// gain_set_json.cpp (keys, applicability and rules from the parameter table, core/parameters.hpp;
+// docs/parameters.md lists them), scenarios in scenario_json.cpp, files and --set in
+// json_files.cpp. Readers:
 // unknown keys, wrong types, non-finite numbers and out-of-domain values are errors whose
 // message names the field (e.g. "gains.c2 = 1.2 violates 0 < c2 < 1"). Writing then reading a
 // gain set or scenario gives back the identical values (doubles are printed round-trippably).
@@ -10,11 +13,10 @@
 //     "structure": {"surface": "nftsm"|"ntsm", "reaching_law": "second_power"|"exponential",
 //                   "model": "exact"|"rbf", "observer": true|false},   // optional override
 //     "reference_filter": "none"|"fd"|"atd",
-//     "gains": {"alpha1", "alpha2", "gamma", "q_over_p", "beta", "w", "rho",
-//               "k3", "k4", "c2", "c3", "k"},
-//     "observer": {"R", "a1", "a2", "b1", "b2", "model": "true"|"estimated"},
-//     "rbf": {"centres": [[c1, c2], ...], "widths": [...], "w0", "v0", "r1", "r2", "b_floor"},
-//     "differentiator": {"R", "a0", "a1", "a2", "a3", "b"}
+//     "gains": {"alpha1", ..., "k"},                  // scalars: docs/parameters.md
+//     "observer": {"R", ..., "model": "true"|"estimated"},
+//     "rbf": {"centres": [[c1, c2], ...], "widths": [...], "w0", ...},
+//     "differentiator": {"R", ...}
 //   }
 // Reading starts from the named preset's values (SPEC Table 2 and section 7), applies the
 // "structure" overrides, then overlays every field the file gives. "controller" is required:
@@ -64,6 +66,10 @@ Json ReadJsonFile(const std::string& path);
 /// string (observer.model=true sets "true") unless it is a JSON string literal. Numeric path
 /// components index arrays (rbf.widths.2=4). On error j is unchanged. Throws InputError.
 void ApplySetOverride(Json& j, const std::string& assignment);
+/// ApplySetOverride on a gain set, knowing the parameter table: a gain path the file omits is
+/// added when the structure uses it (the file then held the preset's value) and is rejected
+/// with "--set gains.beta: gains.beta does not apply to surface nftsm" otherwise.
+void ApplyGainSetOverride(Json& j, const std::string& assignment);
 
 /// Creates dir (and parents) if needed and checks that a file can be created in it.
 /// Throws InputError("cannot write to output directory DIR: reason").

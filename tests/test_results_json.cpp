@@ -436,7 +436,7 @@ TEST(GainSetJson, RejectsBadInputNamingTheField) {
        "gains.gamma = 1 violates gamma > q_over_p"},
       {R"({"controller": "SPNFTSM", "gains": {"gamma": 1.5, "q_over_p": 1.5}})",
        "gains.gamma = 1.5 violates gamma > q_over_p (= 1.5)"},
-      {R"({"controller": "NTSM", "gains": {"beta": 0}})", "gains.beta = 0 violates gains.beta > 0"},
+      {R"({"controller": "NTSM", "gains": {"beta": 0}})", "gains.beta = 0 violates beta > 0"},
       {R"({"controller": "NTSM", "gains": {"rho": -1}})", "gains.rho = -1 violates"},
       {R"({"controller": "RBFDOSPNFTSM", "gains": {"k": 0}})", "gains.k = 0 violates"},
       {R"({"controller": "RBFDOSPNFTSM", "observer": {"R": -5}})",

@@ -2,72 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 #include "core/math.hpp"
+#include "core/parameters.hpp"
 
 namespace smctune {
 
-std::string ToString(Scale s) { return s == Scale::kLinear ? "linear" : "log"; }
-
 namespace {
 
-// Accessor of one gain inside a ControllerConfig.
-double* Field(ControllerConfig& c, const std::string& n) {
-  if (n == "alpha1") return &c.surface.alpha1;
-  if (n == "alpha2") return &c.surface.alpha2;
-  if (n == "gamma") return &c.surface.gamma;
-  if (n == "q_over_p") return &c.surface.q_over_p;
-  if (n == "beta") return &c.surface.beta;
-  if (n == "w") return &c.reaching.w;
-  if (n == "rho") return &c.reaching.rho;
-  if (n == "k3") return &c.reaching.k3;
-  if (n == "k4") return &c.reaching.k4;
-  if (n == "c2") return &c.reaching.c2;
-  if (n == "c3") return &c.reaching.c3;
-  if (n == "k") return &c.k;
-  if (n == "observer.R") return &c.observer.R;
-  if (n == "observer.a1") return &c.observer.a1;
-  if (n == "observer.a2") return &c.observer.a2;
-  if (n == "observer.b1") return &c.observer.b1;
-  if (n == "observer.b2") return &c.observer.b2;
-  if (n == "r1") return &c.rbf.r1;
-  if (n == "r2") return &c.rbf.r2;
-  if (n == "differentiator.R") return &c.differentiator.R;
-  if (n == "differentiator.a0") return &c.differentiator.a0;
-  if (n == "differentiator.a1") return &c.differentiator.a1;
-  if (n == "differentiator.a2") return &c.differentiator.a2;
-  if (n == "differentiator.a3") return &c.differentiator.a3;
-  if (n == "differentiator.b") return &c.differentiator.b;
-  return nullptr;
+const ParameterInfo& Info(const std::string& canonical_name) {
+  return ParameterNamed(canonical_name);
 }
 
-const std::vector<std::string>& AllNames() {
-  static const std::vector<std::string> n = {"alpha1",
-                                             "alpha2",
-                                             "gamma",
-                                             "q_over_p",
-                                             "beta",
-                                             "w",
-                                             "rho",
-                                             "k3",
-                                             "k4",
-                                             "c2",
-                                             "c3",
-                                             "k",
-                                             "observer.R",
-                                             "observer.a1",
-                                             "observer.a2",
-                                             "observer.b1",
-                                             "observer.b2",
-                                             "r1",
-                                             "r2",
-                                             "differentiator.R",
-                                             "differentiator.a0",
-                                             "differentiator.a1",
-                                             "differentiator.a2",
-                                             "differentiator.a3",
-                                             "differentiator.b"};
+std::vector<std::string> AllNames() {
+  std::vector<std::string> n;
+  for (const ParameterInfo& p : GainParameters()) n.emplace_back(p.name);
   return n;
 }
 
@@ -93,83 +42,27 @@ double ToUnit(const FreeParameter& p, double v) {
 }  // namespace
 
 std::string ParameterSpace::Canonical(const std::string& name) {
-  std::string n = name;
-  if (n.rfind("gains.", 0) == 0) n = n.substr(6);
-  if (n.rfind("rbf.", 0) == 0) n = n.substr(4);
-  for (const auto& a : AllNames())
-    if (a == n) return n;
+  if (const ParameterInfo* p = FindParameter(name)) return std::string(p->name);
   throw InputError("parameter \"" + name + "\" is not one of: " + Join(AllNames()));
 }
 
 std::vector<std::string> ParameterSpace::ApplicableNames(const ControllerConfig& c) {
   std::vector<std::string> out;
-  if (c.surface.kind == SurfaceKind::kNtsm) {
-    out = {"q_over_p", "beta"};
-  } else {
-    out = {"alpha1", "alpha2", "gamma", "q_over_p"};
-  }
-  if (c.reaching.kind == ReachingKind::kExponential) {
-    out.insert(out.end(), {"w", "rho"});
-  } else {
-    out.insert(out.end(), {"k3", "k4", "c2", "c3"});
-  }
-  if (c.use_observer)
-    out.insert(out.end(),
-               {"k", "observer.R", "observer.a1", "observer.a2", "observer.b1", "observer.b2"});
-  if (c.model == ModelKind::kRbf) out.insert(out.end(), {"r1", "r2"});
-  if (c.reference_filter == ReferenceFilter::kAtd)
-    out.insert(out.end(), {"differentiator.R", "differentiator.a0", "differentiator.a1",
-                           "differentiator.a2", "differentiator.a3", "differentiator.b"});
+  for (const ParameterInfo& p : GainParameters())
+    if (AppliesTo(p, c)) out.emplace_back(p.name);
   return out;
 }
 
 std::vector<std::string> ParameterSpace::DefaultFree(const ControllerConfig& c) {
   std::vector<std::string> out;
-  if (c.surface.kind == SurfaceKind::kNtsm)
-    out = {"beta"};
-  else
-    out = {"alpha1", "alpha2"};
-  if (c.reaching.kind == ReachingKind::kExponential)
-    out.insert(out.end(), {"w", "rho"});
-  else
-    out.insert(out.end(), {"k3", "k4", "c2", "c3"});
-  if (c.use_observer)
-    out.insert(out.end(),
-               {"k", "observer.R", "observer.a1", "observer.a2", "observer.b1", "observer.b2"});
+  for (const ParameterInfo& p : GainParameters())
+    if (p.tuning.free_by_default && AppliesTo(p, c)) out.emplace_back(p.name);
   return out;
 }
 
 FreeParameter ParameterSpace::DefaultBounds(const std::string& name) {
-  // Around the paper's values (Table 2, Table 4, SPEC section 7) by one to two decades, inside
-  // each gain's structural domain; log scale for positive scale-free gains.
-  static const std::map<std::string, FreeParameter> d = {
-      {"alpha1", {"alpha1", 0.005, 2.0, Scale::kLog}},          // paper 0.1
-      {"alpha2", {"alpha2", 0.001, 0.5, Scale::kLog}},          // paper 0.02
-      {"gamma", {"gamma", 0.01, 1.5, Scale::kLog}},             // delta = gamma - q/p; paper 6/19
-      {"q_over_p", {"q_over_p", 1.02, 1.98, Scale::kLinear}},   // paper 21/19
-      {"beta", {"beta", 1.0, 100.0, Scale::kLog}},              // paper 10
-      {"w", {"w", 10.0, 1e4, Scale::kLog}},                     // paper 1000
-      {"rho", {"rho", 0.01, 20.0, Scale::kLog}},                // paper 1
-      {"k3", {"k3", 1.0, 2000.0, Scale::kLog}},                 // paper 100
-      {"k4", {"k4", 1e-3, 20.0, Scale::kLog}},                  // paper 1 or 0.1
-      {"c2", {"c2", 0.05, 0.95, Scale::kLinear}},               // paper 0.5
-      {"c3", {"c3", 1.05, 3.0, Scale::kLinear}},                // paper 1.5
-      {"k", {"k", 0.01, 2.0, Scale::kLog}},                     // paper 0.291
-      {"observer.R", {"observer.R", 5.0, 500.0, Scale::kLog}},  // 50
-      {"observer.a1", {"observer.a1", 0.1, 10.0, Scale::kLog}},
-      {"observer.a2", {"observer.a2", 0.1, 10.0, Scale::kLog}},
-      {"observer.b1", {"observer.b1", 0.1, 10.0, Scale::kLog}},
-      {"observer.b2", {"observer.b2", 0.1, 10.0, Scale::kLog}},
-      {"r1", {"r1", 0.0, 100.0, Scale::kLinear}},                           // 10
-      {"r2", {"r2", 0.0, 20.0, Scale::kLinear}},                            // 1
-      {"differentiator.R", {"differentiator.R", 5.0, 200.0, Scale::kLog}},  // 25
-      {"differentiator.a0", {"differentiator.a0", 0.1, 100.0, Scale::kLog}},
-      {"differentiator.a1", {"differentiator.a1", 0.1, 100.0, Scale::kLog}},
-      {"differentiator.a2", {"differentiator.a2", 0.1, 100.0, Scale::kLog}},
-      {"differentiator.a3", {"differentiator.a3", 0.1, 100.0, Scale::kLog}},
-      {"differentiator.b", {"differentiator.b", 1.0, 100.0, Scale::kLog}},
-  };
-  return d.at(Canonical(name));
+  const ParameterInfo& p = Info(Canonical(name));
+  return {std::string(p.name), p.tuning.lo, p.tuning.hi, p.tuning.scale};
 }
 
 ParameterSpace::ParameterSpace(ControllerConfig base, std::vector<FreeParameter> free)
@@ -191,23 +84,20 @@ ParameterSpace::ParameterSpace(ControllerConfig base, std::vector<FreeParameter>
                        " violates lo < hi (both finite)");
     if (p.scale == Scale::kLog && !(p.lo > 0.0))
       throw InputError(b + ": lo = " + FormatValue(p.lo) + " violates lo > 0 (log scale)");
-    // Structural domains (SPEC section 9).
-    if (p.name == "q_over_p" && !(p.lo > 1.0 && p.hi < 2.0))
-      throw InputError(b + " = " + FormatValue(p.lo) + ":" + FormatValue(p.hi) +
-                       " violates 1 < q_over_p < 2");
-    if (p.name == "c2" && !(p.lo > 0.0 && p.hi < 1.0))
-      throw InputError(b + " = " + FormatValue(p.lo) + ":" + FormatValue(p.hi) +
-                       " violates 0 < c2 < 1");
-    if (p.name == "c3" && !(p.lo > 1.0))
-      throw InputError(b + ": lo = " + FormatValue(p.lo) + " violates c3 > 1");
-    if ((p.name == "r1" || p.name == "r2") && !(p.lo >= 0.0))
-      throw InputError(b + ": lo = " + FormatValue(p.lo) + " violates " + p.name + " >= 0");
-    if (p.name != "q_over_p" && p.name != "c2" && p.name != "c3" && p.name != "r1" &&
-        p.name != "r2" && !(p.lo > 0.0))
-      throw InputError(b + ": lo = " + FormatValue(p.lo) + " violates " +
-                       (p.name == "gamma" ? "gamma - q_over_p > 0" : p.name + " > 0"));
-    if (p.name == "gamma") gamma_index_ = static_cast<int>(i);
-    if (p.name == "q_over_p") q_over_p_index_ = static_cast<int>(i);
+    // The searched coordinate's domain (the parameter table's rule), so no candidate breaks it.
+    const ParameterInfo& info = Info(p.name);
+    const bool offset = !info.greater_than.empty();
+    const Domain dom = offset ? Domain::Positive() : info.domain;
+    const std::string rule =
+        dom.Rule(offset ? std::string(info.name) + " - " + std::string(info.greater_than)
+                        : std::string(info.name));
+    const bool lo_ok = dom.Contains(p.lo), hi_ok = dom.Contains(p.hi);
+    if (std::isfinite(dom.lo) && std::isfinite(dom.hi) && !(lo_ok && hi_ok))
+      throw InputError(b + " = " + FormatValue(p.lo) + ":" + FormatValue(p.hi) + " violates " +
+                       rule);
+    if (!lo_ok) throw InputError(b + ": lo = " + FormatValue(p.lo) + " violates " + rule);
+    if (!hi_ok) throw InputError(b + ": hi = " + FormatValue(p.hi) + " violates " + rule);
+    info_.push_back(&info);
   }
 }
 
@@ -216,21 +106,27 @@ ControllerConfig ParameterSpace::Decode(const std::vector<double>& u) const {
     throw InputError("point has " + std::to_string(u.size()) + " coordinates, space has " +
                      std::to_string(free_.size()));
   ControllerConfig c = base_;
-  const double delta = gamma_index_ >= 0 ? FromUnit(free_[gamma_index_], u[gamma_index_]) : 0.0;
-  for (std::size_t i = 0; i < free_.size(); ++i) {
-    if (static_cast<int>(i) == gamma_index_) continue;
-    *Field(c, free_[i].name) = FromUnit(free_[i], u[i]);
+  // Plain values first, then every "> other" entry as other + delta: delta from u when the
+  // entry is free, else the base's delta (gamma follows a free q_over_p and stays above it).
+  for (std::size_t i = 0; i < free_.size(); ++i)
+    if (info_[i]->greater_than.empty()) info_[i]->Set(c, FromUnit(free_[i], u[i]));
+  for (const ParameterInfo& p : GainParameters()) {
+    if (p.greater_than.empty() || !AppliesTo(p, base_)) continue;
+    const ParameterInfo& other = ParameterNamed(p.greater_than);
+    double delta = p.Get(base_) - other.Get(base_);
+    for (std::size_t i = 0; i < free_.size(); ++i)
+      if (info_[i] == &p) delta = FromUnit(free_[i], u[i]);
+    p.Set(c, other.Get(c) + delta);
   }
-  if (gamma_index_ >= 0) c.surface.gamma = c.surface.q_over_p + delta;
   return c;
 }
 
 std::vector<double> ParameterSpace::Encode(const ControllerConfig& c) const {
   std::vector<double> u(free_.size());
-  ControllerConfig cc = c;
   for (std::size_t i = 0; i < free_.size(); ++i) {
-    const double v = static_cast<int>(i) == gamma_index_ ? c.surface.gamma - c.surface.q_over_p
-                                                         : *Field(cc, free_[i].name);
+    const ParameterInfo& p = *info_[i];
+    const double v =
+        p.greater_than.empty() ? p.Get(c) : p.Get(c) - ParameterNamed(p.greater_than).Get(c);
     u[i] = ToUnit(free_[i], v);
   }
   return u;
@@ -238,8 +134,7 @@ std::vector<double> ParameterSpace::Encode(const ControllerConfig& c) const {
 
 std::vector<double> ParameterSpace::Values(const ControllerConfig& c) const {
   std::vector<double> v(free_.size());
-  ControllerConfig cc = c;
-  for (std::size_t i = 0; i < free_.size(); ++i) v[i] = *Field(cc, free_[i].name);
+  for (std::size_t i = 0; i < free_.size(); ++i) v[i] = info_[i]->Get(c);
   return v;
 }
 

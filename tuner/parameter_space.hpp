@@ -4,25 +4,23 @@
 //
 //   linear: value = lo + u (hi - lo)          log: value = lo (hi/lo)^u      (u in [0, 1])
 //
-// The structural constraints of SPEC section 9 hold by construction, so no candidate violates
-// them: bounds must lie inside each gain's domain (q_over_p in (1, 2), c2 in (0, 1), c3 > 1,
-// positive gains > 0, r1, r2 >= 0), and gamma is searched as gamma = q_over_p + delta with
-// delta in [lo, hi], delta > 0 (so gamma > q_over_p whatever q_over_p is). For gamma the
-// bounds given by the user are bounds on delta = gamma - q_over_p.
-//
-// Parameter names: the gain-set keys alpha1, alpha2, gamma, q_over_p, beta, w, rho, k3, k4, c2,
-// c3, k; observer.R, observer.a1, observer.a2, observer.b1, observer.b2; r1, r2 (RBF
-// adaptation gains); differentiator.R, differentiator.a0 .. a3, differentiator.b.
+// Every parameter of the table in core/parameters.hpp is tunable where the structure uses it;
+// its name, default bounds, scale, default --free membership and domain come from there
+// (docs/parameters.md lists them). Bounds must lie inside the domain, so no candidate breaks a
+// rule; a parameter whose rule is "> other" (gamma > q_over_p) is searched as
+// other + delta with delta in [lo, hi], delta > 0: for it the bounds are bounds on delta.
+// When such a parameter is fixed and its "other" is free, its delta is the base's, so that
+// gamma follows a free q_over_p and the rule still holds.
+// Names: the table's names (k3, observer.R, r1, ...); JSON paths (gains.k3, rbf.r1) are
+// accepted and made canonical.
 
 #include <string>
 #include <vector>
 
 #include "core/controller.hpp"
+#include "core/parameters.hpp"
 
 namespace smctune {
-
-enum class Scale { kLinear, kLog };
-std::string ToString(Scale s);
 
 struct FreeParameter {
   std::string name;
@@ -50,10 +48,10 @@ class ParameterSpace {
 
   /// Every parameter name that applies to a structure.
   static std::vector<std::string> ApplicableNames(const ControllerConfig& c);
-  /// Default free set: the reaching-law and surface gains (alpha1, alpha2 or beta; k3, k4, c2,
-  /// c3 or w, rho), k and the observer gains where there is an observer.
+  /// Default free set: the entries marked free_by_default that apply (surface and reaching-law
+  /// gains except the exponents q_over_p and gamma; k and the observer gains with the observer).
   static std::vector<std::string> DefaultFree(const ControllerConfig& c);
-  /// Default bounds and scale of a parameter (documented in parameter_space.cpp).
+  /// Default bounds and scale of a parameter (the table's; docs/parameters.md).
   static FreeParameter DefaultBounds(const std::string& name);
   /// Canonical name ("gains.k3" -> "k3", "rbf.r1" -> "r1"); throws InputError for unknown names.
   static std::string Canonical(const std::string& name);
@@ -61,8 +59,7 @@ class ParameterSpace {
  private:
   ControllerConfig base_;
   std::vector<FreeParameter> free_;
-  int gamma_index_ = -1;     // position of gamma (delta) in free_, -1 if fixed
-  int q_over_p_index_ = -1;  // position of q_over_p, -1 if fixed
+  std::vector<const ParameterInfo*> info_;  // table entry of each free parameter
 };
 
 }  // namespace smctune
