@@ -161,7 +161,7 @@ int SmctuneMain(int argc, char** argv) {
   tune_cmd->add_option("--free", tune.free,
                        "comma-separated free parameters (default per controller; e.g. "
                        "alpha1,alpha2,k3,k4,c2,c3,k,observer.R,...; gamma is searched as "
-                       "q_over_p + delta)");
+                       "q_over_p + delta; every name: smctune params)");
   tune_cmd->add_option("--bounds", tune.bounds,
                        "NAME=LO:HI[:log|:linear] (repeatable; for gamma the bounds apply to "
                        "gamma - q_over_p)");

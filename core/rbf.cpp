@@ -19,7 +19,9 @@ bool RbfParams::NodesAreValid(std::string* error) const {
     return false;
   }
   for (std::size_t j = 0; j < centres.size(); ++j) {
-    const std::string idx = "[" + std::to_string(j) + "]";
+    std::string idx = std::to_string(j);  // "[j]", built without operator+ (GCC 12 -Wrestrict)
+    idx.insert(idx.begin(), '[');
+    idx.push_back(']');
     if (!CheckFinite(error, "rbf.centres" + idx + "[0]", centres[j][0]) ||
         !CheckFinite(error, "rbf.centres" + idx + "[1]", centres[j][1]) ||
         !CheckPositive(error, "rbf.widths" + idx, widths[j]))

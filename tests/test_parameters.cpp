@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -15,6 +16,7 @@
 #include "core/math.hpp"
 #include "core/parameters.hpp"
 #include "results/json_io.hpp"
+#include "results/run_io.hpp"
 #include "tuner/parameter_space.hpp"
 
 namespace smctune {
@@ -103,7 +105,9 @@ TEST(ParameterTable, NamesAndPathsAreUniqueAndFindable) {
     EXPECT_EQ(std::string(p.Block()) + "." + std::string(p.Key()), p.path);
     EXPECT_FALSE(p.unit.empty()) << p.name;
     EXPECT_FALSE(p.meaning.empty()) << p.name;
-    if (!p.greater_than.empty()) EXPECT_NE(FindParameter(p.greater_than), nullptr) << p.name;
+    if (!p.greater_than.empty()) {
+      EXPECT_NE(FindParameter(p.greater_than), nullptr) << p.name;
+    }
   }
   EXPECT_EQ(FindParameter("gains.k9"), nullptr);
 }
@@ -127,8 +131,11 @@ TEST(ParameterTable, EveryEntryIsWrittenAndReadBack) {
     only[std::string(p.Block())][std::string(p.Key())] = v;
     const ControllerConfig back = GainSetFromJson(only);
     EXPECT_EQ(p.Get(back), v);
-    for (const ParameterInfo& q : GainParameters())
-      if (&q != &p) EXPECT_EQ(q.Get(back), q.Get(UsingIt(p))) << q.path;
+    for (const ParameterInfo& q : GainParameters()) {
+      if (&q != &p) {
+        EXPECT_EQ(q.Get(back), q.Get(UsingIt(p))) << q.path;
+      }
+    }
   }
 }
 
@@ -245,6 +252,21 @@ TEST(ParameterTable, RuleTextsReadAsTheMessagesDo) {
   EXPECT_FALSE(c.IsValid(&err));
   EXPECT_EQ(err, "gains.gamma = " + FormatValue(c.surface.gamma) +
                      " violates gamma > q_over_p (= " + FormatValue(c.surface.q_over_p) + ")");
+}
+
+TEST(ParameterTable, CommittedGainFilesAreWrittenBackKeyForKey) {
+  // results/gains/ was written by the hand-coded writer this table replaced: the table's
+  // writer must give back the same keys in the same order with the same values.
+  int files = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(SMCTUNE_SOURCE_DIR) + "/results/gains")) {
+    SCOPED_TRACE(entry.path().string());
+    Json j = ReadJsonFile(entry.path().string());
+    j.erase(kGainSetAnnotationKey);
+    EXPECT_EQ(GainSetToJson(GainSetFromJson(j)).dump(2), j.dump(2));
+    ++files;
+  }
+  EXPECT_GE(files, 4);
 }
 
 TEST(ParameterDocs, CommittedFileMatchesTheTable) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/math.hpp"
+#include "core/parameters.hpp"
 #include "results/run_io.hpp"
 
 namespace smctune {
@@ -89,7 +90,8 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
     x["lo"] = f.lo;
     x["hi"] = f.hi;
     x["scale"] = ToString(f.scale);
-    if (f.name == "gamma") x["bounds_apply_to"] = "gamma - q_over_p";
+    if (const ParameterInfo* info = FindParameter(f.name); info && !info->greater_than.empty())
+      x["bounds_apply_to"] = f.name + " - " + std::string(info->greater_than);
     x["paper"] = paper_values[i];
     x["tuned"] = values[i];
     fp.push_back(x);
