@@ -180,6 +180,14 @@ std::string WhyNotApplicable(const ParameterInfo& p, const ControllerConfig& c) 
   return "";
 }
 
+bool AppliesTo(const ParameterInfo& p, const ControllerConfig& c) {
+  const UsedBy& u = p.used_by;  // the same tests as WhyNotApplicable, without building text
+  return (!u.surface || *u.surface == c.surface.kind) &&
+         (!u.reaching || *u.reaching == c.reaching.kind) && (!u.observer || c.use_observer) &&
+         (!u.model || *u.model == c.model) &&
+         (!u.reference_filter || *u.reference_filter == c.reference_filter);
+}
+
 std::string UsedByText(const UsedBy& u) {
   std::string out;
   auto add = [&](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };

@@ -137,9 +137,7 @@ const ParameterInfo& ParameterNamed(std::string_view name);
 /// "without the observer (structure.observer = false)", "to model exact",
 /// "to reference_filter fd"), or "" when it applies.
 std::string WhyNotApplicable(const ParameterInfo& p, const ControllerConfig& c);
-inline bool AppliesTo(const ParameterInfo& p, const ControllerConfig& c) {
-  return WhyNotApplicable(p, c).empty();
-}
+bool AppliesTo(const ParameterInfo& p, const ControllerConfig& c);
 /// "all", or e.g. "surface nftsm", "reaching_law second_power, observer", "model rbf".
 std::string UsedByText(const UsedBy& u);
 

@@ -91,7 +91,7 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
     x["hi"] = f.hi;
     x["scale"] = ToString(f.scale);
     if (const ParameterInfo* info = FindParameter(f.name); info && !info->greater_than.empty())
-      x["bounds_apply_to"] = f.name + " - " + std::string(info->greater_than);
+      x["bounds_apply_to"] = std::string(f.name).append(" - ").append(info->greater_than);
     x["paper"] = paper_values[i];
     x["tuned"] = values[i];
     fp.push_back(x);
