@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/parameters.hpp"
 #include "results/json_io.hpp"
 
 #ifndef SMCTUNE_EXE
@@ -76,6 +77,19 @@ void ExpectBadInput(const CmdResult& r, const std::string& needle) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;  // one line
 }
 
+TEST_F(CliTest, ParamsPrintsTheGeneratedReference) {
+  const CmdResult md = Smctune("params --markdown", tmp_);
+  EXPECT_EQ(md.code, 0) << md.err;
+  EXPECT_EQ(md.out, ParametersMarkdown());
+  const CmdResult plain = Smctune("params", tmp_);
+  EXPECT_EQ(plain.code, 0) << plain.err;
+  EXPECT_THAT(plain.out, HasSubstr("gains.c2  (c2, 1): 0 < c2 < 1; used by reaching_law "
+                                   "second_power\n"));
+  // --set on a gain path the structure does not use says why, from the same table.
+  ExpectBadInput(Smctune("simulate --controller NTSM --set gains.k3=5", tmp_),
+                 "--set gains.k3: gains.k3 does not apply to reaching_law exponential");
+}
+
 TEST_F(CliTest, BadInputExitsTwoWithOneLineAndWritesNothing) {
   const std::string out = (tmp_ / "out").string();
   ExpectBadInput(Smctune("simulate --controller foo --out " + out, tmp_), "controller \"foo\"");
@@ -139,9 +153,10 @@ TEST_F(CliTest, SimulateWritesASummaryThatReplays) {
   for (std::string line; std::getline(csv, line);) ++rows;
   EXPECT_EQ(rows, 8000);
   // The summary is the fully resolved configuration: it replays to the same metrics.
-  const CmdResult r2 = Smctune("simulate --gains " + (a / "summary.json").string() + " --scenario " +
-                             (a / "summary.json").string() + " --out " + b.string(),
-                         tmp_);
+  const CmdResult r2 =
+      Smctune("simulate --gains " + (a / "summary.json").string() + " --scenario " +
+                  (a / "summary.json").string() + " --out " + b.string(),
+              tmp_);
   ASSERT_EQ(r2.code, 0) << r2.err;
   const Json s2 = ReadJsonFile((b / "summary.json").string());
   EXPECT_EQ(s2["metrics"], s["metrics"]);
@@ -189,8 +204,8 @@ TEST_F(CliTest, TunedGainsReplayExactlyAndThreadsDoNotChangeTheResult) {
   for (const char* sc : {"s41.json", "s42.json"}) {
     const fs::path o = tmp_ / (std::string("replay_") + sc);
     const CmdResult r = Smctune("simulate --gains " + (tmp_ / "t1" / "gains.json").string() +
-                              " --scenario " + (tmp_ / sc).string() + " --out " + o.string(),
-                          tmp_);
+                                    " --scenario " + (tmp_ / sc).string() + " --out " + o.string(),
+                                tmp_);
     ASSERT_EQ(r.code, 0) << r.err;
     const Json rep = ReadJsonFile((o / "summary.json").string());
     const std::string name = rep["scenario"]["name"];
