@@ -200,10 +200,10 @@ std::string UsedByText(const UsedBy& u) {
 }
 
 bool CheckDomain(const ParameterInfo& p, double v, std::string* error) {
+  if (p.domain.Contains(v)) return true;  // the common case builds no text
   const std::string path(p.path);
   if (!CheckFinite(error, path, v)) return false;
-  if (!p.domain.Contains(v)) return Fail(error, path, v, p.domain.Rule(p.name));
-  return true;
+  return Fail(error, path, v, p.domain.Rule(p.name));
 }
 
 bool ValidateParameters(const ControllerConfig& c, std::string* error, std::optional<Part> part) {
