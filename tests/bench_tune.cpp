@@ -3,8 +3,8 @@
 // effort<=1x, a-priori stiffness check), at the paper's gains. One evaluation = one simulation
 // per scenario. Arg(1): scenarios in sequence; Arg(2): on two threads.
 //
-//   ./build/tests/smctune_bench --benchmark_filter=TuneCost --benchmark_repetitions=10 \
-//       --benchmark_report_aggregates_only=true
+//   ./build/tests/smctune_bench --benchmark_filter=TuneCost --benchmark_repetitions=10
+//       --benchmark_report_aggregates_only=true   (one command line)
 #include <benchmark/benchmark.h>
 
 #include "cli/cli.hpp"
