@@ -28,11 +28,14 @@ else()
   set(SMCTUNE_NLOPT_TARGET NLopt::nlopt)
 endif()
 
+include(cmake/SmctuneInstall.cmake)  # smctune_export_library() and the package files
+
 add_subdirectory(core)
 add_subdirectory(objectives)
 add_subdirectory(results)
 add_subdirectory(tuner)
 add_subdirectory(cli)
+smctune_install_package()
 
 if(SMCTUNE_BUILD_TESTS)
   enable_testing()

@@ -1,3 +1,4 @@
 add_library(smctune_objectives metrics.cpp evaluate.cpp cost.cpp)
 add_library(smctune::objectives ALIAS smctune_objectives)
+smctune_export_library(smctune_objectives objectives)
 target_link_libraries(smctune_objectives PUBLIC smctune::core)

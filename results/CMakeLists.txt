@@ -1,6 +1,7 @@
 file(GLOB SMCTUNE_RESULTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(smctune_results ${SMCTUNE_RESULTS_SOURCES})
 add_library(smctune::results ALIAS smctune_results)
+smctune_export_library(smctune_results results)
 target_link_libraries(smctune_results PUBLIC smctune::core smctune::objectives
                                               nlohmann_json::nlohmann_json)
 

@@ -26,3 +26,11 @@ if(SMCTUNE_BUILD_BENCHMARKS)
     target_link_libraries(smctune_bench PRIVATE smctune::tuner smctune::cli)
   endif()
 endif()
+
+# Install into a temporary prefix, build examples/consumer against it, check Table 3's ISE.
+add_test(NAME PackageConsumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package-consumer
+          -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+          -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+set_tests_properties(PackageConsumer PROPERTIES TIMEOUT 300)
