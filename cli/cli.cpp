@@ -5,12 +5,12 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli/cli_compare.hpp"
 #include "core/math.hpp"
 #include "results/json_io.hpp"
 #include "results/paper_table.hpp"
 #include "results/plots.hpp"
 #include "results/run_io.hpp"
-#include "cli/cli_compare.hpp"
 #include "tuner/tune.hpp"
 #include "tuner/tuning_problem.hpp"
 
@@ -44,7 +44,7 @@ Scenario ResolveScenario(const std::string& name_or_path, const RunArgs& a) {
 
 SimOptions ResolveSimOptions(const RunArgs& a) {
   SimOptions o;
-  o.integrator.kind = IntegratorKindFromString(a.integrator);
+  o.integrator.kind = FromString<IntegratorKind>(a.integrator, "integrator");
   o.integrator.substeps = a.substeps;
   o.integrator.rtol = a.rtol;
   o.integrator.atol = a.atol;

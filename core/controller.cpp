@@ -1,8 +1,5 @@
 #include "core/controller.hpp"
 
-#include <algorithm>
-#include <cctype>
-
 #include "core/math.hpp"
 
 namespace smctune {
@@ -52,57 +49,12 @@ ControllerConfig PaperPreset(PaperController which) {
 }
 
 const std::vector<PaperController>& AllPaperControllers() {
-  static const std::vector<PaperController> all = {
-      PaperController::kNtsm, PaperController::kNftsm, PaperController::kSpnftsm,
-      PaperController::kRbfspnftsm, PaperController::kRbfdospnftsm};
+  static const std::vector<PaperController> all = [] {
+    std::vector<PaperController> v;
+    for (const auto& n : kPaperControllerNames) v.push_back(n.value);
+    return v;
+  }();
   return all;
-}
-
-std::string ToString(PaperController c) {
-  switch (c) {
-    case PaperController::kNtsm:
-      return "NTSM";
-    case PaperController::kNftsm:
-      return "NFTSM";
-    case PaperController::kSpnftsm:
-      return "SPNFTSM";
-    case PaperController::kRbfspnftsm:
-      return "RBFSPNFTSM";
-    case PaperController::kRbfdospnftsm:
-      return "RBFDOSPNFTSM";
-  }
-  return "?";
-}
-
-PaperController PaperControllerFromString(const std::string& name) {
-  std::string up = name;
-  std::transform(up.begin(), up.end(), up.begin(),
-                 [](unsigned char ch) { return std::toupper(ch); });
-  for (PaperController c : AllPaperControllers())
-    if (ToString(c) == up) return c;
-  throw InputError("controller \"" + name +
-                   "\" is not one of: NTSM, NFTSM, SPNFTSM, RBFSPNFTSM, RBFDOSPNFTSM");
-}
-
-std::string ToString(ModelKind m) { return m == ModelKind::kExact ? "exact" : "rbf"; }
-
-std::string ToString(ReferenceFilter f) {
-  switch (f) {
-    case ReferenceFilter::kNone:
-      return "none";
-    case ReferenceFilter::kFd:
-      return "fd";
-    case ReferenceFilter::kAtd:
-      return "atd";
-  }
-  return "?";
-}
-
-ReferenceFilter ReferenceFilterFromString(const std::string& s) {
-  if (s == "none") return ReferenceFilter::kNone;
-  if (s == "fd") return ReferenceFilter::kFd;
-  if (s == "atd") return ReferenceFilter::kAtd;
-  throw InputError("reference_filter = \"" + s + "\" is not one of: none, fd, atd");
 }
 
 }  // namespace smctune

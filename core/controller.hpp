@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/differentiator.hpp"
+#include "core/enum_names.hpp"
 #include "core/observer.hpp"
 #include "core/rbf.hpp"
 #include "core/reaching_law.hpp"
@@ -30,7 +31,14 @@
 namespace smctune {
 
 enum class ModelKind { kExact, kRbf };
+inline constexpr EnumName<ModelKind> kModelKindNames[] = {{ModelKind::kExact, "exact"},
+                                                          {ModelKind::kRbf, "rbf"}};
+constexpr EnumTable<ModelKind> EnumNames(ModelKind) { return kModelKindNames; }
+
 enum class ReferenceFilter { kNone, kFd, kAtd };
+inline constexpr EnumName<ReferenceFilter> kReferenceFilterNames[] = {
+    {ReferenceFilter::kNone, "none"}, {ReferenceFilter::kFd, "fd"}, {ReferenceFilter::kAtd, "atd"}};
+constexpr EnumTable<ReferenceFilter> EnumNames(ReferenceFilter) { return kReferenceFilterNames; }
 
 struct ControllerConfig {
   std::string name = "custom";  ///< preset name, or "custom"
@@ -65,17 +73,27 @@ struct ControlOutput {
 ControlOutput ControlLaw(const ControllerConfig& c, const ControlInputs& in);
 
 enum class PaperController { kNtsm, kNftsm, kSpnftsm, kRbfspnftsm, kRbfdospnftsm };
+inline constexpr EnumName<PaperController> kPaperControllerNames[] = {
+    {PaperController::kNtsm, "NTSM"},
+    {PaperController::kNftsm, "NFTSM"},
+    {PaperController::kSpnftsm, "SPNFTSM"},
+    {PaperController::kRbfspnftsm, "RBFSPNFTSM"},
+    {PaperController::kRbfdospnftsm, "RBFDOSPNFTSM"}};
+constexpr EnumTable<PaperController> EnumNames(PaperController) { return kPaperControllerNames; }
 
 /// The paper's Table 2 gains with the unstated settings of SPEC section 7.
 ControllerConfig PaperPreset(PaperController which);
-/// Case-insensitive lookup of "NTSM", "NFTSM", "SPNFTSM", "RBFSPNFTSM", "RBFDOSPNFTSM";
-/// throws InputError listing the valid names otherwise.
-PaperController PaperControllerFromString(const std::string& name);
-std::string ToString(PaperController c);
+/// Case-insensitive lookup of a paper controller's name (the field is "controller"); throws
+/// InputError listing the valid names otherwise.
+inline PaperController PaperControllerFromString(const std::string& name) {
+  return FromString<PaperController>(name, "controller", /*ignore_case=*/true);
+}
+/// The five paper controllers in Table 3 order (the order of kPaperControllerNames).
 const std::vector<PaperController>& AllPaperControllers();
 
-std::string ToString(ModelKind m);
-std::string ToString(ReferenceFilter f);
-ReferenceFilter ReferenceFilterFromString(const std::string& s);
+/// FromString for the field reference_filter (results/json_io.cpp calls it by this name).
+inline ReferenceFilter ReferenceFilterFromString(const std::string& s) {
+  return FromString<ReferenceFilter>(s, "reference_filter");
+}
 
 }  // namespace smctune

@@ -16,12 +16,4 @@ bool IntegratorOptions::IsValid(std::string* error) const {
   return true;
 }
 
-std::string ToString(IntegratorKind k) { return k == IntegratorKind::kRk4 ? "rk4" : "dopri5"; }
-
-IntegratorKind IntegratorKindFromString(const std::string& s) {
-  if (s == "rk4") return IntegratorKind::kRk4;
-  if (s == "dopri5") return IntegratorKind::kDopri5;
-  throw InputError("integrator = \"" + s + "\" is not one of: rk4, dopri5");
-}
-
 }  // namespace smctune

@@ -23,12 +23,17 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.hpp"
+
 namespace smctune {
 
 /// Real-axis stability limit of classical RK4: |R(z)| = 1 at z = -2.7853 (HNW I, Fig. II.2.1).
 inline constexpr double kRk4RealStabilityLimit = 2.785293563405282;
 
 enum class IntegratorKind { kRk4, kDopri5 };
+inline constexpr EnumName<IntegratorKind> kIntegratorKindNames[] = {
+    {IntegratorKind::kRk4, "rk4"}, {IntegratorKind::kDopri5, "dopri5"}};
+constexpr EnumTable<IntegratorKind> EnumNames(IntegratorKind) { return kIntegratorKindNames; }
 
 struct IntegratorOptions {
   IntegratorKind kind = IntegratorKind::kRk4;
@@ -51,9 +56,6 @@ struct IntegratorStats {
 
 enum class AdvanceStatus { kOk, kStepTooSmall, kTooManySteps };
 
-std::string ToString(IntegratorKind k);
-IntegratorKind IntegratorKindFromString(const std::string& s);
-
 class Integrator {
  public:
   Integrator(const IntegratorOptions& opt, std::size_t n)
@@ -73,7 +75,6 @@ class Integrator {
   }
 
   const IntegratorStats& stats() const { return stats_; }
-  const IntegratorOptions& options() const { return opt_; }
 
  private:
   template <class F>

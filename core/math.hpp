@@ -19,9 +19,6 @@ namespace smctune {
 /// sgn(v) in {-1, 0, +1}.
 inline double Sgn(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
 
-/// |v|^a with |0|^a = 0 for a > 0 (std::pow already does this; named for readability).
-inline double AbsPow(double v, double a) { return std::pow(std::abs(v), a); }
-
 /// sig^a(v) = |v|^a sgn(v). Zero at v = 0 for a > 0.
 inline double SigPow(double v, double a) {
   return v == 0.0 ? 0.0 : std::copysign(std::pow(std::abs(v), a), v);

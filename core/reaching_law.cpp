@@ -25,8 +25,4 @@ double ReachingTerm(const ReachingLawParams& p, double s) {
   return std::copysign(p.k3 * std::exp(p.c2 * l) + p.k4 * std::exp(p.c3 * l), s);
 }
 
-std::string ToString(ReachingKind k) {
-  return k == ReachingKind::kExponential ? "exponential" : "second_power";
-}
-
 }  // namespace smctune

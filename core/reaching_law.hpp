@@ -9,9 +9,14 @@
 
 #include <string>
 
+#include "core/enum_names.hpp"
+
 namespace smctune {
 
 enum class ReachingKind { kExponential, kSecondPower };
+inline constexpr EnumName<ReachingKind> kReachingKindNames[] = {
+    {ReachingKind::kExponential, "exponential"}, {ReachingKind::kSecondPower, "second_power"}};
+constexpr EnumTable<ReachingKind> EnumNames(ReachingKind) { return kReachingKindNames; }
 
 struct ReachingLawParams {
   ReachingKind kind = ReachingKind::kSecondPower;
@@ -27,7 +32,5 @@ struct ReachingLawParams {
 
 /// R(s).
 double ReachingTerm(const ReachingLawParams& p, double s);
-
-std::string ToString(ReachingKind k);
 
 }  // namespace smctune

@@ -36,16 +36,6 @@ bool ReferenceSpec::IsValid(std::string* error) const {
   return CheckFinite(error, "reference.value", value);
 }
 
-std::string ToString(ReferenceKind k) {
-  return k == ReferenceKind::kConstant ? "constant" : "paper-eq58";
-}
-
-ReferenceKind ReferenceKindFromString(const std::string& s) {
-  if (s == "constant") return ReferenceKind::kConstant;
-  if (s == "paper-eq58") return ReferenceKind::kPaperEq58;
-  throw InputError("reference.type = \"" + s + "\" is not one of: constant, paper-eq58");
-}
-
 double NoiseSource::Next() {
   // splitmix64 (Steele, Lea, Flood 2014).
   std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);

@@ -17,6 +17,8 @@
 #include <cstdint>
 #include <string>
 
+#include "core/enum_names.hpp"
+
 namespace smctune {
 
 /// Value and first two time derivatives of a reference: rad, rad/s, rad/s^2.
@@ -27,6 +29,9 @@ struct RefSample {
 };
 
 enum class ReferenceKind { kConstant, kPaperEq58 };
+inline constexpr EnumName<ReferenceKind> kReferenceKindNames[] = {
+    {ReferenceKind::kConstant, "constant"}, {ReferenceKind::kPaperEq58, "paper-eq58"}};
+constexpr EnumTable<ReferenceKind> EnumNames(ReferenceKind) { return kReferenceKindNames; }
 
 struct ReferenceSpec {
   ReferenceKind kind = ReferenceKind::kConstant;
@@ -35,9 +40,10 @@ struct ReferenceSpec {
   bool IsValid(std::string* error) const;
 };
 
-std::string ToString(ReferenceKind k);
-/// "constant" or "paper-eq58"; throws InputError naming the valid values otherwise.
-ReferenceKind ReferenceKindFromString(const std::string& s);
+/// FromString for the field reference.type (results/json_io.cpp calls it by this name).
+inline ReferenceKind ReferenceKindFromString(const std::string& s) {
+  return FromString<ReferenceKind>(s, "reference.type");
+}
 
 /// Deterministic uniform noise in [-1, 1]: splitmix64 stream, so that a seed gives the same
 /// sequence on every platform and standard library (std::uniform_real_distribution does not).

@@ -46,7 +46,6 @@ enum class Outcome {
   kSaturated
 };
 std::string ToString(Outcome o);
-inline constexpr int kOutcomeCount = 7;
 
 struct SimOptions {
   IntegratorOptions integrator;

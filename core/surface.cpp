@@ -49,6 +49,4 @@ SurfaceEval EvalSurface(const SurfaceParams& p, double e1, double e2, bool with_
   return out;
 }
 
-std::string ToString(SurfaceKind k) { return k == SurfaceKind::kNtsm ? "ntsm" : "nftsm"; }
-
 }  // namespace smctune

@@ -15,9 +15,14 @@
 
 #include <string>
 
+#include "core/enum_names.hpp"
+
 namespace smctune {
 
 enum class SurfaceKind { kNtsm, kNftsm };
+inline constexpr EnumName<SurfaceKind> kSurfaceKindNames[] = {{SurfaceKind::kNtsm, "ntsm"},
+                                                              {SurfaceKind::kNftsm, "nftsm"}};
+constexpr EnumTable<SurfaceKind> EnumNames(SurfaceKind) { return kSurfaceKindNames; }
 
 struct SurfaceParams {
   SurfaceKind kind = SurfaceKind::kNftsm;
@@ -40,7 +45,5 @@ struct SurfaceEval {
 
 /// s alone (cheap: used by the adaptive laws at every integrator stage, together with G).
 SurfaceEval EvalSurface(const SurfaceParams& p, double e1, double e2, bool with_n);
-
-std::string ToString(SurfaceKind k);
 
 }  // namespace smctune

@@ -1,8 +1,8 @@
 // Google Benchmark: a full 8 s closed-loop simulation of each paper controller on each
 // scenario, metrics streamed (no trajectory stored). items_per_second = RK4 steps per second.
 //
-//   ./build/tests/smctune_bench --benchmark_filter=Simulate --benchmark_repetitions=10 \
-//       --benchmark_report_aggregates_only=true
+//   ./build/tests/smctune_bench --benchmark_filter=Simulate --benchmark_repetitions=10
+//       --benchmark_report_aggregates_only=true   (one command line)
 #include <benchmark/benchmark.h>
 
 #include "core/simulator.hpp"

@@ -78,7 +78,8 @@ void ExpectBadInput(const CmdResult& r, const std::string& needle) {
 
 TEST_F(CliTest, BadInputExitsTwoWithOneLineAndWritesNothing) {
   const std::string out = (tmp_ / "out").string();
-  ExpectBadInput(Smctune("simulate --controller foo --out " + out, tmp_), "controller \"foo\"");
+  ExpectBadInput(Smctune("simulate --controller foo --out " + out, tmp_),
+                 "controller = \"foo\" is not one of: NTSM, NFTSM");
   Write("bad.json", "{\"controller\": \"SPNFTSM\", ");
   ExpectBadInput(
       Smctune("simulate --gains " + (tmp_ / "bad.json").string() + " --out " + out, tmp_),

@@ -270,9 +270,9 @@ TEST(CoreIntegrator, OptionsValidation) {
   o.h_min = -1.0;
   EXPECT_FALSE(o.IsValid(&err));
   EXPECT_NE(err.find("integrator.h_min"), std::string::npos) << err;
-  EXPECT_EQ(IntegratorKindFromString("dopri5"), IntegratorKind::kDopri5);
+  EXPECT_EQ(FromString<IntegratorKind>("dopri5", "integrator"), IntegratorKind::kDopri5);
   EXPECT_EQ(ToString(IntegratorKind::kRk4), "rk4");
-  EXPECT_THROW(IntegratorKindFromString("euler"), InputError);
+  EXPECT_THROW(FromString<IntegratorKind>("euler", "integrator"), InputError);
 }
 
 }  // namespace

@@ -40,8 +40,6 @@ TEST(CoreMath, SigPowAtKnownPoints) {
   // No NaN for a negative base with a non-integer exponent (std::pow(-2, 0.5) is NaN).
   EXPECT_TRUE(std::isfinite(SigPow(-2.0, 0.5)));
   EXPECT_NEAR(SigPow(-2.0, 0.5), -std::sqrt(2.0), 2 * kEps);  // pow and sqrt both ~0.5 ulp
-  EXPECT_EQ(AbsPow(-9.0, 0.5), 3.0);
-  EXPECT_EQ(AbsPow(0.0, 0.3), 0.0);
 }
 
 // Reference tanh in long double (64-bit mantissa: 2^11 times finer than double, so its own error

@@ -14,22 +14,6 @@
 
 namespace smctune {
 
-std::string ToString(StageTermination t) {
-  switch (t) {
-    case StageTermination::kConverged:
-      return "converged";
-    case StageTermination::kBudget:
-      return "budget";
-    case StageTermination::kStopped:
-      return "stopped";
-    case StageTermination::kNoFeasible:
-      return "no-feasible";
-    case StageTermination::kFailure:
-      return "failure";
-  }
-  return "unknown";
-}
-
 namespace {
 
 std::string UnknownAlgorithmMessage(const std::string& name) {

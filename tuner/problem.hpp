@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.hpp"
+
 namespace smctune {
 
 struct ProblemEvaluation {
@@ -76,7 +78,13 @@ enum class StageTermination {
   kNoFeasible,  ///< no feasible point was found
   kFailure,     ///< the back-end reported an error (message says which)
 };
-std::string ToString(StageTermination t);
+inline constexpr EnumName<StageTermination> kStageTerminationNames[] = {
+    {StageTermination::kConverged, "converged"},
+    {StageTermination::kBudget, "budget"},
+    {StageTermination::kStopped, "stopped"},
+    {StageTermination::kNoFeasible, "no-feasible"},
+    {StageTermination::kFailure, "failure"}};
+constexpr EnumTable<StageTermination> EnumNames(StageTermination) { return kStageTerminationNames; }
 
 struct StageOptions {
   /// NLopt name (GN_..., LN_..., "MLSL:<LN_...>", "AUGLAG:<LN_...>") or "ceres"; see

@@ -181,13 +181,20 @@ std::string HistoryCsv(const SimulationTuningProblem& p, const TuneResult& r) {
   const std::size_t nextra = p.extra_names().size();
   for (const HistoryRow& h : r.history) {
     out += std::to_string(h.start) + "," + std::to_string(h.stage) + "," + std::to_string(h.index);
-    for (std::size_t i = 0; i < p.dim(); ++i)
-      out += "," + (i < h.values.size() ? num(h.values[i]) : std::string());
-    out += "," + (h.eval.ok ? num(h.eval.cost) : std::string());
+    // Appended piecewise: `"," + std::string(...)` trips GCC 12's false -Wrestrict (GCC PR 105651).
+    for (std::size_t i = 0; i < p.dim(); ++i) {
+      out += ',';
+      if (i < h.values.size()) out += num(h.values[i]);
+    }
+    out += ',';
+    if (h.eval.ok) out += num(h.eval.cost);
     out += std::string(",") + (h.eval.Feasible(1e-9) ? "1" : "0");
-    out += "," + (h.eval.ok ? std::string("ok") : h.eval.failure);
-    for (std::size_t i = 0; i < nextra; ++i)
-      out += "," + (i < h.eval.extras.size() ? num(h.eval.extras[i]) : std::string());
+    out += ',';
+    out += h.eval.ok ? std::string("ok") : h.eval.failure;
+    for (std::size_t i = 0; i < nextra; ++i) {
+      out += ',';
+      if (i < h.eval.extras.size()) out += num(h.eval.extras[i]);
+    }
     out += std::string(",") + (h.accepted_best ? "1" : "0") + "," + (h.artefact ? "1" : "0");
     std::snprintf(buf, sizeof buf, ",%.3f\n", h.wall_seconds);
     out += buf;
