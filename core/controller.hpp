@@ -1,5 +1,5 @@
 #pragma once
-// A sliding-mode controller as a combination of parts (SPEC section 4):
+// A sliding-mode controller as a combination of parts (docs/spec.md section 5):
 //
 //   surface (NTSM | NFTSM) x reaching law (exponential | second power)
 //     x model estimate (exact f, b | RBF f_hat, b_hat) x disturbance compensation (none | observer)
@@ -52,7 +52,8 @@ struct ControllerConfig {
   ReferenceFilter reference_filter = ReferenceFilter::kFd;
   DifferentiatorParams differentiator;  ///< used when reference_filter == kAtd
 
-  /// Structural constraints (SPEC section 9) of every part in use. Names the field on failure.
+  /// Structural constraints (docs/spec.md section 13) of every part in use. Names the field on
+  /// failure.
   bool IsValid(std::string* error) const;
 };
 
@@ -81,7 +82,7 @@ inline constexpr EnumName<PaperController> kPaperControllerNames[] = {
     {PaperController::kRbfdospnftsm, "RBFDOSPNFTSM"}};
 constexpr EnumTable<PaperController> EnumNames(PaperController) { return kPaperControllerNames; }
 
-/// The paper's Table 2 gains with the unstated settings of SPEC section 7.
+/// The paper's Table 2 gains with the unstated settings of docs/spec.md section 15.
 ControllerConfig PaperPreset(PaperController which);
 /// Case-insensitive lookup of a paper controller's name (the field is "controller"); throws
 /// InputError listing the valid names otherwise.

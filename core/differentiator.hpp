@@ -1,5 +1,5 @@
 #pragma once
-// Augmented nonlinear tracking differentiator (SPEC section 6, paper eq. 59, Table 4):
+// Augmented nonlinear tracking differentiator (docs/spec.md section 8, paper eq. 59, Table 4):
 //
 //   z0' = z1,  z1' = z2,  z2' = z3,  I' = v
 //   z3' = -R^4 [ sigma(z0 - I; a0) + sigma(z1/R; a1) + sigma(z2/R^2; a2) + sigma(z3/R^3; a3) ]

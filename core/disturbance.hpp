@@ -1,5 +1,5 @@
 #pragma once
-// External disturbance entering the x2 channel (SPEC section 1, paper section 4.1):
+// External disturbance entering the x2 channel (docs/spec.md section 2, paper section 4.1):
 //
 //   d(t, x) = state_gain * sin(x1) + amplitude * sin(omega * t) + offset
 //

@@ -1,7 +1,7 @@
 #pragma once
 // Small numerical helpers shared by every component.
 //
-//   sig^a(v) = |v|^a * sgn(v)   (SPEC notation; defined for any real a > 0)
+//   sig^a(v) = |v|^a * sgn(v)   (docs/spec.md section 1; defined for any real a > 0)
 //
 // The sign-preserving power avoids the "odd integers p, q" restriction of the paper: writing
 // v^(q/p) literally is only real for odd p, q; sig^a is real for every a > 0.

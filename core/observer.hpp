@@ -1,5 +1,5 @@
 #pragma once
-// Tanh nonlinear disturbance observer (SPEC section 5, paper eq. 36):
+// Tanh nonlinear disturbance observer (docs/spec.md section 7, paper eq. 36):
 //
 //   x2_hat' = f_m(x) + b_m(x) u + d_hat
 //   d_hat'  = -R^2 [ a1 tanh(b1 (x2_hat - x2)) + a2 tanh(b2 d_hat / R) ]
@@ -19,7 +19,7 @@ namespace smctune {
 enum class ObserverModel { kTrue, kEstimated };
 
 struct ObserverParams {
-  double R = 50.0;  ///< bandwidth scale, 1/s, > 0 (SPEC section 7)
+  double R = 50.0;  ///< bandwidth scale, 1/s, > 0 (docs/spec.md section 15)
   double a1 = 1.0;  ///< > 0
   double a2 = 1.0;  ///< > 0
   double b1 = 1.0;  ///< > 0

@@ -1,5 +1,5 @@
 #pragma once
-// Second-order plants of the form (SPEC section 1, paper eq. 1)
+// Second-order plants of the form (docs/spec.md section 2, paper eq. 1)
 //
 //   x1' = x2
 //   x2' = f(x) + b(x) u + d(t, x)
@@ -33,7 +33,7 @@ class Plant {
   virtual std::string type() const = 0;
 };
 
-/// Single inverted pendulum on a cart (paper eq. 50, Table 1; SPEC section 1):
+/// Single inverted pendulum on a cart (paper eq. 50, Table 1; docs/spec.md section 2):
 ///
 ///   M      = mc + mp
 ///   den(x) = l (4/3 - mp cos^2 x1 / M)

@@ -1,17 +1,18 @@
 #pragma once
-// RBF network estimate of the unknown model (SPEC section 5, paper eqs. 21-31).
+// RBF network estimate of the unknown model (docs/spec.md section 6, paper eqs. 21-31).
 //
 //   h_j(x) = exp(-||x - c_j||^2 / (2 g_j^2)),  x = [x1, x2],  j = 1..m
 //   f_hat  = W^T h(x),   b_hat = max(V^T h(x), b_floor)
 //
-// Adaptive laws (sign corrected, SPEC erratum 1; G = ds/de2 >= 0 from surface.hpp):
+// Adaptive laws (sign corrected, docs/spec.md section 14 erratum 1; G = ds/de2 >= 0 from
+// surface.hpp):
 //
 //   W' = + r1 G s h(x)
 //   V' = + r2 G s h(x) u
 //
 // The floor keeps b_hat away from zero so that u = -b_hat^{-1}[...] stays finite; the simulator
 // counts every control instant at which it acts. Defaults are the values that reproduce Table 3
-// (SPEC section 7: the paper does not state them).
+// (docs/spec.md section 15: the paper does not state them).
 
 #include <array>
 #include <span>

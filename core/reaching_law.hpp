@@ -1,5 +1,5 @@
 #pragma once
-// Reaching laws (SPEC section 3, paper eqs. 7 and 51). The controller injects the reaching
+// Reaching laws (docs/spec.md section 4, paper eqs. 7 and 51). The controller injects the reaching
 // term R(s), so that with an exact model and no disturbance s' = -G(e) R(s) (surface.hpp):
 //
 //   exponential:  R(s) = w s + rho sgn(s)                    (w, rho > 0)

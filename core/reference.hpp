@@ -1,5 +1,5 @@
 #pragma once
-// Reference signals x_d(t) with analytic first and second derivatives (SPEC section 7).
+// Reference signals x_d(t) with analytic first and second derivatives (docs/spec.md section 9).
 //
 // kConstant:  x_d = value.
 // kPaperEq58: the piecewise trajectory of paper eq. 58 on [0, 8) s (zero outside), in rad:

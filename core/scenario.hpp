@@ -1,6 +1,6 @@
 #pragma once
-// A simulation scenario (SPEC section 7): plant, disturbance, initial state, reference, noise,
-// duration and the controller's sample period Ts.
+// A simulation scenario (docs/spec.md section 9): plant, disturbance, initial state, reference,
+// noise, duration and the controller's sample period Ts.
 //
 //   paper-4.1: x(0) = [pi/60, 0], x_d = 0, d = sin x1 + 5 sin(pi t), T = 8 s, Ts = 1e-3 s.
 //   paper-4.2: the same with x_d = eq. 58 + eta n(t), eta = 1e-4, n uniform in [-1, 1].

@@ -201,7 +201,7 @@ SimResult SimulateImpl(const P& plant, const ControllerConfig& c, const Scenario
     std::fill(y.begin() + L.v, y.begin() + L.v + L.m, c.rbf.v0);
   }
   if (L.obs > 0) {
-    y[L.obs] = sc.x0[1];  // x2_hat(0) = x2(0), d_hat(0) = 0 (SPEC section 7)
+    y[L.obs] = sc.x0[1];  // x2_hat(0) = x2(0), d_hat(0) = 0 (docs/spec.md section 15)
     y[L.obs + 1] = 0.0;
   }
   // Differentiator states start at zero.

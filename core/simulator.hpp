@@ -1,5 +1,5 @@
 #pragma once
-// Closed-loop simulation of a sampled-data sliding-mode controller (SPEC section 7).
+// Closed-loop simulation of a sampled-data sliding-mode controller (docs/spec.md section 10).
 //
 // At each control instant t_k = k Ts (k = 0 .. N-1, N = T/Ts) the controller samples the plant
 // state and the reference, computes u_k and holds it over [t_k, t_k + Ts). Between instants the

@@ -1,17 +1,19 @@
 #pragma once
 // Sliding surfaces on the tracking errors e1 = x1 - x_d (rad), e2 = x2 - x_d' (rad/s)
-// (SPEC section 2, paper eqs. 2 and 51).
+// (docs/spec.md section 3, paper eqs. 2 and 51). Differentiating s along a trajectory gives, for
+// both surfaces, s' = G(e) (e2' + N(e)) with G = ds/de2 >= 0:
 //
-//   NTSM:  s = e1 + (1/beta) sig^{q/p}(e2)
-//   NFTSM: s = e1 + alpha1 sig^gamma(e1) + alpha2 sig^{q/p}(e2)
+//   NTSM:   s = e1 + (1/beta) sig^{q/p}(e2)
+//           G = (q/p)/beta |e2|^{q/p-1}
+//           N = beta (p/q) sig^{2-q/p}(e2)
 //
-// Both satisfy  s' = G(e) * (e2' + N(e))  with
-//   G = ds/de2 = (q/p)/beta |e2|^{q/p-1}           N = beta (p/q) sig^{2-q/p}(e2) (NTSM) G = ds/de2
-//   = alpha2 (q/p) |e2|^{q/p-1}         N = (1/alpha2)(p/q) sig^{2-q/p}(e2)
-//                                                        * (1 + alpha1 gamma |e1|^{gamma-1})
-//                                                        (NFTSM)
-// G >= 0 multiplies everything the controller injects; N is the term the equivalent control
-// cancels (eq. 9). No negative exponent appears, so neither surface is singular at e2 = 0.
+//   NFTSM:  s = e1 + alpha1 sig^gamma(e1) + alpha2 sig^{q/p}(e2)
+//           G = alpha2 (q/p) |e2|^{q/p-1}
+//           N = (1/alpha2) (p/q) sig^{2-q/p}(e2) (1 + alpha1 gamma |e1|^{gamma-1})
+//
+// G multiplies everything the controller injects (and drives the RBF adaptive laws); N is the
+// term the equivalent control cancels (control law, docs/spec.md section 5). With 1 < q/p < 2
+// every exponent is positive, so neither surface is singular at e2 = 0.
 
 #include <string>
 
@@ -32,7 +34,7 @@ struct SurfaceParams {
   double q_over_p = 21.0 / 19.0;  ///< both, 1 < q/p < 2 (Table 2)
   double beta = 10.0;             ///< NTSM, > 0 (Table 2)
 
-  /// Checks the structural constraints of SPEC section 9 for the fields this kind uses.
+  /// Checks the structural constraints of docs/spec.md section 13 for the fields this kind uses.
   bool IsValid(std::string* error) const;
 };
 
@@ -43,7 +45,7 @@ struct SurfaceEval {
   double n = 0.0;  ///< cancellation term of the equivalent control
 };
 
-/// s alone (cheap: used by the adaptive laws at every integrator stage, together with G).
+/// s and G at (e1, e2); N too when with_n (the control law needs it, the adaptive laws do not).
 SurfaceEval EvalSurface(const SurfaceParams& p, double e1, double e2, bool with_n);
 
 }  // namespace smctune

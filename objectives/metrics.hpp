@@ -1,6 +1,6 @@
 #pragma once
 // Metrics over one run, accumulated from the control-instant samples t_k = k Ts with
-// t0 <= t_k (the scenario's metric window). Rectangle sums, as in SPEC section 7:
+// t0 <= t_k (the scenario's metric window). Rectangle sums, as in docs/spec.md section 11:
 //
 //   ise          = sum e1(t_k)^2 Ts                      rad^2 s     e1 = x1 - r (clean reference)
 //   iae          = sum |e1(t_k)| Ts                      rad s

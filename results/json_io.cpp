@@ -419,7 +419,7 @@ ControllerConfig GainSetFromJson(const Json& j) {
     ReadDifferentiator(*it, c.differentiator);
   }
 
-  // 4. Domain constraints (SPEC section 9).
+  // 4. Domain constraints (docs/spec.md section 13).
   std::string err;
   if (!c.IsValid(&err)) Throw(err);
   return c;

@@ -16,7 +16,7 @@
 //     "rbf": {"centres": [[c1, c2], ...], "widths": [...], "w0", "v0", "r1", "r2", "b_floor"},
 //     "differentiator": {"R", "a0", "a1", "a2", "a3", "b"}
 //   }
-// Reading starts from the named preset's values (SPEC Table 2 and section 7), applies the
+// Reading starts from the named preset's values (Table 2 and docs/spec.md section 15), applies the
 // "structure" overrides, then overlays every field the file gives. "controller" is required:
 // a preset name (the result's name is then the canonical upper-case preset name, even when
 // "structure" or the gains change it: the name records where the values started) or "custom"

@@ -281,7 +281,7 @@ TEST(CompareReport, PaperTable3BesideTheRegeneratedValues) {
   EXPECT_EQ(t3["rows"][0]["metric"], "ise");
   EXPECT_DOUBLE_EQ(t3["rows"][0]["table3"].get<double>(), 1.5375e-04);
   EXPECT_DOUBLE_EQ(t3["rows"][1]["table3"].get<double>(), 0.0050);
-  // Table 2 gains reproduce Table 3 (SPEC section 8) within a few percent.
+  // Table 2 gains reproduce Table 3 (docs/spec.md section 12) within a few percent.
   EXPECT_LT(std::abs(t3["rows"][0]["diff_pct"].get<double>()), 5.0);
   EXPECT_THAT(md, HasSubstr("the paper's Table 3 beside the regenerated values"));
   EXPECT_THAT(md, HasSubstr("| ise | 0.00015375 | " +

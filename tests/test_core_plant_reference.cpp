@@ -1,5 +1,5 @@
 // Unit tests of core/plant.hpp (inverted pendulum f, b), core/reference.hpp (eq. 58, noise) and
-// core/disturbance.hpp, against the formulas of SPEC sections 1 and 7.
+// core/disturbance.hpp, against the formulas of docs/spec.md sections 2 and 9.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -99,7 +99,8 @@ TEST(CorePlant, ParamsIsValidRejectsNonpositiveNamingTheField) {
 
 TEST(CoreDisturbance, PaperDisturbanceAndNone) {
   const Disturbance d;  // sin x1 + 5 sin(pi t)
-  // Direct evaluation of the SPEC formula; same two sin calls, one add: 1 ulp of the sum's terms.
+  // Direct evaluation of the formula of docs/spec.md section 2; same two sin calls, one add: 1 ulp
+  // of the sum's terms.
   for (double t : {0.0, 0.25, 1.7, 7.9})
     for (double x1 : {-0.3, 0.0, 0.05})
       EXPECT_NEAR(d(t, x1), std::sin(x1) + 5.0 * std::sin(kPi * t), 6 * kEps) << t << "," << x1;

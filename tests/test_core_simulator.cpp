@@ -28,7 +28,7 @@ Metrics RunMetrics(const ControllerConfig& c, const Scenario& sc, const SimOptio
   return acc.Result();
 }
 
-// ---- SPEC section 8, Table 3 -------------------------------------------------------------------
+// ---- docs/spec.md section 12, Table 3 -----------------------------------------------------------
 
 TEST(CoreSimulator, ReproducesTable3OnPaper41) {
   struct Row {
@@ -45,14 +45,14 @@ TEST(CoreSimulator, ReproducesTable3OnPaper41) {
   for (const Row& row : table3) {
     const Metrics m = RunMetrics(PaperPreset(row.c), sc, SimOptions{});
     // 2%: the paper prints IAE to 2 significant digits (0.0050 is +-1% by rounding alone) and
-    // leaves simulation settings unstated (SPEC section 7 lists the reconstructed ones).
+    // leaves simulation settings unstated (docs/spec.md section 15 lists the reconstructed ones).
     EXPECT_NEAR(m.ise, row.ise, 0.02 * row.ise) << ToString(row.c);
     EXPECT_NEAR(m.iae, row.iae, 0.02 * row.iae) << ToString(row.c);
     EXPECT_EQ(m.samples, 8000);  // T / Ts control instants, all in the window t0 = 0
   }
 }
 
-// ---- Integrator independence (SPEC section 7: "well under 0.1%") --------------------------------
+// ---- Integrator independence (docs/spec.md section 10: at most 0.1%) ----------------------------
 
 TEST(CoreSimulator, EveryMetricIsIndependentOfTheIntegrator) {
   std::vector<SimOptions> refined(3);
@@ -77,8 +77,9 @@ TEST(CoreSimulator, EveryMetricIsIndependentOfTheIntegrator) {
             ASSERT_EQ(m.Has(metric), base.Has(metric)) << metric;
             EXPECT_EQ(m.arrival_time.has_value(), base.arrival_time.has_value());
             const double a = base.Get(metric, sc.duration), b = m.Get(metric, sc.duration);
-            // 0.1% relative: the SPEC's bound for "a property of the controller, not of the
-            // integrator" (RK4 at h = Ts already has local error ~(lambda Ts)^5/120 < 1e-9).
+            // 0.1% relative: the bound of docs/spec.md section 10 for "a property of the
+            // controller, not of the integrator" (RK4 at h = Ts already has local error
+            // ~(lambda Ts)^5/120 < 1e-9).
             EXPECT_NEAR(b, a, 1e-3 * std::abs(a)) << metric << " " << ToString(pc) << " "
                                                   << ToString(f) << " " << name << " variant " << v;
             ++compared;

@@ -1,5 +1,5 @@
 // Unit tests of core/surface.hpp, core/reaching_law.hpp and core/controller.hpp against the
-// formulas of SPEC sections 2-4.
+// formulas of docs/spec.md sections 3-5.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,8 +26,8 @@ SurfaceParams Ntsm() {
 }
 SurfaceParams Nftsm() { return SurfaceParams{}; }  // alpha1 0.1, alpha2 0.02, gamma 27/19
 
-// Formulas of SPEC section 2 and surface.hpp written with std::pow, independent of the code's
-// shared-logarithm evaluation.
+// Formulas of docs/spec.md section 3 and surface.hpp written with std::pow, independent of the
+// code's shared-logarithm evaluation.
 SurfaceEval Expected(const SurfaceParams& p, double e1, double e2) {
   const double qp = p.q_over_p;
   const double sg2 = (e2 > 0) - (e2 < 0), sg1 = (e1 > 0) - (e1 < 0);

@@ -1,9 +1,9 @@
 #pragma once
-// Checks that make a tuned set a property of the controller, not of the integrator (SPEC
-// section 9):
+// Checks that make a tuned set a property of the controller, not of the integrator
+// (docs/spec.md section 13):
 //
-//  - Stiffness, a priori: the linearised observer and differentiator poles lambda (SPEC sections
-//    5-6) must satisfy |lambda h| <= margin * 2.785 for the RK4 step h = Ts / substeps
+//  - Stiffness, a priori: the linearised observer and differentiator poles lambda (docs/spec.md
+//    sections 7-8) must satisfy |lambda h| <= margin * 2.785 for the RK4 step h = Ts / substeps
 //    (2.785 = RK4's real-axis stability limit; margin in (0, 1], default 0.5). Closed form,
 //    checked for every candidate before simulating.
 //  - Stiffness, a posteriori: the spectral radius of the closed-loop Jacobian of the augmented

@@ -140,8 +140,8 @@ std::vector<std::string> ParameterSpace::DefaultFree(const ControllerConfig& c) 
 }
 
 FreeParameter ParameterSpace::DefaultBounds(const std::string& name) {
-  // Around the paper's values (Table 2, Table 4, SPEC section 7) by one to two decades, inside
-  // each gain's structural domain; log scale for positive scale-free gains.
+  // Around the paper's values (Table 2, Table 4, docs/spec.md section 15) by one to two decades,
+  // inside each gain's structural domain; log scale for positive scale-free gains.
   static const std::map<std::string, FreeParameter> d = {
       {"alpha1", {"alpha1", 0.005, 2.0, Scale::kLog}},          // paper 0.1
       {"alpha2", {"alpha2", 0.001, 0.5, Scale::kLog}},          // paper 0.02
@@ -191,7 +191,7 @@ ParameterSpace::ParameterSpace(ControllerConfig base, std::vector<FreeParameter>
                        " violates lo < hi (both finite)");
     if (p.scale == Scale::kLog && !(p.lo > 0.0))
       throw InputError(b + ": lo = " + FormatValue(p.lo) + " violates lo > 0 (log scale)");
-    // Structural domains (SPEC section 9).
+    // Structural domains (docs/spec.md section 13).
     if (p.name == "q_over_p" && !(p.lo > 1.0 && p.hi < 2.0))
       throw InputError(b + " = " + FormatValue(p.lo) + ":" + FormatValue(p.hi) +
                        " violates 1 < q_over_p < 2");

@@ -4,10 +4,10 @@
 //
 //   linear: value = lo + u (hi - lo)          log: value = lo (hi/lo)^u      (u in [0, 1])
 //
-// The structural constraints of SPEC section 9 hold by construction, so no candidate violates
-// them: bounds must lie inside each gain's domain (q_over_p in (1, 2), c2 in (0, 1), c3 > 1,
-// positive gains > 0, r1, r2 >= 0), and gamma is searched as gamma = q_over_p + delta with
-// delta in [lo, hi], delta > 0 (so gamma > q_over_p whatever q_over_p is). For gamma the
+// The structural constraints (docs/spec.md section 13) hold by construction, so no candidate
+// violates them: bounds must lie inside each gain's domain (q_over_p in (1, 2), c2 in (0, 1),
+// c3 > 1, positive gains > 0, r1, r2 >= 0), and gamma is searched as gamma = q_over_p + delta
+// with delta in [lo, hi], delta > 0 (so gamma > q_over_p whatever q_over_p is). For gamma the
 // bounds given by the user are bounds on delta = gamma - q_over_p.
 //
 // Parameter names: the gain-set keys alpha1, alpha2, gamma, q_over_p, beta, w, rho, k3, k4, c2,
