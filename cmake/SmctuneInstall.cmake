@@ -27,6 +27,8 @@ endfunction()
 
 # The export set, the config and version files, and the executable.
 function(smctune_install_package)
+  # In a shared build the installed executable finds the installed libraries beside it.
+  set_target_properties(smctune PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
   install(TARGETS smctune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   install(EXPORT smctuneTargets NAMESPACE smctune:: DESTINATION ${SMCTUNE_INSTALL_CMAKEDIR})
   # NLopt and Ceres are PRIVATE to smctune::tuner; a static libsmctune_tuner.a still needs them
