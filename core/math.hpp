@@ -1,7 +1,7 @@
 #pragma once
 // Small numerical helpers shared by every component.
 //
-//   sig^a(v) = |v|^a * sgn(v)   (SPEC notation; defined for any real a > 0)
+//   sig^a(v) = |v|^a * sgn(v)   (docs/spec.md section 1; defined for any real a > 0)
 //
 // The sign-preserving power avoids the "odd integers p, q" restriction of the paper: writing
 // v^(q/p) literally is only real for odd p, q; sig^a is real for every a > 0.
@@ -18,9 +18,6 @@ namespace smctune {
 
 /// sgn(v) in {-1, 0, +1}.
 inline double Sgn(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
-
-/// |v|^a with |0|^a = 0 for a > 0 (std::pow already does this; named for readability).
-inline double AbsPow(double v, double a) { return std::pow(std::abs(v), a); }
 
 /// sig^a(v) = |v|^a sgn(v). Zero at v = 0 for a > 0.
 inline double SigPow(double v, double a) {

@@ -1,5 +1,5 @@
 #pragma once
-// Reaching laws (SPEC section 3, paper eqs. 7 and 51). The controller injects the reaching
+// Reaching laws (docs/spec.md section 4, paper eqs. 7 and 51). The controller injects the reaching
 // term R(s), so that with an exact model and no disturbance s' = -G(e) R(s) (surface.hpp):
 //
 //   exponential:  R(s) = w s + rho sgn(s)                    (w, rho > 0)
@@ -9,9 +9,14 @@
 
 #include <string>
 
+#include "core/enum_names.hpp"
+
 namespace smctune {
 
 enum class ReachingKind { kExponential, kSecondPower };
+inline constexpr EnumName<ReachingKind> kReachingKindNames[] = {
+    {ReachingKind::kExponential, "exponential"}, {ReachingKind::kSecondPower, "second_power"}};
+constexpr EnumTable<ReachingKind> EnumNames(ReachingKind) { return kReachingKindNames; }
 
 struct ReachingLawParams {
   ReachingKind kind = ReachingKind::kSecondPower;
@@ -27,7 +32,5 @@ struct ReachingLawParams {
 
 /// R(s).
 double ReachingTerm(const ReachingLawParams& p, double s);
-
-std::string ToString(ReachingKind k);
 
 }  // namespace smctune

@@ -94,7 +94,8 @@ TEST_F(CliTest, ParamsPrintsTheGeneratedReference) {
 
 TEST_F(CliTest, BadInputExitsTwoWithOneLineAndWritesNothing) {
   const std::string out = (tmp_ / "out").string();
-  ExpectBadInput(Smctune("simulate --controller foo --out " + out, tmp_), "controller \"foo\"");
+  ExpectBadInput(Smctune("simulate --controller foo --out " + out, tmp_),
+                 "controller = \"foo\" is not one of: NTSM, NFTSM");
   Write("bad.json", "{\"controller\": \"SPNFTSM\", ");
   ExpectBadInput(
       Smctune("simulate --gains " + (tmp_ / "bad.json").string() + " --out " + out, tmp_),
@@ -321,8 +322,9 @@ TEST_F(CliTest, AWarmStartNeverReturnsASetWorseThanItsStart) {
   const double start = b["tuning"]["cost"]["paper"].get<double>();
   const double tuned = b["tuning"]["cost"]["tuned"].get<double>();
   EXPECT_LE(tuned, start);
-  if (!b["tuning"]["improved_on_start"].get<bool>())
+  if (!b["tuning"]["improved_on_start"].get<bool>()) {
     EXPECT_THAT(r.out, HasSubstr("found nothing better than the start point"));
+  }
 }
 
 }  // namespace
