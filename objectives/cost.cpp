@@ -24,11 +24,8 @@ bool ParseDouble(const std::string& s, double* v) {
 }
 
 void CheckMetricName(const std::string& name, const std::string& where) {
-  for (const auto& n : MetricNames())
-    if (n == name) return;
-  std::string list;
-  for (const auto& n : MetricNames()) list += (list.empty() ? "" : ", ") + n;
-  throw InputError(where + ": metric \"" + name + "\" is not one of: " + list);
+  if (!IsMetricName(name))
+    throw InputError(where + ": metric \"" + name + "\" is not one of: " + MetricNameList());
 }
 }  // namespace
 

@@ -1,85 +1,170 @@
 #include "objectives/metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/math.hpp"
 
 namespace smctune {
 
-const std::vector<std::string>& MetricNames() {
-  static const std::vector<std::string> names = {
-      "ise",    "iae",   "itae", "ise_given",    "iae_given",
-      "effort", "u_max", "tv_u", "arrival_time", "observer_ise"};
-  return names;
+const MetricDef& MetricByName(const std::string& name) {
+  for (const MetricDef& d : kMetricTable)
+    if (name == d.name) return d;
+  throw InputError("metric \"" + name + "\" is not one of: " + MetricNameList());
 }
 
-bool Metrics::Has(const std::string& name) const {
-  if (name == "observer_ise") return observer_ise.has_value();
-  for (const auto& n : MetricNames())
-    if (n == name) return true;
+bool IsMetricName(const std::string& name) {
+  for (const MetricDef& d : kMetricTable)
+    if (name == d.name) return true;
   return false;
 }
 
-double Metrics::Get(const std::string& name, double window_end) const {
-  if (name == "ise") return ise;
-  if (name == "iae") return iae;
-  if (name == "itae") return itae;
-  if (name == "ise_given") return ise_given;
-  if (name == "iae_given") return iae_given;
-  if (name == "effort") return effort;
-  if (name == "u_max") return u_max;
-  if (name == "tv_u") return tv_u;
-  if (name == "arrival_time") return arrival_time.value_or(window_end);
-  if (name == "observer_ise") {
-    if (!observer_ise) throw InputError("metric observer_ise needs a controller with an observer");
-    return *observer_ise;
-  }
+std::string MetricNameList() {
   std::string list;
-  for (const auto& n : MetricNames()) list += (list.empty() ? "" : ", ") + n;
-  throw InputError("metric \"" + name + "\" is not one of: " + list);
+  for (const MetricDef& d : kMetricTable) list += (list.empty() ? "" : ", ") + std::string(d.name);
+  return list;
+}
+
+const std::vector<std::string>& MetricNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const MetricDef& d : kMetricTable) n.emplace_back(d.name);
+    return n;
+  }();
+  return names;
+}
+
+std::optional<double> Metrics::Value(MetricId id) const {
+  switch (id) {
+    case MetricId::kIse:
+      return ise;
+    case MetricId::kIae:
+      return iae;
+    case MetricId::kItae:
+      return itae;
+    case MetricId::kIseGiven:
+      return ise_given;
+    case MetricId::kIaeGiven:
+      return iae_given;
+    case MetricId::kEffort:
+      return effort;
+    case MetricId::kUMax:
+      return u_max;
+    case MetricId::kTvU:
+      return tv_u;
+    case MetricId::kArrivalTime:
+      return arrival_time;
+    case MetricId::kObserverIse:
+      return observer_ise;
+  }
+  return std::nullopt;
+}
+
+void Metrics::Set(MetricId id, std::optional<double> v) {
+  switch (id) {
+    case MetricId::kIse:
+      ise = v.value_or(0.0);
+      break;
+    case MetricId::kIae:
+      iae = v.value_or(0.0);
+      break;
+    case MetricId::kItae:
+      itae = v.value_or(0.0);
+      break;
+    case MetricId::kIseGiven:
+      ise_given = v.value_or(0.0);
+      break;
+    case MetricId::kIaeGiven:
+      iae_given = v.value_or(0.0);
+      break;
+    case MetricId::kEffort:
+      effort = v.value_or(0.0);
+      break;
+    case MetricId::kUMax:
+      u_max = v.value_or(0.0);
+      break;
+    case MetricId::kTvU:
+      tv_u = v.value_or(0.0);
+      break;
+    case MetricId::kArrivalTime:
+      arrival_time = v;
+      break;
+    case MetricId::kObserverIse:
+      observer_ise = v;
+      break;
+  }
+}
+
+bool Metrics::Has(const std::string& name) const {
+  if (!IsMetricName(name)) return false;
+  return !MetricByName(name).needs_observer || observer_ise.has_value();
+}
+
+double Metrics::Get(MetricId id, double window_end) const {
+  const MetricDef& d = Metric(id);
+  const std::optional<double> v = Value(id);
+  if (d.fold == MetricFold::kArrival) return v.value_or(window_end);
+  if (!v)
+    throw InputError(std::string("metric ") + d.name + " needs a controller with an observer");
+  return *v;
+}
+
+double Metrics::Get(const std::string& name, double window_end) const {
+  return Get(MetricByName(name).id, window_end);
 }
 
 MetricAccumulator::MetricAccumulator(double sample_time, const MetricWindow& window,
                                      bool has_observer)
-    : ts_(sample_time), w_(window) {
-  if (has_observer) m_.observer_ise = 0.0;
+    : stepper_(sample_time, window.t0), w_(window), has_observer_(has_observer) {}
+
+// The table is constexpr, so each contribution call and fold branch resolves at compile time:
+// the unrolled fold costs what hand-written accumulation would.
+template <std::size_t I>
+void MetricAccumulator::Fold(const MetricStep& x) {
+  constexpr MetricDef d = kMetricTable[I];
+  static_assert(static_cast<std::size_t>(d.id) == I, "kMetricTable is ordered by MetricId");
+  const double c = d.contribution(x);
+  if constexpr (d.fold == MetricFold::kSum) {
+    acc_[I] += c;
+  } else if constexpr (d.fold == MetricFold::kMax) {
+    acc_[I] = std::max(acc_[I], c);
+  } else {
+    if (c > w_.arrival_band) last_outside_t_ = x.t;
+  }
+}
+
+template <std::size_t... I>
+void MetricAccumulator::FoldAll(const MetricStep& x, std::index_sequence<I...>) {
+  (Fold<I>(x), ...);
 }
 
 void MetricAccumulator::OnSample(const Sample& s) {
-  // Small tolerance so that t0 = k Ts includes the instant k despite rounding of k * Ts.
-  if (s.t < w_.t0 - 1e-9 * ts_) return;
-  const double e = s.x1 - s.r;
-  const double eg = s.x1 - s.xd;
-  const double ae = std::abs(e);
-  m_.ise += e * e * ts_;
-  m_.iae += ae * ts_;
-  m_.itae += s.t * ae * ts_;
-  m_.ise_given += eg * eg * ts_;
-  m_.iae_given += std::abs(eg) * ts_;
-  m_.effort += s.u * s.u * ts_;
-  m_.u_max = std::max(m_.u_max, std::abs(s.u));
-  if (!first_) m_.tv_u += std::abs(s.u - u_prev_);
-  if (m_.observer_ise) {
-    const double de = s.d_hat - s.d;
-    *m_.observer_ise += de * de * ts_;
-  }
-  if (ae > w_.arrival_band) last_outside_t_ = s.t;
-  if (first_) first_t_ = s.t;
-  first_ = false;
-  any_ = true;
-  u_prev_ = s.u;
-  ++m_.samples;
+  MetricStep x;
+  if (!stepper_.Next(s, &x)) return;
+  FoldAll(x, std::make_index_sequence<kNumMetrics>{});
+  if (samples_ == 0) first_t_ = s.t;
+  ++samples_;
 }
 
 Metrics MetricAccumulator::Result() const {
-  Metrics out = m_;
-  if (!any_) return out;
-  if (last_outside_t_ < 0.0) {
-    out.arrival_time = first_t_;  // inside the band from the start of the window
-  } else {
-    const double t_next = last_outside_t_ + ts_;
-    // Settled only if a sample after the last excursion exists.
-    if (t_next <= first_t_ + (m_.samples - 1) * ts_ + 1e-9 * ts_) out.arrival_time = t_next;
+  Metrics out;
+  out.samples = samples_;
+  const double ts = stepper_.sample_time();
+  for (const MetricDef& d : kMetricTable) {
+    const std::size_t i = static_cast<std::size_t>(d.id);
+    if (d.needs_observer && !has_observer_) continue;
+    if (d.fold != MetricFold::kArrival) {
+      out.Set(d.id, acc_[i]);
+    } else if (samples_ > 0) {
+      if (last_outside_t_ < 0.0) {
+        out.Set(d.id, first_t_);  // inside the band from the start of the window
+      } else {
+        const double t_next = last_outside_t_ + ts;
+        // Settled only if a sample after the last excursion exists.
+        if (t_next <= first_t_ + (samples_ - 1) * ts + 1e-9 * ts) out.Set(d.id, t_next);
+      }
+    }
   }
   return out;
 }

@@ -7,8 +7,8 @@
 #include <random>
 
 #include "core/math.hpp"
+#include "objectives/checks.hpp"
 #include "objectives/cost.hpp"
-#include "tuner/checks.hpp"
 #include "tuner/parameter_space.hpp"
 #include "tuner/tune.hpp"
 #include "tuner/tuning_problem.hpp"
@@ -174,6 +174,42 @@ TEST(TunerCost, ResidualsSquareToTheCostAtAFeasiblePoint) {
   for (double g : e.constraints) pen += 1e3 * std::max(0.0, g) * std::max(0.0, g);
   // Same samples summed in another order: agreement to a few ulps of the cost.
   EXPECT_NEAR(ss, e.cost + pen, 1e-9 * e.cost);
+}
+
+TEST(TunerCost, ResidualsSquareToTheCostForEveryMetricAndWeight) {
+  // Each metric alone, with two weights, away from the paper point (m / P != 1), on two
+  // scenarios (the 1/S normalisation): the Ceres residuals must square-sum to the cost the other
+  // back-ends minimise. A broken residual of any one metric fails here.
+  ControllerConfig base = Rbfdo();
+  base.reference_filter = ReferenceFilter::kAtd;
+  for (const std::string& metric : MetricNames()) {
+    for (double w : {0.5, 2.0}) {
+      SimOptions sim;
+      CostSpec cost;
+      cost.terms = {{metric, w}};
+      TuningSetup setup{ParameterSpace(base, Defaults(ParameterSpace::DefaultFree(base))),
+                        {Short("paper-4.1", 1.0), Short("paper-4.2", 1.0)},
+                        sim,
+                        cost,
+                        0.5,
+                        1,
+                        1e3};
+      const SimulationTuningProblem p(std::move(setup));
+      std::vector<double> u = p.setup().space.Encode(base);
+      for (std::size_t i = 0; i < u.size(); ++i) u[i] = 0.9 * u[i] + 0.1 * (i % 2 ? 0.3 : 0.7);
+      std::vector<double> r;
+      ASSERT_TRUE(p.Residuals(u, &r)) << metric;
+      ASSERT_EQ(r.size(), p.num_residuals());
+      double ss = 0.0;
+      for (double v : r) ss += v * v;
+      const ProblemEvaluation e = p.Evaluate(u);
+      ASSERT_TRUE(e.ok) << metric << ": " << e.failure;
+      // (2 n + 8) eps relative (objectives residual test): n <= 2000 residuals, under 1e-12;
+      // 1e-11 leaves room for the two scenarios' different sum orders.
+      EXPECT_NEAR(ss, e.cost, 1e-11 * e.cost) << metric << " w = " << w;
+      EXPECT_GT(std::abs(e.cost / w - 1.0), 1e-4) << metric << ": the point is the paper's";
+    }
+  }
 }
 
 TEST(TunerChecks, StiffObserverIsRejectedAPriori) {

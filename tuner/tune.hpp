@@ -6,7 +6,7 @@
 //    unit cube from a generator seeded by (seed, s). Each stage starts from the best point of
 //    the previous stage. Stage seeds derive from (seed, start, stage).
 //  - Every candidate that becomes the best so far of its start (feasible, lower cost) is checked
-//    for integrator validity (tuner/checks.hpp) before it is accepted; one that fails is counted
+//    for integrator validity (objectives/checks.hpp) before it is accepted; one that fails is counted
 //    as an integrator artefact and the start keeps its previous best.
 //  - Starts are independent and each runs on one thread, so the result is identical for any
 //    number of threads with the same seed; spare threads evaluate the scenarios of one candidate
@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "tuner/checks.hpp"
+#include "objectives/checks.hpp"
 #include "tuner/problem.hpp"
 #include "tuner/tuning_problem.hpp"
 

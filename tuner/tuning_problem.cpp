@@ -5,91 +5,13 @@
 #include <future>
 
 #include "core/math.hpp"
+#include "objectives/metric_residuals.hpp"
 
 namespace smctune {
 
 namespace {
 
-bool IsSumMetric(const std::string& m) {
-  return m == "ise" || m == "iae" || m == "itae" || m == "ise_given" || m == "iae_given" ||
-         m == "effort" || m == "tv_u" || m == "observer_ise";
-}
-
-long WindowSamples(const Scenario& sc) {
-  long n = 0;
-  for (long k = 0; k < sc.Steps(); ++k)
-    if (static_cast<double>(k) * sc.sample_time >= sc.metrics.t0 - 1e-9 * sc.sample_time) ++n;
-  return n;
-}
-
-// Streams the per-instant residuals of the sum-type cost terms of one scenario. Metric names
-// are resolved once, not per sample.
-class ResidualSink final : public SampleSink {
- public:
-  enum class Term { kIse, kIae, kItae, kIseGiven, kIaeGiven, kEffort, kTvU, kObserverIse };
-  ResidualSink(const std::vector<std::pair<std::string, double>>& terms, double ts, double t0,
-               double* out)
-      : ts_(ts), t0_(t0), out_(out) {
-    for (const auto& [m, scale] : terms) terms_.push_back({Resolve(m), scale});
-  }
-  void OnSample(const Sample& s) override {
-    if (s.t < t0_ - 1e-9 * ts_) return;
-    const double e = s.x1 - s.r, eg = s.x1 - s.xd;
-    for (const auto& [kind, scale] : terms_) {
-      double term = 0.0;
-      switch (kind) {
-        case Term::kIse:
-          term = e * e * ts_;
-          break;
-        case Term::kIae:
-          term = std::abs(e) * ts_;
-          break;
-        case Term::kItae:
-          term = s.t * std::abs(e) * ts_;
-          break;
-        case Term::kIseGiven:
-          term = eg * eg * ts_;
-          break;
-        case Term::kIaeGiven:
-          term = std::abs(eg) * ts_;
-          break;
-        case Term::kEffort:
-          term = s.u * s.u * ts_;
-          break;
-        case Term::kTvU:
-          term = first_ ? 0.0 : std::abs(s.u - u_prev_);
-          break;
-        case Term::kObserverIse:
-          term = (s.d_hat - s.d) * (s.d_hat - s.d) * ts_;
-          break;
-      }
-      *out_++ = std::sqrt(scale * term);
-    }
-    first_ = false;
-    u_prev_ = s.u;
-    ++written_;
-  }
-  long written() const { return written_; }
-
- private:
-  static Term Resolve(const std::string& m) {
-    if (m == "ise") return Term::kIse;
-    if (m == "iae") return Term::kIae;
-    if (m == "itae") return Term::kItae;
-    if (m == "ise_given") return Term::kIseGiven;
-    if (m == "iae_given") return Term::kIaeGiven;
-    if (m == "effort") return Term::kEffort;
-    if (m == "tv_u") return Term::kTvU;
-    if (m == "observer_ise") return Term::kObserverIse;
-    throw InputError("metric " + m + " has no per-instant residual form");
-  }
-  std::vector<std::pair<Term, double>> terms_;
-  double ts_, t0_;
-  double* out_;
-  bool first_ = true;
-  double u_prev_ = 0.0;
-  long written_ = 0;
-};
+bool IsSumMetric(const std::string& m) { return MetricByName(m).fold == MetricFold::kSum; }
 
 }  // namespace
 
@@ -124,9 +46,10 @@ SimulationTuningProblem::SimulationTuningProblem(TuningSetup setup) : setup_(std
   }
   paper_cost_ = CompositeCost(setup_.cost, paper_, paper_, durations_);
   for (const Scenario& sc : setup_.scenarios) {
-    const long n = WindowSamples(sc);
+    const long n = WindowSampleCount(sc);
     window_samples_.push_back(n);
-    for (const auto& t : setup_.cost.terms) num_residuals_ += IsSumMetric(t.metric) ? n : 1;
+    for (const auto& t : setup_.cost.terms)
+      num_residuals_ += ResidualCount(MetricByName(t.metric).id, n);
   }
   num_residuals_ += num_constraints();
 }
@@ -245,12 +168,15 @@ bool SimulationTuningProblem::Residuals(const std::vector<double>& u,
     std::vector<Metrics> m;
     for (std::size_t s = 0; s < S; ++s) {
       const Scenario& sc = setup_.scenarios[s];
-      std::vector<std::pair<std::string, double>> sum_terms;
+      // Scale a = w / (S P) of each term: sum r^2 over its residuals = a m (metric_residuals.hpp).
+      auto scale = [&](const CostTerm& t) {
+        return t.weight / (static_cast<double>(S) * paper_[s].Get(t.metric, sc.duration));
+      };
+      std::vector<std::pair<MetricId, double>> sum_terms;
       for (const auto& t : setup_.cost.terms)
-        if (IsSumMetric(t.metric))
-          sum_terms.push_back({t.metric, t.weight / (S * paper_[s].Get(t.metric, sc.duration))});
+        if (IsSumMetric(t.metric)) sum_terms.push_back({MetricByName(t.metric).id, scale(t)});
       const long n = window_samples_[s];
-      ResidualSink rs(sum_terms, sc.sample_time, sc.metrics.t0, out);
+      MetricResidualSink rs(sum_terms, sc.sample_time, sc.metrics.t0, out);
       MetricAccumulator acc(sc.sample_time, sc.metrics, c.use_observer);
       SinkList both({&rs, &acc});
       // The per-instant residuals are interleaved term-major within an instant.
@@ -259,9 +185,7 @@ bool SimulationTuningProblem::Residuals(const std::vector<double>& u,
       out += n * static_cast<long>(sum_terms.size());
       const Metrics mm = acc.Result();
       for (const auto& t : setup_.cost.terms)
-        if (!IsSumMetric(t.metric))
-          *out++ = std::sqrt(t.weight * mm.Get(t.metric, sc.duration) /
-                             (S * paper_[s].Get(t.metric, sc.duration)));
+        if (!IsSumMetric(t.metric)) *out++ = FoldResidual(scale(t), mm.Get(t.metric, sc.duration));
       m.push_back(mm);
     }
     for (double g : ConstraintValues(setup_.cost, m, paper_, durations_))

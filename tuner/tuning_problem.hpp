@@ -8,11 +8,10 @@
 // (ok = false, failure = the outcome's name, "step_size_check" for the a-priori check).
 //
 // Least-squares form (for Ceres), per scenario s of S and per cost term i with weight w_i and
-// paper value P_i:
-//   sum-type metrics (ise, iae, itae, ise_given, iae_given, effort, tv_u, observer_ise):
-//     one residual per control instant, sqrt(w_i / (S P_i) * term_k), term_k = e1^2 Ts,
-//     |e1| Ts, t |e1| Ts, ..., u^2 Ts, |u_k - u_{k-1}|, (d_hat - d)^2 Ts;
-//   u_max, arrival_time: one residual sqrt(w_i m_i / (S P_i));
+// paper value P_i, from the metric table (objectives/metric_residuals.hpp), a_i = w_i / (S P_i):
+//   sum-type metrics: one residual per control instant, sqrt(a_i c_k) with c_k the metric's
+//     per-sample contribution (objectives/metric_table.hpp);
+//   u_max, arrival_time: one residual sqrt(a_i m_i);
 //   constraints: one residual sqrt(mu) max(0, g_j) each.
 // so that sum r^2 = J + mu sum max(0, g)^2 (the penalty form of the other back-ends).
 
@@ -21,9 +20,9 @@
 
 #include "core/scenario.hpp"
 #include "core/simulator.hpp"
+#include "objectives/checks.hpp"
 #include "objectives/cost.hpp"
 #include "objectives/evaluate.hpp"
-#include "tuner/checks.hpp"
 #include "tuner/parameter_space.hpp"
 #include "tuner/problem.hpp"
 

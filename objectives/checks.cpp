@@ -1,4 +1,4 @@
-#include "tuner/checks.hpp"
+#include "objectives/checks.hpp"
 
 #include <algorithm>
 #include <cmath>

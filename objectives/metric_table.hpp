@@ -1,0 +1,152 @@
+#pragma once
+// The metric table: every metric of a run is defined ONCE, as a per-sample contribution c_k of
+// the control instant t_k = k Ts and a fold of those contributions over the instants of the
+// scenario's metric window (t_k >= t0; docs/spec.md, section "Metrics"):
+//
+//   kSum      m = sum_k c_k                      c_k >= 0 (rectangle sums)
+//   kMax      m = max_k c_k                      c_k >= 0; 0 for an empty window
+//   kArrival  m = first t_k after which c_j <= band for every later instant j (c_k = |e1|);
+//             none if the last instant is outside the band
+//
+// Both consumers derive from this one table:
+//   (a) the streaming accumulator (objectives/metrics.hpp, MetricAccumulator) folds c_k;
+//   (b) the least-squares residuals (objectives/metric_residuals.hpp) of a cost term
+//       a m with a = w / (S P) (objectives/cost.hpp: weight w, paper value P, S scenarios):
+//         kSum:            one residual per window instant, r_k = sqrt(a c_k), so
+//                          sum_k r_k^2 = a m;
+//         kMax, kArrival:  m is not a sum of squares of anything smooth: one residual
+//                          r = sqrt(a m) (m >= 0), so r^2 = a m as well.
+//
+// Per-sample quantities (MetricStep): e1 = x1 - r (clean reference), e_given = x1 - x_d (the
+// signal the controller used), u the applied input, du = u_k - u_{k-1} (0 at the window's first
+// instant), d_err = d_hat - d (observer estimation error; 0 without observer).
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <string>
+
+#include "core/simulator.hpp"
+
+namespace smctune {
+
+enum class MetricFold { kSum, kMax, kArrival };
+
+/// Index of a metric in kMetricTable (and the order reports use).
+enum class MetricId : int {
+  kIse,
+  kIae,
+  kItae,
+  kIseGiven,
+  kIaeGiven,
+  kEffort,
+  kUMax,
+  kTvU,
+  kArrivalTime,
+  kObserverIse,
+};
+inline constexpr std::size_t kNumMetrics = 10;
+
+/// What every contribution is a function of, at one window instant.
+struct MetricStep {
+  double t = 0.0;        ///< t_k, s
+  double ts = 0.0;       ///< control period Ts, s
+  double e = 0.0;        ///< e1 = x1 - r, rad
+  double e_given = 0.0;  ///< x1 - x_d, rad
+  double u = 0.0;        ///< input
+  double du = 0.0;       ///< u_k - u_{k-1}, 0 at the window's first instant
+  double d_err = 0.0;    ///< d_hat - d
+};
+
+struct MetricDef {
+  MetricId id;
+  const char* name;
+  const char* unit;
+  const char* meaning;  ///< one line
+  MetricFold fold;
+  const char* contribution_text;  ///< c_k, as text ("e1^2 Ts")
+  double (*contribution)(const MetricStep&);
+  bool needs_observer;  ///< exists only for controllers with an observer
+};
+
+namespace metric_contribution {
+inline double Ise(const MetricStep& x) { return x.e * x.e * x.ts; }
+inline double Iae(const MetricStep& x) { return std::abs(x.e) * x.ts; }
+inline double Itae(const MetricStep& x) { return x.t * std::abs(x.e) * x.ts; }
+inline double IseGiven(const MetricStep& x) { return x.e_given * x.e_given * x.ts; }
+inline double IaeGiven(const MetricStep& x) { return std::abs(x.e_given) * x.ts; }
+inline double Effort(const MetricStep& x) { return x.u * x.u * x.ts; }
+inline double AbsU(const MetricStep& x) { return std::abs(x.u); }
+inline double AbsDu(const MetricStep& x) { return std::abs(x.du); }
+inline double AbsE(const MetricStep& x) { return std::abs(x.e); }
+inline double ObserverIse(const MetricStep& x) { return x.d_err * x.d_err * x.ts; }
+}  // namespace metric_contribution
+
+// clang-format off
+inline constexpr std::array<MetricDef, kNumMetrics> kMetricTable = {{
+  {MetricId::kIse, "ise", "rad^2 s", "integral of the squared tracking error (clean reference)",
+   MetricFold::kSum, "e1^2 Ts", metric_contribution::Ise, false},
+  {MetricId::kIae, "iae", "rad s", "integral of the absolute tracking error",
+   MetricFold::kSum, "|e1| Ts", metric_contribution::Iae, false},
+  {MetricId::kItae, "itae", "rad s^2", "time-weighted integral of the absolute tracking error",
+   MetricFold::kSum, "t |e1| Ts", metric_contribution::Itae, false},
+  {MetricId::kIseGiven, "ise_given", "rad^2 s", "ise against the reference the controller used",
+   MetricFold::kSum, "(x1 - x_d)^2 Ts", metric_contribution::IseGiven, false},
+  {MetricId::kIaeGiven, "iae_given", "rad s", "iae against the reference the controller used",
+   MetricFold::kSum, "|x1 - x_d| Ts", metric_contribution::IaeGiven, false},
+  {MetricId::kEffort, "effort", "(input unit)^2 s", "control energy, integral of u^2",
+   MetricFold::kSum, "u^2 Ts", metric_contribution::Effort, false},
+  {MetricId::kUMax, "u_max", "input unit", "peak input magnitude",
+   MetricFold::kMax, "|u|", metric_contribution::AbsU, false},
+  {MetricId::kTvU, "tv_u", "input unit", "total variation of u (chattering)",
+   MetricFold::kSum, "|u_k - u_{k-1}|", metric_contribution::AbsDu, false},
+  {MetricId::kArrivalTime, "arrival_time", "s", "first instant after which |e1| stays in the band",
+   MetricFold::kArrival, "|e1| against the band", metric_contribution::AbsE, false},
+  {MetricId::kObserverIse, "observer_ise", "(disturbance unit)^2 s",
+   "integral of the squared observer estimation error",
+   MetricFold::kSum, "(d_hat - d)^2 Ts", metric_contribution::ObserverIse, true},
+}};
+// clang-format on
+
+constexpr const MetricDef& Metric(MetricId id) {
+  return kMetricTable[static_cast<std::size_t>(id)];
+}
+/// The definition of a metric by name. Throws InputError naming the valid metrics.
+const MetricDef& MetricByName(const std::string& name);
+/// True if name is in the table.
+bool IsMetricName(const std::string& name);
+/// "ise, iae, ..." (for messages).
+std::string MetricNameList();
+
+/// The metric window test, shared by every consumer: t_k >= t0 with a tolerance of 1e-9 Ts so
+/// that t0 = k Ts includes the instant k despite the rounding of k * Ts.
+inline bool InMetricWindow(double t, double t0, double ts) { return t >= t0 - 1e-9 * ts; }
+
+/// Turns the samples of a run into MetricSteps: skips instants before the window and tracks
+/// u_{k-1} for du. The one place both the accumulator and the residuals read samples.
+class MetricStepper {
+ public:
+  MetricStepper(double sample_time, double t0) : ts_(sample_time), t0_(t0) {}
+  /// False (x untouched) if s is before the window.
+  bool Next(const Sample& s, MetricStep* x) {
+    if (!InMetricWindow(s.t, t0_, ts_)) return false;
+    x->t = s.t;
+    x->ts = ts_;
+    x->e = s.x1 - s.r;
+    x->e_given = s.x1 - s.xd;
+    x->u = s.u;
+    x->du = first_ ? 0.0 : s.u - u_prev_;
+    x->d_err = s.d_hat - s.d;
+    first_ = false;
+    u_prev_ = s.u;
+    return true;
+  }
+  double sample_time() const { return ts_; }
+
+ private:
+  double ts_, t0_;
+  bool first_ = true;
+  double u_prev_ = 0.0;
+};
+
+}  // namespace smctune
