@@ -11,7 +11,7 @@
 
 #include "core/math.hpp"
 #include "results/run_io.hpp"
-#include "tuner/checks.hpp"
+#include "objectives/checks.hpp"
 
 namespace smctune {
 

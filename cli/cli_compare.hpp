@@ -5,7 +5,7 @@
 //
 // Every set (and the paper's Table 2 preset of the first set's controller) is re-simulated on
 // each variant (RK4, one step per control period, trajectories recorded); the checks are
-// computed fresh (tuner/checks.hpp); DIR/comparison.json, DIR/report.md (rendered from the JSON)
+// computed fresh (objectives/checks.hpp); DIR/comparison.json, DIR/report.md (rendered from the JSON)
 // and DIR/plots/ (data, gnuplot scripts, PNG/SVG) are written. See results/compare_report.hpp.
 // Bad input throws InputError before anything is written (exit code 2 in SmctuneMain).
 

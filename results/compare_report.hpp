@@ -83,7 +83,7 @@ ControllerConfig PaperSetFor(const ControllerConfig& first);
 /// The configuration a set runs with in a variant (its filter overridden by the variant's).
 ControllerConfig ConfigFor(const CompareSet& set, const CompareVariant& v);
 
-/// Checks of one set, computed by the command (tuner/checks.hpp) per variant.
+/// Checks of one set, computed by the command (objectives/checks.hpp) per variant.
 struct CompareStiffness {
   std::string variant;
   double step = 0.0, observer_lambda_h = 0.0, differentiator_lambda_h = 0.0, limit = 0.0;
