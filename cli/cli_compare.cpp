@@ -10,8 +10,8 @@
 #include <thread>
 
 #include "core/math.hpp"
-#include "results/run_io.hpp"
 #include "objectives/checks.hpp"
+#include "results/run_io.hpp"
 
 namespace smctune {
 
@@ -78,25 +78,22 @@ CompareData PrepareCompare(const CompareArgs& a) {
 
 namespace {
 
-CompareChecks ChecksOf(const CompareSet& s, const std::vector<CompareVariant>& variants,
-                       const SimOptions& o) {
-  CompareChecks c;
-  c.stiffness_margin = kCompareStiffnessMargin;
-  c.validity_tolerance = kCompareValidityTolerance;
-  c.validity_metrics = CompareValidityMetrics();
+std::vector<CompareVariantChecks> ChecksOf(const CompareSet& s,
+                                           const std::vector<CompareVariant>& variants,
+                                           const SimOptions& o) {
+  std::vector<CompareVariantChecks> out;
   for (const CompareVariant& v : variants) {
     const ControllerConfig cfg = ConfigFor(s, v);
-    const StiffnessReport st =
+    CompareVariantChecks c;
+    c.variant = v.spec;
+    c.stiffness =
         CheckStiffness(cfg, v.scenario.sample_time, o.integrator, kCompareStiffnessMargin);
-    c.stiffness.push_back({v.spec, st.step, st.observer_lambda_h, st.differentiator_lambda_h,
-                           st.limit, st.applies, st.pass});
-    const ValidityReport val = CheckIntegratorValidity(
-        cfg, {v.scenario}, o, CompareValidityMetrics(), kCompareValidityTolerance);
-    c.validity.push_back({v.spec, val.max_rel_dev, val.pass, val.failure});
-    for (const SensitivityEntry& e : SampleRateSensitivity(cfg, {v.scenario}, o, {"ise", "iae"}))
-      c.sensitivity.push_back({v.spec, e.metric, e.value, e.value_half_ts, e.rel_change});
+    c.validity = CheckIntegratorValidity(cfg, {v.scenario}, o, CompareValidityMetrics(),
+                                         kCompareValidityTolerance);
+    c.sensitivity = SampleRateSensitivity(cfg, {v.scenario}, o, {"ise", "iae"});
+    out.push_back(std::move(c));
   }
-  return c;
+  return out;
 }
 
 }  // namespace
@@ -104,7 +101,7 @@ CompareChecks ChecksOf(const CompareSet& s, const std::vector<CompareVariant>& v
 void RunCompareSimulations(CompareData& d) {
   const std::size_t nv = d.variants.size(), ns = d.sets.size();
   d.runs.assign(nv, std::vector<Evaluation>(ns));
-  d.checks.assign(ns, CompareChecks{});
+  d.checks.assign(ns, {});
   // Independent pure runs: spread over a few threads; results do not depend on the order.
   std::vector<std::function<void()>> jobs;
   for (std::size_t v = 0; v < nv; ++v)

@@ -23,6 +23,7 @@ StiffnessReport CheckStiffness(const ControllerConfig& c, double sample_time,
                                const IntegratorOptions& integ, double margin) {
   StiffnessReport r;
   r.step = sample_time / integ.substeps;
+  r.margin = margin;
   r.limit = margin * kRk4RealStabilityLimit;
   r.applies = integ.kind == IntegratorKind::kRk4;
   if (c.use_observer) r.observer_lambda_h = MaxAbs(c.observer.LinearPoles()) * r.step;
@@ -38,13 +39,14 @@ ValidityReport CheckIntegratorValidity(const ControllerConfig& c,
                                        const std::vector<std::string>& metrics, double tol) {
   ValidityReport rep;
   rep.tolerance = tol;
+  rep.metrics = metrics;
   SimOptions finer = base;
   finer.integrator.kind = IntegratorKind::kRk4;
-  finer.integrator.substeps = base.integrator.substeps * 2;
+  finer.integrator.substeps = base.integrator.substeps * kValidityRk4SubstepsFactor;
   SimOptions tight = base;
   tight.integrator.kind = IntegratorKind::kDopri5;
-  tight.integrator.rtol = 1e-10;
-  tight.integrator.atol = 1e-12;
+  tight.integrator.rtol = kValidityDopri5Rtol;
+  tight.integrator.atol = kValidityDopri5Atol;
   for (const Scenario& sc : scenarios) {
     const Evaluation ref = Evaluate(c, sc, base);
     if (!ref.sim.ok()) {

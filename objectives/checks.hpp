@@ -27,6 +27,7 @@ namespace smctune {
 
 struct StiffnessReport {
   double step = 0.0;                     ///< RK4 step h, s
+  double margin = 0.5;                   ///< fraction of the RK4 limit allowed, (0, 1]
   double observer_lambda_h = 0.0;        ///< max |lambda h| of the observer (0: none)
   double differentiator_lambda_h = 0.0;  ///< max |lambda h| of the differentiator (0: none)
   double limit = 0.0;                    ///< margin * 2.785
@@ -40,9 +41,15 @@ struct ValidityEntry {
   std::string scenario, integrator, metric;
   double reference = 0.0, refined = 0.0, rel_dev = 0.0;
 };
+/// The refined integrators of the validity check.
+inline constexpr int kValidityRk4SubstepsFactor = 2;  ///< RK4 with this many times the substeps
+inline constexpr double kValidityDopri5Rtol = 1e-10;  ///< dopri5 at these tolerances
+inline constexpr double kValidityDopri5Atol = 1e-12;
+
 struct ValidityReport {
-  double tolerance = 0.01;
-  double max_rel_dev = 0.0;
+  double tolerance = 0.01;           ///< relative
+  std::vector<std::string> metrics;  ///< the metrics compared
+  double max_rel_dev = 0.0;          ///< relative
   bool pass = true;
   std::string failure;  ///< why it failed (a refined run that did not finish, or the worst entry)
   std::vector<ValidityEntry> entries;
@@ -64,7 +71,8 @@ JacobianReport ProbeJacobian(const ControllerConfig& c, const std::vector<Scenar
 
 struct SensitivityEntry {
   std::string scenario, metric;
-  double value = 0.0, value_half_ts = 0.0, rel_change = 0.0;
+  double value = 0.0, value_half_ts = 0.0;  ///< value_half_ts NaN if that run failed
+  double rel_change = 0.0;                  ///< (value_half_ts - value) / |value|, NaN if failed
 };
 std::vector<SensitivityEntry> SampleRateSensitivity(const ControllerConfig& c,
                                                     const std::vector<Scenario>& scenarios,

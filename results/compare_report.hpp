@@ -15,6 +15,9 @@
 // Nothing here depends on time, wall clock or absolute paths: the same inputs give the same
 // bytes.
 //
+// The code: inputs and figures in compare_report.cpp, the JSON in compare_json.cpp, the
+// Markdown in compare_markdown.cpp.
+//
 // comparison.json layout:
 //   {"report": "smctune compare", "provenance": {...}, "simulation": {...},
 //    "paper_controller": NAME,
@@ -30,8 +33,11 @@
 //                                  (only for the built-in paper-4.1)}],
 //    "gains": {"rows": [{"key": "gains.alpha1", "paper": v, "sets": [{"set", "value",
 //                        "changed"}]}]},
-//    "checks": [{"set", "all_passed", "stiffness": {...}, "integrator_validity": {...},
-//                "sample_rate_sensitivity": {...}, "tuning": {...}|null}],
+//    "checks": [{"set", "all_passed", "stiffness_pass", "validity_pass",
+//                "validity_max_rel_dev_pct",
+//                "variants": [{"variant", "stiffness": {...}, "integrator_validity": {...},
+//                              "sample_rate_sensitivity": [...]}]  (results/checks_json.hpp),
+//                "tuning": {...}|null}],
 //    "plots": {"directory": "plots", "decimation", "columns", "data_files", "figures": [{"name",
 //              "title", "variant", "script", "png", "svg"}], "gnuplot", "rendered",
 //              "failures"}}
@@ -43,6 +49,7 @@
 
 #include "core/controller.hpp"
 #include "core/scenario.hpp"
+#include "objectives/checks.hpp"
 #include "objectives/evaluate.hpp"
 #include "results/json_io.hpp"
 #include "results/plots.hpp"
@@ -83,29 +90,13 @@ ControllerConfig PaperSetFor(const ControllerConfig& first);
 /// The configuration a set runs with in a variant (its filter overridden by the variant's).
 ControllerConfig ConfigFor(const CompareSet& set, const CompareVariant& v);
 
-/// Checks of one set, computed by the command (objectives/checks.hpp) per variant.
-struct CompareStiffness {
-  std::string variant;
-  double step = 0.0, observer_lambda_h = 0.0, differentiator_lambda_h = 0.0, limit = 0.0;
-  bool applies = true, pass = true;
-};
-struct CompareValidity {
-  std::string variant;
-  double max_rel_dev = 0.0;
-  bool pass = true;
-  std::string failure;
-};
-struct CompareSensitivity {
-  std::string variant, metric;
-  double value = 0.0, value_half_ts = 0.0, rel_change = 0.0;  ///< rel_change as a fraction
-};
-struct CompareChecks {
-  double stiffness_margin = 0.5;
-  std::vector<CompareStiffness> stiffness;
-  double validity_tolerance = 0.01;
-  std::vector<std::string> validity_metrics;
-  std::vector<CompareValidity> validity;
-  std::vector<CompareSensitivity> sensitivity;
+/// The checks of one set on one variant, computed by the command (objectives/checks.hpp),
+/// written with the one JSON form of results/checks_json.hpp.
+struct CompareVariantChecks {
+  std::string variant;  ///< the variant's spec
+  StiffnessReport stiffness;
+  ValidityReport validity;
+  std::vector<SensitivityEntry> sensitivity;
 };
 
 /// Everything a comparison computed. runs[v][i] is set i (0: paper) on variant v.
@@ -113,8 +104,8 @@ struct CompareData {
   SimOptions options;
   std::vector<CompareSet> sets;  ///< sets[0] is the paper set
   std::vector<CompareVariant> variants;
-  std::vector<std::vector<Evaluation>> runs;  ///< trajectories recorded
-  std::vector<CompareChecks> checks;          ///< one per set
+  std::vector<std::vector<Evaluation>> runs;              ///< trajectories recorded
+  std::vector<std::vector<CompareVariantChecks>> checks;  ///< checks[i][v]: set i, variant v
 };
 
 /// Data file name of run (v, i) inside the plots directory.
@@ -124,6 +115,12 @@ std::string CompareDataFileName(const CompareData& d, std::size_t v, std::size_t
 /// :fd variant the tracking figure SLUG_tracking_atd_vs_fd.
 std::vector<std::pair<std::string, std::string>> CompareDataFiles(const CompareData& d);
 std::vector<PlotFigure> CompareFigures(const CompareData& d);
+/// The same figures with the variant each shows ("A vs B" for a tracking figure).
+struct CompareFigure {
+  std::string variant;
+  PlotFigure figure;
+};
+std::vector<CompareFigure> CompareVariantFigures(const CompareData& d);
 
 /// The comparison JSON described above. plots: the result of rendering CompareFigures.
 Json ComparisonJson(const CompareData& d, const PlotOutput& plots);

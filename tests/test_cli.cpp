@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "results/checks_json.hpp"
 #include "results/json_io.hpp"
 
 #ifndef SMCTUNE_EXE
@@ -139,9 +140,10 @@ TEST_F(CliTest, SimulateWritesASummaryThatReplays) {
   for (std::string line; std::getline(csv, line);) ++rows;
   EXPECT_EQ(rows, 8000);
   // The summary is the fully resolved configuration: it replays to the same metrics.
-  const CmdResult r2 = Smctune("simulate --gains " + (a / "summary.json").string() + " --scenario " +
-                             (a / "summary.json").string() + " --out " + b.string(),
-                         tmp_);
+  const CmdResult r2 =
+      Smctune("simulate --gains " + (a / "summary.json").string() + " --scenario " +
+                  (a / "summary.json").string() + " --out " + b.string(),
+              tmp_);
   ASSERT_EQ(r2.code, 0) << r2.err;
   const Json s2 = ReadJsonFile((b / "summary.json").string());
   EXPECT_EQ(s2["metrics"], s["metrics"]);
@@ -177,6 +179,15 @@ TEST_F(CliTest, TunedGainsReplayExactlyAndThreadsDoNotChangeTheResult) {
   EXPECT_EQ(g1["gains"].dump(), g2["gains"].dump());
   EXPECT_EQ(g1["observer"].dump(), g2["observer"].dump());
   EXPECT_EQ(g1["tuning"]["metrics"].dump(), g2["tuning"]["metrics"].dump());
+  // The checks, in the one JSON form of results/checks_json.hpp (that of comparison.json too),
+  // read back whole; they do not depend on the thread count either.
+  const Json& ch = g1["tuning"]["checks"];
+  EXPECT_TRUE(StiffnessFromJson(ch["stiffness"], "checks.stiffness").pass);
+  const ValidityReport v = ValidityFromJson(ch["integrator_validity"], "checks.validity");
+  EXPECT_EQ(v.entries.size(), 2u * 2u * v.metrics.size());  // 2 scenarios x 2 refined runs
+  EXPECT_GT(JacobianFromJson(ch["jacobian"], "checks.jacobian").max_radius, 0.0);
+  EXPECT_FALSE(SensitivityFromJson(ch["sample_rate_sensitivity"]["tuned"], "tuned").empty());
+  EXPECT_EQ(ch.dump(), g2["tuning"]["checks"].dump());
   // Same history apart from the wall-time column (the last one).
   auto strip = [](const fs::path& p) {
     std::ifstream in(p);
@@ -189,8 +200,8 @@ TEST_F(CliTest, TunedGainsReplayExactlyAndThreadsDoNotChangeTheResult) {
   for (const char* sc : {"s41.json", "s42.json"}) {
     const fs::path o = tmp_ / (std::string("replay_") + sc);
     const CmdResult r = Smctune("simulate --gains " + (tmp_ / "t1" / "gains.json").string() +
-                              " --scenario " + (tmp_ / sc).string() + " --out " + o.string(),
-                          tmp_);
+                                    " --scenario " + (tmp_ / sc).string() + " --out " + o.string(),
+                                tmp_);
     ASSERT_EQ(r.code, 0) << r.err;
     const Json rep = ReadJsonFile((o / "summary.json").string());
     const std::string name = rep["scenario"]["name"];

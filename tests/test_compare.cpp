@@ -14,12 +14,13 @@
 #include <set>
 #include <sstream>
 
+#include "cli/cli_compare.hpp"
 #include "core/math.hpp"
+#include "results/checks_json.hpp"
 #include "results/compare_report.hpp"
 #include "results/json_io.hpp"
 #include "results/plots.hpp"
 #include "results/run_io.hpp"
-#include "cli/cli_compare.hpp"
 
 namespace smctune {
 namespace {
@@ -203,12 +204,23 @@ TEST(CompareReport, TablesHoldEveryMetricForEverySet) {
   // Checks computed here, and the file's annotation.
   ASSERT_EQ(j["checks"].size(), 2u);
   const Json& c = j["checks"][1];
-  EXPECT_EQ(c["stiffness"]["variants"].size(), 3u);
-  EXPECT_EQ(c["integrator_validity"]["variants"].size(), 3u);
-  EXPECT_EQ(c["sample_rate_sensitivity"]["entries"].size(), 6u);  // ise, iae per variant
-  EXPECT_EQ(c["all_passed"].get<bool>(),
-            c["stiffness"]["pass"].get<bool>() && c["integrator_validity"]["pass"].get<bool>());
-  EXPECT_TRUE(c["stiffness"]["pass"].get<bool>());
+  ASSERT_EQ(c["variants"].size(), 3u);
+  bool stiff = true, valid = true;
+  for (const Json& v : c["variants"]) {
+    // Each variant's reports in the one form of results/checks_json.hpp, read back whole.
+    const StiffnessReport st = StiffnessFromJson(v["stiffness"], "stiffness");
+    const ValidityReport iv = ValidityFromJson(v["integrator_validity"], "integrator_validity");
+    EXPECT_EQ(SensitivityFromJson(v["sample_rate_sensitivity"], "sensitivity").size(), 2u);
+    EXPECT_EQ(st.margin, kCompareStiffnessMargin);
+    EXPECT_EQ(iv.metrics, CompareValidityMetrics());
+    EXPECT_NEAR(iv.tolerance, kCompareValidityTolerance, 1e-17);
+    stiff = stiff && st.pass;
+    valid = valid && iv.pass;
+  }
+  EXPECT_EQ(c["stiffness_pass"].get<bool>(), stiff);
+  EXPECT_EQ(c["validity_pass"].get<bool>(), valid);
+  EXPECT_EQ(c["all_passed"].get<bool>(), stiff && valid);
+  EXPECT_TRUE(stiff);
   EXPECT_EQ(c["tuning"]["pipeline"], "GN_TEST_PIPE");
   EXPECT_EQ(c["tuning"]["evaluations"], 4242);
   EXPECT_TRUE(j["checks"][0]["tuning"].is_null());
@@ -258,15 +270,20 @@ TEST(CompareReport, EveryNumberInTheMarkdownComesFromTheJson) {
   }
   // Sample-rate sensitivity and stiffness numbers appear as printed from the JSON.
   for (const Json& c : j["checks"]) {
-    for (const Json& e : c["sample_rate_sensitivity"]["entries"]) {
-      const std::string row =
-          "| " + e["variant"].get<std::string>() + " | " + e["metric"].get<std::string>() + " | " +
-          FormatJsonNumber(e["value"]) + " | " + FormatJsonNumber(e["value_half_ts"]) + " | " +
-          Fmt(kPercentFormat, e["rel_change_pct"].get<double>()) + " |";
-      EXPECT_THAT(md, HasSubstr(row));
+    for (const Json& v : c["variants"]) {
+      for (const Json& e : v["sample_rate_sensitivity"]) {
+        const std::string row =
+            "| " + v["variant"].get<std::string>() + " | " + e["metric"].get<std::string>() +
+            " | " + FormatJsonNumber(e["value"]) + " | " + FormatJsonNumber(e["value_half_ts"]) +
+            " | " + Fmt(kPercentFormat, e["rel_change_pct"].get<double>()) + " |";
+        EXPECT_THAT(md, HasSubstr(row));
+      }
+      const Json& s = v["stiffness"];
+      EXPECT_THAT(md, HasSubstr("| " + v["variant"].get<std::string>() + " | " +
+                                FormatJsonNumber(s["rk4_step"]) + " | " +
+                                FormatJsonNumber(s["observer_max_abs_lambda_h"]) + " | " +
+                                FormatJsonNumber(s["differentiator_max_abs_lambda_h"]) + " | "));
     }
-    for (const Json& s : c["stiffness"]["variants"])
-      EXPECT_THAT(md, HasSubstr(FormatJsonNumber(s["observer_lambda_h"])));
   }
 }
 

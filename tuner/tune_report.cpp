@@ -4,12 +4,12 @@
 #include <cstdio>
 
 #include "core/math.hpp"
+#include "results/checks_json.hpp"
 #include "results/run_io.hpp"
 
 namespace smctune {
 
 namespace {
-Json Num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 Json RunsJson(const SimulationTuningProblem& p, const CandidateResult& c) {
   Json j = Json::object();
@@ -20,52 +20,6 @@ Json RunsJson(const SimulationTuningProblem& p, const CandidateResult& c) {
     j[p.setup().scenarios[s].name] = o;
   }
   return j;
-}
-
-Json StiffnessJson(const StiffnessReport& s) {
-  Json j;
-  j["pass"] = s.pass;
-  j["applies"] = s.applies;
-  j["rk4_step"] = s.step;
-  j["observer_max_abs_lambda_h"] = s.observer_lambda_h;
-  j["differentiator_max_abs_lambda_h"] = s.differentiator_lambda_h;
-  j["limit"] = s.limit;
-  return j;
-}
-
-Json ValidityJson(const ValidityReport& v) {
-  Json j;
-  j["pass"] = v.pass;
-  j["tolerance"] = v.tolerance;
-  j["max_rel_dev"] = v.max_rel_dev;
-  if (!v.failure.empty()) j["failure"] = v.failure;
-  Json e = Json::array();
-  for (const ValidityEntry& x : v.entries) {
-    Json o;
-    o["scenario"] = x.scenario;
-    o["integrator"] = x.integrator;
-    o["metric"] = x.metric;
-    o["reference"] = x.reference;
-    o["refined"] = x.refined;
-    o["rel_dev"] = x.rel_dev;
-    e.push_back(o);
-  }
-  j["entries"] = e;
-  return j;
-}
-
-Json SensitivityJson(const std::vector<SensitivityEntry>& v) {
-  Json a = Json::array();
-  for (const SensitivityEntry& e : v) {
-    Json o;
-    o["scenario"] = e.scenario;
-    o["metric"] = e.metric;
-    o["value"] = e.value;
-    o["value_half_ts"] = Num(e.value_half_ts);
-    o["rel_change"] = Num(e.rel_change);
-    a.push_back(o);
-  }
-  return a;
 }
 
 }  // namespace
@@ -111,15 +65,11 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
   t["constraint_values"] = cons;
   t["metrics"] = {{"tuned", RunsJson(p, r.tuned)}, {"paper", RunsJson(p, r.paper)}};
   Json checks;
-  checks["stiffness"] = StiffnessJson(r.tuned.stiffness);
-  checks["integrator_validity"] = ValidityJson(r.validity);
-  checks["jacobian"] = {{"max_spectral_radius", r.jacobian.max_radius},
-                        {"at_t", r.jacobian.max_radius_t},
-                        {"scenario", r.jacobian.scenario},
-                        {"radius_times_h", r.jacobian.radius_times_h},
-                        {"rk4_limit", kRk4RealStabilityLimit}};
-  checks["sample_rate_sensitivity"] = {{"tuned", SensitivityJson(r.sensitivity)},
-                                       {"paper", SensitivityJson(r.paper_sensitivity)}};
+  checks["stiffness"] = ToJson(r.tuned.stiffness);
+  checks["integrator_validity"] = ToJson(r.validity);
+  checks["jacobian"] = ToJson(r.jacobian);
+  checks["sample_rate_sensitivity"] = {{"tuned", SensitivityToJson(r.sensitivity)},
+                                       {"paper", SensitivityToJson(r.paper_sensitivity)}};
   checks["all_passed"] =
       r.found && r.tuned.eval.Feasible(1e-9) && r.tuned.stiffness.pass && r.validity.pass;
   t["checks"] = checks;
