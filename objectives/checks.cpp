@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/math.hpp"
 #include "objectives/evaluate.hpp"
 
 namespace smctune {
@@ -57,7 +58,7 @@ ValidityReport CheckIntegratorValidity(const ControllerConfig& c,
     for (const auto& [label, opt] :
          {std::pair<std::string, SimOptions>{"rk4 x" + std::to_string(finer.integrator.substeps),
                                              finer},
-          {"dopri5 rtol 1e-10", tight}}) {
+          {"dopri5 rtol " + FormatValue(kValidityDopri5Rtol), tight}}) {
       const Evaluation ev = Evaluate(c, sc, opt);
       if (!ev.sim.ok()) {
         rep.pass = false;

@@ -1,17 +1,18 @@
 #pragma once
-// Checks that make a tuned set a property of the controller, not of the integrator (SPEC
-// section 9):
+// Checks that make a tuned set a property of the controller, not of the integrator
+// (docs/spec.md, the section on checks). Used by both `tune` and `compare`; their one JSON form
+// is results/checks_json.hpp.
 //
-//  - Stiffness, a priori: the linearised observer and differentiator poles lambda (SPEC sections
-//    5-6) must satisfy |lambda h| <= margin * 2.785 for the RK4 step h = Ts / substeps
-//    (2.785 = RK4's real-axis stability limit; margin in (0, 1], default 0.5). Closed form,
-//    checked for every candidate before simulating.
+//  - Stiffness, a priori: the linearised observer and differentiator poles lambda (docs/spec.md,
+//    sections on the observer and the differentiator) must satisfy |lambda h| <= margin * 2.785
+//    for the RK4 step h = Ts / substeps (2.785 = RK4's real-axis stability limit; margin in
+//    (0, 1], default 0.5). Closed form, checked for every candidate before simulating.
 //  - Stiffness, a posteriori: the spectral radius of the closed-loop Jacobian of the augmented
 //    ODE along the run (central differences every `probe_every` control instants), reported as
 //    rho * h.
-//  - Integrator validity: the set re-simulated with twice the RK4 substeps and with dopri5 at
-//    tight tolerance (rtol 1e-10, atol 1e-12) must reproduce every objective metric within a
-//    relative tolerance (default 1%).
+//  - Integrator validity: the set re-simulated with kValidityRk4SubstepsFactor times the RK4
+//    substeps and with dopri5 at tight tolerance (kValidityDopri5Rtol, kValidityDopri5Atol) must
+//    reproduce every objective metric within a relative tolerance (default 1%).
 //  - Sample-rate sensitivity: every objective metric with the controller sampled at Ts/2
 //    (a different controller; reported, not enforced).
 

@@ -96,95 +96,81 @@ std::vector<std::pair<std::string, Json>> FlattenJson(const Json& j) {
   return out;
 }
 
-Json ComparisonJson(const CompareData& d, const PlotOutput& plots) {
-  Json j;
-  j["report"] = "smctune compare";
-  j["provenance"] = ProvenanceJson();
-  j["simulation"] = SimOptionsToJson(d.options);
-  j["paper_controller"] = d.sets.at(0).config.name;
+namespace {
 
-  Json sets = Json::array();
-  for (const CompareSet& s : d.sets)
-    sets.push_back({{"id", s.id},
-                    {"label", s.label},
-                    {"file", s.file.empty() ? Json(nullptr) : Json(s.file)},
-                    {"controller", s.config.name},
-                    {"reference_filter", ToString(s.config.reference_filter)}});
-  j["sets"] = sets;
-
-  Json variants = Json::array();
-  for (std::size_t v = 0; v < d.variants.size(); ++v) {
-    const CompareVariant& var = d.variants[v];
-    const double T = var.scenario.duration;
-    Json jv;
-    jv["variant"] = var.spec;
-    jv["scenario"] = var.scenario_arg;
-    jv["filter"] = var.filter ? Json(ToString(*var.filter)) : Json(nullptr);
-    jv["slug"] = var.slug;
-    jv["duration"] = var.scenario.duration;
-    jv["sample_time"] = var.scenario.sample_time;
-    Json runs = Json::array();
-    for (std::size_t i = 0; i < d.sets.size(); ++i) {
-      const Evaluation& ev = d.runs[v][i];
-      runs.push_back({{"set", d.sets[i].id},
-                      {"reference_filter", ToString(ConfigFor(d.sets[i], var).reference_filter)},
-                      {"outcome", ToString(ev.sim.outcome)},
-                      {"message", ev.sim.message},
-                      {"metrics", RunMetricsJson(ev.metrics, T)}});
-    }
-    jv["runs"] = runs;
-    Json table = Json::array();
-    for (const std::string& name : MetricNames()) {
-      bool any = false;
-      for (std::size_t i = 0; i < d.sets.size(); ++i) any = any || d.runs[v][i].metrics.Has(name);
-      if (!any) continue;
-      Json row;
-      row["metric"] = name;
-      const Json paper = MetricJson(d.runs[v][0].metrics, name, T);
-      row["paper"] = paper;
-      Json cells = Json::array();
-      for (std::size_t i = 1; i < d.sets.size(); ++i) {
-        const Json val = MetricJson(d.runs[v][i].metrics, name, T);
-        cells.push_back(
-            {{"set", d.sets[i].id}, {"value", val}, {"rel_change_pct", RelPct(val, paper)}});
-      }
-      row["sets"] = cells;
-      table.push_back(row);
-    }
-    jv["metrics_table"] = table;
-    if (var.scenario_arg == "paper-4.1") {
-      const std::string pname = d.sets[0].config.name;
-      for (const PaperTable3Entry& e : PaperTable3()) {
-        if (ToString(e.controller) != pname) continue;
-        Json t3;
-        t3["controller"] = pname;
-        Json rows = Json::array();
-        for (const auto& [metric, printed] :
-             {std::pair<std::string, double>{"ise", e.ise}, {"iae", e.iae}}) {
-          Json row;
-          row["metric"] = metric;
-          row["table3"] = printed;
-          const Json regen = MetricJson(d.runs[v][0].metrics, metric, T);
-          row["paper_gains"] = regen;
-          row["diff_pct"] = RelPct(regen, Json(printed));
-          Json cells = Json::array();
-          for (std::size_t i = 1; i < d.sets.size(); ++i) {
-            const Json val = MetricJson(d.runs[v][i].metrics, metric, T);
-            cells.push_back(
-                {{"set", d.sets[i].id}, {"value", val}, {"diff_pct", RelPct(val, Json(printed))}});
-          }
-          row["sets"] = cells;
-          rows.push_back(row);
-        }
-        t3["rows"] = rows;
-        jv["paper_table3"] = t3;
-      }
-    }
-    variants.push_back(jv);
+// One entry of "variants": its runs, the metric table and (built-in paper-4.1) Table 3.
+Json VariantJson(const CompareData& d, std::size_t v) {
+  const CompareVariant& var = d.variants[v];
+  const double T = var.scenario.duration;
+  Json jv;
+  jv["variant"] = var.spec;
+  jv["scenario"] = var.scenario_arg;
+  jv["filter"] = var.filter ? Json(ToString(*var.filter)) : Json(nullptr);
+  jv["slug"] = var.slug;
+  jv["duration"] = var.scenario.duration;
+  jv["sample_time"] = var.scenario.sample_time;
+  Json runs = Json::array();
+  for (std::size_t i = 0; i < d.sets.size(); ++i) {
+    const Evaluation& ev = d.runs[v][i];
+    runs.push_back({{"set", d.sets[i].id},
+                    {"reference_filter", ToString(ConfigFor(d.sets[i], var).reference_filter)},
+                    {"outcome", ToString(ev.sim.outcome)},
+                    {"message", ev.sim.message},
+                    {"metrics", RunMetricsJson(ev.metrics, T)}});
   }
-  j["variants"] = variants;
+  jv["runs"] = runs;
+  Json table = Json::array();
+  for (const std::string& name : MetricNames()) {
+    bool any = false;
+    for (std::size_t i = 0; i < d.sets.size(); ++i) any = any || d.runs[v][i].metrics.Has(name);
+    if (!any) continue;
+    Json row;
+    row["metric"] = name;
+    const Json paper = MetricJson(d.runs[v][0].metrics, name, T);
+    row["paper"] = paper;
+    Json cells = Json::array();
+    for (std::size_t i = 1; i < d.sets.size(); ++i) {
+      const Json val = MetricJson(d.runs[v][i].metrics, name, T);
+      cells.push_back(
+          {{"set", d.sets[i].id}, {"value", val}, {"rel_change_pct", RelPct(val, paper)}});
+    }
+    row["sets"] = cells;
+    table.push_back(row);
+  }
+  jv["metrics_table"] = table;
+  if (var.scenario_arg == "paper-4.1") {
+    const std::string pname = d.sets[0].config.name;
+    for (const PaperTable3Entry& e : PaperTable3()) {
+      if (ToString(e.controller) != pname) continue;
+      Json t3;
+      t3["controller"] = pname;
+      Json rows = Json::array();
+      for (const auto& [metric, printed] :
+           {std::pair<std::string, double>{"ise", e.ise}, {"iae", e.iae}}) {
+        Json row;
+        row["metric"] = metric;
+        row["table3"] = printed;
+        const Json regen = MetricJson(d.runs[v][0].metrics, metric, T);
+        row["paper_gains"] = regen;
+        row["diff_pct"] = RelPct(regen, Json(printed));
+        Json cells = Json::array();
+        for (std::size_t i = 1; i < d.sets.size(); ++i) {
+          const Json val = MetricJson(d.runs[v][i].metrics, metric, T);
+          cells.push_back(
+              {{"set", d.sets[i].id}, {"value", val}, {"diff_pct", RelPct(val, Json(printed))}});
+        }
+        row["sets"] = cells;
+        rows.push_back(row);
+      }
+      t3["rows"] = rows;
+      jv["paper_table3"] = t3;
+    }
+  }
+  return jv;
+}
 
-  // Gains side by side: union of the flattened keys, the paper's order first.
+// Gains side by side: union of the flattened keys, the paper's order first.
+Json GainsJson(const CompareData& d) {
   std::vector<std::vector<std::pair<std::string, Json>>> flat;
   for (const CompareSet& s : d.sets) flat.push_back(FlattenJson(GainSetToJson(s.config)));
   std::vector<std::string> keys;
@@ -211,20 +197,10 @@ Json ComparisonJson(const CompareData& d, const PlotOutput& plots) {
     row["sets"] = cells;
     grows.push_back(row);
   }
-  j["gains"] = {{"rows", grows}};
+  return {{"rows", grows}};
+}
 
-  Json checks = Json::array();
-  for (std::size_t i = 0; i < d.sets.size(); ++i) {
-    Json c;
-    c["set"] = d.sets[i].id;
-    const Json cj = i < d.checks.size() ? ChecksJson(d.checks[i]) : Json(nullptr);
-    if (cj.is_object())
-      for (auto it = cj.begin(); it != cj.end(); ++it) c[it.key()] = it.value();
-    c["tuning"] = d.sets[i].tuning ? TuningSummary(*d.sets[i].tuning) : Json(nullptr);
-    checks.push_back(c);
-  }
-  j["checks"] = checks;
-
+Json PlotsJson(const CompareData& d, const PlotOutput& plots) {
   Json pj;
   pj["directory"] = "plots";
   pj["decimation"] = kPlotDecimation;
@@ -251,7 +227,46 @@ Json ComparisonJson(const CompareData& d, const PlotOutput& plots) {
   pj["gnuplot"] = plots.gnuplot_found ? "found" : "not found";
   pj["rendered"] = plots.gnuplot_found && plots.failures.empty();
   pj["failures"] = plots.failures;
-  j["plots"] = pj;
+  return pj;
+}
+
+}  // namespace
+
+Json ComparisonJson(const CompareData& d, const PlotOutput& plots) {
+  Json j;
+  j["report"] = "smctune compare";
+  j["provenance"] = ProvenanceJson();
+  j["simulation"] = SimOptionsToJson(d.options);
+  j["paper_controller"] = d.sets.at(0).config.name;
+
+  Json sets = Json::array();
+  for (const CompareSet& s : d.sets)
+    sets.push_back({{"id", s.id},
+                    {"label", s.label},
+                    {"file", s.file.empty() ? Json(nullptr) : Json(s.file)},
+                    {"controller", s.config.name},
+                    {"reference_filter", ToString(s.config.reference_filter)}});
+  j["sets"] = sets;
+
+  Json variants = Json::array();
+  for (std::size_t v = 0; v < d.variants.size(); ++v) variants.push_back(VariantJson(d, v));
+  j["variants"] = variants;
+
+  j["gains"] = GainsJson(d);
+
+  Json checks = Json::array();
+  for (std::size_t i = 0; i < d.sets.size(); ++i) {
+    Json c;
+    c["set"] = d.sets[i].id;
+    const Json cj = i < d.checks.size() ? ChecksJson(d.checks[i]) : Json(nullptr);
+    if (cj.is_object())
+      for (auto it = cj.begin(); it != cj.end(); ++it) c[it.key()] = it.value();
+    c["tuning"] = d.sets[i].tuning ? TuningSummary(*d.sets[i].tuning) : Json(nullptr);
+    checks.push_back(c);
+  }
+  j["checks"] = checks;
+
+  j["plots"] = PlotsJson(d, plots);
   return j;
 }
 

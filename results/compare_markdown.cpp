@@ -110,6 +110,106 @@ std::string SetChecksMarkdown(const Json& ch) {
   return md + "\n";
 }
 
+// "## Scenario V": outcome and metric table, and Table 3 for the built-in paper-4.1.
+std::string VariantMarkdown(const Json& v, const std::vector<std::string>& ids) {
+  std::string md;
+  md += "## Scenario " + Str(v, "variant") + "\n\n";
+  md += "Scenario " + Str(v, "scenario") + ", Ts = " + Cell(v["sample_time"]) +
+        " s, T = " + Cell(v["duration"]) + " s; reference filter: " +
+        (v["filter"].is_null() ? std::string("each set's own")
+                               : Str(v, "filter") + " for every set") +
+        ". Change = (set - paper) / |paper|.\n\n";
+  std::vector<std::string> head = {"metric", "paper"};
+  for (std::size_t i = 1; i < ids.size(); ++i) {
+    head.push_back(ids[i]);
+    head.push_back(ids[i] + " vs paper");
+  }
+  md += Row(head) + Rule(head.size());
+  {
+    std::vector<std::string> r = {"outcome"};
+    for (std::size_t i = 0; i < v["runs"].size(); ++i) {
+      r.push_back(Str(v["runs"][i], "outcome"));
+      if (i > 0) r.push_back("");
+    }
+    md += Row(r);
+    r = {"reference filter"};
+    for (std::size_t i = 0; i < v["runs"].size(); ++i) {
+      r.push_back(Str(v["runs"][i], "reference_filter"));
+      if (i > 0) r.push_back("");
+    }
+    md += Row(r);
+  }
+  for (const Json& row : v["metrics_table"]) {
+    const std::string m = Str(row, "metric");
+    std::vector<std::string> r = {m, MetricCell(m, row["paper"])};
+    for (const Json& cell : row["sets"]) {
+      r.push_back(MetricCell(m, cell["value"]));
+      r.push_back(Pct(cell["rel_change_pct"]));
+    }
+    md += Row(r);
+  }
+  md += "\n";
+  for (const Json& run : v["runs"])
+    if (!Str(run, "message").empty())
+      md +=
+          "- " + Str(run, "set") + ": " + Str(run, "outcome") + " (" + Str(run, "message") + ")\n";
+  if (v.contains("paper_table3")) {
+    const Json& t3 = v["paper_table3"];
+    md += "\n### " + Str(v, "variant") + ": the paper's Table 3 beside the regenerated values\n\n";
+    std::vector<std::string> h = {"metric", "Table 3 (" + Str(t3, "controller") + ")",
+                                  "paper gains, regenerated", "vs Table 3"};
+    for (std::size_t i = 1; i < ids.size(); ++i) {
+      h.push_back(ids[i]);
+      h.push_back(ids[i] + " vs Table 3");
+    }
+    md += Row(h) + Rule(h.size());
+    for (const Json& row : t3["rows"]) {
+      std::vector<std::string> r = {Str(row, "metric"), Cell(row["table3"]),
+                                    Cell(row["paper_gains"]), Pct(row["diff_pct"])};
+      for (const Json& cell : row["sets"]) {
+        r.push_back(Cell(cell["value"]));
+        r.push_back(Pct(cell["diff_pct"]));
+      }
+      md += Row(r);
+    }
+  }
+  md += "\n";
+  return md;
+}
+
+// "## Plots": the data files, how they were rendered, the figure list and the main figures.
+std::string PlotsMarkdown(const Json& p) {
+  std::string md;
+  md += "## Plots\n\n";
+  std::string cols;
+  for (const Json& x : p["columns"]) cols += (cols.empty() ? "" : " ") + x.get<std::string>();
+  md += "Data files in " + Str(p, "directory") + "/ (one per run; columns: " + cols +
+        "; every one of the first " + Cell(p["dense_head"]) + " control instants, then every " +
+        Cell(p["decimation"]) + "th, and the last), one gnuplot script per figure. ";
+  if (p["rendered"].get<bool>())
+    md += "Rendered with gnuplot (PNG " + Cell(p["png_size"][0]) + "x" + Cell(p["png_size"][1]) +
+          " and SVG).\n\n";
+  else if (Str(p, "gnuplot") == "not found")
+    md += "Not rendered: gnuplot was not found; run `gnuplot NAME.gp` inside " +
+          Str(p, "directory") + "/ to render.\n\n";
+  else
+    md += "Some figures failed to render (see comparison.json plots.failures).\n\n";
+  md += Row({"figure", "variant", "title", "files"}) + Rule(4);
+  for (const Json& f : p["figures"]) {
+    std::string files = "[gp](" + Str(f, "script") + ")";
+    if (f["png"].is_string()) files += " [png](" + Str(f, "png") + ") [svg](" + Str(f, "svg") + ")";
+    md += Row({Str(f, "name"), Str(f, "variant"), Str(f, "title"), files});
+  }
+  md += "\n";
+  for (const Json& f : p["figures"]) {
+    const std::string n = Str(f, "name");
+    const bool show = n.size() >= 6 && (n.substr(n.size() - 6) == "_angle" ||
+                                        n.find("_tracking_") != std::string::npos);
+    if (show && f["png"].is_string()) md += "![" + Str(f, "title") + "](" + Str(f, "png") + ")\n\n";
+  }
+  return md;
+}
+
 }  // namespace
 
 std::string CompareReportMarkdown(const Json& c) {
@@ -134,70 +234,7 @@ std::string CompareReportMarkdown(const Json& c) {
                Str(s, "controller"), Str(s, "reference_filter")});
   md += "\n";
 
-  for (const Json& v : c["variants"]) {
-    md += "## Scenario " + Str(v, "variant") + "\n\n";
-    md += "Scenario " + Str(v, "scenario") + ", Ts = " + Cell(v["sample_time"]) +
-          " s, T = " + Cell(v["duration"]) + " s; reference filter: " +
-          (v["filter"].is_null() ? std::string("each set's own")
-                                 : Str(v, "filter") + " for every set") +
-          ". Change = (set - paper) / |paper|.\n\n";
-    std::vector<std::string> head = {"metric", "paper"};
-    for (std::size_t i = 1; i < ids.size(); ++i) {
-      head.push_back(ids[i]);
-      head.push_back(ids[i] + " vs paper");
-    }
-    md += Row(head) + Rule(head.size());
-    {
-      std::vector<std::string> r = {"outcome"};
-      for (std::size_t i = 0; i < v["runs"].size(); ++i) {
-        r.push_back(Str(v["runs"][i], "outcome"));
-        if (i > 0) r.push_back("");
-      }
-      md += Row(r);
-      r = {"reference filter"};
-      for (std::size_t i = 0; i < v["runs"].size(); ++i) {
-        r.push_back(Str(v["runs"][i], "reference_filter"));
-        if (i > 0) r.push_back("");
-      }
-      md += Row(r);
-    }
-    for (const Json& row : v["metrics_table"]) {
-      const std::string m = Str(row, "metric");
-      std::vector<std::string> r = {m, MetricCell(m, row["paper"])};
-      for (const Json& cell : row["sets"]) {
-        r.push_back(MetricCell(m, cell["value"]));
-        r.push_back(Pct(cell["rel_change_pct"]));
-      }
-      md += Row(r);
-    }
-    md += "\n";
-    for (const Json& run : v["runs"])
-      if (!Str(run, "message").empty())
-        md += "- " + Str(run, "set") + ": " + Str(run, "outcome") + " (" + Str(run, "message") +
-              ")\n";
-    if (v.contains("paper_table3")) {
-      const Json& t3 = v["paper_table3"];
-      md +=
-          "\n### " + Str(v, "variant") + ": the paper's Table 3 beside the regenerated values\n\n";
-      std::vector<std::string> h = {"metric", "Table 3 (" + Str(t3, "controller") + ")",
-                                    "paper gains, regenerated", "vs Table 3"};
-      for (std::size_t i = 1; i < ids.size(); ++i) {
-        h.push_back(ids[i]);
-        h.push_back(ids[i] + " vs Table 3");
-      }
-      md += Row(h) + Rule(h.size());
-      for (const Json& row : t3["rows"]) {
-        std::vector<std::string> r = {Str(row, "metric"), Cell(row["table3"]),
-                                      Cell(row["paper_gains"]), Pct(row["diff_pct"])};
-        for (const Json& cell : row["sets"]) {
-          r.push_back(Cell(cell["value"]));
-          r.push_back(Pct(cell["diff_pct"]));
-        }
-        md += Row(r);
-      }
-    }
-    md += "\n";
-  }
+  for (const Json& v : c["variants"]) md += VariantMarkdown(v, ids);
 
   md += "## Gains side by side\n\n";
   md +=
@@ -238,34 +275,7 @@ std::string CompareReportMarkdown(const Json& c) {
   md += "\n";
   for (const Json& ch : c["checks"]) md += SetChecksMarkdown(ch);
 
-  const Json& p = c["plots"];
-  md += "## Plots\n\n";
-  std::string cols;
-  for (const Json& x : p["columns"]) cols += (cols.empty() ? "" : " ") + x.get<std::string>();
-  md += "Data files in " + Str(p, "directory") + "/ (one per run; columns: " + cols +
-        "; every one of the first " + Cell(p["dense_head"]) + " control instants, then every " +
-        Cell(p["decimation"]) + "th, and the last), one gnuplot script per figure. ";
-  if (p["rendered"].get<bool>())
-    md += "Rendered with gnuplot (PNG " + Cell(p["png_size"][0]) + "x" + Cell(p["png_size"][1]) +
-          " and SVG).\n\n";
-  else if (Str(p, "gnuplot") == "not found")
-    md += "Not rendered: gnuplot was not found; run `gnuplot NAME.gp` inside " +
-          Str(p, "directory") + "/ to render.\n\n";
-  else
-    md += "Some figures failed to render (see comparison.json plots.failures).\n\n";
-  md += Row({"figure", "variant", "title", "files"}) + Rule(4);
-  for (const Json& f : p["figures"]) {
-    std::string files = "[gp](" + Str(f, "script") + ")";
-    if (f["png"].is_string()) files += " [png](" + Str(f, "png") + ") [svg](" + Str(f, "svg") + ")";
-    md += Row({Str(f, "name"), Str(f, "variant"), Str(f, "title"), files});
-  }
-  md += "\n";
-  for (const Json& f : p["figures"]) {
-    const std::string n = Str(f, "name");
-    const bool show = n.size() >= 6 && (n.substr(n.size() - 6) == "_angle" ||
-                                        n.find("_tracking_") != std::string::npos);
-    if (show && f["png"].is_string()) md += "![" + Str(f, "title") + "](" + Str(f, "png") + ")\n\n";
-  }
+  md += PlotsMarkdown(c["plots"]);
   return md;
 }
 

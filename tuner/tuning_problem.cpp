@@ -25,8 +25,8 @@ SimulationTuningProblem::SimulationTuningProblem(TuningSetup setup) : setup_(std
   if (setup_.scenario_threads < 1) setup_.scenario_threads = 1;
   const ControllerConfig& base = setup_.space.base();
   for (const auto& t : setup_.cost.terms)
-    if (t.metric == "observer_ise" && !base.use_observer)
-      throw InputError("objective observer_ise needs a controller with an observer");
+    if (MetricByName(t.metric).needs_observer && !base.use_observer)
+      throw InputError("objective " + t.metric + " needs a controller with an observer");
   for (const Scenario& sc : setup_.scenarios) {
     const Evaluation ev = smctune::Evaluate(base, sc, setup_.sim);
     if (!ev.sim.ok())
@@ -68,7 +68,8 @@ std::vector<std::string> SimulationTuningProblem::extra_names() const {
   std::vector<std::string> out;
   for (const Scenario& sc : setup_.scenarios)
     for (const std::string& m : MetricNames())
-      if (m != "observer_ise" || setup_.space.base().use_observer) out.push_back(sc.name + "." + m);
+      if (!MetricByName(m).needs_observer || setup_.space.base().use_observer)
+        out.push_back(sc.name + "." + m);
   return out;
 }
 
@@ -124,7 +125,7 @@ CandidateResult SimulationTuningProblem::EvaluateConfig(const ControllerConfig& 
   }
   for (std::size_t s = 0; s < S; ++s)
     for (const std::string& name : MetricNames())
-      if (name != "observer_ise" || c.use_observer)
+      if (!MetricByName(name).needs_observer || c.use_observer)
         pe.extras.push_back(res.runs[s].sim.ok() ? m[s].Get(name, durations_[s]) : std::nan(""));
   if (!pe.failure.empty()) {
     pe.ok = false;
