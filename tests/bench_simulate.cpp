@@ -1,5 +1,6 @@
 // Google Benchmark: a full 8 s closed-loop simulation of each paper controller on each
 // scenario, metrics streamed (no trajectory stored). items_per_second = RK4 steps per second.
+// Accumulate: the streaming metrics alone, per sample.
 //
 //   ./build/tests/smctune_bench --benchmark_filter=Simulate --benchmark_repetitions=10 \
 //       --benchmark_report_aggregates_only=true
@@ -29,6 +30,23 @@ void BM_Simulate(benchmark::State& state, PaperController pc, const char* scenar
   }
   state.SetItemsProcessed(steps);
 }
+
+// The metric accumulator alone on a recorded 8 s run (items = samples): what the streaming
+// metrics add to every control step.
+void BM_Accumulate(benchmark::State& state) {
+  const ControllerConfig c = PaperPreset(PaperController::kRbfdospnftsm);
+  const Scenario sc = BuiltinScenario("paper-4.2");
+  TrajectoryRecorder rec;
+  Simulate(c, sc, SimOptions{}, &rec);
+  for (auto _ : state) {
+    MetricAccumulator acc(sc.sample_time, sc.metrics, c.use_observer);
+    SampleSink* sink = &acc;  // called through the interface, as the simulator does
+    for (const Sample& s : rec.samples) sink->OnSample(s);
+    benchmark::DoNotOptimize(acc.Result().ise);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(rec.samples.size()));
+}
+BENCHMARK(BM_Accumulate)->Name("Accumulate/RBFDOSPNFTSM/paper-4.2")->Unit(benchmark::kMicrosecond);
 
 void Register() {
   for (PaperController pc : AllPaperControllers()) {
