@@ -14,6 +14,8 @@ if(TARGET smctune)
   target_compile_definitions(smctune_tests PRIVATE SMCTUNE_EXE="$<TARGET_FILE:smctune>")
   add_dependencies(smctune_tests smctune)
 endif()
+# Tests that read committed files (results/gains/) find them through this definition.
+target_compile_definitions(smctune_tests PRIVATE SMCTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(smctune_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 if(SMCTUNE_BUILD_BENCHMARKS)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <set>
 #include <string>
@@ -12,6 +13,7 @@
 #include "core/math.hpp"
 #include "objectives/checks.hpp"
 #include "results/checks_json.hpp"
+#include "results/run_io.hpp"
 
 namespace smctune {
 namespace {
@@ -145,6 +147,25 @@ TEST(ResultsChecksJson, BadInputNamesThePath) {
               HasSubstr("sens must be an array"));
   EXPECT_THAT(MessageOf([&] { JacobianFromJson(Json(3), "jac"); }),
               HasSubstr("jac must be an object"));
+}
+
+TEST(ResultsChecksJson, CommittedTunedSetsCarryTheOneForm) {
+  // The tuned gain sets under results/gains/ were written by `tune`; their checks read back.
+  int files = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(SMCTUNE_SOURCE_DIR) + "/results/gains")) {
+    if (e.path().extension() != ".json") continue;
+    const Json j = ReadJsonFile(e.path().string());
+    if (!j.contains(kGainSetAnnotationKey)) continue;
+    ++files;
+    const Json& c = j[kGainSetAnnotationKey]["checks"];
+    const std::string f = e.path().filename().string();
+    EXPECT_TRUE(StiffnessFromJson(c["stiffness"], f + ": checks.stiffness").pass) << f;
+    EXPECT_TRUE(ValidityFromJson(c["integrator_validity"], f + ": checks.validity").pass) << f;
+    EXPECT_GT(JacobianFromJson(c["jacobian"], f + ": checks.jacobian").max_radius, 0.0) << f;
+    EXPECT_FALSE(SensitivityFromJson(c["sample_rate_sensitivity"]["tuned"], f).empty()) << f;
+  }
+  EXPECT_GE(files, 1);
 }
 
 }  // namespace
