@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/parameters.hpp"
+#include "results/checks_json.hpp"
 #include "results/json_io.hpp"
 
 #ifndef SMCTUNE_EXE
@@ -195,6 +196,15 @@ TEST_F(CliTest, TunedGainsReplayExactlyAndThreadsDoNotChangeTheResult) {
   EXPECT_EQ(g1["gains"].dump(), g2["gains"].dump());
   EXPECT_EQ(g1["observer"].dump(), g2["observer"].dump());
   EXPECT_EQ(g1["tuning"]["metrics"].dump(), g2["tuning"]["metrics"].dump());
+  // The checks, in the one JSON form of results/checks_json.hpp (that of comparison.json too),
+  // read back whole; they do not depend on the thread count either.
+  const Json& ch = g1["tuning"]["checks"];
+  EXPECT_TRUE(StiffnessFromJson(ch["stiffness"], "checks.stiffness").pass);
+  const ValidityReport v = ValidityFromJson(ch["integrator_validity"], "checks.validity");
+  EXPECT_EQ(v.entries.size(), 2u * 2u * v.metrics.size());  // 2 scenarios x 2 refined runs
+  EXPECT_GT(JacobianFromJson(ch["jacobian"], "checks.jacobian").max_radius, 0.0);
+  EXPECT_FALSE(SensitivityFromJson(ch["sample_rate_sensitivity"]["tuned"], "tuned").empty());
+  EXPECT_EQ(ch.dump(), g2["tuning"]["checks"].dump());
   // Same history apart from the wall-time column (the last one).
   auto strip = [](const fs::path& p) {
     std::ifstream in(p);
