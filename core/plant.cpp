@@ -4,9 +4,9 @@
 
 namespace smctune {
 
-bool InvertedPendulum::Params::IsValid(std::string* error) const {
-  return CheckPositive(error, "plant.mc", mc) && CheckPositive(error, "plant.mp", mp) &&
-         CheckPositive(error, "plant.l", l) && CheckPositive(error, "plant.g", g);
+bool InvertedPendulum::Params::IsValid(std::string* error, const std::string& path) const {
+  return CheckPositive(error, path + ".mc", mc) && CheckPositive(error, path + ".mp", mp) &&
+         CheckPositive(error, path + ".l", l) && CheckPositive(error, path + ".g", g);
 }
 
 InvertedPendulum::InvertedPendulum(const Params& p) : p_(p) {

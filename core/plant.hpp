@@ -49,8 +49,9 @@ class InvertedPendulum final : public Plant {
     double mp = 0.1;  ///< pendulum mass, kg (Table 1)
     double l = 0.5;   ///< half-length of the pendulum, m (Table 1)
     double g = 9.8;   ///< gravitational acceleration, m/s^2 (Table 1)
-    /// True if every field is finite and positive; otherwise names the field in *error.
-    bool IsValid(std::string* error) const;
+    /// True if every field is finite and positive; otherwise names the field, as
+    /// "<path>.mc" etc., in *error.
+    bool IsValid(std::string* error, const std::string& path = "plant") const;
   };
 
   explicit InvertedPendulum(const Params& p);

@@ -2,16 +2,42 @@
 
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 #include "core/math.hpp"
 
 namespace smctune {
 
+std::shared_ptr<const Plant> MakePlant(const PlantSpec& spec) {
+  return std::visit(
+      [](const auto& p) -> std::shared_ptr<const Plant> {
+        using T = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, InvertedPendulum::Params>)
+          return std::make_shared<InvertedPendulum>(p);
+      },
+      spec);
+}
+
+bool IsValid(const PlantSpec& spec, const std::string& path, std::string* error) {
+  return std::visit([&](const auto& p) { return p.IsValid(error, path); }, spec);
+}
+
+std::string PlantTypeName(const PlantSpec& spec) {
+  return std::visit(
+      [](const auto& p) -> std::string {
+        using T = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, InvertedPendulum::Params>) return "inverted_pendulum";
+      },
+      spec);
+}
+
 long Scenario::Steps() const { return std::lround(duration / sample_time); }
 
 bool Scenario::IsValid(std::string* error) const {
-  if (!plant.IsValid(error) || !disturbance.IsValid(error) || !reference.IsValid(error))
+  if (!smctune::IsValid(plant, "scenario.plant", error)) return false;
+  if (design_model && !smctune::IsValid(*design_model, "scenario.design_model", error))
     return false;
+  if (!disturbance.IsValid(error) || !reference.IsValid(error)) return false;
   if (!CheckFinite(error, "scenario.x0[0]", x0[0]) || !CheckFinite(error, "scenario.x0[1]", x0[1]))
     return false;
   if (!(std::abs(x0[0]) < std::numbers::pi / 2))
@@ -37,8 +63,10 @@ bool Scenario::IsValid(std::string* error) const {
   return true;
 }
 
-std::shared_ptr<const Plant> Scenario::MakePlant() const {
-  return std::make_shared<InvertedPendulum>(plant);
+std::shared_ptr<const Plant> Scenario::MakePlant() const { return smctune::MakePlant(plant); }
+
+std::shared_ptr<const Plant> Scenario::MakeDesignPlant() const {
+  return smctune::MakePlant(DesignModelSpec());
 }
 
 const std::vector<std::string>& BuiltinScenarioNames() {

@@ -7,11 +7,18 @@
 //
 // Ts belongs to the controller being simulated (it is a digital controller's sample time);
 // halving it gives a different controller, not a more accurate simulation.
+//
+// Two plants (issue 8): `plant` is the true plant the simulator integrates; `design_model`, when
+// given, is what the model-based parts of the controller believe (the exact-model f_hat, b_hat
+// and the observer's model). Absent, the design model is the plant itself, which is the paper's
+// setting. Both are PlantSpec values of the same schema.
 
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/disturbance.hpp"
@@ -26,9 +33,21 @@ struct MetricWindow {
   double arrival_band = 1e-3;  ///< |e1| band for the arrival time, rad, > 0
 };
 
+/// Description of a plant as a value (what a scenario's "plant" or "design_model" holds).
+/// One alternative per plant type; MakePlant() builds the (const, shareable) Plant object.
+using PlantSpec = std::variant<InvertedPendulum::Params>;
+
+/// Builds the plant a spec describes. Throws InputError (naming fields under "plant") if invalid.
+std::shared_ptr<const Plant> MakePlant(const PlantSpec& spec);
+/// Checks a spec; messages name fields under path ("scenario.plant", "scenario.design_model").
+bool IsValid(const PlantSpec& spec, const std::string& path, std::string* error);
+/// Stable identifier of the spec's plant type ("inverted_pendulum"), as in JSON "type".
+std::string PlantTypeName(const PlantSpec& spec);
+
 struct Scenario {
   std::string name = "custom";
-  InvertedPendulum::Params plant;  ///< the only built-in plant type
+  PlantSpec plant;                        ///< the true plant (simulated)
+  std::optional<PlantSpec> design_model;  ///< the controller's model; absent: equals plant
   Disturbance disturbance;
   std::array<double, 2> x0 = {0.0, 0.0};  ///< [rad, rad/s]
   double duration = 8.0;                  ///< T, s
@@ -41,8 +60,13 @@ struct Scenario {
   /// Number of control periods: round(T / Ts).
   long Steps() const;
   bool IsValid(std::string* error) const;
-  /// Builds the plant object this scenario describes.
+  /// Builds the true plant object this scenario describes.
   std::shared_ptr<const Plant> MakePlant() const;
+  /// The design model (what the model-based controller parts use): design_model if given,
+  /// else the plant (then an object equal to MakePlant()'s).
+  std::shared_ptr<const Plant> MakeDesignPlant() const;
+  /// design_model if given, else plant.
+  const PlantSpec& DesignModelSpec() const { return design_model ? *design_model : plant; }
 };
 
 /// "paper-4.1" or "paper-4.2"; throws InputError listing the built-ins otherwise.

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <string>
 #include <system_error>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "core/math.hpp"
@@ -250,9 +252,9 @@ void ReadDifferentiator(const Json& d, DifferentiatorParams& p) {
 
 // ---- scenario keys ---------------------------------------------------------------------------
 
-const std::vector<std::string> kScenarioKeys = {"name",      "plant",    "disturbance",
-                                                "x0",        "duration", "sample_time",
-                                                "reference", "noise",    "metrics"};
+const std::vector<std::string> kScenarioKeys = {"name",  "plant",    "design_model", "disturbance",
+                                                "x0",    "duration", "sample_time",  "reference",
+                                                "noise", "metrics"};
 const std::vector<std::string> kPlantKeys = {"type", "mc", "mp", "l", "g"};
 const std::vector<std::string> kDisturbanceKeys = {"state_gain", "amplitude", "omega", "offset"};
 const std::vector<std::string> kReferenceKeys = {"type", "value"};
@@ -425,16 +427,44 @@ ControllerConfig GainSetFromJson(const Json& j) {
   return c;
 }
 
+// ---- plants (scenario "plant" and "design_model") -------------------------------------------
+
+Json PlantSpecToJson(const PlantSpec& spec) {
+  return std::visit(
+      [](const auto& p) -> Json {
+        using T = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, InvertedPendulum::Params>)
+          return {
+              {"type", "inverted_pendulum"}, {"mc", p.mc}, {"mp", p.mp}, {"l", p.l}, {"g", p.g}};
+      },
+      spec);
+}
+
+PlantSpec PlantSpecFromJson(const Json& j, const std::string& path, const PlantSpec& base) {
+  RequireObject(j, path);
+  std::string type = PlantTypeName(base);
+  if (auto t = j.find("type"); t != j.end()) {
+    type = GetString(*t, path + ".type");
+    if (type != "inverted_pendulum")
+      Throw(path + ".type = \"" + type + "\" is not one of: inverted_pendulum");
+  }
+  CheckKnownKeys(j, path, kPlantKeys);
+  InvertedPendulum::Params p;
+  if (const auto* b = std::get_if<InvertedPendulum::Params>(&base)) p = *b;
+  ReadNumber(j, path, "mc", p.mc);
+  ReadNumber(j, path, "mp", p.mp);
+  ReadNumber(j, path, "l", p.l);
+  ReadNumber(j, path, "g", p.g);
+  return p;
+}
+
 // ---- scenarios -------------------------------------------------------------------------------
 
 Json ScenarioToJson(const Scenario& s) {
   Json j;
   j["name"] = s.name;
-  j["plant"] = {{"type", "inverted_pendulum"},
-                {"mc", s.plant.mc},
-                {"mp", s.plant.mp},
-                {"l", s.plant.l},
-                {"g", s.plant.g}};
+  j["plant"] = PlantSpecToJson(s.plant);
+  if (s.design_model) j["design_model"] = PlantSpecToJson(*s.design_model);
   j["disturbance"] = {{"state_gain", s.disturbance.state_gain},
                       {"amplitude", s.disturbance.amplitude},
                       {"omega", s.disturbance.omega},
@@ -460,20 +490,10 @@ Scenario ScenarioFromJson(const Json& j) {
   s.name = "custom";
   if (auto it = j.find("name"); it != j.end()) s.name = GetString(*it, "scenario.name");
 
-  if (auto it = j.find("plant"); it != j.end()) {
-    const std::string path = "scenario.plant";
-    RequireObject(*it, path);
-    CheckKnownKeys(*it, path, kPlantKeys);
-    if (auto t = it->find("type"); t != it->end()) {
-      const std::string type = GetString(*t, path + ".type");
-      if (type != "inverted_pendulum")
-        Throw(path + ".type = \"" + type + "\" is not one of: inverted_pendulum");
-    }
-    ReadNumber(*it, path, "mc", s.plant.mc);
-    ReadNumber(*it, path, "mp", s.plant.mp);
-    ReadNumber(*it, path, "l", s.plant.l);
-    ReadNumber(*it, path, "g", s.plant.g);
-  }
+  if (auto it = j.find("plant"); it != j.end())
+    s.plant = PlantSpecFromJson(*it, "scenario.plant", s.plant);
+  if (auto it = j.find("design_model"); it != j.end())
+    s.design_model = PlantSpecFromJson(*it, "scenario.design_model", s.plant);
   if (auto it = j.find("disturbance"); it != j.end()) {
     const std::string path = "scenario.disturbance";
     RequireObject(*it, path);

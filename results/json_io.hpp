@@ -27,10 +27,15 @@
 //
 // Scenario layout (missing keys take the paper-4.1 values):
 //   {"name", "plant": {"type": "inverted_pendulum", "mc", "mp", "l", "g"},
+//    "design_model": {same schema as "plant"},        // optional; absent: the plant itself
 //    "disturbance": {"state_gain", "amplitude", "omega", "offset"},
 //    "x0": [x1, x2], "duration", "sample_time",
 //    "reference": {"type": "constant", "value"} | {"type": "paper-eq58"},
 //    "noise": {"eta", "seed"}, "metrics": {"t0", "arrival_band"}}
+// "design_model" is read over the plant just read: {"l": 0.6} is the plant with l = 0.6; a
+// different "type" starts from that type's defaults. ScenarioToJson writes design_model only
+// when the scenario has one, and writes every plant parameter (so each is addressable by path,
+// e.g. plant.l, design_model.mp).
 // A missing "name" reads as "custom" (a file is not the built-in paper-4.1). reference.value
 // applies only to type "constant"; noise.seed is an unsigned 64-bit integer. Messages of this
 // reader name fields as "scenario.<path>"; the final Scenario::IsValid check names them its way.
@@ -48,6 +53,12 @@ using Json = nlohmann::ordered_json;
 Json GainSetToJson(const ControllerConfig& c);
 /// Throws InputError naming the offending field.
 ControllerConfig GainSetFromJson(const Json& j);
+
+/// A plant spec as the scenario's "plant" object (every parameter written).
+Json PlantSpecToJson(const PlantSpec& spec);
+/// Reads a "plant"-schema object over base (missing keys keep base's values when the type is
+/// base's). Messages name fields under path. Throws InputError.
+PlantSpec PlantSpecFromJson(const Json& j, const std::string& path, const PlantSpec& base);
 
 Json ScenarioToJson(const Scenario& s);
 /// Throws InputError naming the offending field.

@@ -80,6 +80,9 @@ Json RunSummaryJson(const ControllerConfig& c, const Scenario& sc, const SimOpti
   Json j;
   j["smctune"] = ProvenanceJson();
   j["scenario"] = ScenarioToJson(sc);
+  // The resolved design model (scenario.design_model, or the plant when absent), so a summary
+  // states what the controller's model parts used without the reader applying the default.
+  j["design_model"] = PlantSpecToJson(sc.DesignModelSpec());
   j["gain_set"] = GainSetToJson(c);
   j["simulation"] = SimOptionsToJson(o);
   j["result"] = SimResultToJson(ev.sim);

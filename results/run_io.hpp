@@ -25,7 +25,8 @@ Json MetricsToJson(const Metrics& m);
 Json SimOptionsToJson(const SimOptions& o);
 /// Outcome, message, counters and integrator statistics.
 Json SimResultToJson(const SimResult& r);
-/// The full summary of `simulate`: provenance, scenario, gain_set, simulation, result, metrics.
+/// The full summary of `simulate`: provenance, scenario, design_model (the resolved design model:
+/// scenario.design_model, or the plant when absent), gain_set, simulation, result, metrics.
 Json RunSummaryJson(const ControllerConfig& c, const Scenario& sc, const SimOptions& o,
                     const Evaluation& ev);
 

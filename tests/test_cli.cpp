@@ -131,6 +131,9 @@ TEST_F(CliTest, SimulateWritesASummaryThatReplays) {
        {"ise", "iae", "itae", "effort", "u_max", "tv_u", "arrival_time", "observer_ise"})
     EXPECT_TRUE(s["metrics"].contains(k)) << k;
   EXPECT_EQ(s["gain_set"]["gains"]["k3"].get<double>(), 80.0);
+  // Without a design_model the resolved design model recorded is the plant.
+  EXPECT_FALSE(s["scenario"].contains("design_model"));
+  EXPECT_EQ(s["design_model"], s["scenario"]["plant"]);
   std::ifstream csv(a / "trajectory.csv");
   std::string header;
   std::getline(csv, header);
@@ -139,9 +142,10 @@ TEST_F(CliTest, SimulateWritesASummaryThatReplays) {
   for (std::string line; std::getline(csv, line);) ++rows;
   EXPECT_EQ(rows, 8000);
   // The summary is the fully resolved configuration: it replays to the same metrics.
-  const CmdResult r2 = Smctune("simulate --gains " + (a / "summary.json").string() + " --scenario " +
-                             (a / "summary.json").string() + " --out " + b.string(),
-                         tmp_);
+  const CmdResult r2 =
+      Smctune("simulate --gains " + (a / "summary.json").string() + " --scenario " +
+                  (a / "summary.json").string() + " --out " + b.string(),
+              tmp_);
   ASSERT_EQ(r2.code, 0) << r2.err;
   const Json s2 = ReadJsonFile((b / "summary.json").string());
   EXPECT_EQ(s2["metrics"], s["metrics"]);
@@ -189,8 +193,8 @@ TEST_F(CliTest, TunedGainsReplayExactlyAndThreadsDoNotChangeTheResult) {
   for (const char* sc : {"s41.json", "s42.json"}) {
     const fs::path o = tmp_ / (std::string("replay_") + sc);
     const CmdResult r = Smctune("simulate --gains " + (tmp_ / "t1" / "gains.json").string() +
-                              " --scenario " + (tmp_ / sc).string() + " --out " + o.string(),
-                          tmp_);
+                                    " --scenario " + (tmp_ / sc).string() + " --out " + o.string(),
+                                tmp_);
     ASSERT_EQ(r.code, 0) << r.err;
     const Json rep = ReadJsonFile((o / "summary.json").string());
     const std::string name = rep["scenario"]["name"];

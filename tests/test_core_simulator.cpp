@@ -130,7 +130,7 @@ class WrappedPendulum final : public Plant {
 
 TEST(CoreSimulator, SwappablePlantThroughInterfaceMatchesBuiltIn) {
   const Scenario sc = BuiltinScenario("paper-4.1");
-  const WrappedPendulum wrapped(sc.plant);
+  const WrappedPendulum wrapped(std::get<InvertedPendulum::Params>(sc.plant));
   for (PaperController pc : {PaperController::kSpnftsm, PaperController::kRbfdospnftsm}) {
     const ControllerConfig c = PaperPreset(pc);
     MetricAccumulator a(sc.sample_time, sc.metrics, c.use_observer),
@@ -343,7 +343,7 @@ TEST(CoreSimulator, ExactModelFollowsReachingLawToHoldAccuracy) {
   Scenario sc = BuiltinScenario("paper-4.1");
   sc.disturbance = Disturbance::None();
   const ControllerConfig c = PaperPreset(PaperController::kSpnftsm);
-  const InvertedPendulum plant(sc.plant);
+  const InvertedPendulum plant(std::get<InvertedPendulum::Params>(sc.plant));
   TrajectoryRecorder rec;
   const SimResult r = Simulate(c, sc, SimOptions{}, &rec);
   ASSERT_TRUE(r.ok()) << r.message;

@@ -84,12 +84,22 @@ void ExpectSameConfig(const ControllerConfig& a, const ControllerConfig& b) {
   EXPECT_BITS_EQ(a.differentiator.b, b.differentiator.b);
 }
 
+void ExpectSamePendulum(const PlantSpec& sa, const PlantSpec& sb) {
+  ASSERT_TRUE(std::holds_alternative<InvertedPendulum::Params>(sa));
+  ASSERT_TRUE(std::holds_alternative<InvertedPendulum::Params>(sb));
+  const auto& a = std::get<InvertedPendulum::Params>(sa);
+  const auto& b = std::get<InvertedPendulum::Params>(sb);
+  EXPECT_BITS_EQ(a.mc, b.mc);
+  EXPECT_BITS_EQ(a.mp, b.mp);
+  EXPECT_BITS_EQ(a.l, b.l);
+  EXPECT_BITS_EQ(a.g, b.g);
+}
+
 void ExpectSameScenario(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.name, b.name);
-  EXPECT_BITS_EQ(a.plant.mc, b.plant.mc);
-  EXPECT_BITS_EQ(a.plant.mp, b.plant.mp);
-  EXPECT_BITS_EQ(a.plant.l, b.plant.l);
-  EXPECT_BITS_EQ(a.plant.g, b.plant.g);
+  ExpectSamePendulum(a.plant, b.plant);
+  ASSERT_EQ(a.design_model.has_value(), b.design_model.has_value());
+  if (a.design_model) ExpectSamePendulum(*a.design_model, *b.design_model);
   EXPECT_BITS_EQ(a.disturbance.state_gain, b.disturbance.state_gain);
   EXPECT_BITS_EQ(a.disturbance.amplitude, b.disturbance.amplitude);
   EXPECT_BITS_EQ(a.disturbance.omega, b.disturbance.omega);
@@ -540,8 +550,8 @@ TEST(ScenarioJson, RoundTripsBuiltinsBitExactly) {
 TEST(ScenarioJson, RoundTripsAwkwardValues) {
   Scenario s = BuiltinScenario("paper-4.1");
   s.name = "awkward";
-  s.plant.mp = 0.1 + 0.2;
-  s.plant.l = 27.0 / 19.0;
+  std::get<InvertedPendulum::Params>(s.plant).mp = 0.1 + 0.2;
+  std::get<InvertedPendulum::Params>(s.plant).l = 27.0 / 19.0;
   s.disturbance.offset = -0.0;
   s.disturbance.omega = 1e-300;
   s.x0 = {std::numbers::pi / 3.0, -1e300};
@@ -571,7 +581,7 @@ TEST(ScenarioJson, MissingKeysTakePaper41Values) {
       "reference": {"type": "paper-eq58"}, "noise": {"seed": 42}})"));
   expected.name = "short";
   expected.duration = 4.0;
-  expected.plant.mp = 0.2;
+  std::get<InvertedPendulum::Params>(expected.plant).mp = 0.2;
   expected.reference = {ReferenceKind::kPaperEq58, 0.0};
   expected.noise_seed = 42;
   ExpectSameScenario(s, expected);
@@ -605,7 +615,12 @@ TEST(ScenarioJson, RejectsBadInputNamingTheField) {
        "scenario.plant.type = \"cart\" is not one of: inverted_pendulum"},
       {R"({"plant": {"mc": "1"}})", "scenario.plant.mc must be a number, got string"},
       {R"({"plant": {"M": 1}})", "scenario.plant.M is not a known key"},
-      {R"({"plant": {"mc": -1}})", "plant.mc = -1 violates"},
+      {R"({"plant": {"mc": -1}})", "scenario.plant.mc = -1 violates"},
+      {R"({"design_model": {"l": 0}})", "scenario.design_model.l = 0 violates"},
+      {R"({"design_model": {"mass": 1}})", "scenario.design_model.mass is not a known key"},
+      {R"({"design_model": {"type": "cart"}})",
+       "scenario.design_model.type = \"cart\" is not one of: inverted_pendulum"},
+      {R"({"design_model": []})", "scenario.design_model must be an object, got array"},
       {R"({"plant": 1})", "scenario.plant must be an object, got number"},
       {R"({"disturbance": {"omega": null}})",
        "scenario.disturbance.omega must be a number, got null"},
@@ -625,6 +640,43 @@ TEST(ScenarioJson, RejectsBadInputNamingTheField) {
   ApplySetOverride(j, "x0.1=nan");
   EXPECT_THAT(InputErrorOf([&] { ScenarioFromJson(j); }),
               HasSubstr("scenario.x0[1] = nan must be finite"));
+}
+
+// design_model (issue 8): optional, read over the plant, written only when present, and every
+// parameter is addressable by path.
+TEST(ScenarioJson, DesignModelIsReadOverThePlantAndRoundTrips) {
+  const Scenario s = ScenarioFromJson(Json::parse(R"({
+      "plant": {"mp": 0.2}, "design_model": {"l": 0.6}})"));
+  ASSERT_TRUE(s.design_model.has_value());
+  const auto& dm = std::get<InvertedPendulum::Params>(*s.design_model);
+  EXPECT_EQ(dm.mp, 0.2);  // from the plant
+  EXPECT_EQ(dm.l, 0.6);   // its own
+  EXPECT_EQ(dm.mc, 1.0);  // paper default
+  EXPECT_EQ(std::get<InvertedPendulum::Params>(s.plant).l, 0.5);
+  const Json j = ScenarioToJson(s);
+  EXPECT_EQ(j["design_model"]["l"].get<double>(), 0.6);
+  EXPECT_EQ(j["design_model"]["mp"].get<double>(), 0.2);
+  ExpectSameScenario(ScenarioFromJson(j), s);
+
+  // Absent: not written, and the design plant is the plant.
+  const Scenario p = BuiltinScenario("paper-4.1");
+  EXPECT_FALSE(ScenarioToJson(p).contains("design_model"));
+  EXPECT_FALSE(ScenarioFromJson(ScenarioToJson(p)).design_model.has_value());
+  const auto plant = p.MakePlant(), design = p.MakeDesignPlant();
+  EXPECT_EQ(design->Eval(0.3, -0.7).f, plant->Eval(0.3, -0.7).f);
+  EXPECT_EQ(design->Eval(0.3, -0.7).b, plant->Eval(0.3, -0.7).b);
+  const auto mismatched = s.MakeDesignPlant();
+  EXPECT_EQ(mismatched->Eval(0.3, -0.7).f,
+            InvertedPendulum(dm).Eval(0.3, -0.7).f);  // the design model, not the plant
+  EXPECT_NE(mismatched->Eval(0.3, -0.7).f, s.MakePlant()->Eval(0.3, -0.7).f);
+
+  // Every parameter can be overridden by path (the ensemble sampler's way in).
+  Json o = j;
+  ApplySetOverride(o, "design_model.g=9.81");
+  ApplySetOverride(o, "plant.l=0.55");
+  const Scenario back = ScenarioFromJson(o);
+  EXPECT_EQ(std::get<InvertedPendulum::Params>(*back.design_model).g, 9.81);
+  EXPECT_EQ(std::get<InvertedPendulum::Params>(back.plant).l, 0.55);
 }
 
 TEST(ScenarioJson, SeedAcceptsIntegersFromOverrides) {
