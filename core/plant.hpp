@@ -29,8 +29,18 @@ class Plant {
   virtual ~Plant() = default;
   /// f(x), b(x) at x = [x1, x2].
   virtual PlantTerms Eval(double x1, double x2) const = 0;
-  /// Stable identifier used in JSON ("inverted_pendulum").
+  /// Stable identifier used in JSON ("inverted_pendulum", "expression").
   virtual std::string type() const = 0;
+  /// True if x lies in the region where the model holds; outside it the simulator stops with
+  /// Outcome::kLeftValidRegion. Default: valid everywhere. (The built-in pendulum keeps its own
+  /// check, |x1| >= SimOptions::fall_angle -> kFellOver.)
+  virtual bool IsInValidRegion(double x1, double x2) const {
+    (void)x1;
+    (void)x2;
+    return true;
+  }
+  /// The region as text for messages ("abs(x1) < 1.5"); empty when valid everywhere.
+  virtual std::string ValidRegionText() const { return {}; }
 };
 
 /// Single inverted pendulum on a cart (paper eq. 50, Table 1; SPEC section 1):

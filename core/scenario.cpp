@@ -2,18 +2,24 @@
 
 #include <cmath>
 #include <numbers>
+#include <tuple>
 #include <type_traits>
 
 #include "core/math.hpp"
 
 namespace smctune {
 
-std::shared_ptr<const Plant> MakePlant(const PlantSpec& spec) {
+std::shared_ptr<const Plant> MakePlant(const PlantSpec& spec, const std::string& path) {
   return std::visit(
-      [](const auto& p) -> std::shared_ptr<const Plant> {
+      [&](const auto& p) -> std::shared_ptr<const Plant> {
         using T = std::decay_t<decltype(p)>;
-        if constexpr (std::is_same_v<T, InvertedPendulum::Params>)
+        if constexpr (std::is_same_v<T, InvertedPendulum::Params>) {
+          std::string err;
+          if (!p.IsValid(&err, path)) throw InputError(err);
           return std::make_shared<InvertedPendulum>(p);
+        } else {
+          return std::make_shared<ExpressionPlant>(p, path);
+        }
       },
       spec);
 }
@@ -26,22 +32,64 @@ std::string PlantTypeName(const PlantSpec& spec) {
   return std::visit(
       [](const auto& p) -> std::string {
         using T = std::decay_t<decltype(p)>;
-        if constexpr (std::is_same_v<T, InvertedPendulum::Params>) return "inverted_pendulum";
+        if constexpr (std::is_same_v<T, InvertedPendulum::Params>)
+          return "inverted_pendulum";
+        else
+          return "expression";
       },
       spec);
 }
 
 long Scenario::Steps() const { return std::lround(duration / sample_time); }
 
-bool Scenario::IsValid(std::string* error) const {
-  if (!smctune::IsValid(plant, "scenario.plant", error)) return false;
-  if (design_model && !smctune::IsValid(*design_model, "scenario.design_model", error))
+namespace {
+
+// A plant spec against the initial state: the pendulum starts upright (only checked for the
+// true plant); an expression plant compiles, has finite f and b at x0 and (true plant) starts
+// inside its valid region.
+bool CheckPlantAtX0(const PlantSpec& spec, const std::string& path, bool true_plant,
+                    const std::array<double, 2>& x0, std::string* error) {
+  if (const auto* p = std::get_if<InvertedPendulum::Params>(&spec)) {
+    if (!p->IsValid(error, path)) return false;
+    if (true_plant && !(std::abs(x0[0]) < std::numbers::pi / 2))
+      return Fail(error, "scenario.x0[0]", x0[0], "|x0[0]| < pi/2 (the pendulum starts upright)");
+    return true;
+  }
+  std::shared_ptr<const Plant> plant;
+  try {
+    plant = MakePlant(spec, path);  // compiles once (IsValid would compile a second time)
+  } catch (const InputError& e) {
+    if (error) *error = e.what();
     return false;
-  if (!disturbance.IsValid(error) || !reference.IsValid(error)) return false;
+  }
+  std::string x0_text = "[";  // appended, not "[" + ...: GCC 12 warns falsely (PR 105329)
+  x0_text += FormatValue(x0[0]) + ", " + FormatValue(x0[1]) + "]";
+  const PlantTerms pt = plant->Eval(x0[0], x0[1]);
+  const auto& e = std::get<ExpressionPlantSpec>(spec);
+  for (const auto& [key, text, value] : {std::tuple{"f", e.f, pt.f}, std::tuple{"b", e.b, pt.b}})
+    if (!std::isfinite(value)) {
+      if (error)
+        *error = path + "." + key + " = \"" + text + "\" evaluates to " + FormatValue(value) +
+                 " at x0 = " + x0_text + " (must be finite)";
+      return false;
+    }
+  if (true_plant && !plant->IsInValidRegion(x0[0], x0[1])) {
+    if (error)
+      *error = "scenario.x0 = " + x0_text + " is outside " + path + ".valid = \"" + e.valid + "\"";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool Scenario::IsValid(std::string* error) const {
   if (!CheckFinite(error, "scenario.x0[0]", x0[0]) || !CheckFinite(error, "scenario.x0[1]", x0[1]))
     return false;
-  if (!(std::abs(x0[0]) < std::numbers::pi / 2))
-    return Fail(error, "scenario.x0[0]", x0[0], "|x0[0]| < pi/2 (the pendulum starts upright)");
+  if (!CheckPlantAtX0(plant, "scenario.plant", true, x0, error)) return false;
+  if (design_model && !CheckPlantAtX0(*design_model, "scenario.design_model", false, x0, error))
+    return false;
+  if (!disturbance.IsValid(error) || !reference.IsValid(error)) return false;
   if (!CheckPositive(error, "scenario.duration", duration) ||
       !CheckPositive(error, "scenario.sample_time", sample_time) ||
       !CheckNonNegative(error, "scenario.noise.eta", noise_eta))

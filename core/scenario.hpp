@@ -23,6 +23,7 @@
 
 #include "core/disturbance.hpp"
 #include "core/plant.hpp"
+#include "core/plant_expression.hpp"
 #include "core/reference.hpp"
 
 namespace smctune {
@@ -35,13 +36,13 @@ struct MetricWindow {
 
 /// Description of a plant as a value (what a scenario's "plant" or "design_model" holds).
 /// One alternative per plant type; MakePlant() builds the (const, shareable) Plant object.
-using PlantSpec = std::variant<InvertedPendulum::Params>;
+using PlantSpec = std::variant<InvertedPendulum::Params, ExpressionPlantSpec>;
 
-/// Builds the plant a spec describes. Throws InputError (naming fields under "plant") if invalid.
-std::shared_ptr<const Plant> MakePlant(const PlantSpec& spec);
+/// Builds the plant a spec describes. Throws InputError naming fields under path if invalid.
+std::shared_ptr<const Plant> MakePlant(const PlantSpec& spec, const std::string& path = "plant");
 /// Checks a spec; messages name fields under path ("scenario.plant", "scenario.design_model").
 bool IsValid(const PlantSpec& spec, const std::string& path, std::string* error);
-/// Stable identifier of the spec's plant type ("inverted_pendulum"), as in JSON "type".
+/// Stable identifier of the spec's plant type ("inverted_pendulum", "expression"), as in JSON.
 std::string PlantTypeName(const PlantSpec& spec);
 
 struct Scenario {

@@ -25,6 +25,8 @@ std::string ToString(Outcome o) {
       return "step_size_failure";
     case Outcome::kSaturated:
       return "saturated";
+    case Outcome::kLeftValidRegion:
+      return "left_valid_region";
   }
   return "?";
 }
@@ -352,7 +354,15 @@ SimResult SimulateImpl(const P& plant, const ControllerConfig& c, const Scenario
       stop(Outcome::kNonFinite, t_next, "state became non-finite");
       break;
     }
-    if (std::abs(y[0]) >= opt.fall_angle) {
+    if constexpr (!std::is_same_v<P, InvertedPendulum>) {
+      if (!plant.IsInValidRegion(y[0], y[1])) {
+        stop(Outcome::kLeftValidRegion, t_next,
+             "x = [" + FormatValue(y[0]) + ", " + FormatValue(y[1]) +
+                 "] left the plant's valid region " + plant.ValidRegionText());
+        break;
+      }
+    }
+    if (std::is_same_v<P, InvertedPendulum> && std::abs(y[0]) >= opt.fall_angle) {
       stop(Outcome::kFellOver, t_next,
            "|x1| = " + FormatValue(std::abs(y[0])) + " rad >= fall angle");
       break;

@@ -17,7 +17,8 @@
 // control instants, so refining the integrator leaves them unchanged to integration accuracy.
 //
 // The run stops early with a typed outcome (never an exception, never a huge number):
-//   kFellOver       |x1| >= fall_angle (pi/2: the pendulum is down)
+//   kFellOver       |x1| >= fall_angle (pi/2: the pendulum is down); built-in pendulum only
+//   kLeftValidRegion x left the plant's valid region (Plant::IsInValidRegion, other plants)
 //   kDiverged       |x2| > max_rate or |u| > max_input
 //   kNonFinite      a state or u became NaN/inf
 //   kBHatFloor      the b_hat floor acted and fail_on_b_floor is set
@@ -43,17 +44,18 @@ enum class Outcome {
   kNonFinite,
   kBHatFloor,
   kStepSizeFailure,
-  kSaturated
+  kSaturated,
+  kLeftValidRegion
 };
 std::string ToString(Outcome o);
-inline constexpr int kOutcomeCount = 7;
+inline constexpr int kOutcomeCount = 8;
 
 struct SimOptions {
   IntegratorOptions integrator;
   double u_limit = std::numeric_limits<double>::infinity();  ///< actuator limit, > 0 (inf: none)
   bool fail_on_saturation = false;           ///< stop with kSaturated instead of clipping
   bool fail_on_b_floor = false;              ///< stop with kBHatFloor when the floor acts
-  double fall_angle = std::numbers::pi / 2;  ///< rad, > 0
+  double fall_angle = std::numbers::pi / 2;  ///< rad, > 0 (built-in pendulum only)
   double max_rate = 1e4;                     ///< rad/s: |x2| above this is divergence
   double max_input = 1e9;                    ///< |u| above this is divergence
   /// Every this many control instants, estimate the closed-loop Jacobian of the augmented ODE by

@@ -256,6 +256,7 @@ const std::vector<std::string> kScenarioKeys = {"name",  "plant",    "design_mod
                                                 "x0",    "duration", "sample_time",  "reference",
                                                 "noise", "metrics"};
 const std::vector<std::string> kPlantKeys = {"type", "mc", "mp", "l", "g"};
+const std::vector<std::string> kExpressionPlantKeys = {"type", "parameters", "f", "b", "valid"};
 const std::vector<std::string> kDisturbanceKeys = {"state_gain", "amplitude", "omega", "offset"};
 const std::vector<std::string> kReferenceKeys = {"type", "value"};
 const std::vector<std::string> kNoiseKeys = {"eta", "seed"};
@@ -433,11 +434,44 @@ Json PlantSpecToJson(const PlantSpec& spec) {
   return std::visit(
       [](const auto& p) -> Json {
         using T = std::decay_t<decltype(p)>;
-        if constexpr (std::is_same_v<T, InvertedPendulum::Params>)
+        if constexpr (std::is_same_v<T, InvertedPendulum::Params>) {
           return {
               {"type", "inverted_pendulum"}, {"mc", p.mc}, {"mp", p.mp}, {"l", p.l}, {"g", p.g}};
+        } else {
+          Json params = Json::object();
+          for (const auto& [name, value] : p.parameters) params[name] = value;
+          Json j = {{"type", "expression"}, {"parameters", params}, {"f", p.f}, {"b", p.b}};
+          if (!p.valid.empty()) j["valid"] = p.valid;
+          return j;
+        }
       },
       spec);
+}
+
+ExpressionPlantSpec ExpressionPlantFromJson(const Json& j, const std::string& path,
+                                            const PlantSpec& base) {
+  CheckKnownKeys(j, path, kExpressionPlantKeys);
+  ExpressionPlantSpec e;
+  if (const auto* b = std::get_if<ExpressionPlantSpec>(&base)) e = *b;
+  if (auto it = j.find("parameters"); it != j.end()) {
+    const std::string ppath = path + ".parameters";
+    RequireObject(*it, ppath);
+    for (const auto& item : it->items()) {  // overlay by name: replace a value or add one
+      const double v = GetNumber(item.value(), Child(ppath, item.key()));
+      auto same = [&](const auto& kv) { return kv.first == item.key(); };
+      if (auto p = std::find_if(e.parameters.begin(), e.parameters.end(), same);
+          p != e.parameters.end())
+        p->second = v;
+      else
+        e.parameters.emplace_back(item.key(), v);
+    }
+  }
+  if (auto it = j.find("f"); it != j.end()) e.f = GetString(*it, path + ".f");
+  if (auto it = j.find("b"); it != j.end()) e.b = GetString(*it, path + ".b");
+  if (auto it = j.find("valid"); it != j.end()) e.valid = GetString(*it, path + ".valid");
+  if (e.f.empty()) Throw(path + ".f is required for a plant of type expression");
+  if (e.b.empty()) Throw(path + ".b is required for a plant of type expression");
+  return e;
 }
 
 PlantSpec PlantSpecFromJson(const Json& j, const std::string& path, const PlantSpec& base) {
@@ -445,9 +479,10 @@ PlantSpec PlantSpecFromJson(const Json& j, const std::string& path, const PlantS
   std::string type = PlantTypeName(base);
   if (auto t = j.find("type"); t != j.end()) {
     type = GetString(*t, path + ".type");
-    if (type != "inverted_pendulum")
-      Throw(path + ".type = \"" + type + "\" is not one of: inverted_pendulum");
+    if (type != "inverted_pendulum" && type != "expression")
+      Throw(path + ".type = \"" + type + "\" is not one of: inverted_pendulum, expression");
   }
+  if (type == "expression") return ExpressionPlantFromJson(j, path, base);
   CheckKnownKeys(j, path, kPlantKeys);
   InvertedPendulum::Params p;
   if (const auto* b = std::get_if<InvertedPendulum::Params>(&base)) p = *b;

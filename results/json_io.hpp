@@ -26,12 +26,17 @@
 // Arrays (rbf.centres, rbf.widths) replace the preset's arrays as a whole.
 //
 // Scenario layout (missing keys take the paper-4.1 values):
-//   {"name", "plant": {"type": "inverted_pendulum", "mc", "mp", "l", "g"},
+//   {"name", "plant": {"type": "inverted_pendulum", "mc", "mp", "l", "g"}
+//                   | {"type": "expression", "parameters": {"NAME": number, ...},
+//                      "f": "expr", "b": "expr", "valid": "expr"},  // core/plant_expression.hpp
 //    "design_model": {same schema as "plant"},        // optional; absent: the plant itself
 //    "disturbance": {"state_gain", "amplitude", "omega", "offset"},
 //    "x0": [x1, x2], "duration", "sample_time",
 //    "reference": {"type": "constant", "value"} | {"type": "paper-eq58"},
 //    "noise": {"eta", "seed"}, "metrics": {"t0", "arrival_band"}}
+// A missing plant "type" keeps the type read so far (inverted_pendulum by default). For type
+// expression, f and b are required (valid is optional: empty means valid everywhere) and
+// parameters overlay by name (a given name replaces that value or adds a parameter).
 // "design_model" is read over the plant just read: {"l": 0.6} is the plant with l = 0.6; a
 // different "type" starts from that type's defaults. ScenarioToJson writes design_model only
 // when the scenario has one, and writes every plant parameter (so each is addressable by path,

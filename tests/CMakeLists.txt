@@ -4,6 +4,8 @@ file(GLOB SMCTUNE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tes
 add_executable(smctune_tests ${SMCTUNE_TEST_SOURCES})
 target_link_libraries(smctune_tests PRIVATE smctune::core smctune::objectives smctune::results
                                             GTest::gtest GTest::gmock GTest::gtest_main)
+# Tests that read the shipped examples (examples/plants/) find them through this definition.
+target_compile_definitions(smctune_tests PRIVATE SMCTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET smctune_tuner)
   target_link_libraries(smctune_tests PRIVATE smctune::tuner smctune::cli)
   # The back-end tests drive NLopt and Ceres directly (the tuner links them PRIVATE).
