@@ -4,8 +4,11 @@
 
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <memory>
 
 #include "core/math.hpp"
@@ -13,16 +16,23 @@
 namespace smctune {
 
 namespace {
-double Sin(double x) {
-  double s, c;
-  SinCosSmall(x, &s, &c);
-  return s;
+// sin and cos for expressions: the built-in pendulum's kernels (core/math.hpp, < 1 ulp), with
+// the last argument's pair memoised per thread, since a plant's f and b typically call sin(x1)
+// and cos(x1) several times at one state (the pendulum: five calls, one kernel evaluation).
+struct SinCosMemo {
+  double x = std::numeric_limits<double>::quiet_NaN(), s = 0.0, c = 1.0;
+};
+thread_local SinCosMemo t_sincos;
+inline const SinCosMemo& SinCosOf(double x) {
+  SinCosMemo& m = t_sincos;
+  if (x != m.x) {  // bitwise-equal doubles give equal results; NaN never matches
+    SinCosSmall(x, &m.s, &m.c);
+    m.x = x;
+  }
+  return m;
 }
-double Cos(double x) {
-  double s, c;
-  SinCosSmall(x, &s, &c);
-  return c;
-}
+double Sin(double x) { return SinCosOf(x).s; }
+double Cos(double x) { return SinCosOf(x).c; }
 
 bool IsIdentifier(const std::string& s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
@@ -40,8 +50,10 @@ class ExpressionEvaluator {
   /// Compiles every expression; throws InputError naming "<path>.<field>".
   ExpressionEvaluator(const ExpressionPlantSpec& spec, const std::string& path) : path_(path) {
     for (const auto& [name, value] : spec.parameters) names_ += ", " + name;
-    Compile(f_, spec, "f", spec.f);
+    Compile(f_, spec, "f", spec.f);  // separately first, so that errors name f or b
     Compile(b_, spec, "b", spec.b);
+    // Then both as one comma-separated expression: one Eval call per state for f and b.
+    Compile(fb_, spec, "f", "(" + spec.f + "),(" + spec.b + ")", 2);
     has_valid_ = !spec.valid.empty();
     if (has_valid_) Compile(valid_, spec, "valid", spec.valid);
   }
@@ -49,9 +61,20 @@ class ExpressionEvaluator {
   ExpressionEvaluator& operator=(const ExpressionEvaluator&) = delete;
 
   PlantTerms Eval(double x1, double x2) {
+    // The simulator evaluates the sampled state twice (control law, then RK4's first stage):
+    // the last state's terms are kept, matched bitwise (so -0 and +0 are different states).
+    if (std::bit_cast<std::uint64_t>(x1) == last_x1_ &&
+        std::bit_cast<std::uint64_t>(x2) == last_x2_ && have_last_)
+      return last_;
     x1_ = x1;
     x2_ = x2;
-    return {f_.Eval(), b_.Eval()};
+    int n = 0;
+    const double* v = fb_.Eval(n);
+    last_x1_ = std::bit_cast<std::uint64_t>(x1);
+    last_x2_ = std::bit_cast<std::uint64_t>(x2);
+    have_last_ = true;
+    last_ = {v[0], v[1]};
+    return last_;
   }
   bool Valid(double x1, double x2) {
     if (!has_valid_) return true;
@@ -63,7 +86,7 @@ class ExpressionEvaluator {
 
  private:
   void Compile(mu::Parser& p, const ExpressionPlantSpec& spec, const char* key,
-               const std::string& text) {
+               const std::string& text, int results = 1) {
     p.DefineVar("x1", &x1_);
     p.DefineVar("x2", &x2_);
     p.DefineFun("sin", &Sin);  // the built-in pendulum's kernels (core/math.hpp), < 1 ulp
@@ -81,7 +104,7 @@ class ExpressionEvaluator {
       x1_ = 0.0;
       x2_ = 0.0;
       p.Eval();  // muParser parses lazily: the first Eval reports what SetExpr did not
-      if (p.GetNumResults() != 1)
+      if (p.GetNumResults() != results)
         throw InputError(field + " = \"" + text + "\" must be one expression, got " +
                          std::to_string(p.GetNumResults()) + " separated by commas");
     } catch (const mu::ParserError& e) {
@@ -97,9 +120,12 @@ class ExpressionEvaluator {
   }
 
   double x1_ = 0.0, x2_ = 0.0;
+  std::uint64_t last_x1_ = 0, last_x2_ = 0;  // bits of the last state evaluated
+  bool have_last_ = false;
+  PlantTerms last_;
   std::string path_;   // for messages
   std::string names_;  // ", M, l, ..." for messages
-  mu::Parser f_, b_, valid_;
+  mu::Parser f_, b_, fb_, valid_;
   bool has_valid_ = false;
 };
 

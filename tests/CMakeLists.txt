@@ -24,6 +24,7 @@ if(SMCTUNE_BUILD_BENCHMARKS)
   add_executable(smctune_bench ${SMCTUNE_BENCH_SOURCES})
   target_link_libraries(smctune_bench PRIVATE smctune::core smctune::objectives smctune::results
                                               benchmark::benchmark)
+  target_compile_definitions(smctune_bench PRIVATE SMCTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(TARGET smctune_tuner)
     target_link_libraries(smctune_bench PRIVATE smctune::tuner smctune::cli)
   endif()

@@ -1,5 +1,10 @@
 // Google Benchmark: a full 8 s closed-loop simulation of each paper controller on each
 // scenario, metrics streamed (no trajectory stored). items_per_second = RK4 steps per second.
+// SimulateExpression/...: the same runs on paper-4.1 with the plant read from
+// examples/plants/pendulum.json (muParser expressions, identical results), to compare in one run:
+//
+//   ./build/tests/smctune_bench --benchmark_filter='Simulate.*/paper-4.1'
+//       --benchmark_repetitions=10 --benchmark_report_aggregates_only=true   (one line)
 //
 //   ./build/tests/smctune_bench --benchmark_filter=Simulate --benchmark_repetitions=10 \
 //       --benchmark_report_aggregates_only=true
@@ -7,6 +12,7 @@
 
 #include "core/simulator.hpp"
 #include "objectives/metrics.hpp"
+#include "results/json_io.hpp"
 
 namespace {
 
@@ -16,7 +22,11 @@ void BM_Simulate(benchmark::State& state, PaperController pc, const char* scenar
                  ReferenceFilter filter) {
   ControllerConfig c = PaperPreset(pc);
   c.reference_filter = filter;
-  const Scenario sc = BuiltinScenario(scenario);
+  const Scenario sc =
+      std::string(scenario) == "expression"
+          ? ScenarioFromJson(ReadJsonFile(std::string(SMCTUNE_SOURCE_DIR) +
+                                          "/examples/plants/pendulum-scenario.json"))
+          : BuiltinScenario(scenario);
   const auto plant = sc.MakePlant();
   const SimOptions opt;
   long steps = 0;
@@ -43,6 +53,10 @@ void Register() {
             ->Unit(benchmark::kMillisecond);
       }
     }
+    // The expression pendulum (paper-4.1 with the plant from pendulum.json).
+    const std::string name = "SimulateExpression/" + ToString(pc) + "/paper-4.1/fd";
+    benchmark::RegisterBenchmark(name.c_str(), BM_Simulate, pc, "expression", ReferenceFilter::kFd)
+        ->Unit(benchmark::kMillisecond);
   }
 }
 
