@@ -50,41 +50,50 @@ class ExpressionEvaluator {
   /// Compiles every expression; throws InputError naming "<path>.<field>".
   ExpressionEvaluator(const ExpressionPlantSpec& spec, const std::string& path) : path_(path) {
     for (const auto& [name, value] : spec.parameters) names_ += ", " + name;
-    Compile(f_, spec, "f", spec.f);  // separately first, so that errors name f or b
-    Compile(b_, spec, "b", spec.b);
-    // Then both as one comma-separated expression: one Eval call per state for f and b.
-    Compile(fb_, spec, "f", "(" + spec.f + "),(" + spec.b + ")", 2);
+    mu::Parser f, b, valid;  // each alone first, so that an error names its field
+    Compile(f, spec, "f", spec.f);
+    Compile(b, spec, "b", spec.b);
     has_valid_ = !spec.valid.empty();
-    if (has_valid_) Compile(valid_, spec, "valid", spec.valid);
+    if (has_valid_) Compile(valid, spec, "valid", spec.valid);
+    // Then all as one comma-separated expression, evaluated in one call per state. The valid
+    // region is cheap next to f and b, and the simulator checks it at the step's end state,
+    // which is the next control instant's state: computing f, b and valid together there
+    // makes the control law's Eval (and RK4's first stage) a hit of the last-state memo.
+    std::string all = "(" + spec.f + "),(" + spec.b + ")";
+    if (has_valid_) all += ",(" + spec.valid + ")";
+    Compile(all_, spec, "f", all, has_valid_ ? 3 : 2);
   }
   ExpressionEvaluator(const ExpressionEvaluator&) = delete;  // parsers point at x1_, x2_
   ExpressionEvaluator& operator=(const ExpressionEvaluator&) = delete;
 
   PlantTerms Eval(double x1, double x2) {
-    // The simulator evaluates the sampled state twice (control law, then RK4's first stage):
-    // the last state's terms are kept, matched bitwise (so -0 and +0 are different states).
-    if (std::bit_cast<std::uint64_t>(x1) == last_x1_ &&
-        std::bit_cast<std::uint64_t>(x2) == last_x2_ && have_last_)
-      return last_;
-    x1_ = x1;
-    x2_ = x2;
-    int n = 0;
-    const double* v = fb_.Eval(n);
-    last_x1_ = std::bit_cast<std::uint64_t>(x1);
-    last_x2_ = std::bit_cast<std::uint64_t>(x2);
-    have_last_ = true;
-    last_ = {v[0], v[1]};
-    return last_;
+    At(x1, x2);
+    return {last_[0], last_[1]};
   }
+  /// Inside the valid region: its expression is non-zero and not NaN.
   bool Valid(double x1, double x2) {
     if (!has_valid_) return true;
-    x1_ = x1;
-    x2_ = x2;
-    const double v = valid_.Eval();
-    return v != 0.0 && !std::isnan(v);
+    At(x1, x2);
+    return last_[2] != 0.0 && !std::isnan(last_[2]);
   }
 
  private:
+  // Evaluates at x unless x is (bitwise) the last state evaluated: the simulator evaluates the
+  // sampled state twice (control law, then RK4's first stage). -0 and +0 count as different.
+  void At(double x1, double x2) {
+    const std::uint64_t b1 = std::bit_cast<std::uint64_t>(x1),
+                        b2 = std::bit_cast<std::uint64_t>(x2);
+    if (have_last_ && b1 == last_x1_ && b2 == last_x2_) return;
+    x1_ = x1;
+    x2_ = x2;
+    int n = 0;
+    const double* v = all_.Eval(n);
+    for (int i = 0; i < n; ++i) last_[i] = v[i];
+    last_x1_ = b1;
+    last_x2_ = b2;
+    have_last_ = true;
+  }
+
   void Compile(mu::Parser& p, const ExpressionPlantSpec& spec, const char* key,
                const std::string& text, int results = 1) {
     p.DefineVar("x1", &x1_);
@@ -122,10 +131,10 @@ class ExpressionEvaluator {
   double x1_ = 0.0, x2_ = 0.0;
   std::uint64_t last_x1_ = 0, last_x2_ = 0;  // bits of the last state evaluated
   bool have_last_ = false;
-  PlantTerms last_;
-  std::string path_;   // for messages
-  std::string names_;  // ", M, l, ..." for messages
-  mu::Parser f_, b_, fb_, valid_;
+  std::array<double, 3> last_ = {0.0, 0.0, 1.0};  // f, b, valid there
+  std::string path_;                              // for messages
+  std::string names_;                             // ", M, l, ..." for messages
+  mu::Parser all_;                                // "(f),(b)[,(valid)]"
   bool has_valid_ = false;
 };
 

@@ -6,7 +6,7 @@
 //   x2' = f(x) + b(x) u + d(t, x)
 //
 // f and b are muParser expressions over x1 (rad, or the plant's position unit), x2 (its rate) and
-// named parameters, e.g. the paper's pendulum (docs/spec.md, section "Plant"):
+// named parameters, e.g. the paper's pendulum (docs/spec.md, section "Plant and disturbance"):
 //
 //   parameters {mc: 1, mp: 0.1, l: 0.5, g: 9.8}
 //   f = (g*sin(x1) - mp*l*x2^2*cos(x1)*sin(x1)/(mc+mp)) / (l*(4/3 - mp*cos(x1)^2/(mc+mp)))
