@@ -40,6 +40,11 @@ bool IsIdentifier(const std::string& s) {
     if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_')) return false;
   return true;
 }
+/// True for the names muParser predefines (functions such as sin, constants _pi, _e).
+bool IsBuiltInName(const std::string& name) {
+  static const mu::Parser defaults;
+  return defaults.GetFunDef().count(name) > 0 || defaults.GetConst().count(name) > 0;
+}
 }  // namespace
 
 namespace detail {
@@ -170,6 +175,9 @@ bool ExpressionPlantSpec::IsValid(std::string* error, const std::string& path) c
                   "\" is not an identifier (letters, digits, _; not starting with a digit)");
     if (name == "x1" || name == "x2")
       return fail(field + ": x1 and x2 are the state, not parameters");
+    if (IsBuiltInName(name))
+      return fail(field + ": \"" + name +
+                  "\" is a built-in function or constant of the expressions");
     for (std::size_t k = 0; k < i; ++k)
       if (parameters[k].first == name) return fail(field + " is given twice");
     if (!CheckFinite(error, field, value)) return false;

@@ -143,6 +143,12 @@ TEST(ExpressionPlant, BadInputIsNamedWithPositionTokenOrVariable) {
   s.parameters.emplace_back("g", 9.81);
   EXPECT_THAT(ErrorOf(s), HasSubstr("scenario.plant.parameters.g is given twice"));
   s = good;
+  s.parameters.emplace_back("sin", 1.0);
+  EXPECT_THAT(ErrorOf(s), HasSubstr("scenario.plant.parameters.sin: \"sin\" is a built-in"));
+  s = good;
+  s.parameters.emplace_back("_pi", 3.0);
+  EXPECT_THAT(ErrorOf(s), HasSubstr("scenario.plant.parameters._pi: \"_pi\" is a built-in"));
+  s = good;
   s.parameters.emplace_back("2k", 1.0);
   EXPECT_THAT(ErrorOf(s), HasSubstr("name \"2k\" is not an identifier"));
   s = good;
