@@ -60,6 +60,9 @@ struct Scenario {
 
   /// Number of control periods: round(T / Ts).
   long Steps() const;
+  /// Checks every field; for the plant (and design model): its parameters, and x0 against it
+  /// (the pendulum starts with |x1| < pi/2; an expression plant compiles, has finite f and b
+  /// at x0 and, for the true plant, starts inside its valid region).
   bool IsValid(std::string* error) const;
   /// Builds the true plant object this scenario describes.
   std::shared_ptr<const Plant> MakePlant() const;

@@ -4,7 +4,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
@@ -286,6 +290,30 @@ TEST(ExpressionPlant, LeavingTheValidRegionStopsTheRun) {
   EXPECT_EQ(a.outcome, Outcome::kFellOver) << a.message;
   EXPECT_EQ(b.outcome, Outcome::kLeftValidRegion) << b.message;
   EXPECT_EQ(a.t_end, b.t_end);
+}
+
+// The command line end to end: simulate --out on the shipped scenario writes a summary.json
+// that records the expression plant and the resolved design model, and replays to the same
+// metrics.
+TEST(ExpressionPlant, SimulateSummaryRecordsThePlantAndReplays) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("smctune_expr_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const std::string exe = SMCTUNE_EXE;
+  const std::string a = (dir / "a").string(), b = (dir / "b").string();
+  ASSERT_EQ(std::system((exe + " simulate --controller spnftsm --scenario " + kExamples +
+                         "dc-motor-scenario.json --out " + a + " > /dev/null")
+                            .c_str()),
+            0);
+  const Json s = ReadJsonFile(a + "/summary.json");
+  EXPECT_EQ(s["scenario"]["plant"], ReadJsonFile(kExamples + "dc-motor.json"));
+  EXPECT_EQ(s["design_model"], s["scenario"]["plant"]);
+  ASSERT_EQ(std::system((exe + " simulate --gains " + a + "/summary.json --scenario " + a +
+                         "/summary.json --out " + b + " > /dev/null")
+                            .c_str()),
+            0);
+  EXPECT_EQ(ReadJsonFile(b + "/summary.json")["metrics"], s["metrics"]);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
