@@ -4,7 +4,8 @@ file(GLOB SMCTUNE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tes
 add_executable(smctune_tests ${SMCTUNE_TEST_SOURCES})
 target_link_libraries(smctune_tests PRIVATE smctune::core smctune::objectives smctune::results
                                             GTest::gtest GTest::gmock GTest::gtest_main)
-# Tests that compare committed files (docs/parameters.md) with generated text read them here.
+# Tests that read committed files (docs/parameters.md, results/gains/, examples/plants/) find them
+# through this definition.
 target_compile_definitions(smctune_tests PRIVATE SMCTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET smctune_tuner)
   target_link_libraries(smctune_tests PRIVATE smctune::tuner smctune::cli)
@@ -16,8 +17,6 @@ if(TARGET smctune)
   target_compile_definitions(smctune_tests PRIVATE SMCTUNE_EXE="$<TARGET_FILE:smctune>")
   add_dependencies(smctune_tests smctune)
 endif()
-# Tests that read committed files (results/gains/) find them through this definition.
-target_compile_definitions(smctune_tests PRIVATE SMCTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(smctune_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 if(SMCTUNE_BUILD_BENCHMARKS)
@@ -26,6 +25,7 @@ if(SMCTUNE_BUILD_BENCHMARKS)
   add_executable(smctune_bench ${SMCTUNE_BENCH_SOURCES})
   target_link_libraries(smctune_bench PRIVATE smctune::core smctune::objectives smctune::results
                                               benchmark::benchmark)
+  target_compile_definitions(smctune_bench PRIVATE SMCTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(TARGET smctune_tuner)
     target_link_libraries(smctune_bench PRIVATE smctune::tuner smctune::cli)
   endif()
