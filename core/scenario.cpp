@@ -41,6 +41,8 @@ std::shared_ptr<const Plant> Scenario::MakePlant() const {
   return std::make_shared<InvertedPendulum>(plant);
 }
 
+std::shared_ptr<const Plant> Scenario::MakeDesignPlant() const { return MakePlant(); }
+
 const std::vector<std::string>& BuiltinScenarioNames() {
   static const std::vector<std::string> names = {"paper-4.1", "paper-4.2"};
   return names;

@@ -43,6 +43,9 @@ struct Scenario {
   bool IsValid(std::string* error) const;
   /// Builds the plant object this scenario describes.
   std::shared_ptr<const Plant> MakePlant() const;
+  /// Builds the plant the model-based parts of the controller believe (the exact model's f_hat,
+  /// b_hat and the observer's "true" model). Today the scenario's own plant.
+  std::shared_ptr<const Plant> MakeDesignPlant() const;
 };
 
 /// "paper-4.1" or "paper-4.2"; throws InputError listing the built-ins otherwise.

@@ -3,9 +3,11 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <type_traits>
 
 #include "core/math.hpp"
+#include "core/sim_parts.hpp"
 
 namespace smctune {
 
@@ -41,131 +43,49 @@ bool SimOptions::IsValid(std::string* error) const {
   return true;
 }
 
-StateLayout StateLayout::For(const ControllerConfig& c) {
-  StateLayout L;
-  std::size_t n = 2;
-  if (c.model == ModelKind::kRbf) {
-    L.m = c.rbf.nodes();
-    L.w = n;
-    L.v = n + L.m;
-    n += 2 * L.m;
-  }
-  if (c.use_observer) {
-    L.obs = n;
-    n += 2;
-  }
-  if (c.reference_filter == ReferenceFilter::kAtd) {
-    L.atd = n;
-    n += 5;
-  }
-  L.n = n;
-  return L;
-}
-
 namespace {
 
-double Dot(const double* a, const double* b, std::size_t m) {
-  double s = 0.0;
-  for (std::size_t j = 0; j < m; ++j) s += a[j] * b[j];
-  return s;
-}
+using sim::Held;
+using sim::PlantPair;
+using sim::Stage;
 
-// Right-hand side of the augmented closed loop over one control period (u, v and the
-// controller's reference held).
-template <class P>
-struct ClosedLoopRhs {
-  const P& plant;
+// Right-hand side of the augmented closed loop over one control period: the plant, then each
+// part's block (Held values fixed at the instant).
+template <class P, class Model, class Obs, class Filter>
+struct ClosedLoop {
+  PlantPair<P> plants;
   const Disturbance& dist;
-  const ControllerConfig& c;
-  StateLayout L;
-  std::vector<double> h;
-  // Held over the period: input, reference sample, and the adaptation drive G(e_k) s_k.
-  double u = 0.0, v = 0.0, gs = 0.0;
-  double t_cached = std::numeric_limits<double>::quiet_NaN(), d_time_cached = 0.0;
-  // Single-substep RK4 evaluates the time part at t_k, t_k + Ts/2 (twice) and t_k + Ts. One
-  // sincos at t_k and a rotation by the constant angle omega Ts / 2 give all three (absolute
-  // error ~1e-16, below the rounding of sin itself).
-  bool rotate = false;
-  double rot_c = 1.0, rot_s = 0.0;
-  double tk[3] = {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0}, dk[3] = {0.0, 0.0, 0.0};
+  sim::DisturbanceClock clock;
+  Model model;
+  Obs obs;
+  Filter filter;
+  Held hold;
 
-  // sin and cos of the last x1 seen: RK4's first stage sees the sampled state again.
-  double x1_cached = std::numeric_limits<double>::quiet_NaN(), sin_x1 = 0.0, cos_x1 = 1.0;
-  void SinCos(double x1) {
-    if (x1 != x1_cached) {
-      x1_cached = x1;
-      SinCosSmall(x1, &sin_x1, &cos_x1);
-    }
-  }
-
-  void SetupRotation(double ts, const IntegratorOptions& io) {
-    rotate = io.kind == IntegratorKind::kRk4 && io.substeps == 1 && dist.amplitude != 0.0;
-    rot_c = std::cos(0.5 * dist.omega * ts);
-    rot_s = std::sin(0.5 * dist.omega * ts);
-  }
-  void BeginPeriod(double t0, double t1) {
-    if (!rotate) return;
-    const double a = dist.omega * t0;
-    const double s0 = std::sin(a), c0 = std::cos(a);
-    const double sm = s0 * rot_c + c0 * rot_s, cm = c0 * rot_c - s0 * rot_s;
-    tk[0] = t0;
-    tk[1] = t0 + 0.5 * (t1 - t0);  // the integrator's own expression for the midpoint
-    tk[2] = t1;
-    dk[0] = dist.amplitude * s0;
-    dk[1] = dist.amplitude * sm;
-    dk[2] = dist.amplitude * (sm * rot_c + cm * rot_s);
-  }
-
-  /// amplitude sin(omega t), cached (RK4 stages 2 and 3 share a time, the sample at t_k
-  /// reuses stage 1's value).
-  double TimePart(double t) {
-    if (t == tk[0]) return dk[0];
-    if (t == tk[1]) return dk[1];
-    if (t == tk[2]) return dk[2];
-    if (t != t_cached) {
-      t_cached = t;
-      d_time_cached = dist.TimePart(t);
-    }
-    return d_time_cached;
-  }
-
-  void operator()(double t, const double* y, double* dy) {
-    const double x1 = y[0], x2 = y[1];
-    PlantTerms pt;
+  // flatten: the whole stage (plant, sin/cos, parts) is one straight-line body; noinline keeps
+  // the RK4 loop small. Measured: without these GCC 12 leaves SinCosSmall as a call and the
+  // loop runs ~15% slower.
+  [[gnu::flatten, gnu::noinline]] void operator()(double t, const double* y, double* dy) {
+    Stage st;
+    st.x1 = y[0];
+    st.x2 = y[1];
+    st.pt = plants.True(st.x1, st.x2);
     double d_state;
-    if constexpr (std::is_same_v<P, InvertedPendulum>) {
-      SinCos(x1);  // one sincos for plant and disturbance (and shared with the sample)
-      pt = plant.EvalWithSin(x1, x2, sin_x1, cos_x1);
-      d_state = dist.StatePartFromSin(sin_x1);
-    } else {
-      pt = plant.Eval(x1, x2);
-      d_state = dist.StatePart(x1);
-    }
-    dy[0] = x2;
-    dy[1] = pt.f + pt.b * u + d_state + TimePart(t);
-    double fm = pt.f, bm = pt.b;
-    if (L.m > 0) {
-      RbfBasis(c.rbf, x1, x2, h);
-      const double kw = c.rbf.r1 * gs, kv = c.rbf.r2 * gs * u;
-      for (std::size_t j = 0; j < L.m; ++j) {
-        dy[L.w + j] = kw * h[j];
-        dy[L.v + j] = kv * h[j];
-      }
-      if (c.use_observer && c.observer.model == ObserverModel::kEstimated) {
-        fm = Dot(y + L.w, h.data(), L.m);
-        bm = std::max(Dot(y + L.v, h.data(), L.m), c.rbf.b_floor);
-      }
-    }
-    if (L.obs > 0) {
-      dy[L.obs] = fm + bm * u + y[L.obs + 1];
-      dy[L.obs + 1] = ObserverDhatDot(c.observer, y[L.obs] - x2, y[L.obs + 1]);
-    }
-    if (L.atd > 0) DifferentiatorDerivative(c.differentiator, y + L.atd, v, dy + L.atd);
+    if constexpr (PlantPair<P>::kSharesSin)
+      d_state = dist.StatePartFromSin(plants.Sin(st.x1));  // one sincos for plant and d
+    else
+      d_state = dist.StatePart(st.x1);
+    dy[0] = st.x2;
+    dy[1] = st.pt.f + st.pt.b * hold.u_plant + d_state + clock.TimePart(t);
+    st.x1s = st.x1;
+    st.x2s = st.x2;
+    model.Derivative(plants, hold, st, y, dy);
+    obs.Derivative(plants, model, hold, st, y, dy);
+    filter.Derivative(hold, y, dy);
   }
 };
 
-template <class R>
-double JacobianRadius(R& rhs, double t, const std::vector<double>& y) {
+double JacobianRadius(const std::function<void(double, const double*, double*)>& rhs, double t,
+                      const std::vector<double>& y) {
   const std::size_t n = y.size();
   Eigen::MatrixXd J(n, n);
   std::vector<double> yp(y), fp(n), fm(n);
@@ -186,203 +106,295 @@ bool AllFinite(const std::vector<double>& y) {
   return std::all_of(y.begin(), y.end(), [](double a) { return std::isfinite(a); });
 }
 
-template <class P>
-SimResult SimulateImpl(const P& plant, const ControllerConfig& c, const Scenario& sc,
-                       const SimOptions& opt, SampleSink* sink) {
-  std::string err;
-  if (!c.IsValid(&err) || !sc.IsValid(&err) || !opt.IsValid(&err)) throw InputError(err);
+// Part construction: each part takes its block start.
+template <class M>
+M MakeModel(const ControllerConfig& c, std::size_t off) {
+  if constexpr (std::is_same_v<M, sim::RbfModel>)
+    return M(c.rbf, off);
+  else
+    return M{};
+}
+template <class O>
+O MakeObserver(const ControllerConfig& c, const Scenario& sc, std::size_t off) {
+  if constexpr (std::is_same_v<O, sim::TanhObserver>)
+    return O(c.observer, off, sc.x0[1]);
+  else
+    return O{};
+}
+template <class F>
+F MakeFilter(const ControllerConfig& c, const Scenario& sc, std::size_t off) {
+  if constexpr (std::is_same_v<F, sim::AtdFilter>)
+    return F(c.differentiator, off);
+  else
+    return F(c.reference_filter, sc.sample_time);
+}
 
-  const StateLayout L = StateLayout::For(c);
-  std::vector<double> y(L.n, 0.0);
-  y[0] = sc.x0[0];
-  y[1] = sc.x0[1];
-  if (L.m > 0) {
-    std::fill(y.begin() + L.w, y.begin() + L.w + L.m, c.rbf.w0);
-    std::fill(y.begin() + L.v, y.begin() + L.v + L.m, c.rbf.v0);
+// What the controller computed at one instant.
+struct Instant {
+  RefSample ref;
+  double v = 0.0;
+  sim::RefTriple xd;
+  ControlInputs in;
+  ControlOutput co;
+  bool floor_active = false;
+  bool saturated = false;
+};
+
+// One closed-loop run for one combination of plant type and parts.
+template <class P, class Model, class Obs, class Filter>
+class Runner {
+ public:
+  using Loop = ClosedLoop<P, Model, Obs, Filter>;
+  Runner(const P& plant, const P& design, const ControllerConfig& c, const Scenario& sc,
+         const SimOptions& opt)
+      : c_(c),
+        sc_(sc),
+        opt_(opt),
+        rhs_(MakeLoop(plant, design, c, sc, opt)),
+        y_(2 + rhs_.model.Size() + rhs_.obs.Size() + rhs_.filter.Size(), 0.0),
+        integ_(opt.integrator, y_.size()),
+        noise_(sc.noise_seed) {
+    y_[0] = sc.x0[0];
+    y_[1] = sc.x0[1];
+    rhs_.model.Init(y_.data());
+    rhs_.obs.Init(y_.data());
+    rhs_.filter.Init(y_.data());
   }
-  if (L.obs > 0) {
-    y[L.obs] = sc.x0[1];  // x2_hat(0) = x2(0), d_hat(0) = 0 (SPEC section 7)
-    y[L.obs + 1] = 0.0;
+
+  SimResult Run(SampleSink* sink) {
+    const long steps = sc_.Steps();
+    for (long k = 0; k < steps; ++k) {
+      const double t = static_cast<double>(k) * sc_.sample_time;
+      const double t_next = static_cast<double>(k + 1) * sc_.sample_time;
+      rhs_.clock.BeginPeriod(t, t_next);
+      const Instant in = Control(k, t);
+      if (sink) Emit(k, t, in, sink);
+      res_.control_steps = k + 1;
+      if (!CheckInstant(t, in)) break;
+      rhs_.hold.u = in.co.u;
+      rhs_.hold.u_plant = in.co.u;
+      rhs_.hold.v = in.v;
+      rhs_.hold.gs = in.co.g * in.co.s;
+      if (opt_.jacobian_probe_every > 0 && k % opt_.jacobian_probe_every == 0) Probe(t);
+      if (!Advance(t, t_next)) break;
+      res_.t_end = t_next;
+    }
+    res_.integrator = integ_.stats();
+    return res_;
   }
-  // Differentiator states start at zero.
 
-  ClosedLoopRhs<P> rhs{plant, sc.disturbance, c, L, std::vector<double>(L.m), 0, 0, 0};
-  rhs.SetupRotation(sc.sample_time, opt.integrator);
-  Integrator integ(opt.integrator, L.n);
-  NoiseSource noise(sc.noise_seed);
-  const bool noisy = sc.noise_eta > 0.0;
-  const double ts = sc.sample_time;
-  const long steps = sc.Steps();
-  double v1 = 0.0, v2 = 0.0;  // v_{k-1}, v_{k-2} for finite differences
+  std::size_t StateSize() const { return y_.size(); }
 
-  SimResult res;
-  auto stop = [&](Outcome o, double t, const std::string& why) {
-    res.outcome = o;
-    res.t_end = t;
-    res.message = why + " at t = " + FormatValue(t) + " s";
-  };
+ private:
+  static Loop MakeLoop(const P& plant, const P& design, const ControllerConfig& c,
+                       const Scenario& sc, const SimOptions& opt) {
+    Model model = MakeModel<Model>(c, 2);
+    const std::size_t obs_at = 2 + model.Size();
+    Obs obs = MakeObserver<Obs>(c, sc, obs_at);
+    Filter filter = MakeFilter<Filter>(c, sc, obs_at + obs.Size());
+    return Loop{PlantPair<P>(plant, design),
+                sc.disturbance,
+                sim::DisturbanceClock(sc.disturbance, sc.sample_time, opt.integrator),
+                std::move(model),
+                std::move(obs),
+                std::move(filter),
+                Held{}};
+  }
 
-  Sample smp;
-  for (long k = 0; k < steps; ++k) {
-    const double t = static_cast<double>(k) * ts;
-    const double t_next = static_cast<double>(k + 1) * ts;
-    rhs.BeginPeriod(t, t_next);
-    const RefSample ref = sc.reference.Eval(t);
-    const double v = ref.r + (noisy ? sc.noise_eta * noise.Next() : 0.0);
-    double xd = v, xd_dot = 0.0, xd_ddot = 0.0;
-    switch (c.reference_filter) {
-      case ReferenceFilter::kNone:
-        xd_dot = ref.r_dot;
-        xd_ddot = ref.r_ddot;
-        break;
-      case ReferenceFilter::kFd:
-        if (k >= 1) xd_dot = (v - v1) / ts;
-        if (k >= 2) xd_ddot = (v - 2.0 * v1 + v2) / (ts * ts);
-        break;
-      case ReferenceFilter::kAtd:
-        xd = y[L.atd + 1];
-        xd_dot = y[L.atd + 2];
-        xd_ddot = y[L.atd + 3];
-        break;
+  Instant Control(long k, double t) {
+    Instant it;
+    it.ref = sc_.reference.Eval(t);
+    it.v = it.ref.r + (sc_.noise_eta > 0.0 ? sc_.noise_eta * noise_.Next() : 0.0);
+    it.xd = rhs_.filter.AtInstant(k, it.ref, it.v, y_.data());
+    const double x1 = y_[0], x2 = y_[1];
+    it.in.e1 = x1 - it.xd.xd;
+    it.in.e2 = x2 - it.xd.xd_dot;
+    it.in.xd_ddot = it.xd.xd_ddot;
+    const sim::ModelEstimate est = rhs_.model.AtInstant(rhs_.plants, y_.data(), x1, x2);
+    it.in.f_hat = est.f_hat;
+    it.in.b_hat = est.b_hat;
+    it.floor_active = est.floor_active;
+    it.in.d_hat = rhs_.obs.DHat(y_.data());
+    it.co = ControlLaw(c_, it.in);
+    if (std::abs(it.co.u) > opt_.u_limit) {
+      it.saturated = true;
+      it.co.u = std::copysign(opt_.u_limit, it.co.u);
     }
-    v2 = v1;
-    v1 = v;
+    return it;
+  }
 
-    const double x1 = y[0], x2 = y[1];
-    ControlInputs in;
-    in.e1 = x1 - xd;
-    in.e2 = x2 - xd_dot;
-    in.xd_ddot = xd_ddot;
-    bool floor_active = false;
-    double sin_x1 = std::numeric_limits<double>::quiet_NaN();
-    if (L.m > 0) {
-      RbfBasis(c.rbf, x1, x2, rhs.h);
-      in.f_hat = Dot(y.data() + L.w, rhs.h.data(), L.m);
-      const double b_raw = Dot(y.data() + L.v, rhs.h.data(), L.m);
-      floor_active = !(b_raw >= c.rbf.b_floor);
-      in.b_hat = floor_active ? c.rbf.b_floor : b_raw;
-    } else {
-      PlantTerms pt;
-      if constexpr (std::is_same_v<P, InvertedPendulum>) {
-        rhs.SinCos(x1);  // shared with the sample's disturbance and RK4's first stage
-        sin_x1 = rhs.sin_x1;
-        pt = plant.EvalWithSin(x1, x2, sin_x1, rhs.cos_x1);
-      } else {
-        pt = plant.Eval(x1, x2);
-      }
-      in.f_hat = pt.f;
-      in.b_hat = pt.b;
-    }
-    in.d_hat = L.obs > 0 ? y[L.obs + 1] : 0.0;
-    ControlOutput co = ControlLaw(c, in);
-    bool saturated = false;
-    if (std::abs(co.u) > opt.u_limit) {
-      saturated = true;
-      co.u = std::copysign(opt.u_limit, co.u);
-    }
+  // The true disturbance at t_k (with the exact model on the built-in plant, sin x1 is already
+  // in the cache from the model evaluation at the sampled state).
+  double DisturbanceAt(double t, double x1) {
+    if constexpr (PlantPair<P>::kSharesSin && std::is_same_v<Model, sim::ExactModel>)
+      return sc_.disturbance.StatePartFromSin(rhs_.plants.Sin(x1)) + rhs_.clock.TimePart(t);
+    else
+      return sc_.disturbance.StatePart(x1) + rhs_.clock.TimePart(t);
+  }
 
-    if (sink) {
-      smp.k = k;
-      smp.t = t;
-      smp.x1 = x1;
-      smp.x2 = x2;
-      smp.r = ref.r;
-      smp.r_dot = ref.r_dot;
-      smp.v = v;
-      smp.xd = xd;
-      smp.xd_dot = xd_dot;
-      smp.xd_ddot = xd_ddot;
-      smp.e1 = in.e1;
-      smp.e2 = in.e2;
-      smp.u = co.u;
-      smp.s = co.s;
-      smp.d = (std::isnan(sin_x1) ? sc.disturbance.StatePart(x1)
-                                  : sc.disturbance.StatePartFromSin(sin_x1)) +
-              rhs.TimePart(t);
-      smp.d_hat = in.d_hat;
-      smp.f_hat = in.f_hat;
-      smp.b_hat = in.b_hat;
-      smp.b_floor_active = floor_active;
-      smp.saturated = saturated;
-      sink->OnSample(smp);
-    }
-    res.control_steps = k + 1;
-    if (floor_active) {
-      ++res.b_floor_hits;
-      if (opt.fail_on_b_floor) {
-        stop(Outcome::kBHatFloor, t, "b_hat fell below its floor " + FormatValue(c.rbf.b_floor));
-        break;
+  void Emit(long k, double t, const Instant& it, SampleSink* sink) {
+    smp_.k = k;
+    smp_.t = t;
+    smp_.x1 = y_[0];
+    smp_.x2 = y_[1];
+    smp_.r = it.ref.r;
+    smp_.r_dot = it.ref.r_dot;
+    smp_.v = it.v;
+    smp_.xd = it.xd.xd;
+    smp_.xd_dot = it.xd.xd_dot;
+    smp_.xd_ddot = it.xd.xd_ddot;
+    smp_.e1 = it.in.e1;
+    smp_.e2 = it.in.e2;
+    smp_.u = it.co.u;
+    smp_.s = it.co.s;
+    smp_.d = DisturbanceAt(t, y_[0]);
+    smp_.d_hat = it.in.d_hat;
+    smp_.f_hat = it.in.f_hat;
+    smp_.b_hat = it.in.b_hat;
+    smp_.b_floor_active = it.floor_active;
+    smp_.saturated = it.saturated;
+    sink->OnSample(smp_);
+  }
+
+  void Stop(Outcome o, double t, const std::string& why) {
+    res_.outcome = o;
+    res_.t_end = t;
+    res_.message = why + " at t = " + FormatValue(t) + " s";
+  }
+
+  // Checks at the instant; false stops the run.
+  bool CheckInstant(double t, const Instant& it) {
+    if (it.floor_active) {
+      ++res_.b_floor_hits;
+      if (opt_.fail_on_b_floor) {
+        Stop(Outcome::kBHatFloor, t, "b_hat fell below its floor " + FormatValue(c_.rbf.b_floor));
+        return false;
       }
     }
-    if (saturated) {
-      ++res.saturated_steps;
-      if (opt.fail_on_saturation) {
-        stop(Outcome::kSaturated, t, "|u| exceeded u_limit " + FormatValue(opt.u_limit));
-        break;
+    if (it.saturated) {
+      ++res_.saturated_steps;
+      if (opt_.fail_on_saturation) {
+        Stop(Outcome::kSaturated, t, "|u| exceeded u_limit " + FormatValue(opt_.u_limit));
+        return false;
       }
     }
-    if (!std::isfinite(co.u)) {
-      stop(Outcome::kNonFinite, t, "control input became non-finite");
-      break;
+    if (!std::isfinite(it.co.u)) {
+      Stop(Outcome::kNonFinite, t, "control input became non-finite");
+      return false;
     }
-    if (std::abs(co.u) > opt.max_input) {
-      stop(Outcome::kDiverged, t, "|u| = " + FormatValue(std::abs(co.u)) + " exceeded max_input");
-      break;
+    if (std::abs(it.co.u) > opt_.max_input) {
+      Stop(Outcome::kDiverged, t,
+           "|u| = " + FormatValue(std::abs(it.co.u)) + " exceeded max_input");
+      return false;
     }
+    return true;
+  }
 
-    rhs.u = co.u;
-    rhs.v = v;
-    rhs.gs = co.g * co.s;
-    if (opt.jacobian_probe_every > 0 && k % opt.jacobian_probe_every == 0) {
-      const double rad = JacobianRadius(rhs, t, y);
-      ++res.jacobian_probes;
-      if (rad > res.max_jacobian_radius) {
-        res.max_jacobian_radius = rad;
-        res.max_jacobian_radius_t = t;
-      }
+  void Probe(double t) {
+    const double rad =
+        JacobianRadius([this](double tt, const double* y, double* dy) { rhs_(tt, y, dy); }, t, y_);
+    ++res_.jacobian_probes;
+    if (rad > res_.max_jacobian_radius) {
+      res_.max_jacobian_radius = rad;
+      res_.max_jacobian_radius_t = t;
     }
-    const AdvanceStatus st = integ.Advance(rhs, t, t_next, y.data());
+  }
+
+  // Integrates over the period and checks the state; false stops the run.
+  bool Advance(double t, double t_next) {
+    const AdvanceStatus st = integ_.Advance(rhs_, t, t_next, y_.data());
     if (st != AdvanceStatus::kOk) {
-      stop(Outcome::kStepSizeFailure, t,
+      Stop(Outcome::kStepSizeFailure, t,
            st == AdvanceStatus::kStepTooSmall ? "dopri5 step fell below h_min"
                                               : "dopri5 exceeded max_steps in one period");
-      break;
+      return false;
     }
-    if (!AllFinite(y)) {
-      stop(Outcome::kNonFinite, t_next, "state became non-finite");
-      break;
+    if (!AllFinite(y_)) {
+      Stop(Outcome::kNonFinite, t_next, "state became non-finite");
+      return false;
     }
-    if (std::abs(y[0]) >= opt.fall_angle) {
-      stop(Outcome::kFellOver, t_next,
-           "|x1| = " + FormatValue(std::abs(y[0])) + " rad >= fall angle");
-      break;
+    if (std::abs(y_[0]) >= opt_.fall_angle) {
+      Stop(Outcome::kFellOver, t_next,
+           "|x1| = " + FormatValue(std::abs(y_[0])) + " rad >= fall angle");
+      return false;
     }
-    if (std::abs(y[1]) > opt.max_rate) {
-      stop(Outcome::kDiverged, t_next,
-           "|x2| = " + FormatValue(std::abs(y[1])) + " rad/s exceeded max_rate");
-      break;
+    if (std::abs(y_[1]) > opt_.max_rate) {
+      Stop(Outcome::kDiverged, t_next,
+           "|x2| = " + FormatValue(std::abs(y_[1])) + " rad/s exceeded max_rate");
+      return false;
     }
-    res.t_end = t_next;
+    return true;
   }
-  res.integrator = integ.stats();
-  return res;
+
+  const ControllerConfig& c_;
+  const Scenario& sc_;
+  const SimOptions& opt_;
+  Loop rhs_;
+  std::vector<double> y_;
+  Integrator integ_;
+  NoiseSource noise_;
+  SimResult res_;
+  Sample smp_;
+};
+
+// Composition: the parts are compile-time choices (8 combinations per plant type), so every
+// stage call inlines and no branch on the configuration runs inside the RHS.
+template <class P, class Model, class Obs>
+SimResult RunWithFilter(const P& plant, const P& design, const ControllerConfig& c,
+                        const Scenario& sc, const SimOptions& opt, SampleSink* sink) {
+  if (c.reference_filter == ReferenceFilter::kAtd)
+    return Runner<P, Model, Obs, sim::AtdFilter>(plant, design, c, sc, opt).Run(sink);
+  return Runner<P, Model, Obs, sim::SampledFilter>(plant, design, c, sc, opt).Run(sink);
+}
+
+template <class P, class Model>
+SimResult RunWithObserver(const P& plant, const P& design, const ControllerConfig& c,
+                          const Scenario& sc, const SimOptions& opt, SampleSink* sink) {
+  if (c.use_observer)
+    return RunWithFilter<P, Model, sim::TanhObserver>(plant, design, c, sc, opt, sink);
+  return RunWithFilter<P, Model, sim::NoObserver>(plant, design, c, sc, opt, sink);
+}
+
+template <class P>
+SimResult RunParts(const P& plant, const P& design, const ControllerConfig& c, const Scenario& sc,
+                   const SimOptions& opt, SampleSink* sink) {
+  std::string err;
+  if (!c.IsValid(&err) || !sc.IsValid(&err) || !opt.IsValid(&err)) throw InputError(err);
+  if (c.model == ModelKind::kRbf)
+    return RunWithObserver<P, sim::RbfModel>(plant, design, c, sc, opt, sink);
+  return RunWithObserver<P, sim::ExactModel>(plant, design, c, sc, opt, sink);
 }
 
 }  // namespace
 
+std::size_t AugmentedStateSize(const ControllerConfig& c) {
+  std::size_t n = 2;
+  if (c.model == ModelKind::kRbf) n += MakeModel<sim::RbfModel>(c, 2).Size();
+  if (c.use_observer) n += sim::TanhObserver(c.observer, 0, 0.0).Size();
+  if (c.reference_filter == ReferenceFilter::kAtd) n += sim::AtdFilter(c.differentiator, 0).Size();
+  return n;
+}
+
+SimResult Simulate(const Plant& plant, const Plant& design, const ControllerConfig& c,
+                   const Scenario& sc, const SimOptions& opt, SampleSink* sink) {
+  // Built-in plants take a devirtualised, inlined path; any other Plant works through the
+  // interface.
+  const auto* ip = dynamic_cast<const InvertedPendulum*>(&plant);
+  const auto* id = dynamic_cast<const InvertedPendulum*>(&design);
+  if (ip && id) return RunParts(*ip, *id, c, sc, opt, sink);
+  return RunParts(plant, design, c, sc, opt, sink);
+}
+
 SimResult Simulate(const Plant& plant, const ControllerConfig& c, const Scenario& sc,
                    const SimOptions& opt, SampleSink* sink) {
-  // The built-in plant takes a devirtualised, inlined path; any other Plant works through the
-  // interface.
-  if (const auto* ip = dynamic_cast<const InvertedPendulum*>(&plant))
-    return SimulateImpl(*ip, c, sc, opt, sink);
-  return SimulateImpl(plant, c, sc, opt, sink);
+  return Simulate(plant, plant, c, sc, opt, sink);
 }
 
 SimResult Simulate(const ControllerConfig& controller, const Scenario& scenario,
                    const SimOptions& options, SampleSink* sink) {
   const auto plant = scenario.MakePlant();
-  return Simulate(*plant, controller, scenario, options, sink);
+  const auto design = scenario.MakeDesignPlant();
+  return Simulate(*plant, *design, controller, scenario, options, sink);
 }
 
 }  // namespace smctune

@@ -1,5 +1,6 @@
 #pragma once
-// Closed-loop simulation of a sampled-data sliding-mode controller (SPEC section 7).
+// Closed-loop simulation of a sampled-data sliding-mode controller (docs/spec.md, section
+// "Simulation").
 //
 // At each control instant t_k = k Ts (k = 0 .. N-1, N = T/Ts) the controller samples the plant
 // state and the reference, computes u_k and holds it over [t_k, t_k + Ts). Between instants the
@@ -8,13 +9,15 @@
 //   y = [x1, x2 | W (m), V (m) | x2_hat, d_hat | z0, z1, z2, z3, I]
 //        plant    RBF weights    observer        differentiator      (blocks present as configured)
 //
-// integrates as one ODE with u_k and v_k held. The adaptive laws are driven by the sampled
-// sliding variable: their factor G(e_k) s_k is computed at the instant, like u_k, and held
-// (W' = r1 G_k s_k h(x), V' = r2 G_k s_k h(x) u_k, h(x) at the current state). This is what a
-// digital controller does, and it matters numerically: G ~ |e2|^{q/p-1} is not Lipschitz at
-// e2 = 0, so evaluating it at every integrator stage makes the run depend on the integrator.
-// The observer and the differentiator see the state at every stage. Metrics are sums over the
-// control instants, so refining the integrator leaves them unchanged to integration accuracy.
+// integrates as one ODE with u_k and v_k held. The simulator composes the plant with the parts of
+// core/sim_parts.hpp (model estimate, observer, reference filter), each owning its block of y. The
+// adaptive laws are driven by the sampled sliding variable: their factor G(e_k) s_k is computed at
+// the instant, like u_k, and held (W' = r1 G_k s_k h(x), V' = r2 G_k s_k h(x) u_k, h(x) at the
+// current state). This is what a digital controller does, and it matters numerically: G ~
+// |e2|^{q/p-1} is not Lipschitz at e2 = 0, so evaluating it at every integrator stage makes the run
+// depend on the integrator. The observer and the differentiator see the state at every stage.
+// Metrics are sums over the control instants, so refining the integrator leaves them unchanged to
+// integration accuracy.
 //
 // The run stops early with a typed outcome (never an exception, never a huge number):
 //   kFellOver       |x1| >= fall_angle (pi/2: the pendulum is down)
@@ -119,21 +122,24 @@ struct SimResult {
   bool ok() const { return outcome == Outcome::kOk; }
 };
 
-/// Index layout of the augmented state for a controller.
-struct StateLayout {
-  std::size_t n = 2;
-  std::size_t w = 0, v = 0, m = 0;  ///< RBF blocks and node count (m = 0: none)
-  std::size_t obs = 0;              ///< observer block start (x2_hat, d_hat), 0: none
-  std::size_t atd = 0;              ///< differentiator block start (5 states), 0: none
-  static StateLayout For(const ControllerConfig& c);
-};
+/// Size of the augmented state for a controller: 2 plus the ODE states of its parts
+/// (core/sim_parts.hpp: RBF 2m, observer 2, differentiator 5).
+std::size_t AugmentedStateSize(const ControllerConfig& c);
 
-/// Runs one closed-loop simulation. Throws InputError only for invalid configuration
+/// Runs one closed-loop simulation of `plant` (the integrated dynamics) with a controller whose
+/// model-based parts believe `design`: the exact model's f_hat, b_hat and the observer's "true"
+/// model come from the design plant. Passing the same plant twice (or built-in pendulums with
+/// equal parameters) costs nothing extra. Throws InputError only for invalid configuration
 /// (checked before the first step); every numerical failure is a typed Outcome.
+SimResult Simulate(const Plant& plant, const Plant& design, const ControllerConfig& controller,
+                   const Scenario& scenario, const SimOptions& options, SampleSink* sink = nullptr);
+
+/// The plant is its own design plant.
 SimResult Simulate(const Plant& plant, const ControllerConfig& controller, const Scenario& scenario,
                    const SimOptions& options, SampleSink* sink = nullptr);
 
-/// Convenience overload building the scenario's plant.
+/// Convenience overload building the scenario's plant and design plant (Scenario::MakePlant,
+/// Scenario::MakeDesignPlant).
 SimResult Simulate(const ControllerConfig& controller, const Scenario& scenario,
                    const SimOptions& options, SampleSink* sink = nullptr);
 

@@ -303,30 +303,20 @@ TEST(CoreSimulator, JacobianProbeRecordsSpectralRadius) {
   }
 }
 
-TEST(CoreSimulator, StateLayoutPerPreset) {
-  StateLayout L = StateLayout::For(PaperPreset(PaperController::kNtsm));
-  EXPECT_EQ(L.n, 2u);
-  EXPECT_EQ(L.m, 0u);
-  EXPECT_EQ(L.obs, 0u);
-  EXPECT_EQ(L.atd, 0u);
-  L = StateLayout::For(PaperPreset(PaperController::kRbfspnftsm));
-  EXPECT_EQ(L.n, 12u);  // 2 + 5 + 5
-  EXPECT_EQ(L.m, 5u);
-  EXPECT_EQ(L.w, 2u);
-  EXPECT_EQ(L.v, 7u);
-  L = StateLayout::For(PaperPreset(PaperController::kRbfdospnftsm));
-  EXPECT_EQ(L.n, 14u);
-  EXPECT_EQ(L.obs, 12u);
+TEST(CoreSimulator, AugmentedStateSizePerPreset) {
+  // 2 plant states + RBF 2m + observer 2 + differentiator 5.
+  EXPECT_EQ(AugmentedStateSize(PaperPreset(PaperController::kNtsm)), 2u);
+  EXPECT_EQ(AugmentedStateSize(PaperPreset(PaperController::kRbfspnftsm)), 12u);
+  EXPECT_EQ(AugmentedStateSize(PaperPreset(PaperController::kRbfdospnftsm)), 14u);
   ControllerConfig c = PaperPreset(PaperController::kRbfdospnftsm);
   c.reference_filter = ReferenceFilter::kAtd;
-  L = StateLayout::For(c);
-  EXPECT_EQ(L.n, 19u);  // 2 + 10 + 2 + 5
-  EXPECT_EQ(L.atd, 14u);
+  EXPECT_EQ(AugmentedStateSize(c), 19u);
+  c.rbf.centres.push_back({2.0, 2.0});
+  c.rbf.widths.push_back(1.0);
+  EXPECT_EQ(AugmentedStateSize(c), 21u);
   c = PaperPreset(PaperController::kSpnftsm);
   c.reference_filter = ReferenceFilter::kAtd;
-  L = StateLayout::For(c);
-  EXPECT_EQ(L.n, 7u);
-  EXPECT_EQ(L.atd, 2u);
+  EXPECT_EQ(AugmentedStateSize(c), 7u);
 }
 
 // ---- The reaching law in closed loop ----------------------------------------------------------

@@ -1,0 +1,293 @@
+#pragma once
+// Parts of the augmented closed loop that the simulator composes (simulator.hpp).
+//
+// The augmented state is the plant's [x1, x2] followed by one block per stateful part, in this
+// order:
+//
+//   y = [x1, x2 | W (m), V (m) | x2_hat, d_hat | z0, z1, z2, z3, I]
+//        plant    model part     observer part   reference-filter part
+//
+// Every part has the same shape (a compile-time choice, so the calls inline):
+//
+//   std::size_t Size() const                     number of ODE states it owns (0: none)
+//   void Init(double* y) const                   writes its initial values into its block
+//   <instant call>                               what it gives the control law at t_k
+//   void Derivative(..., const double* y, double* dy)
+//                                                writes its block of dy at one integrator stage
+//
+// Model parts (f_hat, b_hat):   ExactModel (the design plant), RbfModel (rbf.hpp).
+// Observer parts (d_hat):       NoObserver, TanhObserver (observer.hpp).
+// Reference-filter parts:       SampledFilter (none | fd, no ODE state), AtdFilter
+//                               (differentiator.hpp).
+//
+// What a controller-side part sees at an integrator stage is a Stage: the true state (for the
+// plant) and the state as the controller sees it (the true state plus the sensor error of the
+// last control instant, held over the period; equal to the true state with the sensor off).
+// Held values (u, v, G s) are fixed at the instant, like u_k.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <type_traits>
+#include <vector>
+
+#include "core/controller.hpp"
+#include "core/disturbance.hpp"
+#include "core/integrator.hpp"
+#include "core/plant.hpp"
+#include "core/reference.hpp"
+
+namespace smctune::sim {
+
+/// Values held over one control period.
+struct Held {
+  double u_plant = 0.0;  ///< input applied to the plant (after the actuator)
+  double u = 0.0;        ///< the controller's own command (after the known saturation)
+  double v = 0.0;        ///< sampled reference given to the controller
+  double gs = 0.0;       ///< adaptation drive G(e_k) s_k
+};
+
+/// The state at one integrator stage.
+struct Stage {
+  double x1 = 0.0, x2 = 0.0;    ///< true plant state
+  double x1s = 0.0, x2s = 0.0;  ///< as the controller sees it
+  PlantTerms pt;                ///< the true plant's f, b at (x1, x2)
+};
+
+/// The true plant and the design plant (what the model-based parts believe), evaluated with one
+/// shared sin/cos cache for the built-in pendulum (sin x1 does not depend on the parameters).
+/// When both are the same plant (the same object, or built-in pendulums with equal parameters),
+/// the design terms at the true state are the true terms: no second evaluation.
+template <class P>
+class PlantPair {
+ public:
+  PlantPair(const P& plant, const P& design)
+      : plant_(plant), design_(design), same_(SamePlant(plant, design)) {}
+  static constexpr bool kSharesSin = std::is_same_v<P, InvertedPendulum>;
+
+  PlantTerms True(double x1, double x2) { return Eval(plant_, x1, x2); }
+  PlantTerms Design(double x1, double x2) { return Eval(design_, x1, x2); }
+  /// Design terms at the stage's seen state.
+  PlantTerms DesignAt(const Stage& st) {
+    if (same_ && st.x1s == st.x1 && st.x2s == st.x2) return st.pt;
+    return Design(st.x1s, st.x2s);
+  }
+  /// sin x1 through the cache (built-in pendulum only).
+  double Sin(double x1) {
+    SinCos(x1);
+    return sin_x1_;
+  }
+
+ private:
+  static bool SamePlant(const P& a, const P& b) {
+    if (&a == &b) return true;
+    if constexpr (kSharesSin) {
+      const auto &pa = a.params(), &pb = b.params();
+      return pa.mc == pb.mc && pa.mp == pb.mp && pa.l == pb.l && pa.g == pb.g;
+    }
+    return false;
+  }
+  void SinCos(double x1) {
+    if (x1 != x1_cached_) {
+      x1_cached_ = x1;
+      SinCosSmall(x1, &sin_x1_, &cos_x1_);
+    }
+  }
+  PlantTerms Eval(const P& p, double x1, double x2) {
+    if constexpr (kSharesSin) {
+      SinCos(x1);  // RK4's first stage sees the sampled state again
+      return p.EvalWithSin(x1, x2, sin_x1_, cos_x1_);
+    } else {
+      return p.Eval(x1, x2);
+    }
+  }
+
+  const P& plant_;
+  const P& design_;
+  bool same_;
+  double x1_cached_ = std::numeric_limits<double>::quiet_NaN(), sin_x1_ = 0.0, cos_x1_ = 1.0;
+};
+
+/// amplitude sin(omega t) of the disturbance, cached. Single-substep RK4 evaluates the time part
+/// at t_k, t_k + Ts/2 (twice) and t_k + Ts: one sin/cos at t_k and a rotation by the constant
+/// angle omega Ts / 2 give all three (absolute error ~1e-16, below the rounding of sin itself).
+class DisturbanceClock {
+ public:
+  DisturbanceClock(const Disturbance& d, double ts, const IntegratorOptions& io);
+  void BeginPeriod(double t0, double t1);
+  double TimePart(double t) {
+    if (t == tk_[0]) return dk_[0];
+    if (t == tk_[1]) return dk_[1];
+    if (t == tk_[2]) return dk_[2];
+    if (t != t_cached_) {
+      t_cached_ = t;
+      d_cached_ = dist_.TimePart(t);
+    }
+    return d_cached_;
+  }
+
+ private:
+  const Disturbance& dist_;
+  bool rotate_ = false;
+  double rot_c_ = 1.0, rot_s_ = 0.0;
+  double t_cached_ = std::numeric_limits<double>::quiet_NaN(), d_cached_ = 0.0;
+  double tk_[3] = {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0}, dk_[3] = {0, 0, 0};
+};
+
+/// What a model part gives the control law at an instant.
+struct ModelEstimate {
+  double f_hat = 0.0, b_hat = 1.0;
+  bool floor_active = false;
+};
+
+/// f_hat, b_hat from the design plant (no ODE state).
+class ExactModel {
+ public:
+  std::size_t Size() const { return 0; }
+  void Init(double*) const {}
+  template <class PP>
+  ModelEstimate AtInstant(PP& plants, const double*, double x1, double x2) {
+    const PlantTerms d = plants.Design(x1, x2);
+    return {d.f, d.b, false};
+  }
+  template <class PP>
+  void Derivative(PP&, const Held&, const Stage&, const double*, double*) {}
+  /// The model's f, b at the stage (the observer's "estimated" model).
+  template <class PP>
+  PlantTerms StageEstimate(PP& plants, const Stage& st, const double*) {
+    return plants.DesignAt(st);
+  }
+};
+
+/// f_hat = W^T h(x), b_hat = max(V^T h(x), b_floor) with the adaptive laws of rbf.hpp.
+class RbfModel {
+ public:
+  RbfModel(const RbfParams& p, std::size_t offset)
+      : p_(p), m_(p.nodes()), w_(offset), v_(offset + p.nodes()), h_(p.nodes()) {}
+  std::size_t Size() const { return 2 * m_; }
+  void Init(double* y) const {
+    std::fill(y + w_, y + w_ + m_, p_.w0);
+    std::fill(y + v_, y + v_ + m_, p_.v0);
+  }
+  template <class PP>
+  ModelEstimate AtInstant(PP&, const double* y, double x1, double x2) {
+    RbfBasis(p_, x1, x2, h_);
+    const double b_raw = Dot(y + v_);
+    const bool floor = !(b_raw >= p_.b_floor);
+    return {Dot(y + w_), floor ? p_.b_floor : b_raw, floor};
+  }
+  template <class PP>
+  void Derivative(PP&, const Held& hd, const Stage& st, const double*, double* dy) {
+    RbfBasis(p_, st.x1s, st.x2s, h_);
+    const double kw = p_.r1 * hd.gs, kv = p_.r2 * hd.gs * hd.u;
+    for (std::size_t j = 0; j < m_; ++j) {
+      dy[w_ + j] = kw * h_[j];
+      dy[v_ + j] = kv * h_[j];
+    }
+  }
+  /// Valid after Derivative() at the same stage (uses its h(x)).
+  template <class PP>
+  PlantTerms StageEstimate(PP&, const Stage&, const double* y) {
+    return {Dot(y + w_), std::max(Dot(y + v_), p_.b_floor)};
+  }
+
+ private:
+  double Dot(const double* a) const {
+    double s = 0.0;
+    for (std::size_t j = 0; j < m_; ++j) s += a[j] * h_[j];
+    return s;
+  }
+  const RbfParams& p_;
+  std::size_t m_, w_, v_;
+  std::vector<double> h_;
+};
+
+class NoObserver {
+ public:
+  std::size_t Size() const { return 0; }
+  void Init(double*) const {}
+  double DHat(const double*) const { return 0.0; }
+  template <class PP, class M>
+  void Derivative(PP&, M&, const Held&, const Stage&, const double*, double*) {}
+};
+
+/// The tanh observer of observer.hpp; x2_hat(0) = x2(0), d_hat(0) = 0 (docs/spec.md, section
+/// "Simulation"). Its model is the design plant (kTrue) or the model part's estimate (kEstimated).
+class TanhObserver {
+ public:
+  TanhObserver(const ObserverParams& p, std::size_t offset, double x2_0)
+      : p_(p), o_(offset), x2_0_(x2_0) {}
+  std::size_t Size() const { return 2; }
+  void Init(double* y) const {
+    y[o_] = x2_0_;
+    y[o_ + 1] = 0.0;
+  }
+  double DHat(const double* y) const { return y[o_ + 1]; }
+  template <class PP, class M>
+  void Derivative(PP& plants, M& model, const Held& hd, const Stage& st, const double* y,
+                  double* dy) {
+    const PlantTerms m = p_.model == ObserverModel::kEstimated ? model.StageEstimate(plants, st, y)
+                                                               : plants.DesignAt(st);
+    dy[o_] = m.f + m.b * hd.u + y[o_ + 1];
+    dy[o_ + 1] = ObserverDhatDot(p_, y[o_] - st.x2s, y[o_ + 1]);
+  }
+
+ private:
+  const ObserverParams& p_;
+  std::size_t o_;
+  double x2_0_;
+};
+
+/// The controller's reference triple x_d, x_d', x_d''.
+struct RefTriple {
+  double xd = 0.0, xd_dot = 0.0, xd_ddot = 0.0;
+};
+
+/// Reference filters without ODE state: kNone (analytic derivatives) and kFd (backward
+/// differences of the samples).
+class SampledFilter {
+ public:
+  SampledFilter(ReferenceFilter kind, double ts) : fd_(kind == ReferenceFilter::kFd), ts_(ts) {}
+  std::size_t Size() const { return 0; }
+  void Init(double*) const {}
+  RefTriple AtInstant(long k, const RefSample& ref, double v, const double*) {
+    RefTriple out{v, 0.0, 0.0};
+    if (!fd_) {
+      out.xd_dot = ref.r_dot;
+      out.xd_ddot = ref.r_ddot;
+    } else {
+      if (k >= 1) out.xd_dot = (v - v1_) / ts_;
+      if (k >= 2) out.xd_ddot = (v - 2.0 * v1_ + v2_) / (ts_ * ts_);
+    }
+    v2_ = v1_;
+    v1_ = v;
+    return out;
+  }
+  void Derivative(const Held&, const double*, double*) {}
+
+ private:
+  bool fd_;
+  double ts_;
+  double v1_ = 0.0, v2_ = 0.0;  // v_{k-1}, v_{k-2}
+};
+
+/// The augmented tracking differentiator (differentiator.hpp); its states start at zero.
+class AtdFilter {
+ public:
+  AtdFilter(const DifferentiatorParams& p, std::size_t offset) : p_(p), o_(offset) {}
+  std::size_t Size() const { return 5; }
+  void Init(double* y) const { std::fill(y + o_, y + o_ + 5, 0.0); }
+  RefTriple AtInstant(long, const RefSample&, double, const double* y) const {
+    return {y[o_ + 1], y[o_ + 2], y[o_ + 3]};
+  }
+  void Derivative(const Held& hd, const double* y, double* dy) const {
+    DifferentiatorDerivative(p_, y + o_, hd.v, dy + o_);
+  }
+
+ private:
+  const DifferentiatorParams& p_;
+  std::size_t o_;
+};
+
+}  // namespace smctune::sim
