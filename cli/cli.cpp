@@ -5,12 +5,12 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli/cli_compare.hpp"
 #include "core/math.hpp"
 #include "results/json_io.hpp"
 #include "results/paper_table.hpp"
 #include "results/plots.hpp"
 #include "results/run_io.hpp"
-#include "cli/cli_compare.hpp"
 #include "tuner/tune.hpp"
 #include "tuner/tuning_problem.hpp"
 
@@ -37,6 +37,7 @@ Scenario ResolveScenario(const std::string& name_or_path, const RunArgs& a) {
   Scenario s = LoadScenario(name_or_path);
   if (a.sample_time) s.sample_time = *a.sample_time;
   if (a.duration) s.duration = *a.duration;
+  if (a.u_limit) s.actuator.u_limit = *a.u_limit;  // overrides scenario.actuator.u_limit
   std::string err;
   if (!s.IsValid(&err)) throw InputError(err);
   return s;
@@ -48,7 +49,6 @@ SimOptions ResolveSimOptions(const RunArgs& a) {
   o.integrator.substeps = a.substeps;
   o.integrator.rtol = a.rtol;
   o.integrator.atol = a.atol;
-  if (a.u_limit) o.u_limit = *a.u_limit;
   std::string err;
   if (!o.IsValid(&err)) throw InputError(err);
   return o;
@@ -95,7 +95,8 @@ void AddRunOptions(CLI::App* sub, RunArgs& a) {
   sub->add_option("--substeps", a.substeps, "RK4 steps per control period")->capture_default_str();
   sub->add_option("--rtol", a.rtol, "dopri5 relative tolerance")->capture_default_str();
   sub->add_option("--atol", a.atol, "dopri5 absolute tolerance")->capture_default_str();
-  sub->add_option("--u-limit", a.u_limit, "actuator limit |u| <= U (clipped)");
+  sub->add_option("--u-limit", a.u_limit,
+                  "actuator limit |u| <= U (clipped; overrides scenario.actuator.u_limit)");
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 add_library(smctune_core
   plant.cpp disturbance.cpp reference.cpp surface.cpp reaching_law.cpp rbf.cpp observer.cpp
   differentiator.cpp integrator.cpp controller.cpp scenario.cpp simulator.cpp
-  sim_parts.cpp)
+  sim_parts.cpp actuator.cpp sensor.cpp)
 add_library(smctune::core ALIAS smctune_core)
 target_include_directories(smctune_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(smctune_core PUBLIC Eigen3::Eigen)

@@ -34,7 +34,7 @@ bool Scenario::IsValid(std::string* error) const {
   if (metrics.t0 >= duration)
     return Fail(error, "scenario.metrics.t0", metrics.t0,
                 "t0 < duration (= " + FormatValue(duration) + ")");
-  return true;
+  return actuator.IsValid(error) && sensor.IsValid(error);
 }
 
 std::shared_ptr<const Plant> Scenario::MakePlant() const {

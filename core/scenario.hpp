@@ -1,6 +1,7 @@
 #pragma once
-// A simulation scenario (SPEC section 7): plant, disturbance, initial state, reference, noise,
-// duration and the controller's sample period Ts.
+// A simulation scenario (docs/spec.md, section "Simulation"): plant, disturbance, initial state,
+// reference, noise, duration, the controller's sample period Ts, and the actuator and sensor
+// between controller and plant (actuator.hpp, sensor.hpp; both off by default).
 //
 //   paper-4.1: x(0) = [pi/60, 0], x_d = 0, d = sin x1 + 5 sin(pi t), T = 8 s, Ts = 1e-3 s.
 //   paper-4.2: the same with x_d = eq. 58 + eta n(t), eta = 1e-4, n uniform in [-1, 1].
@@ -14,9 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "core/actuator.hpp"
 #include "core/disturbance.hpp"
 #include "core/plant.hpp"
 #include "core/reference.hpp"
+#include "core/sensor.hpp"
 
 namespace smctune {
 
@@ -37,6 +40,8 @@ struct Scenario {
   double noise_eta = 0.0;        ///< noise amplitude on the reference, rad, >= 0
   std::uint64_t noise_seed = 1;  ///< seed of the noise stream
   MetricWindow metrics;
+  ActuatorSpec actuator;  ///< saturation, delay, rate limit (actuator.hpp); off by default
+  SensorSpec sensor;      ///< measurement noise and angle quantisation (sensor.hpp); off by default
 
   /// Number of control periods: round(T / Ts).
   long Steps() const;

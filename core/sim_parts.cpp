@@ -1,5 +1,7 @@
 #include "core/sim_parts.hpp"
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 namespace smctune {
@@ -22,6 +24,28 @@ void DisturbanceClock::BeginPeriod(double t0, double t1) {
   dk_[0] = dist_.amplitude * s0;
   dk_[1] = dist_.amplitude * sm;
   dk_[2] = dist_.amplitude * (sm * rot_c_ + cm * rot_s_);
+}
+
+double JacobianRadius(const std::function<void(double, const double*, double*)>& rhs, double t,
+                      const std::vector<double>& y) {
+  const std::size_t n = y.size();
+  Eigen::MatrixXd J(n, n);
+  std::vector<double> yp(y), fp(n), fm(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double hj = 1e-6 * std::max(1.0, std::abs(y[j]));
+    yp[j] = y[j] + hj;
+    rhs(t, yp.data(), fp.data());
+    yp[j] = y[j] - hj;
+    rhs(t, yp.data(), fm.data());
+    yp[j] = y[j];
+    for (std::size_t i = 0; i < n; ++i) J(i, j) = (fp[i] - fm[i]) / (2.0 * hj);
+  }
+  if (!J.allFinite()) return std::numeric_limits<double>::infinity();
+  return J.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+bool AllFinite(const std::vector<double>& y) {
+  return std::all_of(y.begin(), y.end(), [](double a) { return std::isfinite(a); });
 }
 
 }  // namespace sim

@@ -28,6 +28,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <type_traits>
 #include <vector>
@@ -134,6 +135,12 @@ class DisturbanceClock {
   double t_cached_ = std::numeric_limits<double>::quiet_NaN(), d_cached_ = 0.0;
   double tk_[3] = {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0}, dk_[3] = {0, 0, 0};
 };
+
+/// Spectral radius of the closed-loop Jacobian d rhs / d y at (t, y), by central differences
+/// (step 1e-6 max(1, |y_j|)); infinity if an entry is not finite.
+double JacobianRadius(const std::function<void(double, const double*, double*)>& rhs, double t,
+                      const std::vector<double>& y);
+bool AllFinite(const std::vector<double>& y);
 
 /// What a model part gives the control law at an instant.
 struct ModelEstimate {

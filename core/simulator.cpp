@@ -1,6 +1,5 @@
 #include "core/simulator.hpp"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -33,8 +32,6 @@ std::string ToString(Outcome o) {
 
 bool SimOptions::IsValid(std::string* error) const {
   if (!integrator.IsValid(error)) return false;
-  if (!(u_limit > 0.0) || std::isnan(u_limit))
-    return Fail(error, "u_limit", u_limit, "u_limit > 0");
   if (!CheckPositive(error, "fall_angle", fall_angle) ||
       !CheckPositive(error, "max_rate", max_rate) || !CheckPositive(error, "max_input", max_input))
     return false;
@@ -60,6 +57,10 @@ struct ClosedLoop {
   Obs obs;
   Filter filter;
   Held hold;
+  // Sensor error of the last instant (measured - true), held over the period: controller-side
+  // parts see x + err at every stage.
+  bool sensed = false;
+  double err1 = 0.0, err2 = 0.0;
 
   // flatten: the whole stage (plant, sin/cos, parts) is one straight-line body; noinline keeps
   // the RK4 loop small. Measured: without these GCC 12 leaves SinCosSmall as a call and the
@@ -76,35 +77,13 @@ struct ClosedLoop {
       d_state = dist.StatePart(st.x1);
     dy[0] = st.x2;
     dy[1] = st.pt.f + st.pt.b * hold.u_plant + d_state + clock.TimePart(t);
-    st.x1s = st.x1;
-    st.x2s = st.x2;
+    st.x1s = sensed ? st.x1 + err1 : st.x1;
+    st.x2s = sensed ? st.x2 + err2 : st.x2;
     model.Derivative(plants, hold, st, y, dy);
     obs.Derivative(plants, model, hold, st, y, dy);
     filter.Derivative(hold, y, dy);
   }
 };
-
-double JacobianRadius(const std::function<void(double, const double*, double*)>& rhs, double t,
-                      const std::vector<double>& y) {
-  const std::size_t n = y.size();
-  Eigen::MatrixXd J(n, n);
-  std::vector<double> yp(y), fp(n), fm(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    const double hj = 1e-6 * std::max(1.0, std::abs(y[j]));
-    yp[j] = y[j] + hj;
-    rhs(t, yp.data(), fp.data());
-    yp[j] = y[j] - hj;
-    rhs(t, yp.data(), fm.data());
-    yp[j] = y[j];
-    for (std::size_t i = 0; i < n; ++i) J(i, j) = (fp[i] - fm[i]) / (2.0 * hj);
-  }
-  if (!J.allFinite()) return std::numeric_limits<double>::infinity();
-  return J.eigenvalues().cwiseAbs().maxCoeff();
-}
-
-bool AllFinite(const std::vector<double>& y) {
-  return std::all_of(y.begin(), y.end(), [](double a) { return std::isfinite(a); });
-}
 
 // Part construction: each part takes its block start.
 template <class M>
@@ -131,6 +110,7 @@ F MakeFilter(const ControllerConfig& c, const Scenario& sc, std::size_t off) {
 
 // What the controller computed at one instant.
 struct Instant {
+  Measurement xm;  // what the controller measured
   RefSample ref;
   double v = 0.0;
   sim::RefTriple xd;
@@ -138,6 +118,7 @@ struct Instant {
   ControlOutput co;
   bool floor_active = false;
   bool saturated = false;
+  double u_plant = 0.0;  // applied to the plant over the period (after the actuator)
 };
 
 // One closed-loop run for one combination of plant type and parts.
@@ -153,7 +134,10 @@ class Runner {
         rhs_(MakeLoop(plant, design, c, sc, opt)),
         y_(2 + rhs_.model.Size() + rhs_.obs.Size() + rhs_.filter.Size(), 0.0),
         integ_(opt.integrator, y_.size()),
-        noise_(sc.noise_seed) {
+        noise_(sc.noise_seed),
+        sensor_(sc.sensor),
+        actuator_(sc.actuator, sc.sample_time) {
+    rhs_.sensed = sc.sensor.Active();
     y_[0] = sc.x0[0];
     y_[1] = sc.x0[1];
     rhs_.model.Init(y_.data());
@@ -167,13 +151,16 @@ class Runner {
       const double t = static_cast<double>(k) * sc_.sample_time;
       const double t_next = static_cast<double>(k + 1) * sc_.sample_time;
       rhs_.clock.BeginPeriod(t, t_next);
-      const Instant in = Control(k, t);
+      Instant in = Control(k, t);
+      in.u_plant = actuator_.Apply(in.co.u);
       if (sink) Emit(k, t, in, sink);
       res_.control_steps = k + 1;
       if (!CheckInstant(t, in)) break;
       rhs_.hold.u = in.co.u;
-      rhs_.hold.u_plant = in.co.u;
+      rhs_.hold.u_plant = in.u_plant;
       rhs_.hold.v = in.v;
+      rhs_.err1 = in.xm.x1 - y_[0];
+      rhs_.err2 = in.xm.x2 - y_[1];
       rhs_.hold.gs = in.co.g * in.co.s;
       if (opt_.jacobian_probe_every > 0 && k % opt_.jacobian_probe_every == 0) Probe(t);
       if (!Advance(t, t_next)) break;
@@ -206,7 +193,8 @@ class Runner {
     it.ref = sc_.reference.Eval(t);
     it.v = it.ref.r + (sc_.noise_eta > 0.0 ? sc_.noise_eta * noise_.Next() : 0.0);
     it.xd = rhs_.filter.AtInstant(k, it.ref, it.v, y_.data());
-    const double x1 = y_[0], x2 = y_[1];
+    it.xm = rhs_.sensed ? sensor_.Measure(k, y_[0], y_[1]) : Measurement{y_[0], y_[1]};
+    const double x1 = it.xm.x1, x2 = it.xm.x2;
     it.in.e1 = x1 - it.xd.xd;
     it.in.e2 = x2 - it.xd.xd_dot;
     it.in.xd_ddot = it.xd.xd_ddot;
@@ -216,9 +204,10 @@ class Runner {
     it.floor_active = est.floor_active;
     it.in.d_hat = rhs_.obs.DHat(y_.data());
     it.co = ControlLaw(c_, it.in);
-    if (std::abs(it.co.u) > opt_.u_limit) {
+    const double u_limit = sc_.actuator.u_limit;
+    if (std::abs(it.co.u) > u_limit) {
       it.saturated = true;
-      it.co.u = std::copysign(opt_.u_limit, it.co.u);
+      it.co.u = std::copysign(u_limit, it.co.u);
     }
     return it;
   }
@@ -237,6 +226,8 @@ class Runner {
     smp_.t = t;
     smp_.x1 = y_[0];
     smp_.x2 = y_[1];
+    smp_.x1_meas = it.xm.x1;
+    smp_.x2_meas = it.xm.x2;
     smp_.r = it.ref.r;
     smp_.r_dot = it.ref.r_dot;
     smp_.v = it.v;
@@ -245,7 +236,8 @@ class Runner {
     smp_.xd_ddot = it.xd.xd_ddot;
     smp_.e1 = it.in.e1;
     smp_.e2 = it.in.e2;
-    smp_.u = it.co.u;
+    smp_.u = it.u_plant;
+    smp_.u_cmd = it.co.u;
     smp_.s = it.co.s;
     smp_.d = DisturbanceAt(t, y_[0]);
     smp_.d_hat = it.in.d_hat;
@@ -274,7 +266,8 @@ class Runner {
     if (it.saturated) {
       ++res_.saturated_steps;
       if (opt_.fail_on_saturation) {
-        Stop(Outcome::kSaturated, t, "|u| exceeded u_limit " + FormatValue(opt_.u_limit));
+        Stop(Outcome::kSaturated, t,
+             "|u| exceeded scenario.actuator.u_limit " + FormatValue(sc_.actuator.u_limit));
         return false;
       }
     }
@@ -291,8 +284,8 @@ class Runner {
   }
 
   void Probe(double t) {
-    const double rad =
-        JacobianRadius([this](double tt, const double* y, double* dy) { rhs_(tt, y, dy); }, t, y_);
+    const double rad = sim::JacobianRadius(
+        [this](double tt, const double* y, double* dy) { rhs_(tt, y, dy); }, t, y_);
     ++res_.jacobian_probes;
     if (rad > res_.max_jacobian_radius) {
       res_.max_jacobian_radius = rad;
@@ -309,7 +302,7 @@ class Runner {
                                               : "dopri5 exceeded max_steps in one period");
       return false;
     }
-    if (!AllFinite(y_)) {
+    if (!sim::AllFinite(y_)) {
       Stop(Outcome::kNonFinite, t_next, "state became non-finite");
       return false;
     }
@@ -333,6 +326,8 @@ class Runner {
   std::vector<double> y_;
   Integrator integ_;
   NoiseSource noise_;
+  Sensor sensor_;
+  Actuator actuator_;
   SimResult res_;
   Sample smp_;
 };

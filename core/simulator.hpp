@@ -25,7 +25,19 @@
 //   kNonFinite      a state or u became NaN/inf
 //   kBHatFloor      the b_hat floor acted and fail_on_b_floor is set
 //   kStepSizeFailure dopri5 could not meet its tolerance above h_min within its step budget
-//   kSaturated      |u| exceeded u_limit and fail_on_saturation is set
+//   kSaturated      |u| exceeded scenario.actuator.u_limit and fail_on_saturation is set
+//
+// Actuator and sensor (scenario fields, actuator.hpp and sensor.hpp; off by default, and off the
+// run is bit-identical to one without them). Who sees what:
+//   - the control law computes from the MEASURED state x_m,k (noisy, quantised, sampled at t_k);
+//   - the plant integrates the APPLIED input a_k: the command after saturation, the delay line
+//     and the rate limit (actuator.hpp gives the order);
+//   - the controller-side parts (observer, RBF adaptation) use what the controller knows: its own
+//     command u_k after the known saturation (not the delay or the rate limit), and at every
+//     stage the state it sees, x(t) + (x_m,k - x(t_k)): the sensor error of the last instant
+//     held over the period (with the sensor off, exactly x(t), as before);
+//   - metrics (ISE, IAE against the clean reference) use the TRUE state (Sample::x1);
+//     effort, tv_u and u_max use the applied input (Sample::u); Sample::u_cmd is the command.
 // Samples stream to a SampleSink (metrics, trajectory recording); nothing is stored otherwise.
 
 #include <limits>
@@ -36,6 +48,7 @@
 #include "core/controller.hpp"
 #include "core/integrator.hpp"
 #include "core/scenario.hpp"
+#include "core/sensor.hpp"
 
 namespace smctune {
 
@@ -53,9 +66,8 @@ inline constexpr int kOutcomeCount = 7;
 
 struct SimOptions {
   IntegratorOptions integrator;
-  double u_limit = std::numeric_limits<double>::infinity();  ///< actuator limit, > 0 (inf: none)
-  bool fail_on_saturation = false;           ///< stop with kSaturated instead of clipping
-  bool fail_on_b_floor = false;              ///< stop with kBHatFloor when the floor acts
+  bool fail_on_saturation = false;  ///< stop with kSaturated when scenario.actuator.u_limit clips
+  bool fail_on_b_floor = false;     ///< stop with kBHatFloor when the floor acts
   double fall_angle = std::numbers::pi / 2;  ///< rad, > 0
   double max_rate = 1e4;                     ///< rad/s: |x2| above this is divergence
   double max_input = 1e9;                    ///< |u| above this is divergence
@@ -70,17 +82,20 @@ struct SimOptions {
 struct Sample {
   long k = 0;
   double t = 0.0;
-  double x1 = 0.0, x2 = 0.0;
-  double r = 0.0, r_dot = 0.0;  ///< clean reference (what the user wants tracked)
-  double v = 0.0;               ///< sampled (noisy) reference given to the controller
+  double x1 = 0.0, x2 = 0.0;            ///< TRUE state at t_k (metrics use it)
+  double x1_meas = 0.0, x2_meas = 0.0;  ///< what the sensor gave the controller
+  double r = 0.0, r_dot = 0.0;          ///< clean reference (what the user wants tracked)
+  double v = 0.0;                       ///< sampled (noisy) reference given to the controller
   double xd = 0.0, xd_dot = 0.0, xd_ddot = 0.0;  ///< the controller's reference triple
-  double e1 = 0.0, e2 = 0.0;                     ///< errors against the controller's reference
-  double u = 0.0, s = 0.0;
+  double e1 = 0.0, e2 = 0.0;  ///< measured state minus the controller's reference
+  double u = 0.0;      ///< input APPLIED to the plant over [t_k, t_k + Ts) (after the actuator)
+  double u_cmd = 0.0;  ///< the controller's command (after the known saturation)
+  double s = 0.0;      ///< sliding variable the controller computed
   double d = 0.0;      ///< true disturbance at t_k
   double d_hat = 0.0;  ///< observer estimate (0 without observer)
   double f_hat = 0.0, b_hat = 0.0;
   bool b_floor_active = false;
-  bool saturated = false;
+  bool saturated = false;  ///< the command was clipped to scenario.actuator.u_limit
 };
 
 class SampleSink {
@@ -114,7 +129,7 @@ struct SimResult {
   double t_end = 0.0;        ///< time reached, s
   long control_steps = 0;    ///< control instants processed
   long b_floor_hits = 0;     ///< control instants at which the b_hat floor acted
-  long saturated_steps = 0;  ///< control instants at which |u| was clipped to u_limit
+  long saturated_steps = 0;  ///< instants at which the command was clipped to the u_limit
   IntegratorStats integrator;
   double max_jacobian_radius = 0.0;  ///< max spectral radius seen by the probe, 1/s
   double max_jacobian_radius_t = 0.0;

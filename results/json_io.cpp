@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -250,14 +251,17 @@ void ReadDifferentiator(const Json& d, DifferentiatorParams& p) {
 
 // ---- scenario keys ---------------------------------------------------------------------------
 
-const std::vector<std::string> kScenarioKeys = {"name",      "plant",    "disturbance",
-                                                "x0",        "duration", "sample_time",
-                                                "reference", "noise",    "metrics"};
+const std::vector<std::string> kScenarioKeys = {"name",     "plant",       "disturbance", "x0",
+                                                "duration", "sample_time", "reference",   "noise",
+                                                "metrics",  "actuator",    "sensor"};
 const std::vector<std::string> kPlantKeys = {"type", "mc", "mp", "l", "g"};
 const std::vector<std::string> kDisturbanceKeys = {"state_gain", "amplitude", "omega", "offset"};
 const std::vector<std::string> kReferenceKeys = {"type", "value"};
 const std::vector<std::string> kNoiseKeys = {"eta", "seed"};
 const std::vector<std::string> kMetricsKeys = {"t0", "arrival_band"};
+const std::vector<std::string> kActuatorKeys = {"u_limit", "rate_limit", "delay"};
+const std::vector<std::string> kSensorKeys = {"noise", "resolution"};
+const std::vector<std::string> kSensorNoiseKeys = {"type", "x1", "x2", "seed"};
 
 // ---- --set helpers ---------------------------------------------------------------------------
 
@@ -427,6 +431,52 @@ ControllerConfig GainSetFromJson(const Json& j) {
 
 // ---- scenarios -------------------------------------------------------------------------------
 
+namespace {
+
+/// A limit: null (no limit, stored as infinity) or a number; the validator checks > 0.
+void ReadLimit(const Json& obj, const std::string& path, const char* key, double& out) {
+  auto it = obj.find(key);
+  if (it == obj.end()) return;
+  out = it->is_null() ? std::numeric_limits<double>::infinity() : GetNumber(*it, Child(path, key));
+}
+
+Json LimitToJson(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+void ReadActuator(const Json& a, ActuatorSpec& spec) {
+  const std::string path = "scenario.actuator";
+  RequireObject(a, path);
+  CheckKnownKeys(a, path, kActuatorKeys);
+  ReadLimit(a, path, "u_limit", spec.u_limit);
+  ReadLimit(a, path, "rate_limit", spec.rate_limit);
+  if (auto it = a.find("delay"); it != a.end()) {
+    const std::uint64_t n = GetUnsigned64(*it, path + ".delay");
+    if (n > static_cast<std::uint64_t>(ActuatorSpec::kMaxDelay))
+      Throw(path + ".delay = " + std::to_string(n) + " violates 0 <= delay <= " +
+            std::to_string(ActuatorSpec::kMaxDelay) + " (whole control periods)");
+    spec.delay = static_cast<long>(n);
+  }
+}
+
+void ReadSensor(const Json& s, SensorSpec& spec) {
+  const std::string path = "scenario.sensor";
+  RequireObject(s, path);
+  CheckKnownKeys(s, path, kSensorKeys);
+  if (auto it = s.find("noise"); it != s.end()) {
+    const std::string np = path + ".noise";
+    RequireObject(*it, np);
+    CheckKnownKeys(*it, np, kSensorNoiseKeys);
+    if (auto t = it->find("type"); t != it->end())
+      spec.noise.type = SensorNoiseKindFromString(GetString(*t, np + ".type"));
+    ReadNumber(*it, np, "x1", spec.noise.x1);
+    ReadNumber(*it, np, "x2", spec.noise.x2);
+    if (auto seed = it->find("seed"); seed != it->end())
+      spec.noise.seed = GetUnsigned64(*seed, np + ".seed");
+  }
+  ReadNumber(s, path, "resolution", spec.resolution);
+}
+
+}  // namespace
+
 Json ScenarioToJson(const Scenario& s) {
   Json j;
   j["name"] = s.name;
@@ -448,6 +498,16 @@ Json ScenarioToJson(const Scenario& s) {
     j["reference"] = {{"type", ToString(s.reference.kind)}};
   j["noise"] = {{"eta", s.noise_eta}, {"seed", s.noise_seed}};
   j["metrics"] = {{"t0", s.metrics.t0}, {"arrival_band", s.metrics.arrival_band}};
+  // Every field always (null: no limit), so every path exists for --set and the samplers.
+  j["actuator"] = {{"u_limit", LimitToJson(s.actuator.u_limit)},
+                   {"rate_limit", LimitToJson(s.actuator.rate_limit)},
+                   {"delay", s.actuator.delay}};
+  j["sensor"] = {{"noise",
+                  {{"type", ToString(s.sensor.noise.type)},
+                   {"x1", s.sensor.noise.x1},
+                   {"x2", s.sensor.noise.x2},
+                   {"seed", s.sensor.noise.seed}}},
+                 {"resolution", s.sensor.resolution}};
   return j;
 }
 
@@ -520,6 +580,8 @@ Scenario ScenarioFromJson(const Json& j) {
     ReadNumber(*it, path, "t0", s.metrics.t0);
     ReadNumber(*it, path, "arrival_band", s.metrics.arrival_band);
   }
+  if (auto it = j.find("actuator"); it != j.end()) ReadActuator(*it, s.actuator);
+  if (auto it = j.find("sensor"); it != j.end()) ReadSensor(*it, s.sensor);
 
   std::string err;
   if (!s.IsValid(&err)) Throw(err);

@@ -46,7 +46,6 @@ Json SimOptionsToJson(const SimOptions& o) {
     j["atol"] = o.integrator.atol;
     j["h_min"] = o.integrator.h_min;
   }
-  j["u_limit"] = std::isfinite(o.u_limit) ? Json(o.u_limit) : Json(nullptr);
   j["fail_on_saturation"] = o.fail_on_saturation;
   j["fail_on_b_floor"] = o.fail_on_b_floor;
   return j;

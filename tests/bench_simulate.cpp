@@ -1,7 +1,7 @@
 // Google Benchmark: a full 8 s closed-loop simulation of each paper controller on each
 // scenario, metrics streamed (no trajectory stored). items_per_second = RK4 steps per second.
 //
-//   ./build/tests/smctune_bench --benchmark_filter=Simulate --benchmark_repetitions=10 \
+//   ./build/tests/smctune_bench --benchmark_filter=Simulate --benchmark_repetitions=10
 //       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 

@@ -216,9 +216,10 @@ TEST(CoreSimulator, InvalidConfigurationThrowsInputErrorNamingTheField) {
   SimOptions o;
   o.integrator.substeps = 0;
   ExpectInputErrorNaming(PaperPreset(PaperController::kNtsm), sc, o, "integrator.substeps");
-  o = SimOptions{};
-  o.u_limit = 0.0;
-  ExpectInputErrorNaming(PaperPreset(PaperController::kNtsm), sc, o, "u_limit");
+  s2 = sc;
+  s2.actuator.u_limit = 0.0;
+  ExpectInputErrorNaming(PaperPreset(PaperController::kNtsm), s2, SimOptions{},
+                         "scenario.actuator.u_limit");
 }
 
 TEST(CoreSimulator, BHatFloorIsReportedOrFails) {
@@ -247,10 +248,10 @@ TEST(CoreSimulator, BHatFloorIsReportedOrFails) {
 }
 
 TEST(CoreSimulator, ActuatorLimitClipsOrFails) {
-  const Scenario sc = BuiltinScenario("paper-4.1");
+  Scenario sc = BuiltinScenario("paper-4.1");
   const ControllerConfig c = PaperPreset(PaperController::kSpnftsm);
   SimOptions o;
-  o.u_limit = 10.0;  // the unconstrained run needs more during the first ~10 ms
+  sc.actuator.u_limit = 10.0;  // the unconstrained run needs more during the first ~10 ms
   o.fail_on_saturation = true;
   SimResult r = Simulate(c, sc, o);
   EXPECT_EQ(r.outcome, Outcome::kSaturated) << ToString(r.outcome);
@@ -262,10 +263,11 @@ TEST(CoreSimulator, ActuatorLimitClipsOrFails) {
   EXPECT_GT(r.saturated_steps, 0);
   long flagged = 0;
   for (const Sample& s : rec.samples) {
-    EXPECT_LE(std::abs(s.u), o.u_limit) << "t = " << s.t;
+    EXPECT_LE(std::abs(s.u), sc.actuator.u_limit) << "t = " << s.t;
+    EXPECT_EQ(s.u, s.u_cmd);  // no delay or rate limit: the command is applied as it is
     flagged += s.saturated;
     if (s.saturated) {
-      EXPECT_EQ(std::abs(s.u), o.u_limit);
+      EXPECT_EQ(std::abs(s.u), sc.actuator.u_limit);
     }
   }
   EXPECT_EQ(flagged, r.saturated_steps);
