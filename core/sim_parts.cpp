@@ -13,19 +13,6 @@ DisturbanceClock::DisturbanceClock(const Disturbance& d, double ts, const Integr
       rot_c_(std::cos(0.5 * d.omega * ts)),
       rot_s_(std::sin(0.5 * d.omega * ts)) {}
 
-void DisturbanceClock::BeginPeriod(double t0, double t1) {
-  if (!rotate_) return;
-  const double a = dist_.omega * t0;
-  const double s0 = std::sin(a), c0 = std::cos(a);
-  const double sm = s0 * rot_c_ + c0 * rot_s_, cm = c0 * rot_c_ - s0 * rot_s_;
-  tk_[0] = t0;
-  tk_[1] = t0 + 0.5 * (t1 - t0);  // the integrator's own expression for the midpoint
-  tk_[2] = t1;
-  dk_[0] = dist_.amplitude * s0;
-  dk_[1] = dist_.amplitude * sm;
-  dk_[2] = dist_.amplitude * (sm * rot_c_ + cm * rot_s_);
-}
-
 double JacobianRadius(const std::function<void(double, const double*, double*)>& rhs, double t,
                       const std::vector<double>& y) {
   const std::size_t n = y.size();

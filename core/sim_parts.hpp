@@ -136,6 +136,19 @@ class DisturbanceClock {
   double tk_[3] = {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0}, dk_[3] = {0, 0, 0};
 };
 
+inline void DisturbanceClock::BeginPeriod(double t0, double t1) {
+  if (!rotate_) return;
+  const double a = dist_.omega * t0;
+  const double s0 = std::sin(a), c0 = std::cos(a);
+  const double sm = s0 * rot_c_ + c0 * rot_s_, cm = c0 * rot_c_ - s0 * rot_s_;
+  tk_[0] = t0;
+  tk_[1] = t0 + 0.5 * (t1 - t0);  // the integrator's own expression for the midpoint
+  tk_[2] = t1;
+  dk_[0] = dist_.amplitude * s0;
+  dk_[1] = dist_.amplitude * sm;
+  dk_[2] = dist_.amplitude * (sm * rot_c_ + cm * rot_s_);
+}
+
 /// Spectral radius of the closed-loop Jacobian d rhs / d y at (t, y), by central differences
 /// (step 1e-6 max(1, |y_j|)); infinity if an entry is not finite.
 double JacobianRadius(const std::function<void(double, const double*, double*)>& rhs, double t,

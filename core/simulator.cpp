@@ -151,7 +151,8 @@ class Runner {
       const double t = static_cast<double>(k) * sc_.sample_time;
       const double t_next = static_cast<double>(k + 1) * sc_.sample_time;
       rhs_.clock.BeginPeriod(t, t_next);
-      Instant in = Control(k, t);
+      Instant& in = it_;  // reused: every field is written at every instant
+      Control(k, t, in);
       in.u_plant = actuator_.Apply(in.co.u);
       if (sink) Emit(k, t, in, sink);
       res_.control_steps = k + 1;
@@ -188,8 +189,7 @@ class Runner {
                 Held{}};
   }
 
-  Instant Control(long k, double t) {
-    Instant it;
+  void Control(long k, double t, Instant& it) {
     it.ref = sc_.reference.Eval(t);
     it.v = it.ref.r + (sc_.noise_eta > 0.0 ? sc_.noise_eta * noise_.Next() : 0.0);
     it.xd = rhs_.filter.AtInstant(k, it.ref, it.v, y_.data());
@@ -205,11 +205,8 @@ class Runner {
     it.in.d_hat = rhs_.obs.DHat(y_.data());
     it.co = ControlLaw(c_, it.in);
     const double u_limit = sc_.actuator.u_limit;
-    if (std::abs(it.co.u) > u_limit) {
-      it.saturated = true;
-      it.co.u = std::copysign(u_limit, it.co.u);
-    }
-    return it;
+    it.saturated = std::abs(it.co.u) > u_limit;
+    if (it.saturated) it.co.u = std::copysign(u_limit, it.co.u);
   }
 
   // The true disturbance at t_k (with the exact model on the built-in plant, sin x1 is already
@@ -329,6 +326,7 @@ class Runner {
   Sensor sensor_;
   Actuator actuator_;
   SimResult res_;
+  Instant it_;
   Sample smp_;
 };
 
