@@ -108,7 +108,7 @@ bool Scenario::IsValid(std::string* error) const {
   if (metrics.t0 >= duration)
     return Fail(error, "scenario.metrics.t0", metrics.t0,
                 "t0 < duration (= " + FormatValue(duration) + ")");
-  return true;
+  return actuator.IsValid(error) && sensor.IsValid(error);
 }
 
 std::shared_ptr<const Plant> Scenario::MakePlant() const { return smctune::MakePlant(plant); }
@@ -116,6 +116,7 @@ std::shared_ptr<const Plant> Scenario::MakePlant() const { return smctune::MakeP
 std::shared_ptr<const Plant> Scenario::MakeDesignPlant() const {
   return smctune::MakePlant(DesignModelSpec());
 }
+
 
 const std::vector<std::string>& BuiltinScenarioNames() {
   static const std::vector<std::string> names = {"paper-4.1", "paper-4.2"};

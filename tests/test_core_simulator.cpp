@@ -217,9 +217,10 @@ TEST(CoreSimulator, InvalidConfigurationThrowsInputErrorNamingTheField) {
   SimOptions o;
   o.integrator.substeps = 0;
   ExpectInputErrorNaming(PaperPreset(PaperController::kNtsm), sc, o, "integrator.substeps");
-  o = SimOptions{};
-  o.u_limit = 0.0;
-  ExpectInputErrorNaming(PaperPreset(PaperController::kNtsm), sc, o, "u_limit");
+  s2 = sc;
+  s2.actuator.u_limit = 0.0;
+  ExpectInputErrorNaming(PaperPreset(PaperController::kNtsm), s2, SimOptions{},
+                         "scenario.actuator.u_limit");
 }
 
 TEST(CoreSimulator, BHatFloorIsReportedOrFails) {
@@ -248,10 +249,10 @@ TEST(CoreSimulator, BHatFloorIsReportedOrFails) {
 }
 
 TEST(CoreSimulator, ActuatorLimitClipsOrFails) {
-  const Scenario sc = BuiltinScenario("paper-4.1");
+  Scenario sc = BuiltinScenario("paper-4.1");
   const ControllerConfig c = PaperPreset(PaperController::kSpnftsm);
   SimOptions o;
-  o.u_limit = 10.0;  // the unconstrained run needs more during the first ~10 ms
+  sc.actuator.u_limit = 10.0;  // the unconstrained run needs more during the first ~10 ms
   o.fail_on_saturation = true;
   SimResult r = Simulate(c, sc, o);
   EXPECT_EQ(r.outcome, Outcome::kSaturated) << ToString(r.outcome);
@@ -263,10 +264,11 @@ TEST(CoreSimulator, ActuatorLimitClipsOrFails) {
   EXPECT_GT(r.saturated_steps, 0);
   long flagged = 0;
   for (const Sample& s : rec.samples) {
-    EXPECT_LE(std::abs(s.u), o.u_limit) << "t = " << s.t;
+    EXPECT_LE(std::abs(s.u), sc.actuator.u_limit) << "t = " << s.t;
+    EXPECT_EQ(s.u, s.u_cmd);  // no delay or rate limit: the command is applied as it is
     flagged += s.saturated;
     if (s.saturated) {
-      EXPECT_EQ(std::abs(s.u), o.u_limit);
+      EXPECT_EQ(std::abs(s.u), sc.actuator.u_limit);
     }
   }
   EXPECT_EQ(flagged, r.saturated_steps);
@@ -304,30 +306,20 @@ TEST(CoreSimulator, JacobianProbeRecordsSpectralRadius) {
   }
 }
 
-TEST(CoreSimulator, StateLayoutPerPreset) {
-  StateLayout L = StateLayout::For(PaperPreset(PaperController::kNtsm));
-  EXPECT_EQ(L.n, 2u);
-  EXPECT_EQ(L.m, 0u);
-  EXPECT_EQ(L.obs, 0u);
-  EXPECT_EQ(L.atd, 0u);
-  L = StateLayout::For(PaperPreset(PaperController::kRbfspnftsm));
-  EXPECT_EQ(L.n, 12u);  // 2 + 5 + 5
-  EXPECT_EQ(L.m, 5u);
-  EXPECT_EQ(L.w, 2u);
-  EXPECT_EQ(L.v, 7u);
-  L = StateLayout::For(PaperPreset(PaperController::kRbfdospnftsm));
-  EXPECT_EQ(L.n, 14u);
-  EXPECT_EQ(L.obs, 12u);
+TEST(CoreSimulator, AugmentedStateSizePerPreset) {
+  // 2 plant states + RBF 2m + observer 2 + differentiator 5.
+  EXPECT_EQ(AugmentedStateSize(PaperPreset(PaperController::kNtsm)), 2u);
+  EXPECT_EQ(AugmentedStateSize(PaperPreset(PaperController::kRbfspnftsm)), 12u);
+  EXPECT_EQ(AugmentedStateSize(PaperPreset(PaperController::kRbfdospnftsm)), 14u);
   ControllerConfig c = PaperPreset(PaperController::kRbfdospnftsm);
   c.reference_filter = ReferenceFilter::kAtd;
-  L = StateLayout::For(c);
-  EXPECT_EQ(L.n, 19u);  // 2 + 10 + 2 + 5
-  EXPECT_EQ(L.atd, 14u);
+  EXPECT_EQ(AugmentedStateSize(c), 19u);
+  c.rbf.centres.push_back({2.0, 2.0});
+  c.rbf.widths.push_back(1.0);
+  EXPECT_EQ(AugmentedStateSize(c), 21u);
   c = PaperPreset(PaperController::kSpnftsm);
   c.reference_filter = ReferenceFilter::kAtd;
-  L = StateLayout::For(c);
-  EXPECT_EQ(L.n, 7u);
-  EXPECT_EQ(L.atd, 2u);
+  EXPECT_EQ(AugmentedStateSize(c), 7u);
 }
 
 // ---- The reaching law in closed loop ----------------------------------------------------------
