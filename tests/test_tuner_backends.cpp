@@ -156,7 +156,7 @@ class RecordingListener : public EvaluationListener {
 std::vector<std::string> NloptAlgorithms() {
   std::vector<std::string> v;
   for (const auto& a : KnownAlgorithms())
-    if (a != "ceres") v.push_back(a);
+    if (a != "ceres" && a.rfind("pagmo:", 0) != 0) v.push_back(a);
   return v;
 }
 

@@ -3,4 +3,4 @@ add_library(smctune_tuner ${SMCTUNE_TUNER_SOURCES})
 add_library(smctune::tuner ALIAS smctune_tuner)
 target_link_libraries(smctune_tuner PUBLIC smctune::core smctune::objectives smctune::results
                                            Threads::Threads
-                                    PRIVATE ${SMCTUNE_NLOPT_TARGET} Ceres::ceres)
+                                    PRIVATE ${SMCTUNE_NLOPT_TARGET} Ceres::ceres Pagmo::pagmo)

@@ -206,10 +206,7 @@ double Objective(unsigned n, const double* x, double* grad, void* data) {
     const ProblemEvaluation* e = c->At(n, x);
     if (e == nullptr || !e->ok) return c->options->failure_value;
     if (!c->penalty) return e->cost;
-    double violation = 0.0;
-    for (double g : e->constraints)
-      if (g > 0.0) violation += g * g;
-    return e->cost + c->options->penalty_mu * violation;
+    return PenaltyValue(*e, *c->options);
   } catch (const std::exception& ex) {
     c->NoteException(ex.what());
   } catch (...) {

@@ -1,5 +1,5 @@
 #pragma once
-// Internal to the tuner library: the two back-end adapters behind RunStage() and the
+// Internal to the tuner library: the back-end adapters behind RunStage() and the
 // bookkeeping they share (evaluation counting, listener notification, best-point tracking).
 // Not part of the public interface; code against tuner/problem.hpp.
 
@@ -23,6 +23,22 @@ class StageTracker {
   /// becomes a failure too (back-ends must never see NaN). The returned reference stays valid
   /// until the next call.
   const ProblemEvaluation& Evaluate(const std::vector<double>& x);
+
+  /// Batch form: Problem::EvaluateBatch on xs (sanitised as Evaluate does; an exception or a
+  /// wrong result count makes every point a failure), then each point is counted, reported to
+  /// the listener and judged for the best IN INDEX ORDER, so the history (indices, listener
+  /// calls, best point, ties) is identical to calling Evaluate on xs[0], xs[1], ... The caller
+  /// checks BudgetAllows(xs.size()) first. A stop the listener requests inside the batch takes
+  /// effect after it (every point of the batch is already computed).
+  std::vector<ProblemEvaluation> EvaluateBatch(const std::vector<std::vector<double>>& xs);
+
+  /// Problem::EvaluateBatch, sanitised, WITHOUT counting or reporting (for back-ends that
+  /// compute a generation ahead and Record() each point when the algorithm asks for it).
+  std::vector<ProblemEvaluation> ComputeBatch(const std::vector<std::vector<double>>& xs) const;
+
+  /// Counts, reports and judges an evaluation computed elsewhere (ComputeBatch); e is
+  /// sanitised again (idempotent). Same reference rule as Evaluate.
+  const ProblemEvaluation& Record(const std::vector<double>& x, ProblemEvaluation e);
 
   /// Counts one evaluation of the least-squares form (Ceres residuals, finite-difference
   /// perturbations included). It uses up the budget and a record index; a successful one is not
@@ -49,6 +65,8 @@ class StageTracker {
  private:
   /// Shows record_ to the listener; a listener exception is latched, never propagated.
   void Notify();
+  /// Turns a non-finite cost, a wrong constraint count or a NaN constraint into a failure.
+  void Sanitize(ProblemEvaluation* e) const;
 
   const Problem& problem_;
   EvaluationListener* listener_;
@@ -68,11 +86,23 @@ class StageTracker {
 /// bounds. Throws InputError otherwise, or if the bounds are inconsistent.
 std::vector<double> PrepareStart(const Problem& problem, const std::vector<double>& x0);
 
+/// The penalty form used by every back-end that cannot take constraints natively:
+///     value = cost + penalty_mu * sum_i max(0, g_i)^2,   failure_value if !e.ok.
+double PenaltyValue(const ProblemEvaluation& e, const StageOptions& options);
+
 /// NLopt names accepted by RunNloptStage (plain and composite "MLSL:<local>", "AUGLAG:<local>").
 const std::vector<std::string>& NloptAlgorithmNames();
 
 /// NLopt adapter; options.algorithm must be one of NloptAlgorithmNames() and options valid.
 StageResult RunNloptStage(const Problem& problem, const StageOptions& options,
+                          const std::vector<double>& x0, EvaluationListener* listener);
+
+/// pagmo names accepted by RunPagmoStage ("pagmo:cmaes", ...).
+const std::vector<std::string>& PagmoAlgorithmNames();
+
+/// pagmo2 adapter (population algorithms, batch fitness through Problem::EvaluateBatch);
+/// options.algorithm must be one of PagmoAlgorithmNames() and options valid.
+StageResult RunPagmoStage(const Problem& problem, const StageOptions& options,
                           const std::vector<double>& x0, EvaluationListener* listener);
 
 /// Ceres adapter (Levenberg-Marquardt on the problem's residuals, bounded, own finite

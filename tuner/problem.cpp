@@ -74,6 +74,7 @@ const std::vector<std::string>& KnownAlgorithms() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v = backends::NloptAlgorithmNames();
     v.push_back("ceres");
+    for (const std::string& p : backends::PagmoAlgorithmNames()) v.push_back(p);
     return v;
   }();
   return names;
@@ -86,6 +87,8 @@ StageResult RunStage(const Problem& problem, const StageOptions& options,
   std::string error;
   if (!options.IsValid(&error)) throw InputError("stage options: " + error);
   if (options.algorithm == "ceres") return backends::RunCeresStage(problem, options, x0, listener);
+  if (options.algorithm.rfind("pagmo:", 0) == 0)
+    return backends::RunPagmoStage(problem, options, x0, listener);
   return backends::RunNloptStage(problem, options, x0, listener);
 }
 
@@ -99,19 +102,18 @@ StageTracker::StageTracker(const Problem& problem, const StageOptions& options,
       max_evaluations_(options.max_evaluations),
       num_constraints_(problem.num_constraints()) {}
 
-const ProblemEvaluation& StageTracker::Evaluate(const std::vector<double>& x) {
-  record_.index = evaluations_++;
-  record_.x = x;
-  ProblemEvaluation& e = record_.eval;
-  try {
-    e = problem_.Evaluate(x);
-  } catch (const std::exception& ex) {
-    e = ProblemEvaluation{};
-    e.failure = std::string("exception: ") + ex.what();
-  } catch (...) {
-    e = ProblemEvaluation{};
-    e.failure = "exception: (not a std::exception)";
-  }
+namespace {
+
+ProblemEvaluation ExceptionFailure(const char* what) {
+  ProblemEvaluation e;
+  e.failure = std::string("exception: ") + what;
+  return e;
+}
+
+}  // namespace
+
+void StageTracker::Sanitize(ProblemEvaluation* pe) const {
+  ProblemEvaluation& e = *pe;
   if (e.ok && !std::isfinite(e.cost)) {
     e.ok = false;
     e.failure = "non-finite cost " + FormatValue(e.cost);
@@ -128,14 +130,69 @@ const ProblemEvaluation& StageTracker::Evaluate(const std::vector<double>& x) {
       }
     }
   }
+}
+
+const ProblemEvaluation& StageTracker::Evaluate(const std::vector<double>& x) {
+  ProblemEvaluation e;
+  try {
+    e = problem_.Evaluate(x);
+  } catch (const std::exception& ex) {
+    e = ExceptionFailure(ex.what());
+  } catch (...) {
+    e = ExceptionFailure("(not a std::exception)");
+  }
+  return Record(x, std::move(e));
+}
+
+std::vector<ProblemEvaluation> StageTracker::ComputeBatch(
+    const std::vector<std::vector<double>>& xs) const {
+  std::vector<ProblemEvaluation> out;
+  try {
+    out = problem_.EvaluateBatch(xs);
+    if (out.size() != xs.size()) {
+      const std::string what = "EvaluateBatch returned " + std::to_string(out.size()) +
+                               " results for " + std::to_string(xs.size()) + " points";
+      out.assign(xs.size(), ProblemEvaluation{});
+      for (auto& e : out) e.failure = what;
+    }
+  } catch (const std::exception& ex) {
+    out.assign(xs.size(), ExceptionFailure(ex.what()));
+  } catch (...) {
+    out.assign(xs.size(), ExceptionFailure("(not a std::exception)"));
+  }
+  for (auto& e : out) Sanitize(&e);
+  return out;
+}
+
+std::vector<ProblemEvaluation> StageTracker::EvaluateBatch(
+    const std::vector<std::vector<double>>& xs) {
+  std::vector<ProblemEvaluation> out = ComputeBatch(xs);
+  for (std::size_t i = 0; i < xs.size(); ++i) Record(xs[i], out[i]);
+  return out;
+}
+
+const ProblemEvaluation& StageTracker::Record(const std::vector<double>& x, ProblemEvaluation e) {
+  record_.index = evaluations_++;
+  record_.x = x;
+  record_.eval = std::move(e);
+  Sanitize(&record_.eval);
+  const ProblemEvaluation& r = record_.eval;
   // Strictly lower cost replaces the best: ties keep the earlier point.
-  if (e.Feasible(constraint_tol_) && (!has_best_ || e.cost < best_.cost)) {
+  if (r.Feasible(constraint_tol_) && (!has_best_ || r.cost < best_.cost)) {
     has_best_ = true;
     best_x_ = x;
-    best_ = e;
+    best_ = r;
   }
   Notify();
-  return e;
+  return r;
+}
+
+double PenaltyValue(const ProblemEvaluation& e, const StageOptions& options) {
+  if (!e.ok) return options.failure_value;
+  double violation = 0.0;
+  for (double g : e.constraints)
+    if (g > 0.0) violation += g * g;
+  return e.cost + options.penalty_mu * violation;
 }
 
 void StageTracker::Notify() {

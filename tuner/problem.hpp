@@ -41,6 +41,17 @@ class Problem {
   virtual std::vector<std::string> extra_names() const { return {}; }
   /// Cost and constraints at x (size dim()). Must be thread-safe and must not throw.
   virtual ProblemEvaluation Evaluate(const std::vector<double>& x) const = 0;
+  /// Evaluates several independent points: result i must equal Evaluate(xs[i]) (bit for bit;
+  /// an override only decides where the work runs, see tuner/batch_evaluator.hpp). Back-ends
+  /// that produce a whole population at once (pagmo) call this. Default: Evaluate for each
+  /// point, in order, on the calling thread. Must be thread-safe and must not throw.
+  virtual std::vector<ProblemEvaluation> EvaluateBatch(
+      const std::vector<std::vector<double>>& xs) const {
+    std::vector<ProblemEvaluation> out;
+    out.reserve(xs.size());
+    for (const auto& x : xs) out.push_back(Evaluate(x));
+    return out;
+  }
   /// Least-squares form: residuals r with sum r_i^2 == cost at feasible points, and constraint
   /// violations folded in as penalty residuals. Returns false if x cannot be evaluated.
   virtual bool has_residuals() const { return false; }
@@ -79,8 +90,9 @@ enum class StageTermination {
 std::string ToString(StageTermination t);
 
 struct StageOptions {
-  /// NLopt name (GN_..., LN_..., "MLSL:<LN_...>", "AUGLAG:<LN_...>") or "ceres"; see
-  /// KnownAlgorithms() and tuner/backend_nlopt.cpp for how each one treats constraints.
+  /// NLopt name (GN_..., LN_..., "MLSL:<LN_...>", "AUGLAG:<LN_...>"), "ceres" or a pagmo
+  /// population algorithm ("pagmo:cmaes", ...); see KnownAlgorithms(), tuner/backend_nlopt.cpp
+  /// and tuner/backend_pagmo.cpp for how each one treats constraints.
   std::string algorithm = "LN_BOBYQA";
   long max_evaluations = 1000;   ///< > 0
   double max_seconds = 0.0;      ///< wall time limit, 0: none

@@ -4,12 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
 #include "core/math.hpp"
 #include "core/reference.hpp"
+#include "tuner/batch_evaluator.hpp"
 
 namespace smctune {
 
@@ -54,6 +56,7 @@ bool TuneOptions::IsValid(std::string* error) const {
   if (!(max_seconds >= 0.0)) return Fail(error, "max_seconds", max_seconds, "max_seconds >= 0");
   if (starts < 1) return Fail(error, "starts", starts, "starts >= 1");
   if (threads < 1) return Fail(error, "threads", threads, "threads >= 1");
+  if (batch_threads < 1) return Fail(error, "batch_threads", batch_threads, "batch_threads >= 1");
   if (!(validity_tol > 0.0)) return Fail(error, "validity_tol", validity_tol, "validity_tol > 0");
   return true;
 }
@@ -155,6 +158,9 @@ StartOutput RunOneStart(const SimulationTuningProblem& p, const TuneOptions& o, 
   StartOutput out;
   out.summary.start = start;
   StartListener lis(p, o, start, t0, stop, total, on_best);
+  // Batches (pagmo generations) run their candidates on batch_threads; identical results.
+  const std::unique_ptr<BatchEvaluator> evaluator = MakeBatchEvaluator(o.batch_threads);
+  const BatchedProblem batched(p, *evaluator);
   std::vector<double> x = StartPoint(p, o.seed, start);
   long remaining = budget;
   const int n = static_cast<int>(o.pipeline.size());
@@ -177,7 +183,7 @@ StartOutput RunOneStart(const SimulationTuningProblem& p, const TuneOptions& o, 
     so.penalty_mu = p.setup().penalty_mu;
     lis.SetStage(si);
     const long before = static_cast<long>(lis.history.size());
-    StageResult r = RunStage(p, so, x, &lis);
+    StageResult r = RunStage(batched, so, x, &lis);
     remaining -= static_cast<long>(lis.history.size()) - before;
     out.summary.stages.push_back(r);
     if (lis.found)

@@ -10,7 +10,8 @@
 //    as an integrator artefact and the start keeps its previous best.
 //  - Starts are independent and each runs on one thread, so the result is identical for any
 //    number of threads with the same seed; spare threads evaluate the scenarios of one candidate
-//    in parallel. The final set is the lowest-cost accepted one (ties: lowest start index).
+//    in parallel, and batch_threads the candidates of one batch (Problem::EvaluateBatch). The final
+//    set is the lowest-cost accepted one (ties: lowest start index).
 //  - Stopping (Ctrl-C, via the stop flag) ends every stage cleanly; the best accepted set so far
 //    is returned.
 
@@ -39,8 +40,12 @@ struct TuneOptions {
   long budget = 3000;                   ///< evaluations over all starts (checks not included), > 0
   double max_seconds = 0.0;             ///< wall time over the whole run, 0: none
   unsigned long long seed = 1;
-  int starts = 2;              ///< independent starts, >= 1
-  int threads = 1;             ///< >= 1
+  int starts = 2;   ///< independent starts, >= 1
+  int threads = 1;  ///< >= 1
+  /// Threads per start for the candidates of one batch (a pagmo generation), >= 1. Candidates
+  /// run through BatchedProblem (tuner/batch_evaluator.hpp), so the result is identical for any
+  /// value; 1 evaluates them in order on the start's thread. Not part of `threads`.
+  int batch_threads = 1;
   double validity_tol = 0.01;  ///< relative tolerance of the integrator-validity check
   double xtol_rel = 1e-6, ftol_rel = 1e-8;
   bool IsValid(std::string* error) const;

@@ -1,0 +1,112 @@
+// Tests of the batch evaluators (tuner/batch_evaluator.hpp): every index runs exactly once and
+// its result lands in its own slot for every implementation, schedule and thread count.
+
+#include <atomic>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/math.hpp"
+#include "tuner/batch_evaluator.hpp"
+
+namespace smctune {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::uint64_t Bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+TEST(BatchEvaluator, EveryImplementationRunsEachIndexOnceAndCollectsByIndex) {
+  std::vector<std::unique_ptr<BatchEvaluator>> evs;
+  evs.push_back(std::make_unique<SerialBatchEvaluator>());
+  for (int t : {1, 2, 3, 7})
+    for (auto sched :
+         {ThreadBatchOptions::Schedule::kStatic, ThreadBatchOptions::Schedule::kDynamic})
+      for (int chunk : {1, 3}) {
+        ThreadBatchOptions o;
+        o.threads = t;
+        o.schedule = sched;
+        o.chunk = chunk;
+        evs.push_back(std::make_unique<ThreadBatchEvaluator>(o));
+      }
+  for (std::size_t n : {0u, 1u, 2u, 5u, 64u, 101u}) {
+    for (const auto& ev : evs) {
+      SCOPED_TRACE(ev->name() + " n=" + std::to_string(n));
+      std::vector<std::atomic<int>> visits(n);
+      std::vector<double> out(n, -1.0);
+      ev->Run(n, [&](std::size_t b, std::size_t e) {
+        ASSERT_LT(b, e);
+        ASSERT_LE(e, n);
+        for (std::size_t i = b; i < e; ++i) {
+          ++visits[i];
+          out[i] = std::sin(static_cast<double>(i));
+        }
+      });
+      for (std::size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(visits[i].load(), 1) << i;
+        EXPECT_EQ(Bits(out[i]), Bits(std::sin(static_cast<double>(i)))) << i;
+      }
+    }
+  }
+}
+
+TEST(BatchEvaluator, ThreadsReallyRunConcurrently) {
+  // Two items that each wait for the other: only a concurrent evaluator can finish them.
+  ThreadBatchOptions o;
+  o.threads = 2;
+  o.schedule = ThreadBatchOptions::Schedule::kStatic;
+  const ThreadBatchEvaluator ev(o);
+  std::atomic<int> arrived{0};
+  std::atomic<bool> both{false};
+  ev.Run(2, [&](std::size_t, std::size_t) {
+    ++arrived;
+    for (int i = 0; i < 2000000 && arrived.load() < 2; ++i) std::this_thread::yield();
+    if (arrived.load() == 2) both = true;
+  });
+  EXPECT_TRUE(both.load());
+}
+
+TEST(BatchEvaluator, RethrowsTheLowestRangeExceptionAfterEveryItemRan) {
+  ThreadBatchOptions o;
+  o.threads = 3;
+  const ThreadBatchEvaluator ev(o);
+  std::atomic<int> ran{0};
+  try {
+    ev.Run(10, [&](std::size_t b, std::size_t) {
+      ++ran;
+      if (b == 7 || b == 4) throw std::runtime_error("item " + std::to_string(b));
+    });
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "item 4");
+  }
+  EXPECT_EQ(ran.load(), 10);
+}
+
+TEST(BatchEvaluator, InvalidOptionsNameTheField) {
+  ThreadBatchOptions o;
+  o.threads = 0;
+  try {
+    ThreadBatchEvaluator ev(o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("threads"));
+    EXPECT_THAT(e.what(), HasSubstr(">= 1"));
+  }
+  o.threads = 2;
+  o.chunk = -1;
+  EXPECT_THROW(ThreadBatchEvaluator{o}, InputError);
+  EXPECT_EQ(MakeBatchEvaluator(1)->name(), "serial");
+  EXPECT_EQ(MakeBatchEvaluator(4)->concurrency(), 4);
+}
+
+}  // namespace
+}  // namespace smctune

@@ -1,0 +1,85 @@
+#include "tuner/batch_evaluator.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
+
+#include "core/math.hpp"
+
+namespace smctune {
+
+void SerialBatchEvaluator::Run(std::size_t n, const RangeFn& range) const {
+  if (n > 0) range(0, n);
+}
+
+bool ThreadBatchOptions::IsValid(std::string* error) const {
+  if (threads < 1) return Fail(error, "threads", threads, "threads >= 1");
+  if (chunk < 1) return Fail(error, "chunk", chunk, "chunk >= 1");
+  return true;
+}
+
+ThreadBatchEvaluator::ThreadBatchEvaluator(ThreadBatchOptions options) : options_(options) {
+  std::string err;
+  if (!options_.IsValid(&err)) throw InputError("thread batch evaluator: " + err);
+}
+
+std::string ThreadBatchEvaluator::name() const {
+  const bool dynamic = options_.schedule == ThreadBatchOptions::Schedule::kDynamic;
+  return "threads:" + std::to_string(options_.threads) + (dynamic ? ":dynamic" : ":static");
+}
+
+void ThreadBatchEvaluator::Run(std::size_t n, const RangeFn& range) const {
+  if (n == 0) return;
+  const bool dynamic = options_.schedule == ThreadBatchOptions::Schedule::kDynamic;
+  const std::size_t chunk = dynamic ? static_cast<std::size_t>(options_.chunk)
+                                    : (n + static_cast<std::size_t>(options_.threads) - 1) /
+                                          static_cast<std::size_t>(options_.threads);
+  const std::size_t ranges = (n + chunk - 1) / chunk;
+  const std::size_t workers =
+      std::min<std::size_t>(static_cast<std::size_t>(options_.threads), ranges);
+  // One exception slot per range, so the rethrown one does not depend on timing.
+  std::vector<std::exception_ptr> errors(ranges);
+  std::atomic<std::size_t> next{0};
+  auto run_range = [&](std::size_t r) {
+    const std::size_t begin = r * chunk;
+    try {
+      range(begin, std::min(n, begin + chunk));
+    } catch (...) {
+      errors[r] = std::current_exception();
+    }
+  };
+  auto worker = [&](std::size_t w) {
+    if (!dynamic) {
+      if (w < ranges) run_range(w);  // static: range w belongs to thread w
+      return;
+    }
+    for (std::size_t r = next.fetch_add(1); r < ranges; r = next.fetch_add(1)) run_range(r);
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(workers - 1);
+  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(worker, w);
+  worker(0);
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+std::unique_ptr<BatchEvaluator> MakeBatchEvaluator(int threads) {
+  if (threads <= 1) return std::make_unique<SerialBatchEvaluator>();
+  ThreadBatchOptions o;
+  o.threads = threads;
+  return std::make_unique<ThreadBatchEvaluator>(o);
+}
+
+std::vector<ProblemEvaluation> EvaluateAll(const Problem& problem,
+                                           const std::vector<std::vector<double>>& xs,
+                                           const BatchEvaluator& evaluator) {
+  std::vector<ProblemEvaluation> out(xs.size());
+  evaluator.Run(xs.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) out[i] = problem.Evaluate(xs[i]);
+  });
+  return out;
+}
+
+}  // namespace smctune

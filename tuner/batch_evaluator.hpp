@@ -1,0 +1,136 @@
+#pragma once
+// Where independent work items run: one abstraction for "evaluate these N things" so that a
+// back-end (or a problem's EvaluateBatch) can hand a whole population to a serial loop, a
+// thread pool, and later to MPI ranks or SIMD lanes, with identical results.
+//
+// Contract (every implementation keeps it, every caller relies on it):
+//   * A batch is N items with indices 0..N-1. Item i is a pure function of i and of data the
+//     caller owns and does not change while Run() is in progress; it writes only its own
+//     result slot (results are collected BY INDEX, e.g. out[i] = f(xs[i])).
+//   * The evaluator decides only WHERE and in which grouping items run, never WHAT they
+//     compute: the results are bit-identical for every implementation and thread count.
+//   * Items are handed out as half-open index ranges [begin, end). A callable may evaluate a
+//     range item by item (serial, threads) or in lock step (a future SIMD-lane evaluator hands
+//     out ranges of lanes() consecutive items). The value of item i must not depend on which
+//     range contains it.
+//   * Run() returns when every item has finished. Items should not throw (Problem::Evaluate
+//     never does); if some do, every other item still runs and Run() rethrows the exception of
+//     the lowest-index range that threw.
+//
+// Adding an implementation:
+//   * SIMD lanes: override lanes() (> 1) and hand out ranges of that width (the last one may
+//     be shorter); a range callable that has a vectorised path evaluates the lanes together.
+//   * MPI: an MPI evaluator runs the same program on every rank (SPMD), so every rank holds the
+//     same callable; rank r runs its static share of ranges, and the results of each slot are
+//     then gathered to every rank. That gathering needs serialisable results, so an MPI
+//     evaluator is used through a typed helper such as EvaluateAll() below (ProblemEvaluation
+//     slots), not through the raw Run(), whose slots it cannot see.
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tuner/problem.hpp"
+
+namespace smctune {
+
+class BatchEvaluator {
+ public:
+  /// Evaluates items [begin, end).
+  using RangeFn = std::function<void(std::size_t begin, std::size_t end)>;
+  virtual ~BatchEvaluator() = default;
+  /// Runs items 0..n-1 (see the contract above); n == 0 does nothing.
+  virtual void Run(std::size_t n, const RangeFn& range) const = 0;
+  /// Items that may run at the same time (threads x lanes); 1 for the serial evaluator.
+  virtual int concurrency() const = 0;
+  /// Preferred range width for a lock-step (SIMD) callable; 1 when items run one by one.
+  virtual int lanes() const { return 1; }
+  virtual std::string name() const = 0;
+};
+
+/// Runs every item on the calling thread, in index order, as the single range [0, n).
+class SerialBatchEvaluator final : public BatchEvaluator {
+ public:
+  void Run(std::size_t n, const RangeFn& range) const override;
+  int concurrency() const override { return 1; }
+  std::string name() const override { return "serial"; }
+};
+
+struct ThreadBatchOptions {
+  /// Worker threads, >= 1; the calling thread is one of them (threads - 1 are spawned per Run).
+  int threads = 2;
+  /// kStatic: thread t takes the contiguous block t of ceil(n / threads) items (no shared
+  /// counter; best for items of equal cost). kDynamic: threads take ranges of `chunk` items
+  /// from a shared counter (best when item costs differ, e.g. failed simulations end early).
+  enum class Schedule { kStatic, kDynamic } schedule = Schedule::kDynamic;
+  int chunk = 1;  ///< items per range for kDynamic, >= 1
+  bool IsValid(std::string* error) const;
+};
+
+/// std::thread pool evaluator. Threads are started per Run() call (a batch of simulations costs
+/// milliseconds per item, the start-up tens of microseconds) so the evaluator holds no state and
+/// Run() may be called from several threads at once.
+class ThreadBatchEvaluator final : public BatchEvaluator {
+ public:
+  /// Throws InputError if the options are invalid (message names the field).
+  explicit ThreadBatchEvaluator(ThreadBatchOptions options);
+  void Run(std::size_t n, const RangeFn& range) const override;
+  int concurrency() const override { return options_.threads; }
+  std::string name() const override;
+
+ private:
+  ThreadBatchOptions options_;
+};
+
+/// The serial evaluator for threads == 1, a dynamic thread pool otherwise (threads >= 1).
+std::unique_ptr<BatchEvaluator> MakeBatchEvaluator(int threads);
+
+/// Typed helper: out[i] = problem.Evaluate(xs[i]), run by the evaluator. This is what a
+/// Problem::EvaluateBatch override calls when its work items are whole candidates.
+std::vector<ProblemEvaluation> EvaluateAll(const Problem& problem,
+                                           const std::vector<std::vector<double>>& xs,
+                                           const BatchEvaluator& evaluator);
+
+/// A Problem that forwards everything to `inner` but evaluates batches with an evaluator:
+/// candidates of one batch run concurrently (each candidate's Evaluate is one work item).
+/// Results are identical to inner.EvaluateBatch for any evaluator. The tune driver wraps the
+/// tuning problem in it; `inner` and `evaluator` must outlive it.
+///
+/// Note for SimulationTuningProblem: finer work items are (candidate c, scenario s) pairs,
+/// index c * S + s. Its EvaluateBatch override should (1) decode each candidate and run the
+/// stiffness check serially (cheap; a failing candidate gets no scenario items), (2) run the
+/// Evaluate(config_c, scenario_s) simulations of the survivors as items of one Run() (each item
+/// writes runs[c][s]), (3) per candidate, combine runs[c][*] into cost, constraints, extras and
+/// the failure label exactly as EvaluateConfig does today (first failing scenario in scenario
+/// order names the failure). That keeps a batch bit-identical to per-candidate Evaluate while
+/// filling all threads even when S is small; scenario_threads then becomes the evaluator.
+class BatchedProblem final : public Problem {
+ public:
+  BatchedProblem(const Problem& inner, const BatchEvaluator& evaluator)
+      : inner_(inner), evaluator_(evaluator) {}
+  std::size_t dim() const override { return inner_.dim(); }
+  std::vector<double> lower_bounds() const override { return inner_.lower_bounds(); }
+  std::vector<double> upper_bounds() const override { return inner_.upper_bounds(); }
+  std::size_t num_constraints() const override { return inner_.num_constraints(); }
+  std::vector<std::string> extra_names() const override { return inner_.extra_names(); }
+  ProblemEvaluation Evaluate(const std::vector<double>& x) const override {
+    return inner_.Evaluate(x);
+  }
+  std::vector<ProblemEvaluation> EvaluateBatch(
+      const std::vector<std::vector<double>>& xs) const override {
+    return EvaluateAll(inner_, xs, evaluator_);
+  }
+  bool has_residuals() const override { return inner_.has_residuals(); }
+  std::size_t num_residuals() const override { return inner_.num_residuals(); }
+  bool Residuals(const std::vector<double>& x, std::vector<double>* r) const override {
+    return inner_.Residuals(x, r);
+  }
+
+ private:
+  const Problem& inner_;
+  const BatchEvaluator& evaluator_;
+};
+
+}  // namespace smctune
