@@ -164,7 +164,8 @@ int SmctuneMain(int argc, char** argv) {
   tune_cmd->add_flag("--no-constraints", tune.no_constraints, "drop the metric constraints");
   tune_cmd
       ->add_option("--algorithm", tune.algorithm,
-                   "pipeline of stages, e.g. GN_CRS2_LM,LN_BOBYQA or GN_ISRES@2000,ceres")
+                   "pipeline of stages, e.g. GN_CRS2_LM,LN_BOBYQA, GN_ISRES@2000,ceres or "
+                   "pagmo:cmaes,AUGLAG:LN_BOBYQA")
       ->capture_default_str();
   tune_cmd->add_option("--budget", tune.budget, "evaluations over all starts")
       ->capture_default_str();

@@ -1,5 +1,5 @@
 #pragma once
-// One optimisation-problem interface for every back-end (NLopt, Ceres), in the spirit of
+// One optimisation-problem interface for every back-end (NLopt, Ceres, pagmo), in the spirit of
 // pagmo's problem: a problem states its dimension and bounds, evaluates a cost and inequality
 // constraints g(x) <= 0 at a point, and optionally the residuals of a least-squares form
 // (cost = sum r_i^2). Evaluate() never throws: a point that cannot be evaluated (a simulation
