@@ -8,6 +8,7 @@
 #   examples/budget/run.sh [OUT_DIR]            (defaults below; build/cli/smctune must exist)
 #   PIPELINES="pagmo:cmaes LN_BOBYQA" BUDGETS="500 1000" SEEDS="1 2 3" examples/budget/run.sh
 #   EXTRA="--scenario paper-4.2 --free ..."    extra arguments for every run (default paper-4.1)
+#   TABLE_ONLY=1 examples/budget/run.sh OUT    tabulate the runs OUT already holds, run nothing
 #
 # Runs that already have a gains.json in OUT_DIR are not repeated (the script can resume).
 # Output: OUT_DIR/runs.tsv (one line per run) and OUT_DIR/table.md (the medians).
@@ -28,7 +29,9 @@ for b in $BUDGETS; do
     for s in $SEEDS; do
       dir="$OUT/$(echo "$p" | tr ',:' '+_')/b$b-s$s"
       mkdir -p "$(dirname "$dir")"
-      if [[ ! -f "$dir/gains.json" ]]; then
+      if [[ ! -f "$dir/gains.json" && -n "${TABLE_ONLY:-}" ]]; then
+        continue
+      elif [[ ! -f "$dir/gains.json" ]]; then
         # shellcheck disable=SC2086  # EXTRA is a list of arguments
         "$SMCTUNE" tune $EXTRA --budget "$b" --seed "$s" --algorithm "$p" --threads "$THREADS" \
           --out "$dir" >"$dir.log" 2>&1 || { echo "failed: $p $b $s (see $dir.log)" >&2; continue; }
