@@ -2,8 +2,8 @@
 # Budget efficiency of tuning pipelines: runs `smctune tune` for every pipeline x budget x seed
 # and tabulates, per (pipeline, budget), the median over seeds of the tuned/paper ratios of
 # IAE, effort and tv_u and of u_max, read from the `tuning` annotation of each gains.json.
-# "met" counts the seeds whose set meets the issue's target: IAE <= 0.83x paper, effort and
-# tv_u <= paper, u_max <= 50.
+# "met" counts the seeds whose set meets the issue's target: IAE <= IAE_TARGET x paper (0.83,
+# the paper-4.1 target; the paper-4.2 problem's is 0.40), effort and tv_u <= paper, u_max <= 50.
 #
 #   examples/budget/run.sh [OUT_DIR]            (defaults below; build/cli/smctune must exist)
 #   PIPELINES="pagmo:cmaes LN_BOBYQA" BUDGETS="500 1000" SEEDS="1 2 3" examples/budget/run.sh
@@ -21,6 +21,7 @@ BUDGETS=${BUDGETS:-"500 1000 2000 3000"}
 SEEDS=${SEEDS:-"1 2 3 4 5"}
 THREADS=${THREADS:-2}
 EXTRA=${EXTRA:-"--scenario paper-4.1"}
+IAE_TARGET=${IAE_TARGET:-0.83}
 mkdir -p "$OUT"
 runs="$OUT/runs.tsv"
 printf 'pipeline\tbudget\tseed\tevaluations\tseconds\tiae\tise\teffort\ttv_u\tu_max\n' >"$runs"
@@ -50,7 +51,7 @@ done
 {
   echo "| pipeline | budget | seeds | median IAE ratio | best IAE ratio | median effort ratio | median tv_u ratio | median u_max | met target | median s |"
   echo "|---|---|---|---|---|---|---|---|---|---|"
-  tail -n +2 "$runs" | sort -t$'\t' -k1,1 -k2,2n -s | awk -F'\t' '
+  tail -n +2 "$runs" | sort -t$'\t' -k1,1 -k2,2n -s | awk -F'\t' -v target="$IAE_TARGET" '
     function median(a, n,   i, j, t) {
       for (i = 2; i <= n; ++i) { t = a[i]; for (j = i - 1; j >= 1 && a[j] > t; --j) a[j+1] = a[j]; a[j+1] = t }
       return n % 2 ? a[(n + 1) / 2] : 0.5 * (a[n / 2] + a[n / 2 + 1])
@@ -64,7 +65,7 @@ done
     }
     { if ($1 != key_p || $2 != key_b) { flush(); key_p = $1; key_b = $2 }
       ++n; iae[n] = $6; eff[n] = $8; tv[n] = $9; um[n] = $10; sec[n] = $5
-      if ($6 <= 0.83 && $8 <= 1 + 1e-9 && $9 <= 1 + 1e-9 && $10 <= 50) ++met }
+      if ($6 <= target && $8 <= 1 + 1e-9 && $9 <= 1 + 1e-9 && $10 <= 50) ++met }
     END { flush() }'
 } >"$OUT/table.md"
 cat "$OUT/table.md"
