@@ -12,7 +12,10 @@
 namespace smctune::backends {
 
 /// Counts, reports and judges the evaluations of one stage run. Single-threaded: it lives on
-/// the thread that runs the back-end, which is also the thread the listener is called from.
+/// the thread that runs the back-end, which is also the thread the listener is called from
+/// (the points of a batch may be computed on other threads inside Problem::EvaluateBatch; the
+/// tracker sees only the results, on its own thread). NLopt and Ceres ask for one point at a
+/// time and use Evaluate; population back-ends (pagmo) use the batch forms.
 class StageTracker {
  public:
   StageTracker(const Problem& problem, const StageOptions& options, EvaluationListener* listener);
