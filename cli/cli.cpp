@@ -147,7 +147,8 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
                   "u_max<=50, tv_u<=1x, effort<=1x");
   cmd->add_flag("--no-constraints", t.no_constraints, "drop the metric constraints");
   cmd->add_option("--algorithm", t.algorithm,
-                  "pipeline of stages, e.g. GN_CRS2_LM,LN_BOBYQA or GN_ISRES@2000,ceres")
+                  "pipeline of stages, e.g. GN_CRS2_LM,LN_BOBYQA, GN_ISRES@2000,ceres or "
+                  "pagmo:cmaes,AUGLAG:LN_BOBYQA")
       ->capture_default_str();
   cmd->add_option("--budget", t.budget, "evaluations over all starts")->capture_default_str();
   cmd->add_option("--max-seconds", t.max_seconds, "wall-time limit (0: none)");
