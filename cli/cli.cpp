@@ -5,12 +5,13 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli/cli_compare.hpp"
+#include "cli/cli_sample.hpp"
 #include "core/math.hpp"
 #include "results/json_io.hpp"
 #include "results/paper_table.hpp"
 #include "results/plots.hpp"
 #include "results/run_io.hpp"
-#include "cli/cli_compare.hpp"
 #include "tuner/tune.hpp"
 #include "tuner/tuning_problem.hpp"
 
@@ -34,7 +35,10 @@ ControllerConfig ResolveController(const RunArgs& a) {
 }
 
 Scenario ResolveScenario(const std::string& name_or_path, const RunArgs& a) {
-  Scenario s = LoadScenario(name_or_path);
+  return ApplyScenarioOverrides(LoadScenario(name_or_path), a);
+}
+
+Scenario ApplyScenarioOverrides(Scenario s, const RunArgs& a) {
   if (a.sample_time) s.sample_time = *a.sample_time;
   if (a.duration) s.duration = *a.duration;
   std::string err;
@@ -102,13 +106,22 @@ void AddRunOptions(CLI::App* sub, RunArgs& a) {
 
 void RunSimulate(const SimulateArgs& a, std::ostream& out) {
   const ControllerConfig c = ResolveController(a.run);
-  const Scenario sc = ResolveScenario(a.scenario, a.run);
+  if (a.ensemble && a.scenario)
+    throw InputError("--scenario and --ensemble both name the scenario; give one of them");
+  if (a.ensemble.has_value() != a.sample.has_value())
+    throw InputError(a.ensemble ? "--ensemble needs --sample I (the sample's index)"
+                                : "--sample needs --ensemble FILE");
+  Json drawn;
+  const Scenario sc = a.ensemble ? ResolveEnsembleSample(*a.ensemble, *a.sample, a.run, &drawn)
+                                 : ResolveScenario(a.scenario.value_or("paper-4.1"), a.run);
   const SimOptions o = ResolveSimOptions(a.run);
   if (a.out_dir) EnsureOutputDir(*a.out_dir);  // fail before any work
   const Evaluation ev = Evaluate(c, sc, o, /*record=*/a.out_dir.has_value());
   PrintMetrics(out, c, sc, o, ev);
   if (a.out_dir) {
-    WriteFileAtomic(*a.out_dir + "/summary.json", RunSummaryJson(c, sc, o, ev).dump(2) + "\n");
+    Json summary = RunSummaryJson(c, sc, o, ev);
+    if (a.ensemble) summary["ensemble_sample"] = drawn;
+    WriteFileAtomic(*a.out_dir + "/summary.json", summary.dump(2) + "\n");
     WriteFileAtomic(*a.out_dir + "/trajectory.csv", TrajectoryCsv(ev.trajectory));
     out << "\nwrote " << *a.out_dir << "/summary.json and " << *a.out_dir << "/trajectory.csv\n";
   }
@@ -123,8 +136,10 @@ int SmctuneMain(int argc, char** argv) {
 
   SimulateArgs sim;
   CLI::App* sim_cmd = app.add_subcommand("simulate", "simulate one controller on one scenario");
-  sim_cmd->add_option("--scenario", sim.scenario, "paper-4.1 | paper-4.2 | scenario JSON file")
-      ->capture_default_str();
+  sim_cmd->add_option("--scenario", sim.scenario,
+                      "paper-4.1 | paper-4.2 | scenario JSON file (default paper-4.1)");
+  sim_cmd->add_option("--ensemble", sim.ensemble, "ensemble JSON file (with --sample)");
+  sim_cmd->add_option("--sample", sim.sample, "index of the ensemble sample to simulate");
   AddRunOptions(sim_cmd, sim.run);
   sim_cmd->add_option("--out", sim.out_dir, "write DIR/summary.json and DIR/trajectory.csv");
 
@@ -191,6 +206,14 @@ int SmctuneMain(int argc, char** argv) {
                       "paper-4.2:atd, paper-4.2:fd)");
   cmp_cmd->add_option("--out", cmp.out_dir, "output directory")->capture_default_str();
 
+  SampleArgs smp;
+  CLI::App* smp_cmd = app.add_subcommand(
+      "sample", "draw scenarios of an uncertainty ensemble into DIR/samples.jsonl");
+  smp_cmd->add_option("--ensemble", smp.ensemble, "ensemble JSON file")->required();
+  smp_cmd->add_option("--first", smp.first, "index of the first sample")->capture_default_str();
+  smp_cmd->add_option("--samples", smp.samples, "number of samples")->required();
+  smp_cmd->add_option("--out", smp.out_dir, "output directory")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -211,6 +234,8 @@ int SmctuneMain(int argc, char** argv) {
       return RunTuneCommand(tune, std::cout, std::cerr);
     } else if (*cmp_cmd) {
       return RunCompareCommand(cmp, std::cout, std::cerr);
+    } else if (*smp_cmd) {
+      RunSampleCommand(smp, std::cout);
     } else if (*paper_cmd) {
       const SimOptions o = ResolveSimOptions(paper_run);
       if (paper_plots && !paper_out) throw InputError("--plots needs --out DIR");

@@ -32,7 +32,9 @@ struct RunArgs {
 
 struct SimulateArgs {
   RunArgs run;
-  std::string scenario = "paper-4.1";
+  std::optional<std::string> scenario;  ///< default paper-4.1
+  std::optional<std::string> ensemble;  ///< instead of scenario: an ensemble file and
+  std::optional<long long> sample;      ///< the index of its sample
   std::optional<std::string> out_dir;
 };
 
@@ -63,6 +65,8 @@ struct TuneArgs {
 ControllerConfig ResolveController(const RunArgs& a);
 /// Scenario with --sample-time / --duration applied. Validated.
 Scenario ResolveScenario(const std::string& name_or_path, const RunArgs& a);
+/// s with --sample-time / --duration applied. Validated.
+Scenario ApplyScenarioOverrides(Scenario s, const RunArgs& a);
 SimOptions ResolveSimOptions(const RunArgs& a);
 
 /// Runs `simulate`; prints the metrics table to out. Throws InputError.

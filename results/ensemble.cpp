@@ -1,0 +1,420 @@
+#include "results/ensemble.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "core/math.hpp"
+#include "results/run_io.hpp"
+
+namespace smctune {
+namespace {
+
+[[noreturn]] void Throw(const std::string& message) { throw InputError(message); }
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string Where(const std::string& path) { return "uncertain." + path; }
+
+std::vector<std::string> SplitPath(const std::string& path) {
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const auto dot = path.find('.', start);
+    parts.push_back(path.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) return parts;
+    start = dot + 1;
+  }
+}
+
+/// The JSON pointer of a dotted path ("x0.0" -> "/x0/0").
+Json::json_pointer Pointer(const std::string& path) {
+  std::string text;
+  for (std::string part : SplitPath(path)) {
+    std::string escaped;
+    for (char ch : part) escaped += ch == '~' ? "~0" : ch == '/' ? "~1" : std::string(1, ch);
+    text += "/" + escaped;
+  }
+  return Json::json_pointer(text);
+}
+
+/// Checks that path names a leaf of base; the message lists the keys where the walk stopped.
+void RequireLeaf(const Json& base, const std::string& path) {
+  const Json* cur = &base;
+  std::string walked;
+  for (const std::string& part : SplitPath(path)) {
+    const std::string where = walked.empty() ? "the base scenario" : walked;
+    const Json* next = nullptr;
+    if (cur->is_object()) {
+      if (auto it = cur->find(part); it != cur->end()) next = &*it;
+    } else if (cur->is_array()) {
+      const bool digits = !part.empty() && part.size() < 10 &&
+                          std::all_of(part.begin(), part.end(),
+                                      [](unsigned char c) { return std::isdigit(c) != 0; });
+      if (digits && std::stoul(part) < cur->size()) next = &(*cur)[std::stoul(part)];
+    }
+    if (!next) {
+      std::string have;
+      if (cur->is_object())
+        for (const auto& item : cur->items()) have += (have.empty() ? "" : ", ") + item.key();
+      else if (cur->is_array())
+        have = "indices 0.." + std::to_string(cur->size() - 1);
+      else
+        have = std::string("nothing: it is a ") + cur->type_name();
+      Throw(Where(path) + ": the base scenario has no field " + path + " (" + where +
+            " has: " + have + ")");
+    }
+    cur = next;
+    walked = walked.empty() ? part : walked + "." + part;
+  }
+  if (cur->is_object() || cur->is_array())
+    Throw(Where(path) + ": " + path + " is an " + cur->type_name() +
+          " in the base scenario; name one of its fields");
+}
+
+double Number(const Json& spec, const std::string& key, const std::string& where) {
+  const auto it = spec.find(key);
+  if (it == spec.end()) Throw(where + "." + key + " is missing");
+  if (!it->is_number()) Throw(where + "." + key + " must be a number, got " + it->type_name());
+  const double v = it->get<double>();
+  if (!std::isfinite(v)) Throw(where + "." + key + " = " + FormatValue(v) + " must be finite");
+  return v;
+}
+
+std::int64_t Integer(const Json& spec, const std::string& key, const std::string& where) {
+  const double v = Number(spec, key, where);
+  if (v != std::floor(v) || std::abs(v) > 9007199254740992.0)
+    Throw(where + "." + key + " = " + FormatValue(v) + " must be an integer");
+  return static_cast<std::int64_t>(v);
+}
+
+void CheckKeys(const Json& spec, const std::string& where, const std::vector<std::string>& known) {
+  for (const auto& item : spec.items())
+    if (std::find(known.begin(), known.end(), item.key()) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      Throw(where + "." + item.key() + " is not a key of " + spec["dist"].get<std::string>() +
+            " (valid: " + list + ")");
+    }
+}
+
+void CheckOrder(double low, double high, const std::string& where, bool strict) {
+  if (strict ? !(low < high) : !(low <= high))
+    Throw(where + ".low = " + FormatValue(low) + " and high = " + FormatValue(high) +
+          " violate low " + (strict ? "<" : "<=") + " high");
+}
+
+Distribution ParseDistribution(const Json& spec, const std::string& where) {
+  if (!spec.is_object()) Throw(where + " must be an object, got " + spec.type_name());
+  const auto dist = spec.find("dist");
+  if (dist == spec.end() || !dist->is_string())
+    Throw(where + ".dist must be one of: uniform, loguniform, normal, integer, choice, seed");
+  const std::string name = dist->get<std::string>();
+  Distribution d;
+  if (name == "uniform" || name == "loguniform") {
+    CheckKeys(spec, where, {"dist", "low", "high"});
+    d.kind = name == "uniform" ? DistKind::kUniform : DistKind::kLogUniform;
+    d.low = Number(spec, "low", where);
+    d.high = Number(spec, "high", where);
+    if (d.kind == DistKind::kLogUniform && !(d.low > 0.0))
+      Throw(where + ".low = " + FormatValue(d.low) + " violates low > 0 (loguniform)");
+    CheckOrder(d.low, d.high, where, false);
+  } else if (name == "normal") {
+    CheckKeys(spec, where, {"dist", "mean", "sd", "low", "high"});
+    d.kind = DistKind::kNormal;
+    d.mean = Number(spec, "mean", where);
+    d.sd = Number(spec, "sd", where);
+    if (!(d.sd > 0.0)) Throw(where + ".sd = " + FormatValue(d.sd) + " violates sd > 0");
+    d.low = spec.contains("low") ? Number(spec, "low", where) : -kInf;
+    d.high = spec.contains("high") ? Number(spec, "high", where) : kInf;
+    CheckOrder(d.low, d.high, where, true);
+    const double a = (d.low - d.mean) / d.sd, b = (d.high - d.mean) / d.sd;
+    const double mass = a >= -b ? StandardNormalCdf(-a) - StandardNormalCdf(-b)
+                                : StandardNormalCdf(b) - StandardNormalCdf(a);
+    if (!(mass > 0.0))
+      Throw(where + ": [low, high] = [" + FormatValue(d.low) + ", " + FormatValue(d.high) +
+            "] has no probability under the normal (mean " + FormatValue(d.mean) + ", sd " +
+            FormatValue(d.sd) + ")");
+  } else if (name == "integer") {
+    CheckKeys(spec, where, {"dist", "low", "high"});
+    d.kind = DistKind::kInteger;
+    d.ilow = Integer(spec, "low", where);
+    d.ihigh = Integer(spec, "high", where);
+    d.low = static_cast<double>(d.ilow);
+    d.high = static_cast<double>(d.ihigh);
+    CheckOrder(d.low, d.high, where, false);
+  } else if (name == "choice") {
+    CheckKeys(spec, where, {"dist", "values"});
+    d.kind = DistKind::kChoice;
+    const auto v = spec.find("values");
+    if (v == spec.end() || !v->is_array() || v->empty())
+      Throw(where + ".values must be a non-empty array");
+    d.values.assign(v->begin(), v->end());
+  } else if (name == "seed") {
+    CheckKeys(spec, where, {"dist"});
+    d.kind = DistKind::kSeed;
+  } else {
+    Throw(where + ".dist = \"" + name +
+          "\" is not one of: uniform, loguniform, normal, integer, choice, seed");
+  }
+  return d;
+}
+
+/// The values the read-time domain check tries, each with a word for the message.
+std::vector<std::pair<Json, std::string>> ProbeValues(const Distribution& d) {
+  switch (d.kind) {
+    case DistKind::kUniform:
+    case DistKind::kLogUniform:
+      return {
+          {Json(d.low), "low"}, {Json(0.5 * (d.low + d.high)), "midpoint"}, {Json(d.high), "high"}};
+    case DistKind::kNormal: {
+      const double lo = std::isfinite(d.low) ? d.low : d.mean - 40.0 * d.sd;
+      const double hi = std::isfinite(d.high) ? d.high : d.mean + 40.0 * d.sd;
+      return {{Json(lo), std::isfinite(d.low) ? "low" : "mean - 40 sd (unclipped normal)"},
+              {Json(std::clamp(d.mean, lo, hi)), "mean"},
+              {Json(hi), std::isfinite(d.high) ? "high" : "mean + 40 sd (unclipped normal)"}};
+    }
+    case DistKind::kInteger:
+      return {{Json(d.ilow), "low"},
+              {Json(d.ilow + (d.ihigh - d.ilow) / 2), "midpoint"},
+              {Json(d.ihigh), "high"}};
+    case DistKind::kChoice: {
+      std::vector<std::pair<Json, std::string>> out;
+      for (std::size_t i = 0; i < d.values.size(); ++i)
+        out.push_back({d.values[i], "values[" + std::to_string(i) + "]"});
+      return out;
+    }
+    case DistKind::kSeed:
+      return {{Json(std::uint64_t{0}), "0"},
+              {Json(std::numeric_limits<std::uint64_t>::max()), "2^64 - 1"}};
+  }
+  return {};
+}
+
+std::uint64_t Mix(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+/// floor(h * n / 2^64): the high word of the 128-bit product, from 32-bit halves.
+std::uint64_t ScaleWord(std::uint64_t h, std::uint64_t n) {
+  const std::uint64_t hl = h & 0xffffffffULL, hh = h >> 32, nl = n & 0xffffffffULL, nh = n >> 32;
+  const std::uint64_t p0 = hl * nl, p1 = hl * nh, p2 = hh * nl, p3 = hh * nh;
+  const std::uint64_t mid = (p0 >> 32) + (p1 & 0xffffffffULL) + (p2 & 0xffffffffULL);
+  return p3 + (p1 >> 32) + (p2 >> 32) + (mid >> 32);
+}
+
+std::string Show(const Json& v) {
+  return v.is_number_float() ? FormatValue(v.get<double>()) : v.dump();
+}
+
+double TruncatedNormal(const Distribution& d, double u) {
+  double a = (d.low - d.mean) / d.sd, b = (d.high - d.mean) / d.sd, sign = 1.0;
+  if (a >= -b) {  // work in the lower tail, where Phi is precise
+    std::swap(a, b);
+    a = -a;
+    b = -b;
+    sign = -1.0;
+  }
+  const double pa = StandardNormalCdf(a), pb = StandardNormalCdf(b);
+  const double z = StandardNormalQuantile(pa + u * (pb - pa));
+  return std::clamp(d.mean + sign * d.sd * z, d.low, d.high);  // rounding only
+}
+
+}  // namespace
+
+std::string ToString(DistKind k) {
+  switch (k) {
+    case DistKind::kUniform:
+      return "uniform";
+    case DistKind::kLogUniform:
+      return "loguniform";
+    case DistKind::kNormal:
+      return "normal";
+    case DistKind::kInteger:
+      return "integer";
+    case DistKind::kChoice:
+      return "choice";
+    case DistKind::kSeed:
+      return "seed";
+  }
+  return "?";
+}
+
+std::uint64_t PathStream(const std::string& path) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char ch : path) {
+    h ^= ch;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+std::uint64_t EnsembleWord(std::uint64_t seed, std::uint64_t index, std::uint64_t stream) {
+  return Mix(Mix(Mix(seed) ^ index) ^ stream);
+}
+
+double WordToUniform(std::uint64_t h) { return (static_cast<double>(h >> 11) + 0.5) * 0x1p-53; }
+
+Json DrawValue(const Distribution& d, std::uint64_t h) {
+  const double u = WordToUniform(h);
+  switch (d.kind) {
+    case DistKind::kUniform:
+      return std::clamp(d.low + (d.high - d.low) * u, d.low, d.high);
+    case DistKind::kLogUniform: {
+      const double ll = std::log(d.low), lh = std::log(d.high);
+      return std::clamp(std::exp(ll + (lh - ll) * u), d.low, d.high);
+    }
+    case DistKind::kNormal:
+      if (std::isinf(d.low) && std::isinf(d.high)) return d.mean + d.sd * StandardNormalQuantile(u);
+      return TruncatedNormal(d, u);
+    case DistKind::kInteger: {
+      const std::uint64_t n = static_cast<std::uint64_t>(d.ihigh - d.ilow) + 1;
+      return d.ilow + static_cast<std::int64_t>(ScaleWord(h, n));
+    }
+    case DistKind::kChoice:
+      return d.values[ScaleWord(h, d.values.size())];
+    case DistKind::kSeed:
+      return h;
+  }
+  return nullptr;
+}
+
+Ensemble EnsembleFromJson(const Json& j) {
+  if (!j.is_object()) Throw(std::string("ensemble must be a JSON object, got ") + j.type_name());
+  for (const auto& item : j.items())
+    if (item.key() != "base" && item.key() != "uncertain" && item.key() != "seed")
+      Throw(item.key() + " is not a known key of an ensemble (valid: base, uncertain, seed)");
+  Ensemble e;
+  const auto base = j.find("base");
+  if (base == j.end()) Throw("base is missing (a scenario name, file or object)");
+  Scenario sc;
+  if (base->is_string()) {
+    sc = LoadScenario(base->get<std::string>());
+  } else if (base->is_object()) {
+    try {
+      sc = ScenarioFromJson(*base);
+    } catch (const InputError& err) {
+      Throw(std::string("base: ") + err.what());
+    }
+  } else {
+    Throw(std::string("base must be a scenario name, file or object, got ") + base->type_name());
+  }
+  e.base_name = sc.name;
+  e.base = ScenarioToJson(sc);
+  if (auto s = j.find("seed"); s != j.end()) {
+    if (s->is_number_unsigned() || (s->is_number_integer() && s->get<std::int64_t>() >= 0))
+      e.seed = s->get<std::uint64_t>();
+    else
+      Throw("seed must be a non-negative 64-bit integer, got " + s->dump());
+  }
+  const auto unc = j.find("uncertain");
+  if (unc == j.end() || !unc->is_object() || unc->empty())
+    Throw("uncertain must be a non-empty object {path: distribution}");
+
+  bool plant = false;
+  for (const auto& item : unc->items()) plant = plant || item.key().rfind("plant.", 0) == 0;
+  if (plant && !e.base.contains("design_model")) e.base["design_model"] = e.base["plant"];
+
+  for (const auto& item : unc->items()) {
+    UncertainParameter p;
+    p.path = item.key();
+    p.stream = PathStream(p.path);
+    RequireLeaf(e.base, p.path);
+    p.dist = ParseDistribution(item.value(), Where(p.path));
+    const Json::json_pointer ptr = Pointer(p.path);
+    if (p.dist.kind == DistKind::kSeed && !e.base[ptr].is_number_unsigned())
+      Throw(Where(p.path) + ": seed draws a 64-bit unsigned integer; " + p.path + " = " +
+            Show(e.base[ptr]) + " in the base scenario is not one");
+    for (const auto& [value, what] : ProbeValues(p.dist)) {
+      Json probe = e.base;
+      probe[ptr] = value;
+      try {
+        (void)ScenarioFromJson(probe);
+      } catch (const InputError& err) {
+        Throw(Where(p.path) + ": " + ToString(p.dist.kind) + " at its " + what + " (" +
+              Show(value) + ") leaves the scenario's domain: " + err.what());
+      }
+    }
+    e.parameters.push_back(std::move(p));
+  }
+  return e;
+}
+
+Ensemble LoadEnsembleFile(const std::string& path) {
+  const Json j = ReadJsonFile(path);
+  try {
+    return EnsembleFromJson(j);
+  } catch (const InputError& err) {
+    Throw(path + ": " + err.what());
+  }
+}
+
+EnsembleSample DrawSample(const Ensemble& e, std::uint64_t index) {
+  EnsembleSample s;
+  s.index = index;
+  s.drawn = Json::object();
+  Json j = e.base;
+  j["name"] = e.base_name + "#" + std::to_string(index);
+  for (const UncertainParameter& p : e.parameters) {
+    Json v = DrawValue(p.dist, EnsembleWord(e.seed, index, p.stream));
+    j[Pointer(p.path)] = v;
+    s.drawn[p.path] = std::move(v);
+  }
+  try {
+    s.scenario = ScenarioFromJson(j);
+  } catch (const InputError& err) {
+    Throw("ensemble sample " + std::to_string(index) + " (drawn " + s.drawn.dump() +
+          "): " + err.what());
+  }
+  return s;
+}
+
+Json SampleToJson(const EnsembleSample& s) {
+  Json j;
+  j["index"] = s.index;
+  j["scenario"] = ScenarioToJson(s.scenario);
+  j["drawn"] = s.drawn;
+  return j;
+}
+
+double StandardNormalCdf(double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); }
+
+double StandardNormalQuantile(double p) {
+  if (!(p > 0.0 && p < 1.0)) return p == 0.0 ? -kInf : p == 1.0 ? kInf : std::nan("");
+  // P. J. Acklam's rational approximation (relative error 1.15e-9), then one Halley step.
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
+                                 -2.759285104469687e+02, 1.383577518672690e+02,
+                                 -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02,
+                                 -1.556989798598866e+02, 6.680131188771972e+01,
+                                 -1.328068155288572e+01};
+  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01,
+                                 -2.400758277161838e+00, -2.549732539343734e+00,
+                                 4.374664141464968e+00,  2.938163982698783e+00};
+  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01,
+                                 2.445134137142996e+00, 3.754408661907416e+00};
+  constexpr double kLow = 0.02425;
+  auto tail = [&](double q) {
+    return (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+           ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+  };
+  double x;
+  if (p < kLow) {
+    x = tail(std::sqrt(-2.0 * std::log(p)));
+  } else if (p <= 1.0 - kLow) {
+    const double q = p - 0.5, r = q * q;
+    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+  } else {
+    x = -tail(std::sqrt(-2.0 * std::log1p(-p)));
+  }
+  // Halley step on Phi(x) - p; in the upper half through the complement for precision.
+  const double e = x <= 0.0 ? StandardNormalCdf(x) - p : (1.0 - p) - StandardNormalCdf(-x);
+  const double u = e * std::sqrt(2.0 * std::numbers::pi) * std::exp(0.5 * x * x);
+  return x - u / (1.0 + 0.5 * x * u);
+}
+
+}  // namespace smctune

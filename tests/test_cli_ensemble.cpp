@@ -1,0 +1,145 @@
+// End-to-end tests of `smctune sample` and `simulate --ensemble`: the written samples, the
+// replay of one sample alone, bad input (exit 2, one line, nothing created).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "results/ensemble.hpp"
+#include "results/json_io.hpp"
+
+#ifndef SMCTUNE_EXE
+#error "SMCTUNE_EXE must name the smctune executable"
+#endif
+
+namespace smctune {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+class CliEnsembleTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    tmp_ = fs::temp_directory_path() /
+           ("smctune_ens_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_);
+    Write("e.json", R"({"base": {"name": "short", "duration": 1.0},
+      "uncertain": {"x0.0": {"dist": "uniform", "low": -0.15, "high": 0.15},
+                    "disturbance.amplitude": {"dist": "normal", "mean": 5, "sd": 1,
+                                              "low": 3, "high": 7},
+                    "noise.seed": {"dist": "seed"}},
+      "seed": 3})");
+  }
+  void TearDown() override { fs::remove_all(tmp_); }
+  void Write(const std::string& name, const std::string& text) {
+    std::ofstream(tmp_ / name) << text;
+  }
+  /// Runs smctune with args; returns the exit code, stderr in err_.
+  int Run(const std::string& args) {
+    const std::string cmd = std::string(SMCTUNE_EXE) + " " + args + " >" +
+                            (tmp_ / "stdout.txt").string() + " 2>" +
+                            (tmp_ / "stderr.txt").string() + " </dev/null";
+    const int st = std::system(cmd.c_str());
+    std::ifstream in(tmp_ / "stderr.txt");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    err_ = ss.str();
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  }
+  void ExpectBad(const std::string& args, const std::string& needle) {
+    EXPECT_EQ(Run(args), 2) << err_;
+    EXPECT_THAT(err_, HasSubstr(needle));
+    EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+  }
+  std::vector<Json> Lines(const fs::path& p) {
+    std::ifstream in(p);
+    std::vector<Json> out;
+    for (std::string line; std::getline(in, line);) out.push_back(Json::parse(line));
+    return out;
+  }
+  std::string E() const { return (tmp_ / "e.json").string(); }
+  fs::path tmp_;
+  std::string err_;
+};
+
+TEST_F(CliEnsembleTest, SampleWritesRangesThatAgreeIndexByIndex) {
+  ASSERT_EQ(
+      Run("sample --ensemble " + E() + " --first 0 --samples 10 --out " + (tmp_ / "a").string()), 0)
+      << err_;
+  ASSERT_EQ(
+      Run("sample --ensemble " + E() + " --first 7 --samples 1 --out " + (tmp_ / "b").string()), 0)
+      << err_;
+  const std::vector<Json> a = Lines(tmp_ / "a" / "samples.jsonl");
+  const std::vector<Json> b = Lines(tmp_ / "b" / "samples.jsonl");
+  ASSERT_EQ(a.size(), 10u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(a[7], b[0]);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i]["index"], i);
+    // Each line's scenario is complete and valid, with the drawn values in place.
+    const Scenario s = ScenarioFromJson(a[i]["scenario"]);
+    EXPECT_EQ(s.x0[0], a[i]["drawn"]["x0.0"].get<double>());
+    EXPECT_EQ(s.disturbance.amplitude, a[i]["drawn"]["disturbance.amplitude"].get<double>());
+    EXPECT_EQ(s.duration, 1.0);
+  }
+  EXPECT_EQ(a[7], SampleToJson(DrawSample(LoadEnsembleFile(E()), 7)));
+}
+
+TEST_F(CliEnsembleTest, SimulateRunsOneSampleAsItsScenarioFile) {
+  ASSERT_EQ(
+      Run("sample --ensemble " + E() + " --first 4 --samples 1 --out " + (tmp_ / "s").string()), 0)
+      << err_;
+  Write("s4.json", Lines(tmp_ / "s" / "samples.jsonl")[0]["scenario"].dump());
+  ASSERT_EQ(Run("simulate --ensemble " + E() + " --sample 4 --out " + (tmp_ / "a").string()), 0)
+      << err_;
+  ASSERT_EQ(
+      Run("simulate --scenario " + (tmp_ / "s4.json").string() + " --out " + (tmp_ / "b").string()),
+      0)
+      << err_;
+  const Json a = ReadJsonFile((tmp_ / "a" / "summary.json").string());
+  const Json b = ReadJsonFile((tmp_ / "b" / "summary.json").string());
+  EXPECT_EQ(a["metrics"], b["metrics"]);
+  EXPECT_EQ(a["scenario"]["name"], "short#4");
+  EXPECT_EQ(a["ensemble_sample"]["index"], 4);
+  EXPECT_EQ(a["ensemble_sample"]["seed"], 3);
+  EXPECT_EQ(a["ensemble_sample"]["drawn"]["x0.0"], a["scenario"]["x0"][0]);
+}
+
+TEST_F(CliEnsembleTest, BadInputExitsTwoAndCreatesNothing) {
+  const std::string out = (tmp_ / "out").string();
+  ExpectBad("sample --ensemble " + E() + " --samples 0 --out " + out,
+            "--samples = 0 violates 1 <= --samples <= 100000");
+  ExpectBad("sample --ensemble " + E() + " --samples 100001 --out " + out,
+            "--samples = 100001 violates");
+  ExpectBad("sample --ensemble " + E() + " --first -1 --samples 3 --out " + out,
+            "--first = -1 violates --first >= 0");
+  ExpectBad("sample --ensemble " + E() + " --first 9223372036854775807 --samples 3 --out " + out,
+            "runs past the last index");
+  Write("bad.json", R"({"base": "paper-4.1", "uncertain": {"plant.lenght": {"dist": "seed"}}})");
+  ExpectBad("sample --ensemble " + (tmp_ / "bad.json").string() + " --samples 3 --out " + out,
+            "bad.json: uncertain.plant.lenght: the base scenario has no field plant.lenght");
+  Write("joint.json", R"({"base": "paper-4.1", "uncertain": {
+      "duration": {"dist": "choice", "values": [1.0, 8.0]},
+      "metrics.t0": {"dist": "choice", "values": [0.0, 2.0]}}})");
+  ExpectBad("sample --ensemble " + (tmp_ / "joint.json").string() + " --samples 50 --out " + out,
+            "violates t0 < duration");
+  ExpectBad("sample --ensemble " + (tmp_ / "none.json").string() + " --samples 3 --out " + out,
+            "cannot open");
+  ExpectBad("simulate --ensemble " + E() + " --out " + out, "--ensemble needs --sample I");
+  ExpectBad("simulate --sample 3 --out " + out, "--sample needs --ensemble FILE");
+  ExpectBad("simulate --ensemble " + E() + " --sample 3 --scenario paper-4.1 --out " + out,
+            "--scenario and --ensemble both name the scenario");
+  ExpectBad("simulate --ensemble " + E() + " --sample -2 --out " + out,
+            "--sample = -2 violates --sample >= 0");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace smctune
