@@ -1,3 +1,3 @@
-add_library(smctune_objectives metrics.cpp evaluate.cpp cost.cpp)
+add_library(smctune_objectives metrics.cpp evaluate.cpp cost.cpp aggregate.cpp)
 add_library(smctune::objectives ALIAS smctune_objectives)
 target_link_libraries(smctune_objectives PUBLIC smctune::core)
