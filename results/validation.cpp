@@ -1,0 +1,220 @@
+#include "results/validation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/math.hpp"
+#include "results/compare_report.hpp"
+#include "results/run_io.hpp"
+
+namespace smctune {
+namespace {
+
+constexpr const char* kWinRule =
+    "over the samples where at least one of the two succeeds, a set wins when it succeeds and the "
+    "paper fails, or both succeed and its value is strictly smaller; ties are not wins, samples "
+    "where both fail are left out; 95% Wilson score interval";
+
+bool Ok(const ValidationRun& r) { return r.outcome == Outcome::kOk; }
+
+Json OrNull(long n, double v) { return n > 0 ? Json(v) : Json(nullptr); }
+
+/// One CSV cell of a JSON leaf: numbers round-trippable, null empty.
+std::string Cell(const Json& v) {
+  if (v.is_null()) return "";
+  if (v.is_number_float()) return FormatNumber("%.17g", v.get<double>());
+  if (v.is_string()) {
+    const std::string s = v.get<std::string>();
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return q + "\"";
+  }
+  return v.dump();
+}
+
+}  // namespace
+
+SetSummary SummariseSet(std::span<const ValidationRun> runs, std::span<const ValidationRun> paper,
+                        const std::vector<std::string>& metrics) {
+  if (!paper.empty() && paper.size() != runs.size())
+    throw InputError("SummariseSet: " + std::to_string(runs.size()) + " runs but " +
+                     std::to_string(paper.size()) + " paper runs");
+  SetSummary s;
+  s.samples = static_cast<long>(runs.size());
+  for (int k = 0; k < kOutcomeCount; ++k) {
+    const Outcome o = static_cast<Outcome>(k);
+    const long c = std::count_if(runs.begin(), runs.end(),
+                                 [o](const ValidationRun& r) { return r.outcome == o; });
+    if (o == Outcome::kOk)
+      s.ok = c;
+    else if (c > 0)
+      s.failures.push_back({ToString(o), c});
+  }
+  for (const std::string& m : metrics) {
+    MetricSummary ms;
+    ms.metric = m;
+    std::vector<double> v;
+    for (const ValidationRun& r : runs)
+      if (Ok(r) && r.metrics.Has(m)) v.push_back(r.metrics.Get(m, r.window_end));
+    ms.n = static_cast<long>(v.size());
+    if (!v.empty()) {
+      ms.mean = Mean(v);
+      ms.p50 = Quantile(v, 0.5);
+      ms.p90 = Quantile(v, 0.9);
+      ms.p99 = Quantile(v, 0.99);
+      ms.max = Max(v);
+    }
+    s.metrics.push_back(ms);
+  }
+  if (paper.empty()) return s;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (!Ok(runs[i]) && Ok(paper[i])) ++s.failures_where_paper_succeeds;
+  for (const std::string& m : metrics) {
+    WinRate w;
+    w.metric = m;
+    bool applies = true;
+    for (std::size_t i = 0; i < runs.size() && applies; ++i) {
+      const bool a = Ok(runs[i]), b = Ok(paper[i]);
+      if (!a && !b) continue;
+      if ((a && !runs[i].metrics.Has(m)) || (b && !paper[i].metrics.Has(m))) applies = false;
+      ++w.n;
+      if (a && !b) ++w.wins;
+      if (a && b &&
+          runs[i].metrics.Get(m, runs[i].window_end) < paper[i].metrics.Get(m, paper[i].window_end))
+        ++w.wins;
+    }
+    if (!applies) continue;  // e.g. observer_ise when one of the two has no observer
+    w.ci95 = WilsonInterval(w.wins, w.n);
+    s.win_rates.push_back(w);
+  }
+  return s;
+}
+
+std::vector<std::string> ValidationMetrics(const ValidationData& d) {
+  bool observer = false;
+  for (const ValidationSet& s : d.sets) observer = observer || s.config.use_observer;
+  std::vector<std::string> out;
+  for (const std::string& m : MetricNames())
+    if (m != "observer_ise" || observer) out.push_back(m);
+  return out;
+}
+
+void ReadTrainRange(const Json& tuning, const std::string& file, ValidationSet& set) {
+  if (!tuning.is_object() || !tuning.contains("ensemble")) return;
+  const Json& e = tuning["ensemble"];
+  if (!e.is_object() || !e.contains("train")) return;
+  const Json& t = e["train"];
+  const std::string where = file + ": " + kTrainAnnotation;
+  auto get = [&](const char* key, long long min) {
+    if (!t.is_object() || !t.contains(key) || !t[key].is_number_integer())
+      throw InputError(where + "." + key + " must be an integer");
+    const long long v = t[key].get<long long>();
+    if (v < min)
+      throw InputError(where + "." + key + " = " + std::to_string(v) + " violates " + key +
+                       " >= " + std::to_string(min));
+    return v;
+  };
+  set.train_first = get("first", 0);
+  set.train_samples = get("samples", 1);
+}
+
+Json ValidationJson(const ValidationData& d) {
+  const std::vector<std::string> metrics = ValidationMetrics(d);
+  Json j;
+  j["report"] = "smctune validate";
+  j["provenance"] = ProvenanceJson();
+  j["simulation"] = SimOptionsToJson(d.options);
+  j["ensemble"] = {
+      {"file", d.ensemble_file}, {"seed", d.seed}, {"first", d.first}, {"samples", d.samples}};
+  j["win_rule"] = kWinRule;
+  j["confidence"] = 0.95;
+  std::vector<SetSummary> sums;
+  auto column = [&](std::size_t s) {
+    std::vector<ValidationRun> col;
+    for (const auto& row : d.runs) col.push_back(row[s]);
+    return col;
+  };
+  for (std::size_t s = 0; s < d.sets.size(); ++s) {
+    const int p = d.sets[s].paper_index;
+    sums.push_back(SummariseSet(
+        column(s), p >= 0 ? column(static_cast<std::size_t>(p)) : std::vector<ValidationRun>{},
+        metrics));
+  }
+  Json sets = Json::array();
+  for (std::size_t s = 0; s < d.sets.size(); ++s) {
+    const ValidationSet& vs = d.sets[s];
+    const SetSummary& sum = sums[s];
+    const int p = vs.paper_index;
+    Json js;
+    js["id"] = vs.id;
+    js["label"] = vs.label;
+    js["file"] = vs.file.empty() ? Json(nullptr) : Json(vs.file);
+    js["controller"] = vs.config.name;
+    js["paper"] = p >= 0 ? Json(d.sets[static_cast<std::size_t>(p)].id) : Json(nullptr);
+    js["train"] = vs.train_first ? Json{{"first", *vs.train_first}, {"samples", *vs.train_samples}}
+                                 : Json(nullptr);
+    js["samples"] = sum.samples;
+    js["ok"] = sum.ok;
+    js["failures"] = Json::object();
+    for (const auto& [kind, count] : sum.failures) js["failures"][kind] = count;
+    if (p >= 0) js["failures_where_paper_succeeds"] = sum.failures_where_paper_succeeds;
+    Json jm = Json::object();
+    for (std::size_t m = 0; m < sum.metrics.size(); ++m) {
+      const MetricSummary& ms = sum.metrics[m];
+      Json e = {{"n", ms.n},
+                {"mean", OrNull(ms.n, ms.mean)},
+                {"p50", OrNull(ms.n, ms.p50)},
+                {"p90", OrNull(ms.n, ms.p90)},
+                {"p99", OrNull(ms.n, ms.p99)},
+                {"max", OrNull(ms.n, ms.max)}};
+      if (p >= 0) {
+        const MetricSummary& pm = sums[static_cast<std::size_t>(p)].metrics[m];
+        e["p90_ratio_vs_paper"] =
+            ms.n > 0 && pm.n > 0 && pm.p90 != 0.0 ? Json(ms.p90 / pm.p90) : Json(nullptr);
+      }
+      jm[ms.metric] = std::move(e);
+    }
+    js["metrics"] = std::move(jm);
+    Json jw = Json::object();
+    for (const WinRate& w : sum.win_rates)
+      jw[w.metric] = {{"wins", w.wins},
+                      {"n", w.n},
+                      {"rate", w.n > 0 ? Json(static_cast<double>(w.wins) / w.n) : Json(nullptr)},
+                      {"ci95", Json::array({w.ci95.low, w.ci95.high})}};
+    js["win_rate"] = std::move(jw);
+    sets.push_back(std::move(js));
+  }
+  j["sets"] = std::move(sets);
+  return j;
+}
+
+std::string ValidationSamplesCsv(const ValidationData& d) {
+  const std::vector<std::string> metrics = ValidationMetrics(d);
+  std::vector<std::string> paths;
+  if (!d.drawn.empty())
+    for (const auto& item : d.drawn.front().items()) paths.push_back(item.key());
+  std::string out = "sample,set,outcome";
+  auto add = [&out](const std::string& cell) {
+    out += ',';
+    out += cell;
+  };
+  for (const std::string& m : metrics) add(m);
+  for (const std::string& p : paths) add(Cell(Json(p)));
+  out += "\n";
+  for (std::size_t k = 0; k < d.runs.size(); ++k) {
+    for (std::size_t s = 0; s < d.sets.size(); ++s) {
+      const ValidationRun& r = d.runs[k][s];
+      out += std::to_string(d.first + static_cast<long long>(k));
+      add(Cell(Json(d.sets[s].label)));
+      add(ToString(r.outcome));
+      const Json mj = MetricsToJson(r.metrics);
+      for (const std::string& m : metrics) add(Ok(r) && mj.contains(m) ? Cell(mj[m]) : "");
+      for (const std::string& p : paths) add(Cell(d.drawn[k][p]));
+      out += "\n";
+    }
+  }
+  return out;
+}
+
+}  // namespace smctune
