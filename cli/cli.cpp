@@ -7,6 +7,7 @@
 
 #include "cli/cli_compare.hpp"
 #include "cli/cli_sample.hpp"
+#include "cli/cli_validate.hpp"
 #include "core/math.hpp"
 #include "results/json_io.hpp"
 #include "results/paper_table.hpp"
@@ -214,6 +215,18 @@ int SmctuneMain(int argc, char** argv) {
   smp_cmd->add_option("--samples", smp.samples, "number of samples")->required();
   smp_cmd->add_option("--out", smp.out_dir, "output directory")->required();
 
+  ValidateArgs val;
+  CLI::App* val_cmd = app.add_subcommand(
+      "validate", "gain sets against the paper's gains on held-out ensemble samples");
+  val_cmd->add_option("--gains", val.gains_files, "gain-set JSON file (repeatable)")->required();
+  val_cmd->add_option("--ensemble", val.ensemble, "ensemble JSON file")->required();
+  val_cmd->add_option("--first", val.first, "index of the first sample")->capture_default_str();
+  val_cmd->add_option("--samples", val.samples, "number of samples")->required();
+  val_cmd->add_option("--threads", val.threads, "worker threads")->capture_default_str();
+  val_cmd->add_flag("--allow-overlap", val.allow_overlap,
+                    "accept samples inside a set's training range (tuning.ensemble.train)");
+  val_cmd->add_option("--out", val.out_dir, "output directory")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -236,6 +249,8 @@ int SmctuneMain(int argc, char** argv) {
       return RunCompareCommand(cmp, std::cout, std::cerr);
     } else if (*smp_cmd) {
       RunSampleCommand(smp, std::cout);
+    } else if (*val_cmd) {
+      RunValidateCommand(val, std::cout, std::cerr);
     } else if (*paper_cmd) {
       const SimOptions o = ResolveSimOptions(paper_run);
       if (paper_plots && !paper_out) throw InputError("--plots needs --out DIR");

@@ -9,6 +9,7 @@
 #include <set>
 #include <thread>
 
+#include "cli/parallel.hpp"
 #include "core/math.hpp"
 #include "results/run_io.hpp"
 #include "tuner/checks.hpp"
@@ -116,24 +117,7 @@ void RunCompareSimulations(CompareData& d) {
   for (std::size_t i = 0; i < ns; ++i)
     jobs.push_back([&d, i] { d.checks[i] = ChecksOf(d.sets[i], d.variants, d.options); });
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t nthreads = std::min<std::size_t>(std::min(hw, 4u), jobs.size());
-  std::atomic<std::size_t> next{0};
-  std::vector<std::exception_ptr> errors(jobs.size());
-  auto worker = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < jobs.size();) {
-      try {
-        jobs[k]();
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < nthreads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  ParallelFor(jobs.size(), std::min(hw, 4u), [&jobs](std::size_t k) { jobs[k](); });
 }
 
 int RunCompareCommand(const CompareArgs& a, std::ostream& out, std::ostream& err) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/math.hpp"
 #include "results/ensemble.hpp"
 #include "results/json_io.hpp"
 
@@ -139,6 +140,71 @@ TEST_F(CliEnsembleTest, BadInputExitsTwoAndCreatesNothing) {
   ExpectBad("simulate --ensemble " + E() + " --sample -2 --out " + out,
             "--sample = -2 violates --sample >= 0");
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(CliEnsembleTest, ValidateIsIndependentOfThreadsAndRefusesTrainingSamples) {
+  Write("g.json", R"({"controller": "SPNFTSM", "gains": {"k3": 80},
+                       "tuning": {"ensemble": {"train": {"first": 0, "samples": 5}}}})");
+  const std::string common = "validate --gains " + (tmp_ / "g.json").string() + " --ensemble " +
+                             E() + " --first 5 " + "--samples 6 --out ";
+  ASSERT_EQ(Run(common + (tmp_ / "v1").string() + " --threads 1"), 0) << err_;
+  ASSERT_EQ(Run(common + (tmp_ / "v2").string() + " --threads 2"), 0) << err_;
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  for (const char* f : {"validation.json", "samples.csv", "report.md"})
+    EXPECT_EQ(slurp(tmp_ / "v1" / f), slurp(tmp_ / "v2" / f)) << f;
+  const Json v = ReadJsonFile((tmp_ / "v1" / "validation.json").string());
+  ASSERT_EQ(v["sets"].size(), 2u);
+  EXPECT_EQ(v["sets"][0]["id"], "paper");
+  EXPECT_EQ(v["sets"][0]["controller"], "SPNFTSM");
+  EXPECT_EQ(v["sets"][1]["samples"], 6);
+  EXPECT_EQ(v["sets"][1]["train"]["first"], 0);
+  EXPECT_EQ(v["ensemble"]["first"], 5);
+  const std::string csv = slurp(tmp_ / "v1" / "samples.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 6 * 2);
+  EXPECT_THAT(csv, HasSubstr("\n5,paper,"));
+  EXPECT_THAT(csv, HasSubstr("x0.0,disturbance.amplitude,noise.seed\n"));
+  // The paper row of sample 7 carries the metrics of simulate --ensemble --sample 7.
+  ASSERT_EQ(Run("simulate --controller SPNFTSM --ensemble " + E() + " --sample 7 --out " +
+                (tmp_ / "s7").string()),
+            0)
+      << err_;
+  const Json s7 = ReadJsonFile((tmp_ / "s7" / "summary.json").string());
+  const std::string iae = FormatValue(s7["metrics"]["iae"].get<double>());
+  const auto row = csv.find("\n7,paper,ok,");
+  ASSERT_NE(row, std::string::npos);
+  const std::string line = csv.substr(row + 1, csv.find('\n', row + 1) - row - 1);
+  double iae_csv = 0;
+  {
+    std::stringstream ls(line);
+    std::string cell;
+    for (int c = 0; c < 5 && std::getline(ls, cell, ','); ++c) iae_csv = std::atof(cell.c_str());
+  }
+  EXPECT_EQ(iae_csv, s7["metrics"]["iae"].get<double>()) << line << " vs " << iae;
+  const std::string md = slurp(tmp_ / "v1" / "report.md");
+  EXPECT_THAT(md, HasSubstr("## Verdict"));
+  EXPECT_THAT(md, HasSubstr("| set1 (g.json) | paper |"));
+
+  const std::string out = (tmp_ / "bad").string();
+  ExpectBad("validate --gains " + (tmp_ / "g.json").string() + " --ensemble " + E() +
+                " --first 3 --samples 4 --out " + out,
+            "g.json was tuned on samples 0..4 (tuning.ensemble.train), which overlaps the "
+            "validation samples 3..6; choose another --first or pass --allow-overlap");
+  ExpectBad("validate --gains " + (tmp_ / "g.json").string() + " --ensemble " + E() +
+                " --samples 4 --threads 0 --out " + out,
+            "--threads = 0 violates 1 <= --threads <= 256");
+  ExpectBad("validate --gains " + (tmp_ / "nope.json").string() + " --ensemble " + E() +
+                " --samples 4 --out " + out,
+            "cannot open");
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(Run("validate --gains " + (tmp_ / "g.json").string() + " --ensemble " + E() +
+                " --first 3 --samples 2 --allow-overlap --out " + out),
+            0)
+      << err_;
 }
 
 }  // namespace

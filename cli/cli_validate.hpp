@@ -1,0 +1,44 @@
+#pragma once
+// `smctune validate`: gain sets against the paper's gains on held-out ensemble samples.
+//
+//   smctune validate --gains A.json [--gains B.json ...] --ensemble E.json [--first K]
+//                    --samples M [--threads N] [--allow-overlap] [--out DIR]
+//
+// Every set and the paper set of its controller (the Table 2 preset, one per distinct
+// controller) are simulated on samples K..K+M-1 (RK4, one step per control period, no
+// trajectories), on N threads; results are collected by index, so they do not depend on N.
+// DIR/validation.json, DIR/samples.csv and DIR/report.md are written (results/validation.hpp).
+// A set whose gain-set file records a training range (tuning.ensemble.train) that overlaps
+// K..K+M-1 is refused unless --allow-overlap. Every sample is drawn and validated before the
+// output directory is touched; bad input throws InputError (exit code 2) and writes nothing.
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "results/validation.hpp"
+
+namespace smctune {
+
+inline constexpr int kMaxValidateThreads = 256;
+
+struct ValidateArgs {
+  std::vector<std::string> gains_files;  ///< at least one
+  std::string ensemble;                  ///< required
+  long long first = 0;                   ///< >= 0
+  long long samples = 0;                 ///< 1 .. kMaxEnsembleSamples, required
+  int threads = 2;                       ///< 1 .. kMaxValidateThreads
+  bool allow_overlap = false;
+  std::string out_dir = "out/validate";
+};
+
+/// Loads the sets and the ensemble, checks the ranges and draws every sample (no simulation,
+/// nothing written). scenarios receives the drawn scenarios, one per sample.
+ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* scenarios);
+/// Simulates every (sample, set) pair into d.runs on `threads` threads.
+void RunValidationSimulations(ValidationData& d, const std::vector<Scenario>& scenarios,
+                              int threads);
+/// Runs `validate`. Throws InputError for bad input, before writing anything.
+void RunValidateCommand(const ValidateArgs& a, std::ostream& out, std::ostream& err);
+
+}  // namespace smctune
