@@ -9,9 +9,9 @@
 #include <iostream>
 #include <sstream>
 
-#include "cli/cli.hpp"
 #include "core/math.hpp"
 #include "results/run_io.hpp"
+#include "cli/cli.hpp"
 #include "tuner/tune.hpp"
 #include "tuner/tune_report.hpp"
 #include "tuner/tuning_problem.hpp"
