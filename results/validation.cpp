@@ -74,10 +74,13 @@ SetSummary SummariseSet(std::span<const ValidationRun> runs, std::span<const Val
     WinRate w;
     w.metric = m;
     bool applies = true;
-    for (std::size_t i = 0; i < runs.size() && applies; ++i) {
+    for (std::size_t i = 0; i < runs.size(); ++i) {
       const bool a = Ok(runs[i]), b = Ok(paper[i]);
       if (!a && !b) continue;
-      if ((a && !runs[i].metrics.Has(m)) || (b && !paper[i].metrics.Has(m))) applies = false;
+      if ((a && !runs[i].metrics.Has(m)) || (b && !paper[i].metrics.Has(m))) {
+        applies = false;
+        break;
+      }
       ++w.n;
       if (a && !b) ++w.wins;
       if (a && b &&

@@ -58,6 +58,17 @@ TEST(ResultsValidation, StatisticsOverSuccessfulSamples) {
   EXPECT_EQ(s.win_rates[1].wins, 1);
 }
 
+TEST(ResultsValidation, MetricsOneSideLacksHaveNoWinRate) {
+  std::vector<ValidationRun> with = kSet;
+  for (ValidationRun& r : with) r.metrics.observer_ise = 1.0;
+  const SetSummary s = SummariseSet(with, kPaper, {"iae", "observer_ise"});
+  ASSERT_EQ(s.win_rates.size(), 1u);
+  EXPECT_EQ(s.win_rates[0].metric, "iae");
+  EXPECT_EQ(s.metrics[1].n, 4);  // its own statistics are there
+  const SetSummary p = SummariseSet(kPaper, {}, {"iae", "observer_ise"});
+  EXPECT_EQ(p.metrics[1].n, 0);
+}
+
 TEST(ResultsValidation, PaperSetHasNoPairedStatistics) {
   const SetSummary p = SummariseSet(kPaper, {}, {"iae"});
   EXPECT_EQ(p.ok, 4);
