@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/math.hpp"
 #include "results/compare_report.hpp"
@@ -42,14 +43,14 @@ SetSummary SummariseSet(std::span<const ValidationRun> runs, std::span<const Val
                      std::to_string(paper.size()) + " paper runs");
   SetSummary s;
   s.samples = static_cast<long>(runs.size());
-  for (int k = 0; k < kOutcomeCount; ++k) {
-    const Outcome o = static_cast<Outcome>(k);
-    const long c = std::count_if(runs.begin(), runs.end(),
-                                 [o](const ValidationRun& r) { return r.outcome == o; });
+  std::map<int, long> by_kind;  // keyed by the enum value: failures listed in enum order
+  for (const ValidationRun& r : runs) ++by_kind[static_cast<int>(r.outcome)];
+  for (const auto& [kind, count] : by_kind) {
+    const Outcome o = static_cast<Outcome>(kind);
     if (o == Outcome::kOk)
-      s.ok = c;
-    else if (c > 0)
-      s.failures.push_back({ToString(o), c});
+      s.ok = count;
+    else
+      s.failures.push_back({ToString(o), count});
   }
   for (const std::string& m : metrics) {
     MetricSummary ms;
