@@ -104,7 +104,9 @@ std::uint64_t PathStream(const std::string& path);
 Json DrawValue(const Distribution& d, std::uint64_t h);
 
 /// Standard normal CDF and its inverse (Acklam's rational approximation with one Halley step
-/// on erfc: |Phi(x) - p| / p below 1e-14 over (1e-300, 1 - 1e-16)).
+/// on erfc). Measured: |Phi(x) - p| / p below 2e-14 for 1e-20 <= p <= 1/2 (the sampler's u is
+/// at least 2^-54 = 5.6e-17), growing like x^2 eps - the conditioning of Phi, i.e. x within a
+/// few ulp - to 3e-13 at p = 1e-300; in the upper half the same against 1 - p.
 double StandardNormalCdf(double x);
 double StandardNormalQuantile(double p);
 

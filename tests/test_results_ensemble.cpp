@@ -10,6 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -81,7 +82,9 @@ TEST(ResultsEnsemble, NormalQuantileInvertsTheCdf) {
     // Compare in the tail where the probability is small, where double precision has room.
     const double got = x <= 0 ? StandardNormalCdf(x) : StandardNormalCdf(-x);
     const double want = x <= 0 ? p : 1.0 - p;
-    EXPECT_NEAR(got / want, 1.0, p > 1 - 1e-12 ? 1e-3 : 1e-13) << "p = " << p;
+    // x^2 eps: the conditioning of Phi in the far tail (x = -37 at p = 1e-300).
+    const double tol = std::max(2e-14, 4.0 * x * x * 0x1p-52);
+    EXPECT_NEAR(got / want, 1.0, tol) << "p = " << p;
   }
   EXPECT_NEAR(StandardNormalQuantile(0.975), 1.959963984540054, 1e-14);
   EXPECT_EQ(StandardNormalQuantile(0.5), 0.0);
