@@ -6,6 +6,7 @@
 #include "cli/cli_compare.hpp"
 #include "cli/cli_sample.hpp"
 #include "cli/parallel.hpp"
+#include "core/limits.hpp"
 #include "core/math.hpp"
 #include "results/ensemble.hpp"
 #include "results/run_io.hpp"
@@ -80,6 +81,10 @@ ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* s
   scenarios->clear();
   for (long long i = a.first; i < a.first + a.samples; ++i) {
     EnsembleSample s = DrawSample(e, static_cast<std::uint64_t>(i));
+    std::string err;
+    if (!CheckRunSize(s.scenario.duration, s.scenario.sample_time, d.options.integrator, false,
+                      &err))
+      throw InputError("ensemble sample " + std::to_string(i) + ": " + err);
     d.drawn.push_back(std::move(s.drawn));
     scenarios->push_back(std::move(s.scenario));
   }

@@ -200,6 +200,11 @@ TEST_F(CliEnsembleTest, ValidateIsIndependentOfThreadsAndRefusesTrainingSamples)
   ExpectBad("validate --gains " + (tmp_ / "nope.json").string() + " --ensemble " + E() +
                 " --samples 4 --out " + out,
             "cannot open");
+  Write("long.json", R"({"base": "paper-4.1",
+      "uncertain": {"duration": {"dist": "choice", "values": [8.0, 1e6]}}})");
+  ExpectBad("validate --gains " + (tmp_ / "g.json").string() + " --ensemble " +
+                (tmp_ / "long.json").string() + " --first 10 --samples 20 --out " + out,
+            "s with scenario.sample_time = 0.001 s is 1e+09 control periods, above the limit");
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(Run("validate --gains " + (tmp_ / "g.json").string() + " --ensemble " + E() +
                 " --first 3 --samples 2 --allow-overlap --out " + out),
