@@ -10,6 +10,7 @@
 #include "cli/cli_validate.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
+#include "core/parameters.hpp"
 #include "results/json_io.hpp"
 #include "results/paper_table.hpp"
 #include "results/plots.hpp"
@@ -28,7 +29,7 @@ ControllerConfig ResolveController(const RunArgs& a) {
   if (a.reference_filter) c.reference_filter = ReferenceFilterFromString(*a.reference_filter);
   if (!a.set.empty()) {
     Json j = GainSetToJson(c);
-    for (const std::string& s : a.set) ApplySetOverride(j, s);
+    for (const std::string& s : a.set) ApplyGainSetOverride(j, s);
     c = GainSetFromJson(j);
   }
   std::string err;
@@ -147,7 +148,7 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--free", t.free,
                   "comma-separated free parameters (default per controller; e.g. "
                   "alpha1,alpha2,k3,k4,c2,c3,k,observer.R,...; gamma is searched as "
-                  "q_over_p + delta)");
+                  "q_over_p + delta; every name: smctune params)");
   cmd->add_option("--bounds", t.bounds,
                   "NAME=LO:HI[:log|:linear] (repeatable; for gamma the bounds apply to "
                   "gamma - q_over_p)");
@@ -176,6 +177,16 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--out", t.out_dir, "output directory (must be empty, see --force)")
       ->capture_default_str();
   cmd->add_flag("--force", t.force, "replace a non-empty --out (or a killed study's DIR.partial)");
+}
+
+void PrintParameters(bool markdown, std::ostream& out) {
+  if (markdown) {
+    out << ParametersMarkdown();
+    return;
+  }
+  for (const ParameterInfo& p : GainParameters())
+    out << p.path << "  (" << p.name << ", " << p.unit << "): " << p.RuleText() << "; used by "
+        << UsedByText(p.used_by) << "\n";
 }
 
 int SmctuneMain(int argc, char** argv) {
@@ -243,6 +254,12 @@ int SmctuneMain(int argc, char** argv) {
                     "accept samples inside a set's training range (tuning.ensemble.train)");
   val_cmd->add_option("--out", val.out_dir, "output directory")->capture_default_str();
 
+  bool params_markdown = false;
+  CLI::App* params_cmd = app.add_subcommand(
+      "params", "list the gain-set parameters (names, JSON paths, rules, bounds)");
+  params_cmd->add_flag("--markdown", params_markdown,
+                       "print docs/parameters.md (the generated parameter reference)");
+
   // A first word that is no subcommand is named (CLI11 would only say one is required).
   if (argc > 1 && argv[1][0] != '-') {
     std::string names;
@@ -288,6 +305,8 @@ int SmctuneMain(int argc, char** argv) {
       RunSampleCommand(smp, std::cout);
     } else if (*val_cmd) {
       RunValidateCommand(val, std::cout, std::cerr);
+    } else if (*params_cmd) {
+      PrintParameters(params_markdown, std::cout);
     } else if (*paper_cmd) {
       const SimOptions o = ResolveSimOptions(paper_run);
       if (paper_plots && !paper_out) throw InputError("--plots needs --out DIR");

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/parameters.hpp"
 #include "results/json_io.hpp"
 
 #ifndef SMCTUNE_EXE
@@ -76,6 +77,19 @@ void ExpectBadInput(const CmdResult& r, const std::string& needle) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr(needle));
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;  // one line
+}
+
+TEST_F(CliTest, ParamsPrintsTheGeneratedReference) {
+  const CmdResult md = Smctune("params --markdown", tmp_);
+  EXPECT_EQ(md.code, 0) << md.err;
+  EXPECT_EQ(md.out, ParametersMarkdown());
+  const CmdResult plain = Smctune("params", tmp_);
+  EXPECT_EQ(plain.code, 0) << plain.err;
+  EXPECT_THAT(plain.out, HasSubstr("gains.c2  (c2, 1): 0 < c2 < 1; used by reaching_law "
+                                   "second_power\n"));
+  // --set on a gain path the structure does not use says why, from the same table.
+  ExpectBadInput(Smctune("simulate --controller NTSM --set gains.k3=5", tmp_),
+                 "--set gains.k3: gains.k3 does not apply to reaching_law exponential");
 }
 
 TEST_F(CliTest, BadInputExitsTwoWithOneLineAndWritesNothing) {

@@ -1,0 +1,119 @@
+// JSON text: the depth limit and parse errors that name the field (results/json_io.hpp).
+#include <string>
+#include <vector>
+
+#include "results/json_detail.hpp"
+#include "results/json_io.hpp"
+
+namespace smctune {
+
+using json_detail::Throw;
+
+namespace {
+
+// Where a parse error happened, as a dotted path ("gains.k3"), for the message.
+class PathTracker final : public nlohmann::json_sax<Json> {
+ public:
+  bool null() override { return Value(); }
+  bool boolean(bool) override { return Value(); }
+  bool number_integer(number_integer_t) override { return Value(); }
+  bool number_unsigned(number_unsigned_t) override { return Value(); }
+  bool number_float(number_float_t, const string_t&) override { return Value(); }
+  bool string(string_t&) override { return Value(); }
+  bool binary(binary_t&) override { return Value(); }
+  bool start_object(std::size_t) override {
+    Value();
+    stack_.push_back({false, 0, ""});
+    return true;
+  }
+  bool key(string_t& k) override {
+    stack_.back().key = k;
+    return true;
+  }
+  bool end_object() override { return Pop(); }
+  bool start_array(std::size_t) override {
+    Value();
+    stack_.push_back({true, 0, ""});
+    return true;
+  }
+  bool end_array() override { return Pop(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+  /// The path of the value being read when the parser stopped ("" at the top level).
+  std::string Path() const {
+    std::string p;
+    for (std::size_t i = 0; i < stack_.size(); ++i) {
+      const Level& l = stack_[i];
+      if (l.array) {
+        // An enclosing array counted the element being read; the innermost one has not yet
+        // counted the element that failed to parse.
+        const std::size_t index = i + 1 < stack_.size() ? l.index - 1 : l.index;
+        p += "[" + std::to_string(index) + "]";
+      } else if (!l.key.empty()) {
+        p += (p.empty() ? "" : ".") + l.key;
+      }
+    }
+    return p;
+  }
+
+ private:
+  struct Level {
+    bool array;
+    std::size_t index;
+    std::string key;
+  };
+  bool Value() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
+    return true;
+  }
+  bool Pop() {
+    stack_.pop_back();
+    return true;
+  }
+  std::vector<Level> stack_;
+};
+
+}  // namespace
+
+void CheckJsonDepth(const std::string& text, const std::string& what) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : text) {
+    if (in_string) {
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        Throw(what + ": JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
+Json ParseJsonText(const std::string& text, const std::string& what) {
+  CheckJsonDepth(text, what);
+  try {
+    return Json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    // Drop nlohmann's "[json.exception.parse_error.101] " prefix; name the field if the
+    // document got that far (e.g. a number that overflows a double).
+    std::string why = e.what();
+    if (!why.empty() && why.front() == '[') {
+      if (auto close = why.find("] "); close != std::string::npos) why.erase(0, close + 2);
+    }
+    PathTracker tracker;
+    Json::sax_parse(text, &tracker);
+    const std::string at = tracker.Path();
+    Throw(what + ": malformed JSON" + (at.empty() ? "" : " at " + at) + ": " + why);
+  }
+}
+
+}  // namespace smctune
