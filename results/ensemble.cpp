@@ -248,7 +248,9 @@ Ensemble EnsembleFromJson(const Json& j) {
     Throw("uncertain must be a non-empty object {path: distribution}");
 
   bool plant = false;
-  for (const auto& item : unc->items()) plant = plant || item.key().rfind("plant.", 0) == 0;
+  for (const auto& item : unc->items())
+    plant =
+        plant || item.key().rfind("plant.", 0) == 0 || item.key().rfind("design_model.", 0) == 0;
   if (plant && !e.base.contains("design_model")) e.base["design_model"] = e.base["plant"];
 
   for (const auto& item : unc->items()) {

@@ -13,9 +13,10 @@
 // number, string or null leaf of that full JSON; numeric components index arrays ("x0.0").
 // A path that does not exist there is an error naming it.
 //
-// Design model: when some path starts with "plant." and the base has no "design_model", the
-// base plant is copied into "design_model" first, so the controller keeps the nominal model
-// while the simulated plant varies. (Give "design_model.*" paths to perturb the model too.)
+// Design model: when some path starts with "plant." or "design_model." and the base has no
+// "design_model", the base plant is copied into "design_model" first, so the controller keeps
+// the nominal model while the simulated plant varies ("design_model.*" paths perturb the
+// model itself).
 //
 // Distributions ("dist" and exactly the keys listed; anything else is an error):
 //   uniform     low, high          x = low + (high - low) u
