@@ -51,7 +51,7 @@ Scenario ApplyScenarioOverrides(Scenario s, const RunArgs& a) {
 
 SimOptions ResolveSimOptions(const RunArgs& a) {
   SimOptions o;
-  o.integrator.kind = IntegratorKindFromString(a.integrator);
+  o.integrator.kind = FromString<IntegratorKind>(a.integrator, "integrator");
   o.integrator.substeps = a.substeps;
   o.integrator.rtol = a.rtol;
   o.integrator.atol = a.atol;

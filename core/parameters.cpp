@@ -28,7 +28,7 @@ const UsedBy kNtsmOnly = UsedBy::Surface(kNtsm);
 const UsedBy kExpOnly = UsedBy::Reaching(kExp);
 const UsedBy kSpOnly = UsedBy::Reaching(kSp);
 
-// Bounds: around the paper's values (Table 2, Table 4, SPEC section 7) by one to two decades,
+// Bounds: around the paper's values (Table 2, Table 4, docs/spec.md section 15) by one to two decades,
 // inside each domain; log scale for positive scale-free gains. Units: e1 in rad, e2 in rad/s,
 // s in rad, R(s) and d in rad/s^2, u in N (plant.hpp).
 // clang-format off

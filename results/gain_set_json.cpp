@@ -204,7 +204,7 @@ ControllerConfig GainSetFromJson(const Json& j) {
   for (const Block& b : Blocks())
     if (auto it = j.find(b.name); it != j.end()) ReadBlock(b, *it, c);
 
-  // 4. Domain constraints (the parameter table, SPEC section 9).
+  // 4. Domain constraints (the parameter table, docs/spec.md section 13).
   std::string err;
   if (!c.IsValid(&err)) Throw(err);
   return c;
