@@ -108,20 +108,18 @@ Distribution ParseDistribution(const Json& spec, const std::string& where) {
   if (!spec.is_object()) Throw(where + " must be an object, got " + spec.type_name());
   const auto dist = spec.find("dist");
   if (dist == spec.end() || !dist->is_string())
-    Throw(where + ".dist must be one of: uniform, loguniform, normal, integer, choice, seed");
-  const std::string name = dist->get<std::string>();
+    Throw(where + ".dist must be one of: " + EnumNameList<DistKind>());
   Distribution d;
-  if (name == "uniform" || name == "loguniform") {
+  d.kind = FromString<DistKind>(dist->get<std::string>(), where + ".dist");
+  if (d.kind == DistKind::kUniform || d.kind == DistKind::kLogUniform) {
     CheckKeys(spec, where, {"dist", "low", "high"});
-    d.kind = name == "uniform" ? DistKind::kUniform : DistKind::kLogUniform;
     d.low = Number(spec, "low", where);
     d.high = Number(spec, "high", where);
     if (d.kind == DistKind::kLogUniform && !(d.low > 0.0))
       Throw(where + ".low = " + FormatValue(d.low) + " violates low > 0 (loguniform)");
     CheckOrder(d.low, d.high, where, false);
-  } else if (name == "normal") {
+  } else if (d.kind == DistKind::kNormal) {
     CheckKeys(spec, where, {"dist", "mean", "sd", "low", "high"});
-    d.kind = DistKind::kNormal;
     d.mean = Number(spec, "mean", where);
     d.sd = Number(spec, "sd", where);
     if (!(d.sd > 0.0)) Throw(where + ".sd = " + FormatValue(d.sd) + " violates sd > 0");
@@ -135,27 +133,21 @@ Distribution ParseDistribution(const Json& spec, const std::string& where) {
       Throw(where + ": [low, high] = [" + FormatValue(d.low) + ", " + FormatValue(d.high) +
             "] has no probability under the normal (mean " + FormatValue(d.mean) + ", sd " +
             FormatValue(d.sd) + ")");
-  } else if (name == "integer") {
+  } else if (d.kind == DistKind::kInteger) {
     CheckKeys(spec, where, {"dist", "low", "high"});
-    d.kind = DistKind::kInteger;
     d.ilow = Integer(spec, "low", where);
     d.ihigh = Integer(spec, "high", where);
     d.low = static_cast<double>(d.ilow);
     d.high = static_cast<double>(d.ihigh);
     CheckOrder(d.low, d.high, where, false);
-  } else if (name == "choice") {
+  } else if (d.kind == DistKind::kChoice) {
     CheckKeys(spec, where, {"dist", "values"});
-    d.kind = DistKind::kChoice;
     const auto v = spec.find("values");
     if (v == spec.end() || !v->is_array() || v->empty())
       Throw(where + ".values must be a non-empty array");
     d.values.assign(v->begin(), v->end());
-  } else if (name == "seed") {
-    CheckKeys(spec, where, {"dist"});
-    d.kind = DistKind::kSeed;
   } else {
-    Throw(where + ".dist = \"" + name +
-          "\" is not one of: uniform, loguniform, normal, integer, choice, seed");
+    CheckKeys(spec, where, {"dist"});
   }
   return d;
 }
@@ -196,24 +188,6 @@ std::string Show(const Json& v) {
 }
 
 }  // namespace
-
-std::string ToString(DistKind k) {
-  switch (k) {
-    case DistKind::kUniform:
-      return "uniform";
-    case DistKind::kLogUniform:
-      return "loguniform";
-    case DistKind::kNormal:
-      return "normal";
-    case DistKind::kInteger:
-      return "integer";
-    case DistKind::kChoice:
-      return "choice";
-    case DistKind::kSeed:
-      return "seed";
-  }
-  return "?";
-}
 
 Ensemble EnsembleFromJson(const Json& j) {
   if (!j.is_object()) Throw(std::string("ensemble must be a JSON object, got ") + j.type_name());

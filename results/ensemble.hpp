@@ -52,13 +52,18 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.hpp"
 #include "core/scenario.hpp"
 #include "results/json_io.hpp"
 
 namespace smctune {
 
 enum class DistKind { kUniform, kLogUniform, kNormal, kInteger, kChoice, kSeed };
-std::string ToString(DistKind k);
+inline constexpr EnumName<DistKind> kDistKindNames[] = {
+    {DistKind::kUniform, "uniform"}, {DistKind::kLogUniform, "loguniform"},
+    {DistKind::kNormal, "normal"},   {DistKind::kInteger, "integer"},
+    {DistKind::kChoice, "choice"},   {DistKind::kSeed, "seed"}};
+constexpr EnumTable<DistKind> EnumNames(DistKind) { return kDistKindNames; }
 
 struct Distribution {
   DistKind kind = DistKind::kUniform;
