@@ -1,8 +1,8 @@
 #pragma once
 // Design metrics: properties of a gain set that need no simulation, computed from the
-// linearisations of the observer and the tracking differentiator (docs/spec.md, sections on the
-// observer and the differentiator). They name the two ways a fast, lightly damped filter fails in
-// practice: it rings as soon as the model is wrong (low damping), and it outruns the digital
+// linearisations of the observer and the tracking differentiator (docs/spec.md sections 7 and 8, on
+// the observer and the differentiator). They name the two ways a fast, lightly damped filter fails
+// in practice: it rings as soon as the model is wrong (low damping), and it outruns the digital
 // controller that samples it (natural frequency close to the sample rate).
 //
 // For the linear poles lambda_i of a part (ObserverParams::LinearPoles,
