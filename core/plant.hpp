@@ -29,8 +29,18 @@ class Plant {
   virtual ~Plant() = default;
   /// f(x), b(x) at x = [x1, x2].
   virtual PlantTerms Eval(double x1, double x2) const = 0;
-  /// Stable identifier used in JSON ("inverted_pendulum").
+  /// Stable identifier used in JSON ("inverted_pendulum", "expression").
   virtual std::string type() const = 0;
+  /// True if x lies in the region where the model holds; outside it the simulator stops with
+  /// Outcome::kLeftValidRegion. Default: valid everywhere. (The built-in pendulum keeps its own
+  /// check, |x1| >= SimOptions::fall_angle -> kFellOver.)
+  virtual bool IsInValidRegion(double x1, double x2) const {
+    (void)x1;
+    (void)x2;
+    return true;
+  }
+  /// The region as text for messages ("abs(x1) < 1.5"); empty when valid everywhere.
+  virtual std::string ValidRegionText() const { return {}; }
 };
 
 /// Single inverted pendulum on a cart (paper eq. 50, Table 1; docs/spec.md section 2):
@@ -49,8 +59,9 @@ class InvertedPendulum final : public Plant {
     double mp = 0.1;  ///< pendulum mass, kg (Table 1)
     double l = 0.5;   ///< half-length of the pendulum, m (Table 1)
     double g = 9.8;   ///< gravitational acceleration, m/s^2 (Table 1)
-    /// True if every field is finite and positive; otherwise names the field in *error.
-    bool IsValid(std::string* error) const;
+    /// True if every field is finite and positive; otherwise names the field, as
+    /// "<path>.mc" etc., in *error.
+    bool IsValid(std::string* error, const std::string& path = "plant") const;
   };
 
   explicit InvertedPendulum(const Params& p);

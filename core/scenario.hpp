@@ -7,15 +7,23 @@
 //
 // Ts belongs to the controller being simulated (it is a digital controller's sample time);
 // halving it gives a different controller, not a more accurate simulation.
+//
+// Two plants (issue 8): `plant` is the true plant the simulator integrates; `design_model`, when
+// given, is what the model-based parts of the controller believe (the exact-model f_hat, b_hat
+// and the observer's model). Absent, the design model is the plant itself, which is the paper's
+// setting. Both are PlantSpec values of the same schema.
 
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/disturbance.hpp"
 #include "core/plant.hpp"
+#include "core/plant_expression.hpp"
 #include "core/reference.hpp"
 
 namespace smctune {
@@ -26,9 +34,21 @@ struct MetricWindow {
   double arrival_band = 1e-3;  ///< |e1| band for the arrival time, rad, > 0
 };
 
+/// Description of a plant as a value (what a scenario's "plant" or "design_model" holds).
+/// One alternative per plant type; MakePlant() builds the (const, shareable) Plant object.
+using PlantSpec = std::variant<InvertedPendulum::Params, ExpressionPlantSpec>;
+
+/// Builds the plant a spec describes. Throws InputError naming fields under path if invalid.
+std::shared_ptr<const Plant> MakePlant(const PlantSpec& spec, const std::string& path = "plant");
+/// Checks a spec; messages name fields under path ("scenario.plant", "scenario.design_model").
+bool IsValid(const PlantSpec& spec, const std::string& path, std::string* error);
+/// Stable identifier of the spec's plant type ("inverted_pendulum", "expression"), as in JSON.
+std::string PlantTypeName(const PlantSpec& spec);
+
 struct Scenario {
   std::string name = "custom";
-  InvertedPendulum::Params plant;  ///< the only built-in plant type
+  PlantSpec plant;                        ///< the true plant (simulated)
+  std::optional<PlantSpec> design_model;  ///< the controller's model; absent: equals plant
   Disturbance disturbance;
   std::array<double, 2> x0 = {0.0, 0.0};  ///< [rad, rad/s]
   double duration = 8.0;                  ///< T, s
@@ -40,9 +60,17 @@ struct Scenario {
 
   /// Number of control periods: round(T / Ts).
   long Steps() const;
+  /// Checks every field; for the plant (and design model): its parameters, and x0 against it
+  /// (the pendulum starts with |x1| < pi/2; an expression plant compiles, has finite f and b
+  /// at x0 and, for the true plant, starts inside its valid region).
   bool IsValid(std::string* error) const;
-  /// Builds the plant object this scenario describes.
+  /// Builds the true plant object this scenario describes.
   std::shared_ptr<const Plant> MakePlant() const;
+  /// The design model (what the model-based controller parts use): design_model if given,
+  /// else the plant (then an object equal to MakePlant()'s).
+  std::shared_ptr<const Plant> MakeDesignPlant() const;
+  /// design_model if given, else plant.
+  const PlantSpec& DesignModelSpec() const { return design_model ? *design_model : plant; }
 };
 
 /// "paper-4.1" or "paper-4.2"; throws InputError listing the built-ins otherwise.

@@ -149,6 +149,9 @@ TEST_F(CliTest, SimulateWritesASummaryThatReplays) {
        {"ise", "iae", "itae", "effort", "u_max", "tv_u", "arrival_time", "observer_ise"})
     EXPECT_TRUE(s["metrics"].contains(k)) << k;
   EXPECT_EQ(s["gain_set"]["gains"]["k3"].get<double>(), 80.0);
+  // Without a design_model the resolved design model recorded is the plant.
+  EXPECT_FALSE(s["scenario"].contains("design_model"));
+  EXPECT_EQ(s["design_model"], s["scenario"]["plant"]);
   std::ifstream csv(a / "trajectory.csv");
   std::string header;
   std::getline(csv, header);
