@@ -249,6 +249,38 @@ TEST(ResultsEnsemble, InlineBaseAndFullPaths) {
   EXPECT_FALSE(e.base.contains("design_model"));  // no plant path: no copy
 }
 
+TEST(ResultsEnsemble, PlantDrawsKeepTheDesignModelAtTheBase) {
+  const Ensemble e = EnsembleFromJson(EnsembleJson(
+      {{"plant.l", {{"dist", "uniform"}, {"low", 0.4}, {"high", 0.6}}},
+       {"plant.mp",
+        {{"dist", "normal"}, {"mean", 0.1}, {"sd", 0.01}, {"low", 0.05}, {"high", 0.15}}}}));
+  ASSERT_TRUE(e.base.contains("design_model"));
+  EXPECT_EQ(e.base["design_model"], e.base["plant"]);
+  const Json s = SampleToJson(DrawSample(e, 11));
+  EXPECT_EQ(s["scenario"]["plant"]["l"], s["drawn"]["plant.l"]);
+  EXPECT_EQ(s["scenario"]["plant"]["mp"], s["drawn"]["plant.mp"]);
+  EXPECT_NE(s["scenario"]["plant"]["l"], 0.5);
+  EXPECT_EQ(s["scenario"]["design_model"]["l"], 0.5);  // the base values
+  EXPECT_EQ(s["scenario"]["design_model"]["mp"], 0.1);
+  // A base with its own design model keeps it; design_model.* paths perturb the model.
+  const Ensemble own = EnsembleFromJson(
+      {{"base", {{"design_model", {{"l", 0.55}}}}},
+       {"uncertain", {{"plant.l", {{"dist", "uniform"}, {"low", 0.4}, {"high", 0.6}}}}}});
+  EXPECT_EQ(SampleToJson(DrawSample(own, 2))["scenario"]["design_model"]["l"], 0.55);
+  const Ensemble model = EnsembleFromJson(
+      EnsembleJson({{"design_model.l", {{"dist", "uniform"}, {"low", 0.45}, {"high", 0.55}}}}));
+  const Json m = SampleToJson(DrawSample(model, 4));
+  EXPECT_EQ(m["scenario"]["plant"]["l"], 0.5);
+  EXPECT_EQ(m["scenario"]["design_model"]["l"], m["drawn"]["design_model.l"]);
+  // mp > 0: an unclipped normal is refused, naming the rule.
+  EXPECT_THAT(
+      ErrorOf(EnsembleJson({{"plant.mp", {{"dist", "normal"}, {"mean", 0.1}, {"sd", 0.01}}}})),
+      HasSubstr("uncertain.plant.mp: normal at its mean - 40 sd (unclipped normal) "
+                "(-0.30000000000000004) "
+                "leaves the scenario's domain: scenario.plant.mp = -0.30000000000000004 "
+                "violates scenario.plant.mp > 0"));
+}
+
 TEST(ResultsEnsemble, BadInputNamesThePath) {
   const Json u01 = {{"dist", "uniform"}, {"low", 0.0}, {"high", 0.1}};
   EXPECT_THAT(ErrorOf(EnsembleJson({{"plant.q", u01}})),
