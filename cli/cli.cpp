@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "cli/cli_compare.hpp"
+#include "cli/cli_sample.hpp"
+#include "cli/cli_validate.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
 #include "core/parameters.hpp"
@@ -36,7 +38,10 @@ ControllerConfig ResolveController(const RunArgs& a) {
 }
 
 Scenario ResolveScenario(const std::string& name_or_path, const RunArgs& a) {
-  Scenario s = LoadScenario(name_or_path);
+  return ApplyScenarioOverrides(LoadScenario(name_or_path), a);
+}
+
+Scenario ApplyScenarioOverrides(Scenario s, const RunArgs& a) {
   if (a.sample_time) s.sample_time = *a.sample_time;
   if (a.duration) s.duration = *a.duration;
   if (a.u_limit) s.actuator.u_limit = *a.u_limit;  // overrides scenario.actuator.u_limit
@@ -105,7 +110,14 @@ void AddRunOptions(CLI::App* sub, RunArgs& a) {
 
 void RunSimulate(const SimulateArgs& a, std::ostream& out) {
   const ControllerConfig c = ResolveController(a.run);
-  const Scenario sc = ResolveScenario(a.scenario, a.run);
+  if (a.ensemble && a.scenario)
+    throw InputError("--scenario and --ensemble both name the scenario; give one of them");
+  if (a.ensemble.has_value() != a.sample.has_value())
+    throw InputError(a.ensemble ? "--ensemble needs --sample I (the sample's index)"
+                                : "--sample needs --ensemble FILE");
+  Json drawn;
+  const Scenario sc = a.ensemble ? ResolveEnsembleSample(*a.ensemble, *a.sample, a.run, &drawn)
+                                 : ResolveScenario(a.scenario.value_or("paper-4.1"), a.run);
   const SimOptions o = ResolveSimOptions(a.run);
   std::string err;
   if (!CheckRunSize(sc.duration, sc.sample_time, o.integrator, a.out_dir.has_value(), &err))
@@ -114,7 +126,9 @@ void RunSimulate(const SimulateArgs& a, std::ostream& out) {
   const Evaluation ev = Evaluate(c, sc, o, /*record=*/a.out_dir.has_value());
   PrintMetrics(out, c, sc, o, ev);
   if (a.out_dir) {
-    WriteFileAtomic(*a.out_dir + "/summary.json", RunSummaryJson(c, sc, o, ev).dump(2) + "\n");
+    Json summary = RunSummaryJson(c, sc, o, ev);
+    if (a.ensemble) summary["ensemble_sample"] = drawn;
+    WriteFileAtomic(*a.out_dir + "/summary.json", summary.dump(2) + "\n");
     WriteFileAtomic(*a.out_dir + "/trajectory.csv", TrajectoryCsv(ev.trajectory));
     out << "\nwrote " << *a.out_dir << "/summary.json and " << *a.out_dir << "/trajectory.csv\n";
   }
@@ -186,8 +200,10 @@ int SmctuneMain(int argc, char** argv) {
 
   SimulateArgs sim;
   CLI::App* sim_cmd = app.add_subcommand("simulate", "simulate one controller on one scenario");
-  sim_cmd->add_option("--scenario", sim.scenario, "paper-4.1 | paper-4.2 | scenario JSON file")
-      ->capture_default_str();
+  sim_cmd->add_option("--scenario", sim.scenario,
+                      "paper-4.1 | paper-4.2 | scenario JSON file (default paper-4.1)");
+  sim_cmd->add_option("--ensemble", sim.ensemble, "ensemble JSON file (with --sample)");
+  sim_cmd->add_option("--sample", sim.sample, "index of the ensemble sample to simulate");
   AddRunOptions(sim_cmd, sim.run);
   sim_cmd->add_option("--out", sim.out_dir, "write DIR/summary.json and DIR/trajectory.csv");
 
@@ -219,6 +235,26 @@ int SmctuneMain(int argc, char** argv) {
                       "variant NAME[:none|fd|atd] (repeatable; default paper-4.1, "
                       "paper-4.2:atd, paper-4.2:fd)");
   cmp_cmd->add_option("--out", cmp.out_dir, "output directory")->capture_default_str();
+
+  SampleArgs smp;
+  CLI::App* smp_cmd = app.add_subcommand(
+      "sample", "draw scenarios of an uncertainty ensemble into DIR/samples.jsonl");
+  smp_cmd->add_option("--ensemble", smp.ensemble, "ensemble JSON file")->required();
+  smp_cmd->add_option("--first", smp.first, "index of the first sample")->capture_default_str();
+  smp_cmd->add_option("--samples", smp.samples, "number of samples")->required();
+  smp_cmd->add_option("--out", smp.out_dir, "output directory")->required();
+
+  ValidateArgs val;
+  CLI::App* val_cmd = app.add_subcommand(
+      "validate", "gain sets against the paper's gains on held-out ensemble samples");
+  val_cmd->add_option("--gains", val.gains_files, "gain-set JSON file (repeatable)")->required();
+  val_cmd->add_option("--ensemble", val.ensemble, "ensemble JSON file")->required();
+  val_cmd->add_option("--first", val.first, "index of the first sample")->capture_default_str();
+  val_cmd->add_option("--samples", val.samples, "number of samples")->required();
+  val_cmd->add_option("--threads", val.threads, "worker threads")->capture_default_str();
+  val_cmd->add_flag("--allow-overlap", val.allow_overlap,
+                    "accept samples inside a set's training range (tuning.ensemble.train)");
+  val_cmd->add_option("--out", val.out_dir, "output directory")->capture_default_str();
 
   bool params_markdown = false;
   CLI::App* params_cmd = app.add_subcommand(
@@ -267,6 +303,10 @@ int SmctuneMain(int argc, char** argv) {
       return RunTuneCommand(tune, std::cout, std::cerr);
     } else if (*cmp_cmd) {
       return RunCompareCommand(cmp, std::cout, std::cerr);
+    } else if (*smp_cmd) {
+      RunSampleCommand(smp, std::cout);
+    } else if (*val_cmd) {
+      RunValidateCommand(val, std::cout, std::cerr);
     } else if (*params_cmd) {
       PrintParameters(params_markdown, std::cout);
     } else if (*paper_cmd) {

@@ -1,5 +1,5 @@
 add_library(smctune_objectives metrics.cpp metric_residuals.cpp evaluate.cpp cost.cpp checks.cpp
-                               design_metrics.cpp)
+                               design_metrics.cpp aggregate.cpp)
 add_library(smctune::objectives ALIAS smctune_objectives)
 smctune_export_library(smctune_objectives objectives)
 target_link_libraries(smctune_objectives PUBLIC smctune::core)
