@@ -23,28 +23,41 @@ SimulationTuningProblem::SimulationTuningProblem(TuningSetup setup) : setup_(std
     throw InputError("stiffness_margin = " + FormatValue(setup_.stiffness_margin) +
                      " violates 0 < stiffness_margin <= 1");
   if (setup_.scenario_threads < 1) setup_.scenario_threads = 1;
+  SetUpGroups();
   const ControllerConfig& base = setup_.space.base();
   for (const auto& t : setup_.cost.terms)
     if (MetricByName(t.metric).needs_observer && !base.use_observer)
       throw InputError("objective " + t.metric + " needs a controller with an observer");
-  for (const Scenario& sc : setup_.scenarios) {
-    const Evaluation ev = smctune::Evaluate(base, sc, setup_.sim);
-    if (!ev.sim.ok())
+  const std::vector<Evaluation> runs = RunAll(base);
+  for (std::size_t s = 0; s < runs.size(); ++s) {
+    const Scenario& sc = setup_.scenarios[s];
+    // A plain scenario must run with the paper's gains; an ensemble sample may fail (its group's
+    // aggregate is over the samples the paper's gains succeed on).
+    if (!runs[s].sim.ok() && GroupOf(s).count == 1)
       throw InputError("the paper's gains fail on scenario " + sc.name + ": " +
-                       ToString(ev.sim.outcome) + " (" + ev.sim.message +
+                       ToString(runs[s].sim.outcome) + " (" + runs[s].sim.message +
                        "); they cannot normalise the cost");
-    for (const auto& t : setup_.cost.terms)
-      if (!(ev.metrics.Get(t.metric, sc.duration) > 0.0))
-        throw InputError("objective " + t.metric + " is zero for the paper's gains on " + sc.name +
-                         "; it cannot be normalised");
-    for (const auto& c : setup_.cost.constraints)
-      if (c.relative_to_paper && !(ev.metrics.Get(c.metric, sc.duration) > 0.0))
-        throw InputError("constraint " + c.ToString() + " is relative to a zero paper value on " +
-                         sc.name);
-    paper_.push_back(ev.metrics);
+    paper_.push_back(runs[s].metrics);
     durations_.push_back(sc.duration);
   }
-  paper_cost_ = CompositeCost(setup_.cost, paper_, paper_, durations_);
+  std::vector<long> failed;
+  paper_group_ = GroupMetrics(runs, &failed);
+  for (std::size_t g = 0; g < setup_.groups.size(); ++g) {
+    const ScenarioGroup& grp = setup_.groups[g];
+    if (failed[g] == static_cast<long>(grp.count))
+      throw InputError("the paper's gains fail on every sample of " + grp.name +
+                       "; they cannot normalise the cost");
+    const double d = group_durations_[g];
+    for (const auto& t : setup_.cost.terms)
+      if (!(paper_group_[g].Get(t.metric, d) > 0.0))
+        throw InputError("objective " + t.metric + " is zero for the paper's gains on " + grp.name +
+                         "; it cannot be normalised");
+    for (const auto& c : setup_.cost.constraints)
+      if (c.relative_to_paper && !(paper_group_[g].Get(c.metric, d) > 0.0))
+        throw InputError("constraint " + c.ToString() + " is relative to a zero paper value on " +
+                         grp.name);
+  }
+  paper_cost_ = CompositeCost(setup_.cost, paper_group_, paper_group_, group_durations_);
   for (const Scenario& sc : setup_.scenarios) {
     const long n = WindowSampleCount(sc);
     window_samples_.push_back(n);
@@ -54,6 +67,88 @@ SimulationTuningProblem::SimulationTuningProblem(TuningSetup setup) : setup_(std
   num_residuals_ += num_constraints();
 }
 
+void SimulationTuningProblem::SetUpGroups() {
+  std::vector<ScenarioGroup>& groups = setup_.groups;
+  if (groups.empty())
+    for (std::size_t s = 0; s < setup_.scenarios.size(); ++s)
+      groups.push_back({setup_.scenarios[s].name, s, 1, Aggregation{}, 0.0});
+  std::size_t next = 0;
+  std::string err;
+  for (const ScenarioGroup& g : groups) {
+    if (g.first != next || g.count < 1 || g.first + g.count > setup_.scenarios.size())
+      throw InputError("scenario group " + g.name + " does not continue the scenarios in order");
+    if (!g.aggregate.IsValid(&err)) throw InputError(err);
+    if (!(g.max_failure_rate >= 0.0 && g.max_failure_rate < 1.0))
+      throw InputError("max_failure_rate = " + FormatValue(g.max_failure_rate) +
+                       " violates 0 <= max_failure_rate < 1");
+    next += g.count;
+    grouped_ = grouped_ || g.count > 1;
+    double d = 0.0;
+    for (std::size_t s = g.first; s < g.first + g.count; ++s)
+      d = std::max(d, setup_.scenarios[s].duration);
+    group_durations_.push_back(d);
+  }
+  if (next != setup_.scenarios.size())
+    throw InputError("the scenario groups do not cover every scenario");
+}
+
+const ScenarioGroup& SimulationTuningProblem::GroupOf(std::size_t s) const {
+  for (const ScenarioGroup& g : setup_.groups)
+    if (s >= g.first && s < g.first + g.count) return g;
+  return setup_.groups.back();
+}
+
+std::vector<Metrics> SimulationTuningProblem::GroupMetrics(const std::vector<Evaluation>& runs,
+                                                           std::vector<long>* failed) const {
+  std::vector<Metrics> out;
+  failed->assign(setup_.groups.size(), 0);
+  for (std::size_t g = 0; g < setup_.groups.size(); ++g) {
+    const ScenarioGroup& grp = setup_.groups[g];
+    Metrics agg;
+    std::vector<double> values;
+    for (const MetricDef& def : kMetricTable) {
+      values.clear();
+      bool present = true;
+      for (std::size_t s = grp.first; s < grp.first + grp.count; ++s) {
+        if (!runs[s].sim.ok()) continue;
+        if (def.needs_observer && !runs[s].metrics.Value(def.id)) {
+          present = false;
+          break;
+        }
+        values.push_back(runs[s].metrics.Get(def.id, setup_.scenarios[s].duration));
+      }
+      if (present && !values.empty()) agg.Set(def.id, Aggregate(grp.aggregate, values));
+    }
+    for (std::size_t s = grp.first; s < grp.first + grp.count; ++s)
+      if (!runs[s].sim.ok()) ++(*failed)[g];
+    out.push_back(agg);
+  }
+  return out;
+}
+
+std::vector<Evaluation> SimulationTuningProblem::RunAll(const ControllerConfig& c) const {
+  const std::size_t S = setup_.scenarios.size();
+  std::vector<Evaluation> runs(S);
+  const std::size_t T = std::min<std::size_t>(static_cast<std::size_t>(setup_.scenario_threads), S);
+  if (T <= 1) {
+    for (std::size_t s = 0; s < S; ++s)
+      runs[s] = smctune::Evaluate(c, setup_.scenarios[s], setup_.sim);
+    return runs;
+  }
+  // Scenario s runs on worker s % T; every run is a pure function of (c, scenario), so the
+  // results do not depend on T.
+  std::vector<std::future<void>> fut;
+  for (std::size_t w = 1; w < T; ++w)
+    fut.push_back(std::async(std::launch::async, [&, w] {
+      for (std::size_t s = w; s < S; s += T)
+        runs[s] = smctune::Evaluate(c, setup_.scenarios[s], setup_.sim);
+    }));
+  for (std::size_t s = 0; s < S; s += T)
+    runs[s] = smctune::Evaluate(c, setup_.scenarios[s], setup_.sim);
+  for (auto& f : fut) f.get();
+  return runs;
+}
+
 std::vector<double> SimulationTuningProblem::lower_bounds() const {
   return std::vector<double>(dim(), 0.0);
 }
@@ -61,7 +156,7 @@ std::vector<double> SimulationTuningProblem::upper_bounds() const {
   return std::vector<double>(dim(), 1.0);
 }
 std::size_t SimulationTuningProblem::num_constraints() const {
-  return setup_.cost.constraints.size() * setup_.scenarios.size();
+  return setup_.cost.constraints.size() * setup_.groups.size();
 }
 
 std::vector<std::string> SimulationTuningProblem::extra_names() const {
@@ -84,7 +179,7 @@ std::vector<std::string> SimulationTuningProblem::objective_metrics() const {
 std::vector<std::string> SimulationTuningProblem::constraint_names() const {
   std::vector<std::string> out;
   for (const auto& c : setup_.cost.constraints)
-    for (const Scenario& sc : setup_.scenarios) out.push_back(sc.name + ": " + c.ToString());
+    for (const ScenarioGroup& g : setup_.groups) out.push_back(g.name + ": " + c.ToString());
   return out;
 }
 
@@ -105,23 +200,21 @@ CandidateResult SimulationTuningProblem::EvaluateConfig(const ControllerConfig& 
     return res;
   }
   const std::size_t S = setup_.scenarios.size();
-  res.runs.resize(S);
-  if (setup_.scenario_threads > 1 && S > 1) {
-    std::vector<std::future<Evaluation>> fut;
-    for (std::size_t s = 1; s < S; ++s)
-      fut.push_back(std::async(std::launch::async, [&, s] {
-        return smctune::Evaluate(c, setup_.scenarios[s], setup_.sim);
-      }));
-    res.runs[0] = smctune::Evaluate(c, setup_.scenarios[0], setup_.sim);
-    for (std::size_t s = 1; s < S; ++s) res.runs[s] = fut[s - 1].get();
-  } else {
-    for (std::size_t s = 0; s < S; ++s)
-      res.runs[s] = smctune::Evaluate(c, setup_.scenarios[s], setup_.sim);
-  }
+  res.runs = RunAll(c);
   std::vector<Metrics> m;
-  for (std::size_t s = 0; s < S; ++s) {
-    if (!res.runs[s].sim.ok() && pe.failure.empty()) pe.failure = ToString(res.runs[s].sim.outcome);
-    m.push_back(res.runs[s].metrics);
+  for (std::size_t s = 0; s < S; ++s) m.push_back(res.runs[s].metrics);
+  // A failed run fails the candidate unless its group tolerates that many failures.
+  std::vector<long> failed;
+  const std::vector<Metrics> mg = GroupMetrics(res.runs, &failed);
+  for (std::size_t g = 0; g < setup_.groups.size() && pe.failure.empty(); ++g) {
+    const ScenarioGroup& grp = setup_.groups[g];
+    if (static_cast<double>(failed[g]) <= grp.max_failure_rate * static_cast<double>(grp.count))
+      continue;
+    for (std::size_t s = grp.first; s < grp.first + grp.count; ++s)
+      if (!res.runs[s].sim.ok()) {
+        pe.failure = ToString(res.runs[s].sim.outcome);
+        break;
+      }
   }
   for (std::size_t s = 0; s < S; ++s)
     for (const std::string& name : MetricNames())
@@ -132,8 +225,8 @@ CandidateResult SimulationTuningProblem::EvaluateConfig(const ControllerConfig& 
     return res;
   }
   pe.ok = true;
-  pe.cost = CompositeCost(setup_.cost, m, paper_, durations_);
-  pe.constraints = ConstraintValues(setup_.cost, m, paper_, durations_);
+  pe.cost = CompositeCost(setup_.cost, mg, paper_group_, group_durations_);
+  pe.constraints = ConstraintValues(setup_.cost, mg, paper_group_, group_durations_);
   return res;
 }
 

@@ -20,6 +20,7 @@
 
 #include "core/scenario.hpp"
 #include "core/simulator.hpp"
+#include "objectives/aggregate.hpp"
 #include "objectives/checks.hpp"
 #include "objectives/cost.hpp"
 #include "objectives/evaluate.hpp"
@@ -27,6 +28,20 @@
 #include "tuner/problem.hpp"
 
 namespace smctune {
+
+/// Scenarios whose metrics are aggregated before they enter the cost: the training samples of
+/// an ensemble (robust tuning). A plain scenario is a group of one (mean of one value = itself).
+///   cost      J = (1/G) sum_g sum_i w_i A_g(m_i) / A_g(m_i of the paper's gains)
+///   limits    A_g(m) <= L (relative limits: L = factor * A_g of the paper's gains)
+/// A sample the candidate fails on (any typed outcome) counts against max_failure_rate; within
+/// it, the aggregate is over the samples that succeeded, otherwise the candidate fails. The
+/// paper's gains are aggregated over the samples they succeed on.
+struct ScenarioGroup {
+  std::string name;
+  std::size_t first = 0, count = 1;  ///< a range of TuningSetup::scenarios
+  Aggregation aggregate;
+  double max_failure_rate = 0.0;  ///< in [0, 1)
+};
 
 struct TuningSetup {
   ParameterSpace space;
@@ -36,6 +51,8 @@ struct TuningSetup {
   double stiffness_margin = 0.5;  ///< in (0, 1]
   int scenario_threads = 1;       ///< threads for the scenarios of one evaluation, >= 1
   double penalty_mu = 1e3;        ///< weight of constraint residuals in the least-squares form
+  /// Empty: every scenario is its own group. Otherwise the groups cover the scenarios in order.
+  std::vector<ScenarioGroup> groups;
 };
 
 /// Result of one candidate in the problem's own terms.
@@ -58,7 +75,9 @@ class SimulationTuningProblem final : public Problem {
   std::size_t num_constraints() const override;
   std::vector<std::string> extra_names() const override;
   ProblemEvaluation Evaluate(const std::vector<double>& u) const override;
-  bool has_residuals() const override { return true; }
+  /// Only without aggregated groups: an aggregate (max, cvar, a mean with failures) has no
+  /// least-squares form.
+  bool has_residuals() const override { return !grouped_; }
   std::size_t num_residuals() const override { return num_residuals_; }
   bool Residuals(const std::vector<double>& u, std::vector<double>* r) const override;
 
@@ -67,6 +86,13 @@ class SimulationTuningProblem final : public Problem {
 
   const TuningSetup& setup() const { return setup_; }
   const std::vector<Metrics>& paper_metrics() const { return paper_; }
+  /// The paper's gains' aggregated metrics, one per group.
+  const std::vector<Metrics>& paper_group_metrics() const { return paper_group_; }
+  const std::vector<ScenarioGroup>& groups() const { return setup_.groups; }
+  /// Metrics of each group aggregated over the runs that succeeded; `failed` counts the others
+  /// per group. Runs are one per scenario.
+  std::vector<Metrics> GroupMetrics(const std::vector<Evaluation>& runs,
+                                    std::vector<long>* failed) const;
   double paper_cost() const { return paper_cost_; }
   /// Metric names the cost and the constraints use (for validity and sensitivity checks).
   std::vector<std::string> objective_metrics() const;
@@ -74,11 +100,18 @@ class SimulationTuningProblem final : public Problem {
   std::vector<std::string> constraint_names() const;
 
  private:
+  void SetUpGroups();
+  const ScenarioGroup& GroupOf(std::size_t scenario) const;
+  /// One run per scenario, on scenario_threads (results independent of the thread count).
+  std::vector<Evaluation> RunAll(const ControllerConfig& c) const;
   /// A-priori stiffness check over every scenario's step.
   StiffnessReport Stiffness(const ControllerConfig& c) const;
 
   TuningSetup setup_;
   std::vector<Metrics> paper_;
+  std::vector<Metrics> paper_group_;
+  std::vector<double> group_durations_;
+  bool grouped_ = false;
   std::vector<double> durations_;
   double paper_cost_ = 0.0;
   std::size_t num_residuals_ = 0;
