@@ -11,6 +11,18 @@ endif()
 
 option(SMCTUNE_BUILD_TESTS "Build the unit tests" ON)
 option(SMCTUNE_BUILD_BENCHMARKS "Build the Google Benchmark executable" ON)
+option(SMCTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SMCTUNE_FUZZ "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
+if(SMCTUNE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SMCTUNE_FUZZ)
+  # Every library is instrumented for coverage and sanitized; the fuzz targets add the driver.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # -fno-math-errno lets the compiler inline sqrt and fuse sin/cos without changing IEEE results;
 # -ffast-math is deliberately NOT used: the simulator relies on std::isfinite.
@@ -38,6 +50,10 @@ add_subdirectory(results)
 add_subdirectory(tuner)
 add_subdirectory(cli)
 smctune_install_package()
+
+if(SMCTUNE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(SMCTUNE_BUILD_TESTS)
   enable_testing()

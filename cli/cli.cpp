@@ -143,7 +143,19 @@ const CLI::Validator kNonNegativeInteger(
     "UINT");
 
 void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
-  cmd->add_option("--scenario", t.scenarios, "scenario(s): paper-4.1, paper-4.2 or FILE")
+  cmd->add_option("--scenario", t.scenarios,
+                  "scenario(s): paper-4.1, paper-4.2 or FILE (default both; none with --ensemble)");
+  cmd->add_option("--ensemble", t.ensemble,
+                  "robust tuning over the training samples of this ensemble file");
+  cmd->add_option("--train", t.train, "training samples of --ensemble")->capture_default_str();
+  cmd->add_option("--train-first", t.train_first, "index of the first training sample")
+      ->capture_default_str();
+  cmd->add_option("--aggregate", t.aggregate,
+                  "aggregate of each metric over the training samples: mean | max | "
+                  "quantile:Q | cvar:ALPHA")
+      ->capture_default_str();
+  cmd->add_option("--max-failure-rate", t.max_failure_rate,
+                  "fraction of training samples a candidate may fail on (0: none)")
       ->capture_default_str();
   AddRunOptions(cmd, t.run);
   cmd->add_option("--free", t.free,

@@ -44,7 +44,13 @@ struct SimulateArgs {
 
 struct TuneArgs {
   RunArgs run;
-  std::vector<std::string> scenarios = {"paper-4.1", "paper-4.2"};
+  /// Named scenarios; empty: paper-4.1 and paper-4.2, or none when tuning over an ensemble.
+  std::vector<std::string> scenarios;
+  std::optional<std::string> ensemble;  ///< robust tuning: an ensemble file (results/ensemble.hpp)
+  long long train = 32;                 ///< its training samples first .. first + train - 1
+  long long train_first = 0;
+  std::string aggregate = "mean";   ///< mean | max | quantile:Q | cvar:ALPHA
+  double max_failure_rate = 0.0;    ///< fraction of training samples a candidate may fail on
   std::optional<std::string> free;  ///< comma-separated parameter names
   std::vector<std::string> bounds;  ///< name=lo:hi[:log|:linear]
   std::string objective = "iae=1,ise=1";

@@ -10,10 +10,14 @@
 #include <sstream>
 
 #include "cli/cli.hpp"
+#include "cli/cli_sample.hpp"
 #include "cli/study_dir.hpp"
 #include "core/math.hpp"
+#include "results/compare_report.hpp"
+#include "results/ensemble.hpp"
 #include "results/json_io.hpp"
 #include "results/run_io.hpp"
+#include "tuner/robustness.hpp"
 #include "tuner/study_store.hpp"
 #include "tuner/tune.hpp"
 #include "tuner/tune_report.hpp"
@@ -47,6 +51,28 @@ double ParseBound(const std::string& text, const std::string& whole) {
   if (text.empty() || *end != '\0' || !std::isfinite(v))
     throw InputError("--bounds " + whole + ": \"" + text + "\" is not a finite number");
   return v;
+}
+
+// tuning.ensemble of gains.json: what the set was tuned on, so that `validate` can refuse an
+// overlap with the training range and anyone can redraw the same samples.
+Json EnsembleAnnotation(const TuneArgs& a) {
+  const Json contents = ReadJsonFile(*a.ensemble);
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a 64 of the compact JSON text
+  for (const char ch : contents.dump()) {
+    h ^= static_cast<unsigned char>(ch);
+    h *= 1099511628211ULL;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  Json j;
+  j["file"] = *a.ensemble;
+  j["fnv1a64"] = hex;
+  j["contents"] = contents;
+  j["seed"] = LoadEnsembleFile(*a.ensemble).seed;
+  j["train"] = {{"first", a.train_first}, {"samples", a.train}};
+  j["aggregate"] = a.aggregate;
+  j["max_failure_rate"] = a.max_failure_rate;
+  return j;
 }
 
 }  // namespace
@@ -87,7 +113,29 @@ SimulationTuningProblem MakeTuningProblem(const TuneArgs& a) {
   }
   ParameterSpace space(base, free);
   std::vector<Scenario> scenarios;
-  for (const std::string& s : a.scenarios) scenarios.push_back(ResolveScenario(s, run));
+  std::vector<ScenarioGroup> groups;
+  std::vector<std::string> names_given = a.scenarios;
+  if (names_given.empty() && !a.ensemble) names_given = {"paper-4.1", "paper-4.2"};
+  for (const std::string& s : names_given) {
+    scenarios.push_back(ResolveScenario(s, run));
+    groups.push_back({scenarios.back().name, scenarios.size() - 1, 1, Aggregation{}, 0.0});
+  }
+  if (a.ensemble) {
+    CheckSampleRange(a.train_first, a.train, kMaxEnsembleSamples);
+    const Ensemble e = LoadEnsembleFile(*a.ensemble);
+    ScenarioGroup g{"ensemble[" + std::to_string(a.train_first) + ".." +
+                        std::to_string(a.train_first + a.train - 1) + "]",
+                    scenarios.size(), static_cast<std::size_t>(a.train),
+                    ParseAggregation(a.aggregate), a.max_failure_rate};
+    std::string err;
+    if (!g.aggregate.IsValid(&err)) throw InputError("--aggregate: " + err);
+    if (!(a.max_failure_rate >= 0.0 && a.max_failure_rate < 1.0))
+      throw InputError("--max-failure-rate = " + FormatValue(a.max_failure_rate) +
+                       " violates 0 <= rate < 1");
+    for (long long i = a.train_first; i < a.train_first + a.train; ++i)
+      scenarios.push_back(DrawSample(e, static_cast<std::uint64_t>(i)).scenario);
+    groups.push_back(g);
+  }
   if (scenarios.empty()) throw InputError("--scenario names no scenario");
   for (std::size_t i = 0; i < scenarios.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
@@ -101,7 +149,8 @@ SimulationTuningProblem MakeTuningProblem(const TuneArgs& a) {
     const auto cons = a.constraints.empty() ? TuneArgs::DefaultConstraints() : a.constraints;
     for (const std::string& c : cons) cost.constraints.push_back(ParseConstraint(c));
   }
-  TuningSetup setup{std::move(space), std::move(scenarios), sim, cost, a.stiffness_margin, 1, 1e3};
+  TuningSetup setup{std::move(space), std::move(scenarios), sim, cost, a.stiffness_margin, 1, 1e3,
+                    std::move(groups)};
   // Threads beyond one per start evaluate a candidate's scenarios in parallel.
   const int starts = std::max(1, a.starts), threads = std::max(1, a.threads);
   setup.scenario_threads = std::max(1, threads / std::min(threads, starts));
@@ -184,6 +233,24 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   if (tty) err << "\n";
   if (r.interrupted) err << "[tune] interrupted: writing the best valid set so far\n";
   Json gains = TuneResultJson(problem, opt, prov, r);
+  if (a.ensemble) gains[kGainSetAnnotationKey]["ensemble"] = EnsembleAnnotation(a);
+  // The robustness check (tuner/robustness.hpp) on the base of what was tuned.
+  const Scenario robust_base = a.ensemble && a.scenarios.empty()
+                                   ? ScenarioFromJson(LoadEnsembleFile(*a.ensemble).base)
+                                   : problem.setup().scenarios.front();
+  ControllerConfig paper = PaperSetFor(problem.setup().space.base());
+  paper.reference_filter = r.best.reference_filter;
+  const RobustnessReport robust = CheckRobustness(r.best, paper, robust_base, problem.setup().sim);
+  gains[kGainSetAnnotationKey]["checks"]["robustness"] = RobustnessJson(robust);
+  gains[kGainSetAnnotationKey]["fragile"] = robust.fragile;
+  err << (robust.fragile
+              ? "[tune] FRAGILE: " + robust.reason
+              : "[tune] robustness: p90 IAE " +
+                    FormatNumber("%.3g", robust.tuned_p90_iae / robust.paper_p90_iae) +
+                    "x, p90 effort " +
+                    FormatNumber("%.3g", robust.tuned_p90_effort / robust.paper_p90_effort) +
+                    "x the paper's on the +-20% plant mismatch ensemble")
+      << "\n";
   gains[kGainSetAnnotationKey]["provenance"]["resumed_evaluations"] = resumed;
   gains[kGainSetAnnotationKey]["provenance"]["store_hits"] = cached.hits();
   gains[kGainSetAnnotationKey]["provenance"]["simulated_evaluations"] = cached.misses();

@@ -102,8 +102,12 @@ struct Accessor {
   double& (*ref)(ControllerConfig&) = nullptr;
   const double& (*cref)(const ControllerConfig&) = nullptr;
   Accessor() = default;
+  /// F: a stateless generic lambda `[](auto& c) -> auto& { return c.x; }` (default-constructible
+  /// in C++20); instantiated here for both constnesses, which GCC and clang both accept.
   template <class F>
-  Accessor(F f) : ref(f), cref(f) {}  // NOLINT: implicit by design (table rows)
+  Accessor(F)  // NOLINT: implicit by design (table rows)
+      : ref([](ControllerConfig& c) -> double& { return F{}(c); }),
+        cref([](const ControllerConfig& c) -> const double& { return F{}(c); }) {}
 };
 
 struct ParameterInfo {
