@@ -212,5 +212,43 @@ TEST_F(CliEnsembleTest, ValidateIsIndependentOfThreadsAndRefusesTrainingSamples)
       << err_;
 }
 
+TEST_F(CliEnsembleTest, RobustTuneIsDeterministicForAnyThreadCountAndRecordsItsTraining) {
+  const std::string common = "tune --ensemble " + E() +
+                             " --train 3 --aggregate cvar:0.5 --free k3,k4 --budget 14"
+                             " --algorithm LN_COBYLA --starts 2 --out ";
+  ASSERT_EQ(Run(common + (tmp_ / "t1").string() + " --threads 1"), 0) << err_;
+  ASSERT_EQ(Run(common + (tmp_ / "t2").string() + " --threads 2"), 0) << err_;
+  Json a = ReadJsonFile((tmp_ / "t1" / "gains.json").string());
+  Json b = ReadJsonFile((tmp_ / "t2" / "gains.json").string());
+  a["tuning"].erase("provenance");
+  b["tuning"].erase("provenance");
+  EXPECT_EQ(a.dump(), b.dump());
+  // What it was tuned on, for validate's overlap check and for redrawing the samples.
+  const Json& e = a["tuning"]["ensemble"];
+  EXPECT_EQ(e["train"]["first"], 0);
+  EXPECT_EQ(e["train"]["samples"], 3);
+  EXPECT_EQ(e["aggregate"], "cvar:0.5");
+  EXPECT_EQ(e["seed"], 3);
+  EXPECT_EQ(e["fnv1a64"].get<std::string>().size(), 16u);
+  EXPECT_EQ(e["contents"]["seed"], 3);
+  // Every set carries the robustness check and its verdict.
+  EXPECT_TRUE(a["tuning"]["checks"]["robustness"].contains("tuned_p90_iae"));
+  EXPECT_TRUE(a["tuning"]["fragile"].is_boolean());
+  // validate refuses the training samples of the set it was given.
+  const std::string g = (tmp_ / "t1" / "gains.json").string();
+  ExpectBad("validate --gains " + g + " --ensemble " + E() + " --first 2 --samples 3 --out " +
+                (tmp_ / "v").string(),
+            "was tuned on samples 0..2");
+  EXPECT_EQ(Run("validate --gains " + g + " --ensemble " + E() + " --first 3 --samples 3 --out " +
+                (tmp_ / "v").string()),
+            0)
+      << err_;
+  ExpectBad(
+      "tune --ensemble " + E() + " --train 3 --aggregate cvar:1 --out " + (tmp_ / "bad").string(),
+      "cvar:1");
+  ExpectBad("tune --ensemble " + E() + " --train 0 --out " + (tmp_ / "bad").string(), "--samples");
+  EXPECT_FALSE(fs::exists(tmp_ / "bad"));
+}
+
 }  // namespace
 }  // namespace smctune
