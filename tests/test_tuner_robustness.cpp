@@ -1,0 +1,71 @@
+// The robustness check (tuner/robustness.hpp): its mismatch ensemble, its verdict on a set known
+// to be fragile, and the verdicts the committed gain sets carry.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/controller.hpp"
+#include "results/compare_report.hpp"
+#include "results/ensemble.hpp"
+#include "results/json_io.hpp"
+#include "results/run_io.hpp"
+#include "tuner/robustness.hpp"
+
+#ifndef SMCTUNE_SOURCE_DIR
+#error "SMCTUNE_SOURCE_DIR must name the source tree"
+#endif
+
+namespace smctune {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(RobustnessCheck, MismatchEnsembleKeepsTheDesignModelNominal) {
+  const Scenario base = BuiltinScenario("paper-4.1");
+  const Ensemble e = EnsembleFromJson(MismatchEnsembleJson(base));
+  const auto& nominal = std::get<InvertedPendulum::Params>(base.plant);
+  for (std::uint64_t i = 0; i < 16; ++i) {
+    const Scenario s = DrawSample(e, i).scenario;
+    const auto& p = std::get<InvertedPendulum::Params>(s.plant);
+    const auto& d = std::get<InvertedPendulum::Params>(*s.design_model);
+    EXPECT_EQ(d.l, nominal.l);
+    EXPECT_EQ(d.mc, nominal.mc);
+    // Uniform within +-20% of the nominal value.
+    EXPECT_LE(std::abs(p.l / nominal.l - 1.0), 0.2 + 1e-15);
+    EXPECT_LE(std::abs(p.mc / nominal.mc - 1.0), 0.2 + 1e-15);
+  }
+}
+
+TEST(RobustnessCheck, ThePaperGainsAreNotFragileAgainstThemselves) {
+  const ControllerConfig paper = PaperPreset(PaperController::kRbfdospnftsm);
+  const RobustnessReport r =
+      CheckRobustness(paper, paper, BuiltinScenario("paper-4.1"), SimOptions{});
+  EXPECT_FALSE(r.fragile) << r.reason;
+  EXPECT_EQ(r.tuned_p90_iae, r.paper_p90_iae);
+  EXPECT_EQ(r.samples, 16);
+}
+
+// Every committed tuned set says whether it is fragile, and a fragile one says why it is kept.
+TEST(RobustnessCheck, CommittedGainSetsCarryTheirVerdict) {
+  for (const auto& f : fs::directory_iterator(fs::path(SMCTUNE_SOURCE_DIR) / "results/gains")) {
+    const Json j = ReadJsonFile(f.path().string());
+    if (!j.contains("tuning")) continue;
+    SCOPED_TRACE(f.path().filename().string());
+    const ControllerConfig c = LoadGainSetFile(f.path().string());
+    ControllerConfig paper = PaperSetFor(c);
+    paper.reference_filter = c.reference_filter;
+    const RobustnessReport r = CheckRobustness(c, paper, BuiltinScenario("paper-4.1"), {});
+    std::printf("%s: fragile=%d p90 iae %.4g/%.4g effort %.4g/%.4g %s\n",
+                f.path().filename().c_str(), r.fragile, r.tuned_p90_iae, r.paper_p90_iae,
+                r.tuned_p90_effort, r.paper_p90_effort, r.reason.c_str());
+    EXPECT_TRUE(j["tuning"].contains("fragile"));
+    if (!j["tuning"].contains("fragile")) continue;
+    EXPECT_EQ(j["tuning"]["fragile"].get<bool>(), r.fragile) << r.reason;
+    if (r.fragile) {
+      EXPECT_FALSE(j["tuning"].value("kept_because", std::string()).empty());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace smctune
