@@ -20,12 +20,9 @@ std::vector<std::complex<double>> ObserverParams::LinearPoles() const {
   return {(-bq + disc) / 2.0, (-bq - disc) / 2.0};
 }
 
-std::string ToString(ObserverModel m) { return m == ObserverModel::kTrue ? "true" : "estimated"; }
-
 ObserverModel ObserverModelFromString(const std::string& s) {
-  if (s == "true") return ObserverModel::kTrue;
-  if (s == "estimated") return ObserverModel::kEstimated;
-  throw InputError("observer.model = \"" + s + "\" is not one of: true, estimated");
+  if (s == "true") return ObserverModel::kDesign;  // the name before design models existed
+  return FromString<ObserverModel>(s, "observer.model");
 }
 
 }  // namespace smctune

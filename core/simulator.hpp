@@ -142,7 +142,7 @@ struct SimResult {
 std::size_t AugmentedStateSize(const ControllerConfig& c);
 
 /// Runs one closed-loop simulation of `plant` (the integrated dynamics) with a controller whose
-/// model-based parts believe `design`: the exact model's f_hat, b_hat and the observer's "true"
+/// model-based parts believe `design`: the exact model's f_hat, b_hat and the observer's "design"
 /// model come from the design plant. Passing the same plant twice (or built-in pendulums with
 /// equal parameters) costs nothing extra. Throws InputError only for invalid configuration
 /// (checked before the first step); every numerical failure is a typed Outcome.

@@ -14,7 +14,7 @@
 //                   "model": "exact"|"rbf", "observer": true|false},   // optional override
 //     "reference_filter": "none"|"fd"|"atd",
 //     "gains": {"alpha1", ..., "k"},                  // scalars: docs/parameters.md
-//     "observer": {"R", ..., "model": "true"|"estimated"},
+//     "observer": {"R", ..., "model": "design"|"estimated" ("true" reads as "design")},
 //     "rbf": {"centres": [[c1, c2], ...], "widths": [...], "w0", ...},
 //     "differentiator": {"R", ...}
 //   }

@@ -149,6 +149,9 @@ TEST(CoreObserver, ValidationAndNames) {
   EXPECT_EQ(ObserverModelFromString(ToString(ObserverModel::kEstimated)),
             ObserverModel::kEstimated);
   EXPECT_THROW(ObserverModelFromString("nominal"), InputError);
+  // "true", the name before design models, reads as the design model; it is written "design".
+  EXPECT_EQ(ObserverModelFromString("true"), ObserverModel::kDesign);
+  EXPECT_EQ(ToString(ObserverModel::kDesign), "design");
   // d_hat' at zero error and zero estimate is zero; sign opposes the observer error.
   EXPECT_EQ(ObserverDhatDot(ObserverParams{}, 0.0, 0.0), 0.0);
   EXPECT_LT(ObserverDhatDot(ObserverParams{}, 0.01, 0.0), 0.0);

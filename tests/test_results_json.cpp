@@ -298,7 +298,7 @@ TEST(GainSetJson, EmitsOnlyTheKeysTheStructureUses) {
   EXPECT_EQ(dos["gains"]["k"].get<double>(), 0.291);
   EXPECT_EQ(dos["gains"]["k4"].get<double>(), 0.1);
   EXPECT_EQ(keys(dos["observer"]), (V{"R", "a1", "a2", "b1", "b2", "model"}));
-  EXPECT_EQ(dos["observer"]["model"], "true");
+  EXPECT_EQ(dos["observer"]["model"], "design");
   EXPECT_EQ(keys(dos["rbf"]), (V{"centres", "widths", "w0", "v0", "r1", "r2", "b_floor"}));
   EXPECT_EQ(dos["rbf"]["centres"].size(), 5u);
   EXPECT_EQ(dos["rbf"]["centres"][0], Json::array({-1.0, -1.0}));
