@@ -24,12 +24,12 @@
 #include "results/run_io.hpp"
 
 namespace smctune {
-namespace {
+namespace compare_test {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-fs::path MakeTempDir(const std::string& tag) {
+inline fs::path MakeTempDir(const std::string& tag) {
   static int counter = 0;
   const fs::path p =
       fs::temp_directory_path() / ("smctune_compare_" + tag + "_" + std::to_string(::getpid()) +
@@ -39,19 +39,19 @@ fs::path MakeTempDir(const std::string& tag) {
   return p;
 }
 
-std::string Slurp(const fs::path& p) {
+inline std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
 }
 
-void WriteText(const fs::path& p, const std::string& s) {
+inline void WriteText(const fs::path& p, const std::string& s) {
   std::ofstream out(p, std::ios::binary);
   out << s;
 }
 
-std::string Fmt(const char* f, double v) {
+inline std::string Fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
@@ -86,7 +86,7 @@ struct Fixture {
 };
 
 // Every string the report may print for a JSON number under j.
-void CollectFormatted(const Json& j, std::set<std::string>& out) {
+inline void CollectFormatted(const Json& j, std::set<std::string>& out) {
   if (j.is_object() || j.is_array()) {
     for (const Json& x : j) CollectFormatted(x, out);
     return;
@@ -99,7 +99,7 @@ void CollectFormatted(const Json& j, std::set<std::string>& out) {
   }
 }
 
-std::vector<std::string> Cells(const std::string& line) {
+inline std::vector<std::string> Cells(const std::string& line) {
   std::vector<std::string> cells;
   std::stringstream ss(line);
   std::string c;
@@ -112,7 +112,7 @@ std::vector<std::string> Cells(const std::string& line) {
   return cells;
 }
 
-bool IsNumberCell(std::string c) {
+inline bool IsNumberCell(std::string c) {
   if (c.size() > 4 && c.substr(0, 2) == "**" && c.substr(c.size() - 2) == "**")
     c = c.substr(2, c.size() - 4);
   if (!c.empty() && c.back() == '%') c.pop_back();
@@ -122,12 +122,12 @@ bool IsNumberCell(std::string c) {
   return *end == '\0';
 }
 
-std::string StripBold(std::string c) {
+inline std::string StripBold(std::string c) {
   if (c.size() > 4 && c.substr(0, 2) == "**") c = c.substr(2, c.size() - 4);
   return c;
 }
 
-std::vector<std::string> Lines(const std::string& s) {
+inline std::vector<std::string> Lines(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
   std::string l;
@@ -136,7 +136,7 @@ std::vector<std::string> Lines(const std::string& s) {
 }
 
 // The comparison of the fixture computed in-process (no files).
-Json ComputeComparison(const CompareArgs& a, std::string* md) {
+inline Json ComputeComparison(const CompareArgs& a, std::string* md) {
   CompareData d = PrepareCompare(a);
   RunCompareSimulations(d);
   const Json j = ComparisonJson(d, PlotOutput{});
@@ -144,5 +144,6 @@ Json ComputeComparison(const CompareArgs& a, std::string* md) {
   return j;
 }
 
-}  // namespace
+}  // namespace compare_test
+using namespace compare_test;  // NOLINT: shared test helpers
 }  // namespace smctune
