@@ -1,5 +1,7 @@
 // Tests of results/json_io: gain-set and scenario JSON (exact round trips, strict reading with
 // messages that name the field), --set overrides, atomic writes and output-directory checks.
+// Longer than the ~400-line guide: every reader and writer of the JSON formats with its bad-input
+// messages, sharing one set of temporary-file fixtures; it is grouped by format below.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,7 @@
 // Tests of RunStage() and its NLopt / Ceres adapters on small analytic problems.
+// Longer than the ~400-line guide: one case per NLopt algorithm family, per constraint route
+// (native, AUGLAG, penalty) and per Ceres path, sharing the analytic problems defined at the top;
+// splitting it would duplicate those problems.
 
 #include <algorithm>
 #include <atomic>
