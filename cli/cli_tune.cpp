@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "cli/cli.hpp"
@@ -55,7 +56,7 @@ double ParseBound(const std::string& text, const std::string& whole) {
 
 // tuning.ensemble of gains.json: what the set was tuned on, so that `validate` can refuse an
 // overlap with the training range and anyone can redraw the same samples.
-Json EnsembleAnnotation(const TuneArgs& a) {
+Json EnsembleAnnotation(const TuneArgs& a, const Ensemble& e) {
   const Json contents = ReadJsonFile(*a.ensemble);
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a 64 of the compact JSON text
   for (const char ch : contents.dump()) {
@@ -68,7 +69,7 @@ Json EnsembleAnnotation(const TuneArgs& a) {
   j["file"] = *a.ensemble;
   j["fnv1a64"] = hex;
   j["contents"] = contents;
-  j["seed"] = LoadEnsembleFile(*a.ensemble).seed;
+  j["seed"] = e.seed;
   j["train"] = {{"first", a.train_first}, {"samples", a.train}};
   j["aggregate"] = a.aggregate;
   j["max_failure_rate"] = a.max_failure_rate;
@@ -233,10 +234,13 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   if (tty) err << "\n";
   if (r.interrupted) err << "[tune] interrupted: writing the best valid set so far\n";
   Json gains = TuneResultJson(problem, opt, prov, r);
-  if (a.ensemble) gains[kGainSetAnnotationKey]["ensemble"] = EnsembleAnnotation(a);
+  // The ensemble is read once here for the annotation and the robustness check's base.
+  const std::optional<Ensemble> ensemble =
+      a.ensemble ? std::optional<Ensemble>(LoadEnsembleFile(*a.ensemble)) : std::nullopt;
+  if (ensemble) gains[kGainSetAnnotationKey]["ensemble"] = EnsembleAnnotation(a, *ensemble);
   // The robustness check (tuner/robustness.hpp) on the base of what was tuned.
   const Scenario robust_base = a.ensemble && a.scenarios.empty()
-                                   ? ScenarioFromJson(LoadEnsembleFile(*a.ensemble).base)
+                                   ? ScenarioFromJson(ensemble->base)
                                    : problem.setup().scenarios.front();
   ControllerConfig paper = PaperSetFor(problem.setup().space.base());
   paper.reference_filter = r.best.reference_filter;
