@@ -11,6 +11,7 @@
 #include "core/limits.hpp"
 #include "core/math.hpp"
 #include "core/parameters.hpp"
+#include "objectives/aggregate.hpp"
 #include "results/json_io.hpp"
 #include "results/paper_table.hpp"
 #include "results/plots.hpp"
@@ -150,9 +151,9 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--train", t.train, "training samples of --ensemble")->capture_default_str();
   cmd->add_option("--train-first", t.train_first, "index of the first training sample")
       ->capture_default_str();
-  cmd->add_option("--aggregate", t.aggregate,
-                  "aggregate of each metric over the training samples: mean | max | "
-                  "quantile:Q | cvar:ALPHA")
+  cmd->add_option(
+         "--aggregate", t.aggregate,
+         std::string("aggregate of each metric over the training samples: ") + kAggregationForms)
       ->capture_default_str();
   cmd->add_option("--max-failure-rate", t.max_failure_rate,
                   "fraction of training samples a candidate may fail on (0: none)")

@@ -49,7 +49,7 @@ struct TuneArgs {
   std::optional<std::string> ensemble;  ///< robust tuning: an ensemble file (results/ensemble.hpp)
   long long train = 32;                 ///< its training samples first .. first + train - 1
   long long train_first = 0;
-  std::string aggregate = "mean";   ///< mean | max | quantile:Q | cvar:ALPHA
+  std::string aggregate = "mean";   ///< see kAggregationForms (objectives/aggregate.hpp)
   double max_failure_rate = 0.0;    ///< fraction of training samples a candidate may fail on
   std::optional<std::string> free;  ///< comma-separated parameter names
   std::vector<std::string> bounds;  ///< name=lo:hi[:log|:linear]

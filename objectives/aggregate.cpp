@@ -31,6 +31,8 @@ std::string Aggregation::ToString() const {
   switch (kind) {
     case AggregationKind::kMean:
       return "mean";
+    case AggregationKind::kGeomean:
+      return "geomean";
     case AggregationKind::kMax:
       return "max";
     case AggregationKind::kQuantile:
@@ -54,9 +56,13 @@ bool Aggregation::IsValid(std::string* error) const {
 }
 
 Aggregation ParseAggregation(const std::string& text) {
-  const std::string usage = " (valid: mean, max, quantile:Q, cvar:ALPHA)";
+  const std::string usage = std::string(" (valid: ") + kAggregationForms + ")";
   Aggregation a;
   if (text == "mean") return a;
+  if (text == "geomean") {
+    a.kind = AggregationKind::kGeomean;
+    return a;
+  }
   if (text == "max") {
     a.kind = AggregationKind::kMax;
     return a;
@@ -81,6 +87,17 @@ double Mean(std::span<const double> values) {
   double sum = 0.0;
   for (double x : v) sum += x;
   return sum / static_cast<double>(v.size());
+}
+
+double Geomean(std::span<const double> values) {
+  const std::vector<double> v = SortedChecked(values, false);  // a fixed summation order
+  if (v.front() < 0.0)
+    throw InputError("geomean of a negative sample value " + FormatValue(v.front()) +
+                     " (the geometric mean needs values >= 0)");
+  if (v.front() == 0.0) return 0.0;
+  double sum = 0.0;
+  for (double x : v) sum += std::log(x);
+  return std::exp(sum / static_cast<double>(v.size()));
 }
 
 double Max(std::span<const double> values) { return SortedChecked(values, true).front(); }
@@ -112,6 +129,8 @@ double Aggregate(const Aggregation& a, std::span<const double> values) {
   switch (a.kind) {
     case AggregationKind::kMean:
       return Mean(values);
+    case AggregationKind::kGeomean:
+      return Geomean(values);
     case AggregationKind::kMax:
       return Max(values);
     case AggregationKind::kQuantile:

@@ -4,6 +4,13 @@
 //
 // For values x_1..x_n (n >= 1) and x_(1) <= ... <= x_(n) sorted ascending:
 //   mean         (1/n) sum x_i
+//   geomean      exp((1/n) sum ln x_i) for x_i >= 0 (0 when any x_i = 0; a negative value is
+//                rejected). It is the one aggregate that commutes with the per-sample
+//                normalisation: geomean(x) / geomean(p) = geomean(x_i / p_i) over the same
+//                samples, so a cost that normalises the aggregate by the paper's gains'
+//                aggregate is the typical (geometric-mean) per-sample ratio, and lowering it
+//                weighs an easy plant's ratio as much as a hard one's. mean, quantile, cvar and
+//                max are dominated by the hardest samples' absolute values instead.
 //   max          x_(n)
 //   quantile:Q   Q in [0, 1], Hyndman-Fan type 7 (R's default, numpy's "linear"):
 //                h = (n - 1) Q, j = floor(h): x_(j+1) + (h - j) (x_(j+2) - x_(j+1))
@@ -30,19 +37,22 @@
 
 namespace smctune {
 
-enum class AggregationKind { kMean, kMax, kQuantile, kCvar };
+enum class AggregationKind { kMean, kGeomean, kMax, kQuantile, kCvar };
 
 struct Aggregation {
   AggregationKind kind = AggregationKind::kMean;
   double param = 0.0;  ///< Q of quantile, ALPHA of cvar
 
-  /// "mean", "max", "quantile:0.9", "cvar:0.9" (round-trips through ParseAggregation).
+  /// "mean", "geomean", "max", "quantile:0.9", "cvar:0.9" (round-trips through ParseAggregation).
   std::string ToString() const;
   bool IsValid(std::string* error) const;
 };
 
-/// Parses "mean", "max", "quantile:Q" or "cvar:ALPHA". Throws InputError naming the text and
-/// the rule ("cvar:1 violates 0 <= ALPHA < 1").
+/// The accepted forms, for usage texts and messages.
+inline constexpr const char* kAggregationForms = "mean, geomean, max, quantile:Q, cvar:ALPHA";
+
+/// Parses "mean", "geomean", "max", "quantile:Q" or "cvar:ALPHA". Throws InputError naming the text
+/// and the rule ("cvar:1 violates 0 <= ALPHA < 1").
 Aggregation ParseAggregation(const std::string& text);
 
 /// The aggregate of values (see above). Throws InputError for an empty span or a non-finite
@@ -50,6 +60,8 @@ Aggregation ParseAggregation(const std::string& text);
 double Aggregate(const Aggregation& a, std::span<const double> values);
 
 double Mean(std::span<const double> values);
+/// Geometric mean of values >= 0 (0 if any is 0); throws InputError for a negative value.
+double Geomean(std::span<const double> values);
 double Max(std::span<const double> values);
 /// Type-7 quantile of values, Q in [0, 1].
 double Quantile(std::span<const double> values, double q);

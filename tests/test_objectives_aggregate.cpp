@@ -58,12 +58,34 @@ TEST(ObjectivesAggregate, ParseAndAggregate) {
   EXPECT_NEAR(Aggregate(ParseAggregation("cvar:0.75"), kX), 7.0, 1e-12);
   EXPECT_EQ(ParseAggregation("cvar:0.75").ToString(), "cvar:0.75");
   EXPECT_EQ(ParseAggregation("quantile:1").ToString(), "quantile:1");
-  EXPECT_THAT(ErrorOf("median"), HasSubstr("aggregation \"median\" is unknown (valid: mean, max, "
-                                           "quantile:Q, cvar:ALPHA)"));
+  EXPECT_THAT(ErrorOf("median"),
+              HasSubstr("aggregation \"median\" is unknown (valid: mean, geomean, "
+                        "max, quantile:Q, cvar:ALPHA)"));
   EXPECT_THAT(ErrorOf("cvar:1"), HasSubstr("aggregation cvar:1 violates 0 <= ALPHA < 1"));
   EXPECT_THAT(ErrorOf("quantile:1.5"), HasSubstr("quantile:1.5 violates 0 <= Q <= 1"));
   EXPECT_THAT(ErrorOf("cvar:x"), HasSubstr("\"x\" is not a number"));
   EXPECT_THAT(ErrorOf("quantile:"), HasSubstr("\"\" is not a number"));
+}
+
+TEST(ObjectivesAggregate, GeomeanIsTheMeanOfLogsAndCommutesWithRatios) {
+  // ln of kX: 2 ln1 + ln2 + 2 ln3 + ln4 + 2 ln5 + ln6 + ln9 = ln(2 * 9 * 4 * 25 * 6 * 9)
+  // = ln 97200, so the geomean is 97200^(1/10).
+  EXPECT_NEAR(Geomean(kX), std::pow(97200.0, 0.1), 1e-12 * 3.15);
+  EXPECT_NEAR(Aggregate(ParseAggregation("geomean"), kX), Geomean(kX), 0.0);
+  EXPECT_EQ(ParseAggregation("geomean").ToString(), "geomean");
+  EXPECT_EQ(Geomean(std::vector<double>{2.0, 0.0, 5.0}), 0.0);  // the limit, not exp(-inf)
+  // geomean(x) / geomean(p) == geomean(x / p): the aggregate-then-normalise cost is the
+  // typical per-sample ratio (exact up to rounding of 10 logs: 1e-14 relative).
+  const std::vector<double> p = {0.5, 2, 8, 1, 1e-3, 30, 7, 0.25, 4, 2};
+  std::vector<double> r;
+  for (std::size_t i = 0; i < kX.size(); ++i) r.push_back(kX[i] / p[i]);
+  EXPECT_NEAR(Geomean(kX) / Geomean(p), Geomean(r), 1e-14 * Geomean(r));
+  try {
+    (void)Geomean(std::vector<double>{1.0, -2.0});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("geomean of a negative sample value -2"));
+  }
 }
 
 TEST(ObjectivesAggregate, RejectsEmptyAndNonFinite) {
