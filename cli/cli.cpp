@@ -169,8 +169,10 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
                   "weighted metrics, each normalised by the paper's value")
       ->capture_default_str();
   cmd->add_option("--constraint", t.constraints,
-                  "METRIC<=LIMIT or METRIC<=FACTORx (x: times the paper's value); default "
-                  "u_max<=50, tv_u<=1x, effort<=1x");
+                  "METRIC<=LIMIT, METRIC>=LIMIT, or the same with FACTORx (x: times the "
+                  "paper's value); METRIC is a run metric or a design metric (" +
+                      DesignMetricNameList() +
+                      "); repeatable, replaces the default u_max<=50, tv_u<=1x, effort<=1x");
   cmd->add_flag("--no-constraints", t.no_constraints, "drop the metric constraints");
   cmd->add_option("--algorithm", t.algorithm,
                   "pipeline of stages, e.g. GN_CRS2_LM,LN_BOBYQA, GN_ISRES@2000,ceres or "

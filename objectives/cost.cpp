@@ -23,14 +23,29 @@ bool ParseDouble(const std::string& s, double* v) {
   return end == s.c_str() + s.size();
 }
 
-void CheckMetricName(const std::string& name, const std::string& where) {
+void CheckObjectiveMetric(const std::string& name, const std::string& where) {
+  if (FindDesignMetric(name))
+    throw InputError(where + ": " + name +
+                     " is a design metric of the gains; it can be constrained (--constraint), "
+                     "not minimised");
   if (!IsMetricName(name))
     throw InputError(where + ": metric \"" + name + "\" is not one of: " + MetricNameList());
+}
+
+void CheckConstraintMetric(const std::string& name, const std::string& where) {
+  if (!IsMetricName(name) && !FindDesignMetric(name))
+    throw InputError(where + ": metric \"" + name + "\" is not one of: " + MetricNameList() + ", " +
+                     DesignMetricNameList());
 }
 }  // namespace
 
 std::string MetricConstraint::ToString() const {
-  return metric + "<=" + FormatValue(limit) + (relative_to_paper ? "x" : "");
+  return metric + (sense == ConstraintSense::kAtLeast ? ">=" : "<=") + FormatValue(limit) +
+         (relative_to_paper ? "x" : "");
+}
+
+double MetricConstraint::Violation(double m, double L) const {
+  return sense == ConstraintSense::kAtLeast ? 1.0 - m / L : m / L - 1.0;
 }
 
 bool CostSpec::IsValid(std::string* error) const {
@@ -73,7 +88,7 @@ std::vector<CostTerm> ParseObjective(const std::string& text) {
       if (!ParseDouble(w, &t.weight) || !std::isfinite(t.weight) || !(t.weight > 0.0))
         throw InputError("--objective term \"" + item + "\": weight must be a finite number > 0");
     }
-    CheckMetricName(t.metric, "--objective term \"" + item + "\"");
+    CheckObjectiveMetric(t.metric, "--objective term \"" + item + "\"");
     for (const CostTerm& o : out)
       if (o.metric == t.metric) throw InputError("--objective names " + t.metric + " twice");
     out.push_back(t);
@@ -84,24 +99,56 @@ std::vector<CostTerm> ParseObjective(const std::string& text) {
 
 MetricConstraint ParseConstraint(const std::string& text) {
   const std::string t = Trim(text);
-  const auto op = t.find("<=");
-  if (op == std::string::npos)
-    throw InputError("--constraint \"" + text + "\" must read METRIC<=LIMIT or METRIC<=FACTORx");
+  const std::string where = "--constraint \"" + text + "\"";
+  const auto le = t.find("<="), ge = t.find(">=");
+  if ((le == std::string::npos) == (ge == std::string::npos))
+    throw InputError(where +
+                     " must read METRIC<=LIMIT, METRIC>=LIMIT, METRIC<=FACTORx or "
+                     "METRIC>=FACTORx");
+  const auto op = le == std::string::npos ? ge : le;
   MetricConstraint c;
+  c.sense = le == std::string::npos ? ConstraintSense::kAtLeast : ConstraintSense::kAtMost;
   c.metric = Trim(t.substr(0, op));
-  CheckMetricName(c.metric, "--constraint \"" + text + "\"");
+  CheckConstraintMetric(c.metric, where);
   std::string lim = Trim(t.substr(op + 2));
   if (!lim.empty() && (lim.back() == 'x' || lim.back() == 'X')) {
     c.relative_to_paper = true;
     lim.pop_back();
   }
+  // L = 0 is refused for both senses (cost.hpp): every metric is >= 0.
   if (!ParseDouble(lim, &c.limit) || !std::isfinite(c.limit) || !(c.limit > 0.0))
-    throw InputError("--constraint \"" + text + "\": limit must be a finite number > 0");
+    throw InputError(where + ": limit must be a finite number > 0");
   return c;
 }
 
 double ConstraintLimit(const MetricConstraint& c, const Metrics& paper, double duration) {
   return c.relative_to_paper ? c.limit * paper.Get(c.metric, duration) : c.limit;
+}
+
+ConstraintReading ReadConstraint(const MetricConstraint& c, const Metrics& m, const Metrics& paper,
+                                 double duration) {
+  ConstraintReading r;
+  r.value = m.Get(c.metric, duration);
+  r.limit = ConstraintLimit(c, paper, duration);
+  r.g = c.Violation(r.value, r.limit);
+  return r;
+}
+
+ConstraintReading ReadDesignConstraint(const MetricConstraint& c, const ControllerConfig& candidate,
+                                       const ControllerConfig& paper, double ts) {
+  const DesignMetricDef* d = c.design();
+  if (!d) throw InputError("constraint " + c.ToString() + " is not on a design metric");
+  const std::string where = "constraint " + c.ToString();
+  RequireDesignMetric(*d, candidate, where);
+  ConstraintReading r;
+  r.value = *d->eval(candidate, ts);
+  r.limit = c.limit;
+  if (c.relative_to_paper) {
+    RequireDesignMetric(*d, paper, where);
+    r.limit *= *d->eval(paper, ts);
+  }
+  r.g = c.Violation(r.value, r.limit);
+  return r;
 }
 
 double CompositeCost(const CostSpec& spec, const std::vector<Metrics>& m,
@@ -111,18 +158,6 @@ double CompositeCost(const CostSpec& spec, const std::vector<Metrics>& m,
     for (const CostTerm& t : spec.terms)
       j += t.weight * m[s].Get(t.metric, durations[s]) / paper[s].Get(t.metric, durations[s]);
   return j / static_cast<double>(m.size());
-}
-
-std::vector<double> ConstraintValues(const CostSpec& spec, const std::vector<Metrics>& m,
-                                     const std::vector<Metrics>& paper,
-                                     const std::vector<double>& durations) {
-  std::vector<double> g;
-  g.reserve(spec.constraints.size() * m.size());
-  for (const MetricConstraint& c : spec.constraints)
-    for (std::size_t s = 0; s < m.size(); ++s)
-      g.push_back(m[s].Get(c.metric, durations[s]) / ConstraintLimit(c, paper[s], durations[s]) -
-                  1.0);
-  return g;
 }
 
 }  // namespace smctune

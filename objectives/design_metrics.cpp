@@ -4,6 +4,8 @@
 #include <cmath>
 #include <complex>
 
+#include "core/math.hpp"
+
 namespace smctune {
 
 double MinDampingRatio(const std::vector<std::complex<double>>& poles) {
@@ -45,14 +47,15 @@ std::optional<double> DifferentiatorWnTs(const ControllerConfig& c, double ts) {
 const std::vector<DesignMetricDef>& DesignMetrics() {
   static const std::vector<DesignMetricDef> defs = {
       {"observer_damping", "1", "smallest damping ratio of the observer's linear poles",
-       &ObserverDamping},
+       DesignPart::kObserver, false, &ObserverDamping},
       {"observer_wn_ts", "rad/sample", "observer natural frequency times the sample period",
-       &ObserverWnTs},
+       DesignPart::kObserver, true, &ObserverWnTs},
       {"differentiator_damping", "1",
        "smallest damping ratio of the tracking differentiator's linear poles",
-       &DifferentiatorDamping},
+       DesignPart::kDifferentiator, false, &DifferentiatorDamping},
       {"differentiator_wn_ts", "rad/sample",
-       "largest differentiator pole magnitude times the sample period", &DifferentiatorWnTs},
+       "largest differentiator pole magnitude times the sample period", DesignPart::kDifferentiator,
+       true, &DifferentiatorWnTs},
   };
   return defs;
 }
@@ -61,6 +64,38 @@ const DesignMetricDef* FindDesignMetric(const std::string& name) {
   for (const DesignMetricDef& d : DesignMetrics())
     if (name == d.name) return &d;
   return nullptr;
+}
+
+std::string DesignMetricNameList() {
+  std::string s;
+  for (const DesignMetricDef& d : DesignMetrics())
+    s += (s.empty() ? "" : ", ") + std::string(d.name);
+  return s;
+}
+
+std::string DesignMetricsMarkdown() {
+  std::string s =
+      "| metric | unit | part (needs) | one constraint per | meaning |\n|---|---|---|---|---|\n";
+  for (const DesignMetricDef& d : DesignMetrics())
+    s += std::string("| `") + d.name + "` | " + d.unit + " | " +
+         (d.part == DesignPart::kObserver ? "observer (`structure.observer = true`)"
+                                          : "differentiator (`reference_filter = atd`)") +
+         " | " + (d.uses_sample_time ? "distinct sample time" : "problem") + " | " + d.meaning +
+         " |\n";
+  return s;
+}
+
+void RequireDesignMetric(const DesignMetricDef& d, const ControllerConfig& c,
+                         const std::string& where) {
+  // The part is in use exactly when eval has a value (the Ts does not matter for that).
+  if (d.eval(c, 1.0)) return;
+  const bool obs = d.part == DesignPart::kObserver;
+  throw InputError(where + ": " + d.name + " needs " +
+                   (obs ? "an observer (structure.observer = true)"
+                        : "the tracking differentiator (reference_filter = atd)") +
+                   ", and " + c.name + " has " +
+                   (obs ? std::string("structure.observer = false")
+                        : "reference_filter = " + ToString(c.reference_filter)));
 }
 
 }  // namespace smctune

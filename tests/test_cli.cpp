@@ -340,5 +340,56 @@ TEST_F(CliTest, AWarmStartNeverReturnsASetWorseThanItsStart) {
   }
 }
 
+TEST_F(CliTest, DesignMetricConstraintsRefuseBadInputAndBindTheTune) {
+  WriteShortScenarios();
+  const std::string sc = " --scenario " + (tmp_ / "s41.json").string();
+  const std::string out = (tmp_ / "out").string();
+  ExpectBadInput(Smctune("tune --constraint 'observer_damping>=abc' --out " + out, tmp_),
+                 "--constraint \"observer_damping>=abc\": limit must be a finite number > 0");
+  ExpectBadInput(Smctune("tune --constraint 'observer_dampin>=0.3' --out " + out, tmp_),
+                 "is not one of: ise, iae");
+  ExpectBadInput(Smctune("tune --controller SPNFTSM" + sc +
+                             " --constraint 'observer_damping>=0.3' --out " + out,
+                         tmp_),
+                 "observer_damping needs an observer (structure.observer = true), and SPNFTSM "
+                 "has structure.observer = false");
+  ExpectBadInput(
+      // tune runs the differentiator (atd) unless told otherwise.
+      Smctune("tune" + sc +
+                  " --reference-filter fd --constraint 'differentiator_wn_ts<=0.3' --out " + out,
+              tmp_),
+      "and RBFDOSPNFTSM has reference_filter = fd");
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out + ".partial"));
+  // A short tune under observer_damping >= 0.3 (with the observer's damping gains free): the
+  // constraint is reported with its value, and the tuned set meets it.
+  const CmdResult r = Smctune("tune" + sc +
+                                  " --free k3,observer.R,observer.a2,observer.b2 --budget 60 "
+                                  "--starts 1 --constraint 'u_max<=50' "
+                                  "--constraint 'observer_damping>=0.3' --out " +
+                                  out,
+                              tmp_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("| design: observer_damping>=0.3 | 0.3 | 0.5 |"));
+  const Json g = ReadJsonFile(out + "/gains.json");
+  const Json& cv = g["tuning"]["constraint_values"];
+  ASSERT_EQ(cv.size(), 2u);
+  EXPECT_EQ(cv[1]["constraint"], "design: observer_damping>=0.3");
+  EXPECT_EQ(cv[1]["limit"].get<double>(), 0.3);
+  EXPECT_NEAR(cv[1]["value_paper"].get<double>(), 0.5, 1e-12);  // Table 2: a2 b2 / 2 sqrt(a1 b1)
+  // The recorded value is the closed form of the written gains (docs/spec.md, "Disturbance
+  // observer"), capped at 1 for real poles, and it meets the limit.
+  const Json& ob = g["observer"];
+  const double zeta =
+      std::min(1.0, ob["a2"].get<double>() * ob["b2"].get<double>() /
+                        (2.0 * std::sqrt(ob["a1"].get<double>() * ob["b1"].get<double>())));
+  EXPECT_NEAR(cv[1]["value_tuned"].get<double>(), zeta, 1e-12);
+  EXPECT_NEAR(g["tuning"]["design_metrics"]["tuned"]["observer_damping"].get<double>(), zeta,
+              1e-12);
+  EXPECT_GE(zeta, 0.3 * (1.0 - 1e-6));
+  EXPECT_LE(cv[1]["g_tuned"].get<double>(), 1e-6);
+  EXPECT_TRUE(g["tuning"]["checks"]["all_passed"].get<bool>());
+}
+
 }  // namespace
 }  // namespace smctune

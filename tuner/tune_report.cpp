@@ -23,6 +23,27 @@ Json RunsJson(const SimulationTuningProblem& p, const CandidateResult& c) {
   return j;
 }
 
+// Every constraint's value, limit and g for a candidate (empty if it failed).
+std::vector<ConstraintReading> Readings(const SimulationTuningProblem& p,
+                                        const CandidateResult& c) {
+  if (!c.eval.ok) return {};
+  std::vector<long> failed;
+  return p.ConstraintReadings(c.config, p.GroupMetrics(c.runs, &failed));
+}
+
+// The design metrics that apply to the structure, of the tuned and the paper's gains at the first
+// scenario's sample time.
+Json DesignMetricsJson(const SimulationTuningProblem& p, const TuneResult& r) {
+  const double ts = p.setup().scenarios.front().sample_time;
+  Json tuned = Json::object(), paper = Json::object();
+  for (const DesignMetricDef& d : DesignMetrics()) {
+    const auto a = d.eval(r.best, ts), b = d.eval(p.setup().space.base(), ts);
+    if (a) tuned[d.name] = *a;
+    if (b) paper[d.name] = *b;
+  }
+  return {{"sample_time", ts}, {"tuned", tuned}, {"paper", paper}};
+}
+
 }  // namespace
 
 Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
@@ -59,14 +80,21 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
                {"paper", p.paper_cost()}};
   Json cons = Json::array();
   const auto names = p.constraint_names();
+  const auto tuned = Readings(p, r.tuned), paper = Readings(p, r.paper);
   for (std::size_t i = 0; i < names.size(); ++i) {
     Json c;
     c["constraint"] = names[i];
+    c["limit"] = !tuned.empty()   ? Json(tuned[i].limit)
+                 : !paper.empty() ? Json(paper[i].limit)
+                                  : Json(nullptr);
+    c["value_tuned"] = !tuned.empty() ? Json(tuned[i].value) : Json(nullptr);
+    c["value_paper"] = !paper.empty() ? Json(paper[i].value) : Json(nullptr);
     c["g_tuned"] = r.tuned.eval.ok ? Json(r.tuned.eval.constraints[i]) : Json(nullptr);
     c["g_paper"] = r.paper.eval.ok ? Json(r.paper.eval.constraints[i]) : Json(nullptr);
     cons.push_back(c);
   }
   t["constraint_values"] = cons;
+  t["design_metrics"] = DesignMetricsJson(p, r);
   t["metrics"] = {{"tuned", RunsJson(p, r.tuned)}, {"paper", RunsJson(p, r.paper)}};
   Json checks;
   checks["stiffness"] = ToJson(r.tuned.stiffness);
@@ -175,6 +203,23 @@ std::string TuneResultMarkdown(const SimulationTuningProblem& p, const TuneResul
       md += "| " + sc.name + " | " + m + " | " + FormatNumber("%.5g", a) + " | " +
             FormatNumber("%.5g", b) + " | " + FormatNumber("%.3f", b / a) + " |\n";
     }
+  }
+  const auto names = p.constraint_names();
+  const auto tuned = Readings(p, r.tuned), paper = Readings(p, r.paper);
+  if (!names.empty() && !tuned.empty() && !paper.empty()) {
+    md += "\n| constraint | limit | paper | tuned | g tuned (<= 0: met) |\n|---|---|---|---|---|\n";
+    for (std::size_t i = 0; i < names.size(); ++i)
+      md += "| " + names[i] + " | " + FormatNumber("%.5g", tuned[i].limit) + " | " +
+            FormatNumber("%.5g", paper[i].value) + " | " + FormatNumber("%.5g", tuned[i].value) +
+            " | " + FormatNumber("%.3g", tuned[i].g) + " |\n";
+  }
+  const Json dm = DesignMetricsJson(p, r);
+  if (!dm["tuned"].empty()) {
+    md += "\ndesign metrics (paper -> tuned):";
+    for (const auto& [k, v] : dm["tuned"].items())
+      md += " " + k + " " + FormatNumber("%.4g", dm["paper"].value(k, std::nan(""))) + " -> " +
+            FormatNumber("%.4g", v.get<double>());
+    md += "\n";
   }
   md += "\nchecks: stiffness " + std::string(r.tuned.stiffness.pass ? "pass" : "FAIL") +
         ", integrator validity " + (r.validity.pass ? "pass" : "FAIL") + " (max dev " +

@@ -2,10 +2,11 @@
 // What `smctune tune` writes:
 //   gains.json  - the tuned gain set (replayable with `simulate --gains`), plus a "tuning"
 //                 annotation: metrics of the tuned and the paper's gains per scenario, costs,
-//                 constraint values, every check with its figures (results/checks_json.hpp: the
-//                 same form as comparison.json), and provenance (version,
-//                 commit, algorithms and settings, seed, threads, evaluations, failures by kind,
-//                 wall time);
+//                 constraint values (label, limit, value of the tuned and the paper's gains,
+//                 g), the design metrics of both at the first scenario's Ts, every check with its
+//                 figures (results/checks_json.hpp: the same form as comparison.json), and
+//                 provenance (version, commit, algorithms and settings, seed, threads, evaluations,
+//                 failures by kind, wall time);
 //   history.csv - one row per evaluation: start, stage, index, free parameters, cost, feasible,
 //                 outcome, metrics per scenario, accepted_best, artefact, wall_seconds (last, so
 //                 that two runs compare equal apart from that column).

@@ -52,11 +52,8 @@ SimulationTuningProblem::SimulationTuningProblem(TuningSetup setup) : setup_(std
       if (!(paper_group_[g].Get(t.metric, d) > 0.0))
         throw InputError("objective " + t.metric + " is zero for the paper's gains on " + grp.name +
                          "; it cannot be normalised");
-    for (const auto& c : setup_.cost.constraints)
-      if (c.relative_to_paper && !(paper_group_[g].Get(c.metric, d) > 0.0))
-        throw InputError("constraint " + c.ToString() + " is relative to a zero paper value on " +
-                         grp.name);
   }
+  SetUpConstraints();
   paper_cost_ = CompositeCost(setup_.cost, paper_group_, paper_group_, group_durations_);
   for (const Scenario& sc : setup_.scenarios) {
     const long n = WindowSampleCount(sc);
@@ -65,6 +62,57 @@ SimulationTuningProblem::SimulationTuningProblem(TuningSetup setup) : setup_(std
       num_residuals_ += ResidualCount(MetricByName(t.metric).id, n);
   }
   num_residuals_ += num_constraints();
+}
+
+void SimulationTuningProblem::SetUpConstraints() {
+  const ControllerConfig& base = setup_.space.base();
+  std::vector<double> ts;  // distinct sample times, in order of first appearance
+  for (const Scenario& sc : setup_.scenarios)
+    if (std::find(ts.begin(), ts.end(), sc.sample_time) == ts.end()) ts.push_back(sc.sample_time);
+  for (std::size_t i = 0; i < setup_.cost.constraints.size(); ++i) {
+    const MetricConstraint& c = setup_.cost.constraints[i];
+    const std::string where = "constraint " + c.ToString();
+    if (const DesignMetricDef* d = c.design()) {
+      RequireDesignMetric(*d, base, where);
+      for (std::size_t k = 0; k < (d->uses_sample_time ? ts.size() : 1); ++k) {
+        const std::string label =
+            d->uses_sample_time ? "design (Ts = " + FormatValue(ts[k]) + " s): " : "design: ";
+        if (c.relative_to_paper && !(*d->eval(base, ts[k]) > 0.0))
+          throw InputError(where + " is relative to the paper's value " +
+                           FormatValue(*d->eval(base, ts[k])) + "; it must be > 0");
+        slots_.push_back({i, 0, ts[k], label + c.ToString()});
+      }
+      continue;
+    }
+    if (MetricByName(c.metric).needs_observer && !base.use_observer)
+      throw InputError(where + " needs a controller with an observer");
+    for (std::size_t g = 0; g < setup_.groups.size(); ++g) {
+      const ScenarioGroup& grp = setup_.groups[g];
+      if (c.relative_to_paper && !(paper_group_[g].Get(c.metric, group_durations_[g]) > 0.0))
+        throw InputError(where + " is relative to a zero paper value on " + grp.name);
+      slots_.push_back({i, g, 0.0, grp.name + ": " + c.ToString()});
+    }
+  }
+}
+
+std::vector<ConstraintReading> SimulationTuningProblem::ConstraintReadings(
+    const ControllerConfig& c, const std::vector<Metrics>& mg) const {
+  std::vector<ConstraintReading> out;
+  out.reserve(slots_.size());
+  for (const ConstraintSlot& sl : slots_) {
+    const MetricConstraint& mc = setup_.cost.constraints[sl.constraint];
+    out.push_back(mc.design() ? ReadDesignConstraint(mc, c, setup_.space.base(), sl.ts)
+                              : ReadConstraint(mc, mg[sl.group], paper_group_[sl.group],
+                                               group_durations_[sl.group]));
+  }
+  return out;
+}
+
+std::vector<double> SimulationTuningProblem::ConstraintValuesFor(
+    const ControllerConfig& c, const std::vector<Metrics>& mg) const {
+  std::vector<double> g;
+  for (const ConstraintReading& r : ConstraintReadings(c, mg)) g.push_back(r.g);
+  return g;
 }
 
 void SimulationTuningProblem::SetUpGroups() {
@@ -155,9 +203,7 @@ std::vector<double> SimulationTuningProblem::lower_bounds() const {
 std::vector<double> SimulationTuningProblem::upper_bounds() const {
   return std::vector<double>(dim(), 1.0);
 }
-std::size_t SimulationTuningProblem::num_constraints() const {
-  return setup_.cost.constraints.size() * setup_.groups.size();
-}
+std::size_t SimulationTuningProblem::num_constraints() const { return slots_.size(); }
 
 std::vector<std::string> SimulationTuningProblem::extra_names() const {
   std::vector<std::string> out;
@@ -172,14 +218,14 @@ std::vector<std::string> SimulationTuningProblem::objective_metrics() const {
   std::vector<std::string> out;
   for (const auto& t : setup_.cost.terms) out.push_back(t.metric);
   for (const auto& c : setup_.cost.constraints)
-    if (std::find(out.begin(), out.end(), c.metric) == out.end()) out.push_back(c.metric);
+    if (!c.design() && std::find(out.begin(), out.end(), c.metric) == out.end())
+      out.push_back(c.metric);
   return out;
 }
 
 std::vector<std::string> SimulationTuningProblem::constraint_names() const {
   std::vector<std::string> out;
-  for (const auto& c : setup_.cost.constraints)
-    for (const ScenarioGroup& g : setup_.groups) out.push_back(g.name + ": " + c.ToString());
+  for (const ConstraintSlot& sl : slots_) out.push_back(sl.label);
   return out;
 }
 
@@ -226,7 +272,7 @@ CandidateResult SimulationTuningProblem::EvaluateConfig(const ControllerConfig& 
   }
   pe.ok = true;
   pe.cost = CompositeCost(setup_.cost, mg, paper_group_, group_durations_);
-  pe.constraints = ConstraintValues(setup_.cost, mg, paper_group_, group_durations_);
+  pe.constraints = ConstraintValuesFor(c, mg);
   return res;
 }
 
@@ -282,7 +328,8 @@ bool SimulationTuningProblem::Residuals(const std::vector<double>& u,
         if (!IsSumMetric(t.metric)) *out++ = FoldResidual(scale(t), mm.Get(t.metric, sc.duration));
       m.push_back(mm);
     }
-    for (double g : ConstraintValues(setup_.cost, m, paper_, durations_))
+    // Without aggregated groups, group s is scenario s (has_residuals), so m serves as mg.
+    for (double g : ConstraintValuesFor(c, m))
       *out++ = std::sqrt(setup_.penalty_mu) * std::max(0.0, g);
     return std::all_of(r->begin(), r->end(), [](double v) { return std::isfinite(v); });
   } catch (const std::exception&) {

@@ -2,7 +2,14 @@
 // The gain-tuning problem as a Problem (tuner/problem.hpp): coordinates u in [0, 1]^n map to a
 // gain set through a ParameterSpace; the cost is the composite cost of objectives/cost.hpp over
 // the scenarios, normalised by the paper's gains (the space's base); the constraints are the
-// metric constraints, one per scenario. Before simulating, every candidate passes the a-priori
+// metric constraints of objectives/cost.hpp (g <= 0), in the order of cost.constraints, each
+//   on a run metric:     one per scenario group, labelled "<group>: <constraint>";
+//   on a design metric:  (objectives/design_metrics.hpp; no run, a function of the gains and
+//                        Ts) one per problem, labelled "design: <constraint>", or, for a metric
+//                        that uses the sample time (*_wn_ts), one per distinct scenario sample
+//                        time in order of first appearance, "design (Ts = <Ts> s): <constraint>".
+// A design metric the structure does not use is refused at construction (InputError naming the
+// metric and the structure). Before simulating, every candidate passes the a-priori
 // stiffness check; a candidate that fails it, or whose simulation fails on any scenario
 // (diverged, fell over, non-finite, b_hat floor, step size, saturated), is a typed failure
 // (ok = false, failure = the outcome's name, "step_size_check" for the a-priori check).
@@ -98,9 +105,18 @@ class SimulationTuningProblem final : public Problem {
   std::vector<std::string> objective_metrics() const;
   /// Constraint labels, in the order of ProblemEvaluation::constraints.
   std::vector<std::string> constraint_names() const;
+  /// Every constraint (value, limit, g) of gain set c whose group metrics (GroupMetrics of its
+  /// runs) are mg, in the order of constraint_names().
+  std::vector<ConstraintReading> ConstraintReadings(const ControllerConfig& c,
+                                                    const std::vector<Metrics>& mg) const;
+  /// Their g values: ProblemEvaluation::constraints.
+  std::vector<double> ConstraintValuesFor(const ControllerConfig& c,
+                                          const std::vector<Metrics>& mg) const;
 
  private:
   void SetUpGroups();
+  /// Checks the constraints against the structure and the paper's values; fills slots_.
+  void SetUpConstraints();
   const ScenarioGroup& GroupOf(std::size_t scenario) const;
   /// One run per scenario, on scenario_threads (results independent of the thread count).
   std::vector<Evaluation> RunAll(const ControllerConfig& c) const;
@@ -116,6 +132,14 @@ class SimulationTuningProblem final : public Problem {
   double paper_cost_ = 0.0;
   std::size_t num_residuals_ = 0;
   std::vector<long> window_samples_;  ///< control instants inside each scenario's window
+  /// One entry per constraint value: cost.constraints[constraint] on group `group` (run metric)
+  /// or at sample time `ts` (design metric).
+  struct ConstraintSlot {
+    std::size_t constraint = 0, group = 0;
+    double ts = 0.0;
+    std::string label;
+  };
+  std::vector<ConstraintSlot> slots_;
 };
 
 }  // namespace smctune
