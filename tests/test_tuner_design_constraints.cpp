@@ -94,6 +94,26 @@ TEST(TunerDesignConstraints, ALightlyDampedCandidateIsInfeasible) {
   EXPECT_TRUE(p.EvaluateConfig(Rbfdo()).eval.Feasible(kConstraintTol));
 }
 
+TEST(TunerDesignConstraints, LeastSquaresFormCarriesTheDesignPenalty) {
+  const SimulationTuningProblem p = MakeProblem(Rbfdo(), {"observer.a2"}, {Short("paper-4.1", 0.3)},
+                                                {"observer_damping>=0.3", "u_max<=50"});
+  ControllerConfig c = Rbfdo();
+  c.observer.a2 = 0.2;  // zeta = 0.1: g = 2/3, penalty 1e3 (2/3)^2
+  const std::vector<double> u = p.setup().space.Encode(c);
+  std::vector<double> r;
+  ASSERT_TRUE(p.Residuals(u, &r));
+  ASSERT_EQ(r.size(), p.num_residuals());
+  const ProblemEvaluation e = p.Evaluate(u);
+  ASSERT_TRUE(e.ok) << e.failure;
+  // Decoding a2 through the log scale moves it by a few ulp: g to 1e-12.
+  EXPECT_NEAR(e.constraints[0], 2.0 / 3.0, 1e-12);
+  double ss = 0.0;
+  for (double v : r) ss += v * v;
+  double pen = 0.0;
+  for (double g : e.constraints) pen += 1e3 * std::max(0.0, g) * std::max(0.0, g);
+  EXPECT_NEAR(ss, e.cost + pen, 1e-9 * (e.cost + pen));
+}
+
 TEST(TunerDesignConstraints, InapplicableStructureIsRefusedByName) {
   EXPECT_EQ(MessageOf([] {
               MakeProblem(PaperPreset(PaperController::kSpnftsm), {"k3"}, {Short("paper-4.1", 0.3)},
