@@ -247,6 +247,8 @@ int SmctuneMain(int argc, char** argv) {
                       "variant NAME[:none|fd|atd] (repeatable; default paper-4.1, "
                       "paper-4.2:atd, paper-4.2:fd)");
   cmp_cmd->add_option("--out", cmp.out_dir, "output directory")->capture_default_str();
+  cmp_cmd->add_option("--validation", cmp.validation_dir,
+                      "a validate output folder: add its held-out verdict of the same sets");
 
   SampleArgs smp;
   CLI::App* smp_cmd = app.add_subcommand(
@@ -318,7 +320,7 @@ int SmctuneMain(int argc, char** argv) {
     } else if (*smp_cmd) {
       RunSampleCommand(smp, std::cout);
     } else if (*val_cmd) {
-      RunValidateCommand(val, std::cout, std::cerr);
+      return RunValidateCommand(val, std::cout, std::cerr);
     } else if (*params_cmd) {
       PrintParameters(params_markdown, std::cout);
     } else if (*paper_cmd) {

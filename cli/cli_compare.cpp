@@ -12,6 +12,7 @@
 #include "cli/parallel.hpp"
 #include "core/math.hpp"
 #include "objectives/checks.hpp"
+#include "results/compare_validation.hpp"
 #include "results/run_io.hpp"
 
 namespace smctune {
@@ -119,6 +120,9 @@ void RunCompareSimulations(CompareData& d) {
 
 int RunCompareCommand(const CompareArgs& a, std::ostream& out, std::ostream& err) {
   CompareData d = PrepareCompare(a);
+  const Json validation = a.validation_dir.empty()
+                              ? Json(nullptr)
+                              : CompareValidationJson(a.validation_dir, d.sets, a.out_dir);
   const std::string plots_dir = a.out_dir + "/plots";
   EnsureOutputDir(a.out_dir);  // fail before any work
   EnsureOutputDir(plots_dir);
@@ -126,7 +130,8 @@ int RunCompareCommand(const CompareArgs& a, std::ostream& out, std::ostream& err
       << " on " << d.variants.size() << " variant(s)\n";
   RunCompareSimulations(d);
   const PlotOutput plots = WritePlots(plots_dir, CompareDataFiles(d), CompareFigures(d), err);
-  const Json j = ComparisonJson(d, plots);
+  Json j = ComparisonJson(d, plots);
+  if (!validation.is_null()) j["validation"] = validation;
   WriteFileAtomic(a.out_dir + "/comparison.json", j.dump(2) + "\n");
   WriteFileAtomic(a.out_dir + "/report.md", CompareReportMarkdown(j));
   for (const std::string& f : plots.failures) err << "[compare] " << f << "\n";

@@ -2,12 +2,15 @@
 // `smctune compare`: tuned gain sets against the paper's gains on scenario variants.
 //
 //   smctune compare --gains A.json [--gains B.json ...] [--scenario NAME[:FILTER] ...] [--out DIR]
+//                   [--validation VDIR]
 //
 // Every set (and the paper's Table 2 preset of the first set's controller) is re-simulated on
 // each variant (RK4, one step per control period, trajectories recorded); the checks are
-// computed fresh (objectives/checks.hpp); DIR/comparison.json, DIR/report.md (rendered from the JSON)
-// and DIR/plots/ (data, gnuplot scripts, PNG/SVG) are written. See results/compare_report.hpp.
-// Bad input throws InputError before anything is written (exit code 2 in SmctuneMain).
+// computed fresh (objectives/checks.hpp); DIR/comparison.json, DIR/report.md (rendered from the
+// JSON) and DIR/plots/ (data, gnuplot scripts, PNG/SVG) are written. See
+// results/compare_report.hpp. With --validation VDIR (a `validate --out` folder) the report adds
+// the held-out verdict of the same sets (results/compare_validation.hpp). Bad input throws
+// InputError before anything is written (exit code 2 in SmctuneMain).
 
 #include <iosfwd>
 #include <string>
@@ -21,6 +24,7 @@ struct CompareArgs {
   std::vector<std::string> gains_files;  ///< at least one
   std::vector<std::string> scenarios;    ///< variants; empty: DefaultCompareVariants()
   std::string out_dir = "out/compare";
+  std::string validation_dir;  ///< a validate output folder; "" for none
 };
 
 inline constexpr double kCompareStiffnessMargin = 0.5;

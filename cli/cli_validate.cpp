@@ -10,6 +10,7 @@
 #include "core/math.hpp"
 #include "results/ensemble.hpp"
 #include "results/run_io.hpp"
+#include "results/validation_plots.hpp"
 
 namespace smctune {
 namespace {
@@ -102,19 +103,27 @@ void RunValidationSimulations(ValidationData& d, const std::vector<Scenario>& sc
   });
 }
 
-void RunValidateCommand(const ValidateArgs& a, std::ostream& out, std::ostream& err) {
+int RunValidateCommand(const ValidateArgs& a, std::ostream& out, std::ostream& err) {
   std::vector<Scenario> scenarios;
   ValidationData d = PrepareValidation(a, &scenarios);
+  const std::string plots_dir = a.out_dir + "/plots";
   EnsureOutputDir(a.out_dir);  // fail before any work
+  EnsureOutputDir(plots_dir);
   err << "[validate] " << d.sets.size() << " set(s) including the paper's on samples "
       << Range(a.first, a.samples) << ", " << a.threads << " thread(s)\n";
   RunValidationSimulations(d, scenarios, a.threads);
-  const Json j = ValidationJson(d);
+  const ValidationPlots plots = MakeValidationPlots(d);
+  const PlotOutput rendered = WriteValidationPlots(plots_dir, plots, err);
+  for (const std::string& f : rendered.failures) err << "[validate] " << f << "\n";
+  const Json j = ValidationJson(d, ValidationPlotsJson(plots, rendered));
   WriteFileAtomic(a.out_dir + "/validation.json", j.dump(2) + "\n");
   WriteFileAtomic(a.out_dir + "/samples.csv", ValidationSamplesCsv(d));
   WriteFileAtomic(a.out_dir + "/report.md", ValidationReportMarkdown(j));
-  out << "wrote " << a.out_dir << "/report.md, " << a.out_dir << "/validation.json and "
-      << a.out_dir << "/samples.csv\n";
+  out << "wrote " << a.out_dir << "/report.md, " << a.out_dir << "/validation.json, " << a.out_dir
+      << "/samples.csv and " << rendered.scripts.size() << " figure script(s) in " << plots_dir;
+  if (rendered.gnuplot_found) out << " (" << rendered.pngs.size() << " PNG rendered)";
+  out << "\n";
+  return rendered.failures.empty() ? 0 : 1;
 }
 
 }  // namespace smctune

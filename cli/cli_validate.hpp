@@ -7,7 +7,8 @@
 // Every set and the paper set of its controller (the Table 2 preset, one per distinct
 // controller) are simulated on samples K..K+M-1 (RK4, one step per control period, no
 // trajectories), on N threads; results are collected by index, so they do not depend on N.
-// DIR/validation.json, DIR/samples.csv and DIR/report.md are written (results/validation.hpp).
+// DIR/validation.json, DIR/samples.csv and DIR/report.md are written (results/validation.hpp),
+// and the figures in DIR/plots/ (results/validation_plots.hpp).
 // A set whose gain-set file records a training range (tuning.ensemble.train) that overlaps
 // K..K+M-1 is refused unless --allow-overlap. Every sample is drawn and validated before the
 // output directory is touched; bad input throws InputError (exit code 2) and writes nothing.
@@ -38,7 +39,8 @@ ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* s
 /// Simulates every (sample, set) pair into d.runs on `threads` threads.
 void RunValidationSimulations(ValidationData& d, const std::vector<Scenario>& scenarios,
                               int threads);
-/// Runs `validate`. Throws InputError for bad input, before writing anything.
-void RunValidateCommand(const ValidateArgs& a, std::ostream& out, std::ostream& err);
+/// Runs `validate`. Returns 0, or 1 if gnuplot failed on a figure (everything else is written).
+/// Throws InputError for bad input, before writing anything.
+int RunValidateCommand(const ValidateArgs& a, std::ostream& out, std::ostream& err);
 
 }  // namespace smctune

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "results/compare_report.hpp"
+#include "results/compare_validation.hpp"
 
 namespace smctune {
 
@@ -226,6 +227,8 @@ std::string CompareReportMarkdown(const Json& c) {
   if (sim.contains("substeps")) md += ", " + Cell(sim["substeps"]) + " step(s) per control period";
   md += ". Paper gains: " + Str(c, "paper_controller") +
         " with the Table 2 values. All numbers are in comparison.json.\n\n";
+
+  if (c.contains("validation")) md += CompareValidationMarkdown(c["validation"]);
 
   md += "## Gain sets\n\n";
   md += Row({"id", "label", "file", "controller", "own reference filter"}) + Rule(5);

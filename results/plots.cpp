@@ -109,21 +109,26 @@ std::string PlotBody(const PlotFigure& f) {
 
 }  // namespace
 
+std::string GnuplotQuote(const std::string& s) { return Quote(s); }
+
 std::string GnuplotScript(const PlotFigure& f) {
+  return GnuplotScriptFromBody(f.name, PlotBody(f));
+}
+
+std::string GnuplotScriptFromBody(const std::string& name, const std::string& body) {
   std::string s =
-      "# smctune figure " + f.name + ": cd to this directory and run gnuplot " + f.name + ".gp\n";
+      "# smctune figure " + name + ": cd to this directory and run gnuplot " + name + ".gp\n";
   s += "reset\n";
   s += "set datafile commentschars \"#\"\n";
   s += "set grid lc rgb \"#d0d0d0\"\n";
   s += "set key below horizontal box samplen 3 spacing 1.2 height 1 width 2\n";
   s += "set border lw 1\n";
   s += "set xtics nomirror\nset ytics nomirror\n";
-  const std::string body = PlotBody(f);
   s += "set terminal pngcairo size 1000,600 enhanced font \"sans,11\"\n";
-  s += "set output " + Quote(f.name + ".png") + "\n";
+  s += "set output " + Quote(name + ".png") + "\n";
   s += body;
   s += "set terminal svg size 1000,600 dynamic enhanced font \"sans,11\" background \"white\"\n";
-  s += "set output " + Quote(f.name + ".svg") + "\n";
+  s += "set output " + Quote(name + ".svg") + "\n";
   s += body;
   s += "unset output\n";
   return s;
@@ -300,11 +305,20 @@ std::string RunGnuplot(const std::string& dir, const std::string& script) {
 PlotOutput WritePlots(const std::string& plots_dir,
                       const std::vector<std::pair<std::string, std::string>>& data_files,
                       const std::vector<PlotFigure>& figures, std::ostream& log) {
+  std::vector<std::pair<std::string, std::string>> scripts;
+  for (const PlotFigure& f : figures) scripts.emplace_back(f.name, GnuplotScript(f));
+  return WritePlotScripts(plots_dir, data_files, scripts, log);
+}
+
+PlotOutput WritePlotScripts(const std::string& plots_dir,
+                            const std::vector<std::pair<std::string, std::string>>& data_files,
+                            const std::vector<std::pair<std::string, std::string>>& scripts,
+                            std::ostream& log) {
   PlotOutput out;
   for (const auto& [name, text] : data_files) WriteFileAtomic(plots_dir + "/" + name, text);
-  for (const PlotFigure& f : figures) {
-    WriteFileAtomic(plots_dir + "/" + f.name + ".gp", GnuplotScript(f));
-    out.scripts.push_back(f.name + ".gp");
+  for (const auto& [name, text] : scripts) {
+    WriteFileAtomic(plots_dir + "/" + name + ".gp", text);
+    out.scripts.push_back(name + ".gp");
   }
   out.gnuplot_found = GnuplotOnPath();
   if (!out.gnuplot_found) {
@@ -312,14 +326,14 @@ PlotOutput WritePlots(const std::string& plots_dir,
         << "; install gnuplot-nox to render\n";
     return out;
   }
-  for (const PlotFigure& f : figures) {
-    const std::string why = RunGnuplot(plots_dir, f.name + ".gp");
+  for (const auto& [name, text] : scripts) {
+    const std::string why = RunGnuplot(plots_dir, name + ".gp");
     if (!why.empty()) {
-      out.failures.push_back(f.name + ".gp: gnuplot " + why);
+      out.failures.push_back(name + ".gp: gnuplot " + why);
       continue;
     }
-    out.pngs.push_back(f.name + ".png");
-    out.svgs.push_back(f.name + ".svg");
+    out.pngs.push_back(name + ".png");
+    out.svgs.push_back(name + ".svg");
   }
   return out;
 }

@@ -62,6 +62,12 @@ struct PlotFigure {
 
 /// The gnuplot script of a figure: pngcairo size 1000,600 to NAME.png, then svg to NAME.svg.
 std::string GnuplotScript(const PlotFigure& f);
+/// The same script around a body of gnuplot commands written by the caller (for figures a
+/// PlotFigure cannot express: log axes, points, box plots): the common settings, then the body
+/// once for NAME.png and once for NAME.svg. GnuplotScript(f) is this with f's panels as body.
+std::string GnuplotScriptFromBody(const std::string& name, const std::string& body);
+/// s as a gnuplot double-quoted string literal (as the scripts above quote titles and files).
+std::string GnuplotQuote(const std::string& s);
 
 /// Colour i of the palette used for runs (cycles).
 std::string PlotColor(std::size_t i);
@@ -101,6 +107,12 @@ struct PlotOutput {
 PlotOutput WritePlots(const std::string& plots_dir,
                       const std::vector<std::pair<std::string, std::string>>& data_files,
                       const std::vector<PlotFigure>& figures, std::ostream& log);
+/// WritePlots with each figure given as (NAME, script text): writes NAME.gp, renders NAME.png
+/// and NAME.svg (the script must write them, e.g. through GnuplotScriptFromBody).
+PlotOutput WritePlotScripts(const std::string& plots_dir,
+                            const std::vector<std::pair<std::string, std::string>>& data_files,
+                            const std::vector<std::pair<std::string, std::string>>& scripts,
+                            std::ostream& log);
 
 /// Regenerates the paper's figures 3-15 with its Table 2 gains into DIR/plots/ (DIR is created):
 ///   paper-4.1, the five controllers on one figure each: fig03_angle, fig04_rate, fig05_s,

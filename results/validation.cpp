@@ -36,6 +36,19 @@ std::string Cell(const Json& v) {
 
 }  // namespace
 
+std::vector<double> OkMetricValues(std::span<const ValidationRun> runs, const std::string& metric) {
+  std::vector<double> v;
+  for (const ValidationRun& r : runs)
+    if (Ok(r) && r.metrics.Has(metric)) v.push_back(r.metrics.Get(metric, r.window_end));
+  return v;
+}
+
+std::vector<ValidationRun> SetRuns(const ValidationData& d, std::size_t s) {
+  std::vector<ValidationRun> col;
+  for (const auto& row : d.runs) col.push_back(row.at(s));
+  return col;
+}
+
 SetSummary SummariseSet(std::span<const ValidationRun> runs, std::span<const ValidationRun> paper,
                         const std::vector<std::string>& metrics) {
   if (!paper.empty() && paper.size() != runs.size())
@@ -55,9 +68,7 @@ SetSummary SummariseSet(std::span<const ValidationRun> runs, std::span<const Val
   for (const std::string& m : metrics) {
     MetricSummary ms;
     ms.metric = m;
-    std::vector<double> v;
-    for (const ValidationRun& r : runs)
-      if (Ok(r) && r.metrics.Has(m)) v.push_back(r.metrics.Get(m, r.window_end));
+    const std::vector<double> v = OkMetricValues(runs, m);
     ms.n = static_cast<long>(v.size());
     if (!v.empty()) {
       ms.mean = Mean(v);
@@ -123,7 +134,33 @@ void ReadTrainRange(const Json& tuning, const std::string& file, ValidationSet& 
   set.train_samples = get("samples", 1);
 }
 
-Json ValidationJson(const ValidationData& d) {
+namespace {
+
+Json InfluenceJson(const SetInfluence& inf) {
+  Json rho = Json::object(), rho_abs = Json::object();
+  for (const ParameterInfluence& p : inf.parameters) {
+    rho[p.path] = p.spearman ? Json(*p.spearman) : Json(nullptr);
+    if (p.spearman_abs) rho_abs[p.path] = *p.spearman_abs;
+  }
+  Json j = {{"metric", "ln(iae / paper iae)"},
+            {"n", inf.n},
+            {"spearman", rho},
+            {"spearman_abs", rho_abs},
+            {"most_influential", nullptr},
+            {"most_influential_of", nullptr},
+            {"most_influential_spearman", nullptr}};
+  if (inf.most_influential) {
+    const ParameterInfluence& p = inf.parameters[*inf.most_influential];
+    j["most_influential"] = p.path;
+    j["most_influential_of"] = p.AbsIsLarger() ? "abs" : "value";
+    j["most_influential_spearman"] = p.AbsIsLarger() ? *p.spearman_abs : *p.spearman;
+  }
+  return j;
+}
+
+}  // namespace
+
+Json ValidationJson(const ValidationData& d, const Json& plots) {
   const std::vector<std::string> metrics = ValidationMetrics(d);
   Json j;
   j["report"] = "smctune validate";
@@ -133,17 +170,13 @@ Json ValidationJson(const ValidationData& d) {
       {"file", d.ensemble_file}, {"seed", d.seed}, {"first", d.first}, {"samples", d.samples}};
   j["win_rule"] = kWinRule;
   j["confidence"] = 0.95;
+  j["influence_rule"] = kInfluenceRule;
   std::vector<SetSummary> sums;
-  auto column = [&](std::size_t s) {
-    std::vector<ValidationRun> col;
-    for (const auto& row : d.runs) col.push_back(row[s]);
-    return col;
-  };
   for (std::size_t s = 0; s < d.sets.size(); ++s) {
     const int p = d.sets[s].paper_index;
     sums.push_back(SummariseSet(
-        column(s), p >= 0 ? column(static_cast<std::size_t>(p)) : std::vector<ValidationRun>{},
-        metrics));
+        SetRuns(d, s),
+        p >= 0 ? SetRuns(d, static_cast<std::size_t>(p)) : std::vector<ValidationRun>{}, metrics));
   }
   Json sets = Json::array();
   for (std::size_t s = 0; s < d.sets.size(); ++s) {
@@ -155,6 +188,7 @@ Json ValidationJson(const ValidationData& d) {
     js["label"] = vs.label;
     js["file"] = vs.file.empty() ? Json(nullptr) : Json(vs.file);
     js["controller"] = vs.config.name;
+    js["gain_set_fnv1a64"] = GainSetHash(vs.config);
     js["paper"] = p >= 0 ? Json(d.sets[static_cast<std::size_t>(p)].id) : Json(nullptr);
     js["train"] = vs.train_first ? Json{{"first", *vs.train_first}, {"samples", *vs.train_samples}}
                                  : Json(nullptr);
@@ -187,9 +221,11 @@ Json ValidationJson(const ValidationData& d) {
                       {"rate", w.n > 0 ? Json(static_cast<double>(w.wins) / w.n) : Json(nullptr)},
                       {"ci95", Json::array({w.ci95.low, w.ci95.high})}};
     js["win_rate"] = std::move(jw);
+    if (p >= 0) js["influence"] = InfluenceJson(InfluenceOf(d, s));
     sets.push_back(std::move(js));
   }
   j["sets"] = std::move(sets);
+  j["plots"] = plots;
   return j;
 }
 

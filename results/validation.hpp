@@ -28,6 +28,24 @@
 //                                  "p90_ratio_vs_paper" (absent for a paper set)}, ...},
 //              "win_rate": {"iae": {"wins", "n", "rate", "ci95": [low, high]}, ...}}]}
 //   (statistics with n = 0 are null).
+//   Also per set "gain_set_fnv1a64" (GainSetHash: what `compare --validation` matches sets by)
+//   and, for a set with a paper set, "influence" (below); top level "influence_rule" (the rule
+//   in one sentence) and "plots" (results/validation_plots.hpp; null when none were written).
+// Influence of the uncertain parameters on a set's advantage (InfluenceOf): over the paired
+//   samples (PairedSamples: the set and its paper set both ok, both IAE > 0), y = ln(IAE of the
+//   set / IAE of the paper) and, per drawn path, x = the drawn value. Spearman's rank
+//   correlation rho(x, y) (SpearmanRho: ties get their average rank; rho is the Pearson
+//   correlation of the ranks), null when fewer than 3 pairs, when either side has no spread, or
+//   when a drawn value is not a number (a choice of strings). A parameter whose drawn values
+//   take both signs also gets rho(|x|, y): an effect symmetric about 0 (an initial angle of
+//   either sign) is monotone in |x| and nearly invisible to rho(x). A parameter's influence is
+//   the larger of |rho(x)| and |rho(|x|)|; the most influential parameter has the largest
+//   influence, the first in ensemble order on a tie, none when every rho is null:
+//     "influence": {"metric": "ln(iae / paper iae)", "n": pairs,
+//                   "spearman": {path: rho | null, ...} (ensemble order),
+//                   "spearman_abs": {path: rho of |x|, ...} (the parameters of both signs),
+//                   "most_influential": path | null, "most_influential_of": "value" | "abs"
+//                   | null, "most_influential_spearman": rho of that form | null}
 // samples.csv: sample, set (the set's label), outcome, one column per metric named as in
 //   summary.json (empty when the outcome is not ok, when the metric does not apply, and for an
 //   arrival_time that never came), then one column per drawn path.
@@ -73,6 +91,10 @@ struct SetSummary {
   long failures_where_paper_succeeds = 0;  ///< 0 when there is no paper
 };
 
+/// The metric's values over the ok runs where it applies, in run order (what the statistics
+/// and the plots use; arrival_time of a run that never settles is its window end).
+std::vector<double> OkMetricValues(std::span<const ValidationRun> runs, const std::string& metric);
+
 /// Statistics of runs (one per sample) for the given metrics; paired with paper (same samples,
 /// same order) unless paper is empty. Throws InputError if the sizes differ.
 SetSummary SummariseSet(std::span<const ValidationRun> runs, std::span<const ValidationRun> paper,
@@ -97,6 +119,9 @@ struct ValidationData {
   std::vector<std::vector<ValidationRun>> runs;
 };
 
+/// The runs of set s, one per sample (column s of d.runs).
+std::vector<ValidationRun> SetRuns(const ValidationData& d, std::size_t s);
+
 /// Metric names of the validation (MetricNames(), observer_ise only if some set has it).
 std::vector<std::string> ValidationMetrics(const ValidationData& d);
 /// The annotation key path of a gain set's training range: tuning.ensemble.train.
@@ -107,8 +132,49 @@ inline constexpr const char* kTrainAnnotation = "tuning.ensemble.train";
 /// "train": {"first", "samples"}}}. Throws InputError naming the file and the key.
 void ReadTrainRange(const Json& tuning, const std::string& file, ValidationSet& set);
 
-Json ValidationJson(const ValidationData& d);
+/// FNV-1a 64 (as hex, 16 digits) of the compact text of GainSetToJson(c): equal for two files
+/// that load to the same controller, whatever their annotations, names or paths.
+std::string GainSetHash(const ControllerConfig& c);
+
+/// Spearman's rank correlation of x and y (same size), ties ranked by their average rank;
+/// nullopt when n < 3 or either side is constant. Throws InputError if the sizes differ.
+std::optional<double> SpearmanRho(std::span<const double> x, std::span<const double> y);
+/// Indices k of d.runs where set s and its paper set both succeed with IAE > 0 (s must have a
+/// paper set, else the result is empty).
+std::vector<std::size_t> PairedSamples(const ValidationData& d, std::size_t s);
+
+struct ParameterInfluence {
+  std::string path;                    ///< the drawn path
+  std::optional<double> spearman;      ///< rho(drawn value, ln IAE ratio); see above
+  std::optional<double> spearman_abs;  ///< rho(|drawn value|, ...), values of both signs only
+  /// max(|rho(x)|, |rho(|x|)|) over the forms that exist; -1 when none does.
+  double Influence() const;
+  /// True when the |x| form is the larger (the one the influence is read from).
+  bool AbsIsLarger() const;
+};
+struct SetInfluence {
+  long n = 0;                                   ///< paired samples
+  std::vector<ParameterInfluence> parameters;   ///< in ensemble order
+  std::optional<std::size_t> most_influential;  ///< index into parameters
+};
+/// The influence of each drawn path on set s's ln IAE ratio against its paper set (above).
+SetInfluence InfluenceOf(const ValidationData& d, std::size_t s);
+/// The rule above, as validation.json's "influence_rule" states it.
+inline constexpr const char* kInfluenceRule =
+    "over the samples where the set and its paper set both succeed with IAE > 0, Spearman's rank "
+    "correlation rho (average ranks for ties) between each drawn value x and ln(IAE of the set / "
+    "IAE of the paper), and for a parameter drawn with both signs also between |x| and it; the "
+    "most influential parameter has the largest |rho| of either form, the first in ensemble "
+    "order on a tie; rho is null with fewer than 3 samples, no spread, or a non-numeric value";
+
+/// plots: the "plots" block (ValidationPlotsJson), null when no plots were written.
+Json ValidationJson(const ValidationData& d, const Json& plots = nullptr);
 std::string ValidationSamplesCsv(const ValidationData& d);
 std::string ValidationReportMarkdown(const Json& validation);
+/// Verdict of one win-rate object of validation.json: "wins" when the whole 95% interval lies
+/// above one half, "loses" when below, else "inconclusive" ("no data" when n = 0).
+std::string WinVerdict(const Json& win_rate);
+/// "74.5% [71.7%, 77.1%] (745/1000)" ("n/a" when n = 0).
+std::string WinRateCell(const Json& win_rate);
 
 }  // namespace smctune

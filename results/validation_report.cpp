@@ -18,20 +18,6 @@ std::string Ratio(const Json& v) {
 }
 std::string Pct(double v) { return FormatNumber("%.1f%%", 100.0 * v); }
 
-/// "wins" when the whole 95% interval is above one half, "loses" when it is below.
-std::string Verdict(const Json& w) {
-  if (!w.is_object() || w["n"].get<long>() == 0) return "no data";
-  const double lo = w["ci95"][0].get<double>(), hi = w["ci95"][1].get<double>();
-  return lo > 0.5 ? "wins" : hi < 0.5 ? "loses" : "inconclusive";
-}
-
-std::string WinCell(const Json& w) {
-  if (!w.is_object() || w["n"].get<long>() == 0) return "n/a";
-  return Pct(w["rate"].get<double>()) + " [" + Pct(w["ci95"][0].get<double>()) + ", " +
-         Pct(w["ci95"][1].get<double>()) + "] (" + std::to_string(w["wins"].get<long>()) + "/" +
-         std::to_string(w["n"].get<long>()) + ")";
-}
-
 std::string Failures(const Json& f) {
   std::string s;
   for (const auto& item : f.items())
@@ -44,7 +30,94 @@ const Json& Get(const Json& obj, const std::string& key) {
   return obj.is_object() && obj.contains(key) ? obj[key] : null;
 }
 
+std::string Rho(const Json& v) {
+  return v.is_number() ? FormatNumber("%+.3f", v.get<double>()) : "n/a";
+}
+
+// "## Influence of the uncertain parameters": rho per parameter (rows) and set (columns), with
+// rho of |x| beside it for a parameter drawn with both signs.
+std::string InfluenceMarkdown(const Json& v) {
+  std::vector<const Json*> sets;
+  for (const Json& s : v["sets"])
+    if (s.contains("influence")) sets.push_back(&s);
+  if (sets.empty()) return "";
+  std::string md =
+      "## Influence of the uncertain parameters\n\nSpearman's rank correlation rho between each "
+      "drawn value x (and |x| where x takes both signs) and ln(IAE of the set / IAE of its paper "
+      "set); rule: " +
+      v["influence_rule"].get<std::string>() + ".\n\n| parameter |";
+  for (const Json* s : sets) md += " " + (*s)["label"].get<std::string>() + " |";
+  md += "\n|---|";
+  for (std::size_t i = 0; i < sets.size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& item : (*sets[0])["influence"]["spearman"].items()) {
+    md += "| " + item.key() + " |";
+    for (const Json* s : sets) {
+      const Json& in = (*s)["influence"];
+      const Json& abs = Get(Get(in, "spearman_abs"), item.key());
+      md += " " + Rho(Get(in["spearman"], item.key())) +
+            (abs.is_number() ? " (abs: " + Rho(abs) + ")" : std::string()) + " |";
+    }
+    md += "\n";
+  }
+  md += "| **most influential** (paired samples) |";
+  for (const Json* s : sets) {
+    const Json& in = (*s)["influence"];
+    std::string cell = "none";
+    if (in["most_influential"].is_string()) {
+      const std::string path = in["most_influential"].get<std::string>();
+      cell = "**" + (in["most_influential_of"] == "abs" ? "|" + path + "|" : path) + "** " +
+             Rho(in["most_influential_spearman"]);
+    }
+    md += " " + cell + " (" + in["n"].dump() + ") |";
+  }
+  return md + "\n\n";
+}
+
+// "## Plots": how they were rendered, the list with links, and the figures inline.
+std::string PlotsMarkdown(const Json& p) {
+  if (!p.is_object()) return "";
+  std::string md = "## Plots\n\nData files and one gnuplot script per figure in " +
+                   p["directory"].get<std::string>() + "/. CDF: " + p["cdf"].get<std::string>() +
+                   ". Box plots: " + p["whiskers"].get<std::string>() + ". ";
+  if (p["rendered"].get<bool>())
+    md += "Rendered with gnuplot (PNG " + p["png_size"][0].dump() + "x" + p["png_size"][1].dump() +
+          " and SVG).\n\n";
+  else if (p["gnuplot"] == "not found")
+    md += "Not rendered: gnuplot was not found; run `gnuplot NAME.gp` inside " +
+          p["directory"].get<std::string>() + "/ to render (package gnuplot-nox).\n\n";
+  else
+    md += "Some figures failed to render (validation.json plots.failures).\n\n";
+  md += "| figure | title | files |\n|---|---|---|\n";
+  for (const Json& f : p["figures"]) {
+    std::string files = "[gp](" + f["script"].get<std::string>() + ")";
+    if (f["png"].is_string())
+      files +=
+          " [png](" + f["png"].get<std::string>() + ") [svg](" + f["svg"].get<std::string>() + ")";
+    md += "| " + f["name"].get<std::string>() + " | " + f["title"].get<std::string>() + " | " +
+          files + " |\n";
+  }
+  md += "\n";
+  for (const Json& f : p["figures"])
+    if (f["png"].is_string())
+      md += "![" + f["title"].get<std::string>() + "](" + f["png"].get<std::string>() + ")\n\n";
+  return md;
+}
+
 }  // namespace
+
+std::string WinVerdict(const Json& w) {
+  if (!w.is_object() || w["n"].get<long>() == 0) return "no data";
+  const double lo = w["ci95"][0].get<double>(), hi = w["ci95"][1].get<double>();
+  return lo > 0.5 ? "wins" : hi < 0.5 ? "loses" : "inconclusive";
+}
+
+std::string WinRateCell(const Json& w) {
+  if (!w.is_object() || w["n"].get<long>() == 0) return "n/a";
+  return Pct(w["rate"].get<double>()) + " [" + Pct(w["ci95"][0].get<double>()) + ", " +
+         Pct(w["ci95"][1].get<double>()) + "] (" + std::to_string(w["wins"].get<long>()) + "/" +
+         std::to_string(w["n"].get<long>()) + ")";
+}
 
 std::string ValidationReportMarkdown(const Json& v) {
   const Json& e = v["ensemble"];
@@ -65,9 +138,9 @@ std::string ValidationReportMarkdown(const Json& v) {
       return Ratio(Get(Get(s["metrics"], m), "p90_ratio_vs_paper"));
     };
     md += "| " + s["label"].get<std::string>() + " | " + s["paper"].get<std::string>() + " | " +
-          WinCell(w) + " | " + Verdict(w) + " | " + ratio("iae") + " | " + ratio("effort") + " | " +
-          ratio("tv_u") + " | " + std::to_string(s["failures_where_paper_succeeds"].get<long>()) +
-          " |\n";
+          WinRateCell(w) + " | " + WinVerdict(w) + " | " + ratio("iae") + " | " + ratio("effort") +
+          " | " + ratio("tv_u") + " | " +
+          std::to_string(s["failures_where_paper_succeeds"].get<long>()) + " |\n";
   }
   md +=
       "\nA set *wins* when the whole 95% interval of its IAE win rate lies above 50%, *loses* "
@@ -76,7 +149,8 @@ std::string ValidationReportMarkdown(const Json& v) {
       ". Ratios compare each set's p90 with its paper set's "
       "p90, each over its own successful samples.\n";
 
-  md += "\n## Outcomes\n\n| set | controller | samples | ok | failures |\n|---|---|---|---|---|\n";
+  md += "\n" + InfluenceMarkdown(v) + PlotsMarkdown(Get(v, "plots"));
+  md += "## Outcomes\n\n| set | controller | samples | ok | failures |\n|---|---|---|---|---|\n";
   for (const Json& s : v["sets"])
     md += "| " + s["label"].get<std::string>() + " | " + s["controller"].get<std::string>() +
           " | " + std::to_string(s["samples"].get<long>()) + " | " +
@@ -100,8 +174,8 @@ std::string ValidationReportMarkdown(const Json& v) {
             Value(m["max"]) + " |";
       if (vs) {
         md += ' ';
-        md +=
-            Ratio(m["p90_ratio_vs_paper"]) + " | " + WinCell(Get(s["win_rate"], item.key())) + " |";
+        md += Ratio(m["p90_ratio_vs_paper"]) + " | " + WinRateCell(Get(s["win_rate"], item.key())) +
+              " |";
       }
       md += "\n";
     }

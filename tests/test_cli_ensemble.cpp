@@ -250,5 +250,68 @@ TEST_F(CliEnsembleTest, RobustTuneIsDeterministicForAnyThreadCountAndRecordsItsT
   EXPECT_FALSE(fs::exists(tmp_ / "bad"));
 }
 
+TEST_F(CliEnsembleTest, ValidateWritesPlotsAndCompareAddsItsHeldOutVerdict) {
+  Write("g.json", R"({"controller": "SPNFTSM", "gains": {"k3": 80}})");
+  Write("g2.json", R"({"controller": "SPNFTSM", "gains": {"k3": 90}})");
+  Write("short.json", R"({"name": "short", "duration": 1.0})");
+  const std::string g = (tmp_ / "g.json").string(), v = (tmp_ / "v").string();
+  ASSERT_EQ(Run("validate --gains " + g + " --ensemble " + E() + " --samples 6 --out " + v), 0)
+      << err_;
+  const Json val = ReadJsonFile(v + "/validation.json");
+  std::vector<std::string> figs;
+  for (const Json& f : val["plots"]["figures"]) {
+    figs.push_back(f["name"].get<std::string>());
+    EXPECT_TRUE(fs::exists(tmp_ / "v" / f["script"].get<std::string>())) << f.dump();
+    if (f["png"].is_string()) {
+      EXPECT_TRUE(fs::exists(tmp_ / "v" / f["png"].get<std::string>()));
+    }
+  }
+  EXPECT_EQ(figs, (std::vector<std::string>{"iae_cdf", "iae_paired_set1", "influence_set1",
+                                            "effort_tv_u_box"}));
+  // One data row per successful sample (CDF) and per paired sample (paired).
+  auto rows = [&](const char* f) {
+    std::ifstream in(tmp_ / "v" / "plots" / f);
+    long n = 0;
+    for (std::string line; std::getline(in, line);) n += !line.empty() && line[0] != '#';
+    return n;
+  };
+  EXPECT_EQ(rows("cdf_paper.dat"), val["sets"][0]["ok"].get<long>());
+  EXPECT_EQ(rows("paired_set1.dat"), val["sets"][1]["influence"]["n"].get<long>());
+  EXPECT_EQ(val["sets"][1]["influence"]["spearman"].size(), 3u);  // the three drawn paths
+  EXPECT_EQ(val["sets"][1]["gain_set_fnv1a64"].get<std::string>().size(), 16u);
+
+  const std::string cmp = "compare --scenario " + (tmp_ / "short.json").string() + " --gains ";
+  const std::string c = (tmp_ / "c").string();
+  ASSERT_EQ(Run(cmp + g + " --validation " + v + " --out " + c), 0) << err_;
+  const Json cj = ReadJsonFile(c + "/comparison.json");
+  EXPECT_EQ(cj["validation"]["sets"][0]["set"], "set1");
+  EXPECT_EQ(cj["validation"]["sets"][0]["validation_set"], "set1");
+  EXPECT_EQ(cj["validation"]["report"], "../v/report.md");
+  EXPECT_EQ(cj["validation"]["sets"][0]["iae_win_rate"], val["sets"][1]["win_rate"]["iae"]);
+  std::ifstream in(tmp_ / "c" / "report.md");
+  std::stringstream md;
+  md << in.rdbuf();
+  EXPECT_THAT(md.str(), HasSubstr("## Held-out validation\n\nFrom [" + v + "](../v/report.md)"));
+  EXPECT_THAT(md.str(), HasSubstr("| set1 (g.json) | set1 (g.json) | paper | "));
+
+  // Bad input: one line, exit 2, nothing created.
+  const std::string bad = (tmp_ / "bad").string();
+  ExpectBad(cmp + g + " --validation " + (tmp_ / "nope").string() + " --out " + bad,
+            "--validation " + (tmp_ / "nope").string() + ": no such folder");
+  ExpectBad(cmp + g + " --validation " + (tmp_ / "c").string() + " --out " + bad,
+            "validation.json does not exist (not a `smctune validate --out` folder)");
+  fs::create_directories(tmp_ / "fake");
+  Write("fake/validation.json", R"({"report": "smctune compare", "sets": []})");
+  ExpectBad(cmp + g + " --validation " + (tmp_ / "fake").string() + " --out " + bad,
+            "is not a smctune validate report");
+  ExpectBad(cmp + (tmp_ / "g2.json").string() + " --validation " + v + " --out " + bad,
+            "set1 (g2.json) (gain set ");
+  ExpectBad(cmp + (tmp_ / "g2.json").string() + " --validation " + v + " --out " + bad,
+            ") was not validated there (it holds: set1 (g.json) " +
+                val["sets"][1]["gain_set_fnv1a64"].get<std::string>() +
+                "); run validate with the same --gains");
+  EXPECT_FALSE(fs::exists(bad));
+}
+
 }  // namespace
 }  // namespace smctune

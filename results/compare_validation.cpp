@@ -1,0 +1,132 @@
+// The held-out section of `compare --validation DIR` (results/compare_validation.hpp).
+#include "results/compare_validation.hpp"
+
+#include <filesystem>
+
+#include "core/math.hpp"
+#include "results/validation.hpp"
+
+namespace smctune {
+namespace {
+
+namespace fs = std::filesystem;
+
+const Json& Field(const Json& obj, const char* key) {
+  static const Json null;
+  return obj.is_object() && obj.contains(key) ? obj[key] : null;
+}
+
+/// path relative to compare's output folder (both made absolute against the working directory).
+std::string LinkFrom(const std::string& out_dir, const fs::path& path) {
+  return fs::absolute(path)
+      .lexically_normal()
+      .lexically_relative(fs::absolute(out_dir).lexically_normal())
+      .string();
+}
+
+/// The validated set (not a paper set) with gain_set_fnv1a64 == hash, or nullptr.
+const Json* FindByHash(const Json& v, const std::string& hash) {
+  for (const Json& s : v["sets"])
+    if (!Field(s, "paper").is_null() && s["gain_set_fnv1a64"] == hash) return &s;
+  return nullptr;
+}
+
+Json Load(const std::string& dir) {
+  const std::string where = "--validation " + dir;
+  if (!fs::exists(dir))
+    throw InputError(where + ": no such folder (a `smctune validate --out` folder)");
+  if (!fs::is_directory(dir)) throw InputError(where + ": not a folder");
+  const fs::path file = fs::path(dir) / "validation.json";
+  if (!fs::exists(file))
+    throw InputError(where + ": " + file.string() +
+                     " does not exist (not a `smctune validate --out` folder)");
+  const Json v = ReadJsonFile(file.string());
+  if (!v.is_object() || Field(v, "report") != "smctune validate" || !v["sets"].is_array())
+    throw InputError(where + ": " + file.string() + " is not a smctune validate report");
+  for (const Json& s : v["sets"])
+    if (!Field(s, "gain_set_fnv1a64").is_string())
+      throw InputError(where + ": " + file.string() + ": set " + Field(s, "id").dump() +
+                       " has no gain_set_fnv1a64 (written by an older smctune; re-run validate)");
+  return v;
+}
+
+}  // namespace
+
+Json CompareValidationJson(const std::string& dir, const std::vector<CompareSet>& sets,
+                           const std::string& out_dir) {
+  const Json v = Load(dir);
+  std::string held;  // for the message: what the validation holds
+  for (const Json& s : v["sets"])
+    if (!Field(s, "paper").is_null())
+      held += (held.empty() ? "" : ", ") + s["label"].get<std::string>() + " " +
+              s["gain_set_fnv1a64"].get<std::string>();
+  Json out;
+  out["directory"] = dir;
+  out["report"] = LinkFrom(out_dir, fs::path(dir) / "report.md");
+  out["ensemble"] = Field(v, "ensemble");
+  out["win_rule"] = Field(v, "win_rule");
+  out["cdf_png"] = nullptr;
+  for (const Json& f : Field(Field(v, "plots"), "figures"))
+    if (f["name"] == "iae_cdf" && f["png"].is_string())
+      out["cdf_png"] = LinkFrom(out_dir, fs::path(dir) / f["png"].get<std::string>());
+  Json rows = Json::array();
+  for (std::size_t i = 1; i < sets.size(); ++i) {
+    const std::string hash = GainSetHash(sets[i].config);
+    const Json* s = FindByHash(v, hash);
+    if (s == nullptr)
+      throw InputError("--validation " + dir + ": " + sets[i].label + " (gain set " + hash +
+                       ") was not validated there (it holds: " + (held.empty() ? "none" : held) +
+                       "); run validate with the same --gains");
+    const Json& m = (*s)["metrics"];
+    Json row;
+    row["set"] = sets[i].id;
+    row["label"] = sets[i].label;
+    row["validation_set"] = (*s)["id"];
+    row["validation_label"] = (*s)["label"];
+    row["against"] = (*s)["paper"];
+    for (const char* k : {"samples", "ok", "failures", "failures_where_paper_succeeds"})
+      row[k] = Field(*s, k);
+    row["iae_win_rate"] = Field(Field(*s, "win_rate"), "iae");
+    for (const char* k : {"iae", "effort", "tv_u"})
+      row["p90_ratio_vs_paper"][k] = Field(Field(m, k), "p90_ratio_vs_paper");
+    rows.push_back(std::move(row));
+  }
+  out["sets"] = std::move(rows);
+  return out;
+}
+
+std::string CompareValidationMarkdown(const Json& b) {
+  if (!b.is_object()) return "";
+  const Json& e = b["ensemble"];
+  const long long first = e["first"].get<long long>(), n = e["samples"].get<long long>();
+  std::string md = "## Held-out validation\n\n";
+  md += "From [" + b["directory"].get<std::string>() + "](" + b["report"].get<std::string>() +
+        ") (smctune validate): ensemble `" + e["file"].get<std::string>() + "` (seed " +
+        e["seed"].dump() + "), held-out samples " + std::to_string(first) + ".." +
+        std::to_string(first + n - 1) + " (" + std::to_string(n) + " plants).\n\n";
+  md +=
+      "| set | validated as | against | IAE win rate [95% CI] | verdict | p90 IAE / paper | "
+      "p90 effort / paper | p90 tv_u / paper | failed samples | fails where the paper "
+      "succeeds |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  auto ratio = [](const Json& r) {
+    return r.is_number() ? FormatNumber("%.4g", r.get<double>()) + "x" : std::string("n/a");
+  };
+  for (const Json& s : b["sets"]) {
+    const Json& p90 = s["p90_ratio_vs_paper"];
+    md += "| " + s["label"].get<std::string>() + " | " + s["validation_label"].get<std::string>() +
+          " | " + s["against"].get<std::string>() + " | " + WinRateCell(s["iae_win_rate"]) + " | " +
+          WinVerdict(s["iae_win_rate"]) + " | " + ratio(p90["iae"]) + " | " + ratio(p90["effort"]) +
+          " | " + ratio(p90["tv_u"]) + " | " +
+          std::to_string(s["samples"].get<long>() - s["ok"].get<long>()) + " of " +
+          s["samples"].dump() + " | " + s["failures_where_paper_succeeds"].dump() + " |\n";
+  }
+  md +=
+      "\nA set *wins* when the whole 95% interval of its IAE win rate lies above 50%. Win rule: " +
+      b["win_rule"].get<std::string>() + ".\n\n";
+  if (b["cdf_png"].is_string())
+    md += "![IAE over the held-out samples: empirical CDF per set](" +
+          b["cdf_png"].get<std::string>() + ")\n\n";
+  return md;
+}
+
+}  // namespace smctune
