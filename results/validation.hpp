@@ -163,8 +163,8 @@ SetInfluence InfluenceOf(const ValidationData& d, std::size_t s);
 inline constexpr const char* kInfluenceRule =
     "over the samples where the set and its paper set both succeed with IAE > 0, Spearman's rank "
     "correlation rho (average ranks for ties) between each drawn value x and ln(IAE of the set / "
-    "IAE of the paper), and for a parameter drawn with both signs also between |x| and it; the "
-    "most influential parameter has the largest |rho| of either form, the first in ensemble "
+    "IAE of the paper), and for a parameter drawn with both signs also between abs(x) and it; "
+    "the most influential parameter has the largest abs(rho) of either form, the first in ensemble "
     "order on a tie; rho is null with fewer than 3 samples, no spread, or a non-numeric value";
 
 /// plots: the "plots" block (ValidationPlotsJson), null when no plots were written.

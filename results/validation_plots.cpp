@@ -24,6 +24,9 @@ std::string Q(const std::string& s) { return GnuplotQuote(s); }
 
 std::string Legend(const ValidationSet& s) { return s.label == s.id ? s.id : s.label; }
 
+// The legend of the single-panel figures, above the plot (below it, it meets the x label).
+constexpr const char* kKeyAbove = "set key outside top center horizontal box\n";
+
 /// "set logscale y" or "unset logscale y" by the rule "every value > 0".
 std::string LogIfPositive(const char* axis, const std::vector<double>& v) {
   const bool pos = !v.empty() && *std::min_element(v.begin(), v.end()) > 0.0;
@@ -53,6 +56,7 @@ void CdfFigure(const ValidationData& d, ValidationPlots& out) {
   b += "set logscale x\nset yrange [0:1]\n";
   b += "set xlabel \"IAE (rad s), log scale\"\n";
   b += "set ylabel \"fraction of samples with IAE <= x\"\n";
+  b += kKeyAbove;
   b += "plot \\\n" + curves + "\n";
   out.scripts.emplace_back("iae_cdf", GnuplotScriptFromBody("iae_cdf", b));
   out.figures.push_back({"iae_cdf", title, "cdf", ""});
@@ -103,6 +107,7 @@ void PairedFigure(const ValidationData& d, std::size_t s, const std::string& fil
   std::string b = "set title " + Q(title) + " noenhanced\n";
   b += "set logscale xy\nset xrange " + range + "\nset yrange " + range + "\n";
   b += "set size ratio -1\n";
+  b += kKeyAbove;
   b += "set xlabel " + Q("IAE, " + ps.id + " (rad s)") + " noenhanced\n";
   b += "set ylabel " + Q("IAE, " + vs.id + " (rad s)") + " noenhanced\n";
   b += "plot \\\n  " + Q(file) + " using 2:3 with points pt 7 ps 0.5 lc rgb " + Q(PlotColor(s)) +
@@ -121,13 +126,14 @@ void InfluenceFigure(const ValidationData& d, std::size_t s, const std::string& 
   const ValidationSet& vs = d.sets[s];
   const std::string& paper = d.sets[static_cast<std::size_t>(vs.paper_index)].id;
   const std::string name = "influence_" + vs.id;
-  const std::string shown = abs ? "|" + pi.path + "|" : pi.path;
+  const std::string shown = abs ? "abs(" + pi.path + ")" : pi.path;
   const std::string title = Legend(vs) + ": IAE ratio against " + shown + " (Spearman rho " +
                             FormatNumber("%+.3f", abs ? *pi.spearman_abs : *pi.spearman) +
-                            ", the largest |rho|; " + std::to_string(inf.n) + " samples)";
+                            ", the largest abs(rho); " + std::to_string(inf.n) + " samples)";
   const std::string column = std::to_string(5 + *inf.most_influential);  // after 4 fixed columns
   std::string b = "set title " + Q(title) + " noenhanced\n";
   b += "set logscale y\n";
+  b += kKeyAbove;
   b += "set xlabel " + Q(shown + " (drawn value)") + " noenhanced\n";
   b += "set ylabel " + Q("IAE " + vs.id + " / IAE " + paper + ", log scale") + " noenhanced\n";
   b += "plot \\\n  " + Q(file) + " using " + (abs ? "(abs($" + column + "))" : column) +

@@ -43,7 +43,8 @@ std::string InfluenceMarkdown(const Json& v) {
   if (sets.empty()) return "";
   std::string md =
       "## Influence of the uncertain parameters\n\nSpearman's rank correlation rho between each "
-      "drawn value x (and |x| where x takes both signs) and ln(IAE of the set / IAE of its paper "
+      "drawn value x (and abs(x) where x takes both signs) and ln(IAE of the set / IAE of its "
+      "paper "
       "set); rule: " +
       v["influence_rule"].get<std::string>() + ".\n\n| parameter |";
   for (const Json* s : sets) md += " " + (*s)["label"].get<std::string>() + " |";
@@ -66,7 +67,7 @@ std::string InfluenceMarkdown(const Json& v) {
     std::string cell = "none";
     if (in["most_influential"].is_string()) {
       const std::string path = in["most_influential"].get<std::string>();
-      cell = "**" + (in["most_influential_of"] == "abs" ? "|" + path + "|" : path) + "** " +
+      cell = "**" + (in["most_influential_of"] == "abs" ? "abs(" + path + ")" : path) + "** " +
              Rho(in["most_influential_spearman"]);
     }
     md += " " + cell + " (" + in["n"].dump() + ") |";

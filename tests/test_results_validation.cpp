@@ -298,7 +298,7 @@ TEST(ResultsValidation, InfluenceSeesAnEffectSymmetricAboutZero) {
   ASSERT_EQ(p.figures[2].name, "influence_set1");
   EXPECT_THAT(p.scripts[2].second, HasSubstr("using (abs($6)):4 with points"));
   EXPECT_THAT(ValidationReportMarkdown(ValidationJson(d)),
-              HasSubstr("| **most influential** (paired samples) | **|angle|** " +
+              HasSubstr("| **most influential** (paired samples) | **abs(angle)** " +
                         FormatNumber("%+.3f", *top.spearman_abs) + " (40) |"));
 }
 
