@@ -43,10 +43,35 @@ Json Load(const std::string& dir) {
   const Json v = ReadJsonFile(file.string());
   if (!v.is_object() || Field(v, "report") != "smctune validate" || !v["sets"].is_array())
     throw InputError(where + ": " + file.string() + " is not a smctune validate report");
-  for (const Json& s : v["sets"])
+  // Every field the section reads, with its type, so that a hand-edited file fails here.
+  auto need = [&](bool ok, const std::string& field, const char* rule) {
+    if (!ok) throw InputError(where + ": " + file.string() + ": " + field + " must be " + rule);
+  };
+  const Json& e = Field(v, "ensemble");
+  need(Field(e, "file").is_string(), "ensemble.file", "a string");
+  need(Field(e, "seed").is_number_integer(), "ensemble.seed", "an integer");
+  need(Field(e, "first").is_number_integer(), "ensemble.first", "an integer");
+  need(Field(e, "samples").is_number_integer(), "ensemble.samples", "an integer");
+  need(Field(v, "win_rule").is_string(), "win_rule", "a string");
+  for (std::size_t i = 0; i < v["sets"].size(); ++i) {
+    const Json& s = v["sets"][i];
+    const std::string at = "sets." + std::to_string(i) + ".";
     if (!Field(s, "gain_set_fnv1a64").is_string())
       throw InputError(where + ": " + file.string() + ": set " + Field(s, "id").dump() +
                        " has no gain_set_fnv1a64 (written by an older smctune; re-run validate)");
+    for (const char* k : {"id", "label"}) need(Field(s, k).is_string(), at + k, "a string");
+    if (Field(s, "paper").is_null()) continue;
+    need(Field(s, "paper").is_string(), at + "paper", "a string or null");
+    for (const char* k : {"samples", "ok", "failures_where_paper_succeeds"})
+      need(Field(s, k).is_number_integer(), at + k, "an integer");
+    need(Field(s, "metrics").is_object(), at + "metrics", "an object");
+    const Json& w = Field(Field(s, "win_rate"), "iae");
+    need(w.is_object() && Field(w, "wins").is_number_integer() &&
+             Field(w, "n").is_number_integer() && Field(w, "ci95").is_array() &&
+             w["ci95"].size() == 2 && w["ci95"][0].is_number() && w["ci95"][1].is_number() &&
+             (Field(w, "rate").is_number() || (Field(w, "rate").is_null() && w["n"] == 0)),
+         at + "win_rate.iae", "{wins, n, rate, ci95: [low, high]}");
+  }
   return v;
 }
 

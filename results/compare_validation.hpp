@@ -16,7 +16,8 @@
 //              "p90_ratio_vs_paper": {"iae", "effort", "tv_u"} (null where n/a)}]}
 // Bad input throws InputError with one line, before compare writes anything: DIR missing or not
 // a folder, no DIR/validation.json, a file that is not validate's (report != "smctune validate",
-// a set without gain_set_fnv1a64), a compared set it does not hold.
+// a set without gain_set_fnv1a64, a field the section reads missing or of the wrong type), a
+// compared set it does not hold.
 
 #include <string>
 #include <vector>

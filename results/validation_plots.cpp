@@ -79,7 +79,8 @@ std::string PairedFile(const ValidationData& d, std::size_t s, ValidationPlots& 
             " " + Num(b / a);
     for (const std::string& path : paths) {
       const Json& v = d.drawn[k][path];
-      text += " " + (v.is_number() ? Num(v.get<double>()) : std::string("nan"));
+      text += ' ';
+      text += v.is_number() ? Num(v.get<double>()) : std::string("nan");
     }
     text += "\n";
   }

@@ -47,7 +47,11 @@ std::string InfluenceMarkdown(const Json& v) {
       "paper "
       "set); rule: " +
       v["influence_rule"].get<std::string>() + ".\n\n| parameter |";
-  for (const Json* s : sets) md += " " + (*s)["label"].get<std::string>() + " |";
+  for (const Json* s : sets) {  // appended piece by piece: GCC 12's -Wrestrict false positive
+    md += ' ';
+    md += (*s)["label"].get<std::string>();
+    md += " |";
+  }
   md += "\n|---|";
   for (std::size_t i = 0; i < sets.size(); ++i) md += "---|";
   md += "\n";
@@ -56,8 +60,14 @@ std::string InfluenceMarkdown(const Json& v) {
     for (const Json* s : sets) {
       const Json& in = (*s)["influence"];
       const Json& abs = Get(Get(in, "spearman_abs"), item.key());
-      md += " " + Rho(Get(in["spearman"], item.key())) +
-            (abs.is_number() ? " (abs: " + Rho(abs) + ")" : std::string()) + " |";
+      md += ' ';
+      md += Rho(Get(in["spearman"], item.key()));
+      if (abs.is_number()) {
+        md += " (abs: ";
+        md += Rho(abs);
+        md += ')';
+      }
+      md += " |";
     }
     md += "\n";
   }

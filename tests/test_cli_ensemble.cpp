@@ -304,6 +304,9 @@ TEST_F(CliEnsembleTest, ValidateWritesPlotsAndCompareAddsItsHeldOutVerdict) {
   Write("fake/validation.json", R"({"report": "smctune compare", "sets": []})");
   ExpectBad(cmp + g + " --validation " + (tmp_ / "fake").string() + " --out " + bad,
             "is not a smctune validate report");
+  Write("fake/validation.json", R"({"report": "smctune validate", "sets": []})");
+  ExpectBad(cmp + g + " --validation " + (tmp_ / "fake").string() + " --out " + bad,
+            "fake/validation.json: ensemble.file must be a string");
   ExpectBad(cmp + (tmp_ / "g2.json").string() + " --validation " + v + " --out " + bad,
             "set1 (g2.json) (gain set ");
   ExpectBad(cmp + (tmp_ / "g2.json").string() + " --validation " + v + " --out " + bad,

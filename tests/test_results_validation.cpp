@@ -1,4 +1,6 @@
-// Validation statistics (results/validation.hpp) against hand-computed values.
+// Validation statistics (results/validation.hpp) against hand-computed values, the influence
+// rule and the plot data (results/validation_plots.hpp). Over the ~400-line guide: the fixtures
+// (hand-checked samples) are shared by the statistics, JSON, report and plot tests.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
