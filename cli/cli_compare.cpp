@@ -46,6 +46,8 @@ CompareData PrepareCompare(const CompareArgs& a) {
     if (!s.config.IsValid(&err)) throw InputError(path + ": " + err);
     const Json j = ReadJsonFile(path);
     if (j.is_object() && j.contains(kGainSetAnnotationKey)) s.tuning = j[kGainSetAnnotationKey];
+    // The tune's history.csv beside its gains.json gives the convergence figure.
+    if (const std::string h = HistoryBeside(path); !h.empty()) s.history = ReadTuneHistory(h);
     given.push_back(std::move(s));
   }
   CompareSet paper;

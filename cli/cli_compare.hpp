@@ -5,9 +5,12 @@
 //
 // Every set (and the paper's Table 2 preset of the first set's controller) is re-simulated on
 // each variant (RK4, one step per control period, trajectories recorded); the checks are
-// computed fresh (objectives/checks.hpp); DIR/comparison.json, DIR/report.md (rendered from the JSON)
-// and DIR/plots/ (data, gnuplot scripts, PNG/SVG) are written. See results/compare_report.hpp.
-// Bad input throws InputError before anything is written (exit code 2 in SmctuneMain).
+// computed fresh (objectives/checks.hpp); DIR/comparison.json, DIR/report.md (rendered from the
+// JSON) and DIR/plots/ (data, gnuplot scripts, PNG/SVG) are written. See
+// results/compare_report.hpp. A gain set whose folder holds a history.csv (every tune writes one
+// beside gains.json) gets a convergence figure and table (results/compare_history.hpp); a malformed
+// history.csv is bad input. Bad input throws InputError before anything is written (exit code 2 in
+// SmctuneMain).
 
 #include <iosfwd>
 #include <string>

@@ -129,10 +129,14 @@ Json VariantJson(const CompareData& d, std::size_t v) {
     const Json paper = MetricJson(d.runs[v][0].metrics, name, T);
     row["paper"] = paper;
     Json cells = Json::array();
+    const bool paper_ok = d.runs[v][0].sim.ok();
     for (std::size_t i = 1; i < d.sets.size(); ++i) {
       const Json val = MetricJson(d.runs[v][i].metrics, name, T);
-      cells.push_back(
-          {{"set", d.sets[i].id}, {"value", val}, {"rel_change_pct", RelPct(val, paper)}});
+      // A failed run's metrics cover only the part it ran: no change is computed against it.
+      const bool both_ok = paper_ok && d.runs[v][i].sim.ok();
+      cells.push_back({{"set", d.sets[i].id},
+                       {"value", val},
+                       {"rel_change_pct", both_ok ? RelPct(val, paper) : Json(nullptr)}});
     }
     row["sets"] = cells;
     table.push_back(row);
@@ -152,12 +156,14 @@ Json VariantJson(const CompareData& d, std::size_t v) {
         row["table3"] = printed;
         const Json regen = MetricJson(d.runs[v][0].metrics, metric, T);
         row["paper_gains"] = regen;
-        row["diff_pct"] = RelPct(regen, Json(printed));
+        row["diff_pct"] = d.runs[v][0].sim.ok() ? RelPct(regen, Json(printed)) : Json(nullptr);
         Json cells = Json::array();
         for (std::size_t i = 1; i < d.sets.size(); ++i) {
           const Json val = MetricJson(d.runs[v][i].metrics, metric, T);
           cells.push_back(
-              {{"set", d.sets[i].id}, {"value", val}, {"diff_pct", RelPct(val, Json(printed))}});
+              {{"set", d.sets[i].id},
+               {"value", val},
+               {"diff_pct", d.runs[v][i].sim.ok() ? RelPct(val, Json(printed)) : Json(nullptr)}});
         }
         row["sets"] = cells;
         rows.push_back(row);
@@ -203,14 +209,20 @@ Json GainsJson(const CompareData& d) {
 Json PlotsJson(const CompareData& d, const PlotOutput& plots) {
   Json pj;
   pj["directory"] = "plots";
-  pj["decimation"] = kPlotDecimation;
-  pj["dense_head"] = kPlotDenseHead;
+  pj["decimation"] = {{"dense_head", kPlotDenseHead},
+                      {"bin", kPlotBin},
+                      {"rule",
+                       "every instant of the dense head, then per bin the samples of the "
+                       "minimum and the maximum of every column, and the last instant"}};
   pj["png_size"] = {1000, 600};
-  pj["columns"] = kPlotColumns;
+  Json cols = Json::array();
+  for (const PlotColumnDef& c : kPlotColumnTable) cols.push_back(PlotColumnHeader(c));
+  pj["columns"] = cols;
+  Json dcols = Json::array();
+  for (const PlotColumnDef& c : kPlotDifferenceTable) dcols.push_back(PlotColumnHeader(c));
+  pj["difference_columns"] = dcols;
   Json files = Json::array();
-  for (std::size_t v = 0; v < d.variants.size(); ++v)
-    for (std::size_t i = 0; i < d.sets.size(); ++i)
-      files.push_back("plots/" + CompareDataFileName(d, v, i));
+  for (const auto& [name, text] : CompareDataFiles(d)) files.push_back("plots/" + name);
   pj["data_files"] = files;
   Json figs = Json::array();
   for (const CompareFigure& f : CompareVariantFigures(d)) {
@@ -238,6 +250,7 @@ Json ComparisonJson(const CompareData& d, const PlotOutput& plots) {
   j["provenance"] = ProvenanceJson();
   j["simulation"] = SimOptionsToJson(d.options);
   j["paper_controller"] = d.sets.at(0).config.name;
+  j["verdict"] = VerdictJson(d);
 
   Json sets = Json::array();
   for (const CompareSet& s : d.sets)
@@ -265,6 +278,15 @@ Json ComparisonJson(const CompareData& d, const PlotOutput& plots) {
     checks.push_back(c);
   }
   j["checks"] = checks;
+
+  Json conv = Json::array();
+  for (std::size_t i = 1; i < d.sets.size(); ++i)
+    if (d.sets[i].history) {
+      const std::string name = CompareHistoryFileName(d, i);
+      conv.push_back(HistoryJson(d.sets[i].id, *d.sets[i].history, d.sets[i].tuning,
+                                 "plots/" + name + ".dat", name));
+    }
+  j["convergence"] = conv;
 
   j["plots"] = PlotsJson(d, plots);
   return j;

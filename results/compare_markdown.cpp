@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 
@@ -22,29 +23,68 @@ std::string FormatJsonNumber(const Json& v) {
   return b;
 }
 
+std::string FormatTableNumber(const Json& v) {
+  if (v.is_number_float()) return FormatNumber(kTableValueFormat, v.get<double>());
+  return FormatJsonNumber(v);
+}
+
+std::string FormatPercent(double pct, bool sign) {
+  if (!std::isfinite(pct)) return "n/a";
+  const double a = std::abs(pct);
+  char b[64];
+  if (a != 0.0 && (a < 1e-9 || a >= 1e15)) {
+    std::snprintf(b, sizeof b, sign ? "%+.3g%%" : "%.3g%%", sign ? pct : a);
+  } else {
+    // 3 significant digits: decimals = 2 - floor(log10 |x|), at least 0.
+    const int decimals =
+        a == 0.0 ? 0 : std::max(0, 2 - static_cast<int>(std::floor(std::log10(a))));
+    std::snprintf(b, sizeof b, sign ? "%+.*f%%" : "%.*f%%", decimals, sign ? pct : a);
+  }
+  return b;
+}
+
+std::string MarkdownText(const std::string& s) {
+  std::string out;
+  char buf[8];
+  for (char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '\n') {
+      out += "\\n";
+    } else if (u < 0x20 || u == 0x7f) {
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else if (ch == '|') {
+      out += "\\|";
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
 namespace {
 
 std::string Cell(const Json& v) {
   if (v.is_null()) return "n/a";
   if (v.is_number()) return FormatJsonNumber(v);
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
-  if (v.is_string()) return v.get<std::string>();
+  if (v.is_string()) return MarkdownText(v.get<std::string>());
   return v.dump();
 }
 
+// Metric values and check figures: kTableValueFormat.
+std::string TCell(const Json& v) { return v.is_number() ? FormatTableNumber(v) : Cell(v); }
+
 std::string MetricCell(const std::string& metric, const Json& v) {
   if (v.is_null() && metric == "arrival_time") return "never";
-  return Cell(v);
+  return TCell(v);
 }
 
-std::string Pct(const Json& v, const char* format = kPercentFormat) {
-  if (!v.is_number()) return "n/a";
-  char b[64];
-  std::snprintf(b, sizeof b, format, v.get<double>());
-  return b;
-}
+std::string Pct(const Json& v) { return v.is_number() ? FormatPercent(v.get<double>()) : "n/a"; }
 // Deviations and tolerances are magnitudes: no sign.
-std::string AbsPct(const Json& v) { return Pct(v, kMagnitudePercentFormat); }
+std::string AbsPct(const Json& v) {
+  return v.is_number() ? FormatPercent(v.get<double>(), false) : "n/a";
+}
 
 std::string PassFail(const Json& v) {
   if (!v.is_boolean()) return "n/a";
@@ -53,7 +93,7 @@ std::string PassFail(const Json& v) {
 
 std::string Str(const Json& j, const char* key) {
   if (!j.contains(key) || !j[key].is_string()) return "";
-  return j[key].get<std::string>();
+  return MarkdownText(j[key].get<std::string>());
 }
 
 std::string Row(const std::vector<std::string>& cells) {
@@ -76,15 +116,15 @@ std::string SetChecksMarkdown(const Json& ch) {
   if (vars.empty()) return md;
   const Json& st0 = vars[0]["stiffness"];
   const Json& iv0 = vars[0]["integrator_validity"];
-  md += "Stiffness (margin " + Cell(st0["margin"]) + " of the RK4 limit " + Cell(st0["rk4_limit"]) +
-        "):\n\n";
+  md += "Stiffness (margin " + Cell(st0["margin"]) + " of the RK4 limit " +
+        TCell(st0["rk4_limit"]) + "):\n\n";
   md += Row({"variant", "RK4 step h (s)", "observer max abs(lambda h)",
              "differentiator max abs(lambda h)", "limit", "result"}) +
         Rule(6);
   for (const Json& v : vars) {
     const Json& s = v["stiffness"];
-    md += Row({Str(v, "variant"), Cell(s["rk4_step"]), Cell(s["observer_max_abs_lambda_h"]),
-               Cell(s["differentiator_max_abs_lambda_h"]), Cell(s["limit"]),
+    md += Row({Str(v, "variant"), TCell(s["rk4_step"]), TCell(s["observer_max_abs_lambda_h"]),
+               TCell(s["differentiator_max_abs_lambda_h"]), TCell(s["limit"]),
                s["applies"].get<bool>() ? PassFail(s["pass"]) : std::string("n/a (adaptive)")});
   }
   std::string metrics;
@@ -105,7 +145,7 @@ std::string SetChecksMarkdown(const Json& ch) {
   md += Row({"variant", "metric", "at Ts", "at Ts/2", "change"}) + Rule(5);
   for (const Json& v : vars)
     for (const Json& s : v["sample_rate_sensitivity"])
-      md += Row({Str(v, "variant"), Str(s, "metric"), Cell(s["value"]), Cell(s["value_half_ts"]),
+      md += Row({Str(v, "variant"), Str(s, "metric"), TCell(s["value"]), TCell(s["value_half_ts"]),
                  Pct(s["rel_change_pct"])});
   return md + "\n";
 }
@@ -139,12 +179,20 @@ std::string VariantMarkdown(const Json& v, const std::vector<std::string>& ids) 
     }
     md += Row(r);
   }
+  // A run that did not end ok shows FAILED and its outcome, never a value or a change.
+  auto failed = [&](std::size_t i) { return Str(v["runs"][i], "outcome") != "ok"; };
   for (const Json& row : v["metrics_table"]) {
     const std::string m = Str(row, "metric");
-    std::vector<std::string> r = {m, MetricCell(m, row["paper"])};
-    for (const Json& cell : row["sets"]) {
-      r.push_back(MetricCell(m, cell["value"]));
-      r.push_back(Pct(cell["rel_change_pct"]));
+    std::vector<std::string> r = {m, failed(0) ? "FAILED" : MetricCell(m, row["paper"])};
+    for (std::size_t i = 0; i < row["sets"].size(); ++i) {
+      const Json& cell = row["sets"][i];
+      if (failed(i + 1)) {
+        r.push_back("FAILED");
+        r.push_back(Str(v["runs"][i + 1], "outcome"));
+      } else {
+        r.push_back(MetricCell(m, cell["value"]));
+        r.push_back(failed(0) ? std::string("paper FAILED") : Pct(cell["rel_change_pct"]));
+      }
     }
     md += Row(r);
   }
@@ -165,10 +213,12 @@ std::string VariantMarkdown(const Json& v, const std::vector<std::string>& ids) 
     md += Row(h) + Rule(h.size());
     for (const Json& row : t3["rows"]) {
       std::vector<std::string> r = {Str(row, "metric"), Cell(row["table3"]),
-                                    Cell(row["paper_gains"]), Pct(row["diff_pct"])};
-      for (const Json& cell : row["sets"]) {
-        r.push_back(Cell(cell["value"]));
-        r.push_back(Pct(cell["diff_pct"]));
+                                    failed(0) ? "FAILED" : TCell(row["paper_gains"]),
+                                    Pct(row["diff_pct"])};
+      for (std::size_t i = 0; i < row["sets"].size(); ++i) {
+        const Json& cell = row["sets"][i];
+        r.push_back(failed(i + 1) ? "FAILED" : TCell(cell["value"]));
+        r.push_back(failed(i + 1) ? Str(v["runs"][i + 1], "outcome") : Pct(cell["diff_pct"]));
       }
       md += Row(r);
     }
@@ -183,9 +233,15 @@ std::string PlotsMarkdown(const Json& p) {
   md += "## Plots\n\n";
   std::string cols;
   for (const Json& x : p["columns"]) cols += (cols.empty() ? "" : " ") + x.get<std::string>();
-  md += "Data files in " + Str(p, "directory") + "/ (one per run; columns: " + cols +
-        "; every one of the first " + Cell(p["dense_head"]) + " control instants, then every " +
-        Cell(p["decimation"]) + "th, and the last), one gnuplot script per figure. ";
+  std::string dcols;
+  for (const Json& x : p["difference_columns"])
+    dcols += (dcols.empty() ? "" : " ") + x.get<std::string>();
+  md += "Data files in " + Str(p, "directory") + "/ (one per run; columns NAME[UNIT]: " + cols +
+        "; one per set minus the paper's gains: " + dcols + "; every one of the first " +
+        Cell(p["decimation"]["dense_head"]) + " control instants, then per bin of " +
+        Cell(p["decimation"]["bin"]) +
+        " instants the samples of the minimum and the maximum of every column, and the last: "
+        "no extreme is dropped), one gnuplot script per figure. ";
   if (p["rendered"].get<bool>())
     md += "Rendered with gnuplot (PNG " + Cell(p["png_size"][0]) + "x" + Cell(p["png_size"][1]) +
           " and SVG).\n\n";
@@ -203,11 +259,41 @@ std::string PlotsMarkdown(const Json& p) {
   md += "\n";
   for (const Json& f : p["figures"]) {
     const std::string n = Str(f, "name");
-    const bool show = n.size() >= 6 && (n.substr(n.size() - 6) == "_angle" ||
-                                        n.find("_tracking_") != std::string::npos);
+    auto ends = [&](const std::string& suffix) {
+      return n.size() >= suffix.size() && n.substr(n.size() - suffix.size()) == suffix;
+    };
+    const bool show = ends("_angle") || ends("_abs_e") || ends("_transient") || ends("_diff") ||
+                      ends("_convergence") || n.find("_tracking_") != std::string::npos;
     if (show && f["png"].is_string()) md += "![" + Str(f, "title") + "](" + Str(f, "png") + ")\n\n";
   }
   return md;
+}
+
+// "## Convergence of the tunes": per set with a history.csv, per start and stage.
+std::string ConvergenceMarkdown(const Json& conv) {
+  std::string md = "## Convergence of the tunes\n\n";
+  md +=
+      "From each tune's history.csv: the best feasible cost so far (outcome ok, feasible, not "
+      "an integrator artefact) per start and stage; the paper's gains cost the weight sum.\n\n";
+  md += Row({"set", "history", "start", "stage", "algorithm", "evaluations",
+             "best cost at its end"}) +
+        Rule(7);
+  for (const Json& h : conv)
+    for (const Json& s : h["starts"])
+      for (const Json& g : s["stages"])
+        md += Row({Str(h, "set"), Str(h, "file"), Cell(s["start"]), Cell(g["stage"]),
+                   g["algorithm"].is_string() ? Str(g, "algorithm") : "n/a",
+                   Cell(g["first_index"]) + ".." + Cell(g["last_index"]), TCell(g["best_cost"])});
+  md += "\n";
+  for (const Json& h : conv) {
+    md += "- " + Str(h, "set") + ": " + Cell(h["counted"]) + " of " + Cell(h["evaluations"]) +
+          " evaluations feasible; best cost " + TCell(h["best_cost"]) + " (start " +
+          Cell(h["best_start"]) + ", index " + Cell(h["best_index"]) +
+          "); the annotation "
+          "records " +
+          TCell(h["annotation_cost"]) + ", the paper's gains " + TCell(h["paper_cost"]) + "\n";
+  }
+  return md + "\n";
 }
 
 }  // namespace
@@ -220,6 +306,8 @@ std::string CompareReportMarkdown(const Json& c) {
   const Json& sim = c["simulation"];
 
   md += "# Tuned gains vs the paper's gains\n\n";
+  md += VerdictMarkdown(c);
+  md += "## How this was computed\n\n";
   md += "smctune " + Str(c["provenance"], "version") + " (commit " +
         Str(c["provenance"], "git_commit") + "). Every run re-simulated here with " +
         Str(sim, "integrator");
@@ -275,6 +363,8 @@ std::string CompareReportMarkdown(const Json& c) {
   md += "\n";
   for (const Json& ch : c["checks"]) md += SetChecksMarkdown(ch);
 
+  if (c.contains("convergence") && !c["convergence"].empty())
+    md += ConvergenceMarkdown(c["convergence"]);
   md += PlotsMarkdown(c["plots"]);
   return md;
 }

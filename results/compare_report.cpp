@@ -92,12 +92,40 @@ std::string CompareDataFileName(const CompareData& d, std::size_t v, std::size_t
   return d.variants[v].slug + "__" + d.sets[i].id + ".dat";
 }
 
+std::string CompareDiffFileName(const CompareData& d, std::size_t v, std::size_t i) {
+  return d.variants[v].slug + "__" + d.sets[i].id + "-minus-paper.dat";
+}
+
+std::string CompareHistoryFileName(const CompareData& d, std::size_t i) {
+  return d.sets[i].id + "_convergence";
+}
+
 std::vector<std::pair<std::string, std::string>> CompareDataFiles(const CompareData& d) {
   std::vector<std::pair<std::string, std::string>> files;
-  for (std::size_t v = 0; v < d.variants.size(); ++v)
+  for (std::size_t v = 0; v < d.variants.size(); ++v) {
     for (std::size_t i = 0; i < d.sets.size(); ++i)
       files.emplace_back(CompareDataFileName(d, v, i), PlotDataText(d.runs[v][i].trajectory));
+    for (std::size_t i = 1; i < d.sets.size(); ++i)
+      files.emplace_back(CompareDiffFileName(d, v, i),
+                         PlotDifferenceText(d.runs[v][i].trajectory, d.runs[v][0].trajectory));
+  }
+  for (std::size_t i = 1; i < d.sets.size(); ++i)
+    if (d.sets[i].history)
+      files.emplace_back(CompareHistoryFileName(d, i) + ".dat",
+                         ConvergenceDataText(*d.sets[i].history));
   return files;
+}
+
+double TransientEnd(const CompareData& d, std::size_t v) {
+  double latest = 0.0;
+  bool any = false;
+  for (const Evaluation& ev : d.runs[v])
+    if (ev.sim.ok() && ev.metrics.arrival_time) {
+      latest = std::max(latest, *ev.metrics.arrival_time);
+      any = true;
+    }
+  const double end = any ? std::clamp(1.5 * latest, 0.1, 1.0) : 1.0;
+  return std::min(end, d.variants[v].scenario.duration);
 }
 
 namespace {
@@ -125,7 +153,24 @@ std::vector<CompareFigure> CompareVariantFigures(const CompareData& d) {
   for (std::size_t v = 0; v < d.variants.size(); ++v) {
     std::vector<PlotRun> runs;
     for (std::size_t i = 0; i < d.sets.size(); ++i) runs.push_back(RunFor(d, v, i, "", ""));
-    for (PlotFigure& f : StandardFigures(d.variants[v].slug, d.variants[v].title, runs)) {
+    const std::string& slug = d.variants[v].slug;
+    const std::string& title = d.variants[v].title;
+    std::vector<PlotFigure> figs = StandardFigures(slug, title, runs);
+    figs.push_back(
+        AbsErrorFigure(slug + "_abs_e", title + ": tracking error |x1 - r|, log scale", runs));
+    figs.push_back(TransientFigure(slug + "_transient", title + ": the transient, e = x1 - r and u",
+                                   runs, TransientEnd(d, v)));
+    if (d.sets.size() > 1) {
+      std::vector<PlotRun> diffs;
+      for (std::size_t i = 1; i < d.sets.size(); ++i) {
+        PlotRun r = RunFor(d, v, i, " minus paper", PlotColor(i));
+        r.data_file = CompareDiffFileName(d, v, i);
+        diffs.push_back(r);
+      }
+      figs.push_back(
+          DifferenceFigure(slug + "_diff", title + ": each set minus the paper's gains", diffs));
+    }
+    for (PlotFigure& f : figs) {
       f.name = unique(f.name);
       out.push_back({d.variants[v].spec, f});
     }
@@ -154,6 +199,16 @@ std::vector<CompareFigure> CompareVariantFigures(const CompareData& d) {
       out.push_back({va.spec + " vs " + vb.spec, f});
       break;
     }
+  }
+  for (std::size_t i = 1; i < d.sets.size(); ++i) {
+    if (!d.sets[i].history) continue;
+    const Json hj = HistoryJson(d.sets[i].id, *d.sets[i].history, d.sets[i].tuning, "", "");
+    const Json paper = hj["paper_cost"];
+    const std::string name = CompareHistoryFileName(d, i);
+    out.push_back({"tuning of " + d.sets[i].id,
+                   ConvergenceFigure(unique(name), d.sets[i].label + ": convergence of the tune",
+                                     name + ".dat", hj,
+                                     paper.is_number() ? paper.get<double>() : std::nan(""))});
   }
   return out;
 }

@@ -6,9 +6,11 @@
 //   - the comparison JSON (ComparisonJson): every number the report shows, at full precision;
 //   - the Markdown report (CompareReportMarkdown), rendered FROM that JSON object only, with one
 //     fixed format per kind of number, so report.md and comparison.json cannot disagree:
-//       values            %.6g      (kValueFormat)
-//       relative changes  %+.6g%%   (kPercentFormat; JSON keys ending in "_pct", in percent;
-//                         deviations and tolerances, which are magnitudes, with %.6g%%)
+//       metric values and check figures  %.4g  (kTableValueFormat, FormatTableNumber)
+//       gains and the paper's printed Table 3 values  %.6g  (kValueFormat: every digit given)
+//       relative changes  3 significant digits, signed, no exponent (FormatPercent; JSON keys
+//                         ending in "_pct", in percent; deviations and tolerances, which are
+//                         magnitudes, unsigned)
 //       integers          %lld     (evaluations, seeds, counts)
 //       null              "never" for arrival_time, "n/a" otherwise
 //   - the figures and their data files (CompareFigures), written by WritePlots.
@@ -18,8 +20,17 @@
 // The code: inputs and figures in compare_report.cpp, the JSON in compare_json.cpp, the
 // Markdown in compare_markdown.cpp.
 //
+// report.md opens with the verdict (VerdictMarkdown, from comparison.json "verdict"): per set
+// what was tuned, then one line per variant with the cost under the set's own objective (the
+// tuning annotation's; without one, "iae=1,ise=1", tune's default, marked as assumed), each
+// objective, effort and tv_u against the paper's, every constraint with its margin, and the list
+// of metrics that got worse. A run that did not end "ok" is FAILED with its outcome, never a
+// percentage (rel_change_pct is null whenever either run of a pair failed).
+//
 // comparison.json layout:
 //   {"report": "smctune compare", "provenance": {...}, "simulation": {...},
+//    "verdict": {"worse_threshold_pct", "sets": [VerdictSetJson, ...]}  (compare_verdict.cpp),
+//    "convergence": [HistoryJson, ...]  (results/compare_history.hpp; sets with a history.csv),
 //    "paper_controller": NAME,
 //    "sets": [{"id": "paper"|"set1"..., "label", "file" (as given, null for paper),
 //              "controller", "reference_filter"}],
@@ -38,7 +49,8 @@
 //                "variants": [{"variant", "stiffness": {...}, "integrator_validity": {...},
 //                              "sample_rate_sensitivity": [...]}]  (results/checks_json.hpp),
 //                "tuning": {...}|null}],
-//    "plots": {"directory": "plots", "decimation", "columns", "data_files", "figures": [{"name",
+//    "plots": {"directory": "plots", "decimation": {"dense_head", "bin", "rule"}, "columns"
+//              (NAME[UNIT]), "data_files", "figures": [{"name",
 //              "title", "variant", "script", "png", "svg"}], "gnuplot", "rendered",
 //              "failures"}}
 
@@ -51,14 +63,23 @@
 #include "core/scenario.hpp"
 #include "objectives/checks.hpp"
 #include "objectives/evaluate.hpp"
+#include "results/compare_history.hpp"
 #include "results/json_io.hpp"
 #include "results/plots.hpp"
 
 namespace smctune {
 
 inline constexpr const char* kValueFormat = "%.6g";
-inline constexpr const char* kPercentFormat = "%+.6g%%";
-inline constexpr const char* kMagnitudePercentFormat = "%.6g%%";
+inline constexpr const char* kTableValueFormat = "%.4g";
+/// A metric is "worse" in the verdict when it is more than this many percent above the paper's
+/// (every metric of the table is better when lower).
+inline constexpr double kCompareWorseThresholdPct = 0.1;
+/// The objective the verdict assumes for a set without a tuning annotation (tune's default).
+inline constexpr const char* kCompareAssumedObjective = "iae=1,ise=1";
+
+/// A percentage with 3 significant digits and no exponent ("-0.591%", "+103%", "+0.000123%"),
+/// signed or as a magnitude.
+std::string FormatPercent(double pct, bool sign = true);
 
 /// A gain set in the comparison. The paper's set has id "paper" and no file.
 struct CompareSet {
@@ -66,7 +87,8 @@ struct CompareSet {
   std::string label;  ///< legend and report label
   std::string file;   ///< path as given ("" for the paper set)
   ControllerConfig config;
-  std::optional<Json> tuning;  ///< the file's "tuning" annotation, if any
+  std::optional<Json> tuning;          ///< the file's "tuning" annotation, if any
+  std::optional<TuneHistory> history;  ///< the tune's history.csv beside the file, if any
 };
 
 /// One scenario variant "NAME[:FILTER]".
@@ -110,9 +132,15 @@ struct CompareData {
 
 /// Data file name of run (v, i) inside the plots directory.
 std::string CompareDataFileName(const CompareData& d, std::size_t v, std::size_t i);
+/// Data file of set i (>= 1) minus the paper on variant v: SLUG__ID-minus-paper.dat.
+std::string CompareDiffFileName(const CompareData& d, std::size_t v, std::size_t i);
+/// Convergence data file and figure stem of set i (with a history): ID_convergence.
+std::string CompareHistoryFileName(const CompareData& d, std::size_t i);
 /// The data files (name, text) and figures of a comparison: per variant the standard figures
-/// (angle, rate, s, u, phase, dhat) of every set, and per scenario that has both an :atd and an
-/// :fd variant the tracking figure SLUG_tracking_atd_vs_fd.
+/// (angle, rate, s, u, phase, dhat) of every set, SLUG_abs_e (|e| on a log axis),
+/// SLUG_transient (zoom on [0, TransientEnd]) and, with at least one set, SLUG_diff (each set
+/// minus the paper); per scenario that has both an :atd and an :fd variant the tracking figure
+/// SLUG_tracking_atd_vs_fd; per set with a history ID_convergence.
 std::vector<std::pair<std::string, std::string>> CompareDataFiles(const CompareData& d);
 std::vector<PlotFigure> CompareFigures(const CompareData& d);
 /// The same figures with the variant each shows ("A vs B" for a tracking figure).
@@ -121,6 +149,17 @@ struct CompareFigure {
   PlotFigure figure;
 };
 std::vector<CompareFigure> CompareVariantFigures(const CompareData& d);
+
+/// The verdict of every set (comparison.json "verdict"; compare_verdict.cpp).
+Json VerdictJson(const CompareData& d);
+/// The verdict lines that open report.md, from the comparison JSON alone.
+std::string VerdictMarkdown(const Json& comparison);
+/// Text made safe for one Markdown line or table cell: control characters as "\n", "\xHH",
+/// and "|" escaped.
+std::string MarkdownText(const std::string& s);
+/// The end of the transient window of a variant's zoom figure: 1.5 times the latest arrival
+/// time of its runs, at least 0.1 s, at most 1 s (1 s when none arrived), within the duration.
+double TransientEnd(const CompareData& d, std::size_t v);
 
 /// The comparison JSON described above. plots: the result of rendering CompareFigures.
 Json ComparisonJson(const CompareData& d, const PlotOutput& plots);
@@ -131,5 +170,7 @@ std::string CompareReportMarkdown(const Json& comparison);
 std::vector<std::pair<std::string, Json>> FlattenJson(const Json& j);
 /// How the report prints a JSON number: integers with %lld, others with kValueFormat.
 std::string FormatJsonNumber(const Json& v);
+/// The same with kTableValueFormat for non-integers.
+std::string FormatTableNumber(const Json& v);
 
 }  // namespace smctune

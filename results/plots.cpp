@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ostream>
@@ -15,57 +17,22 @@
 
 namespace smctune {
 
-int PlotColumn(const std::string& name) {
-  for (std::size_t i = 0; i < kPlotColumns.size(); ++i)
-    if (kPlotColumns[i] == name) return static_cast<int>(i) + 1;
-  throw std::logic_error("unknown plot column " + name);
-}
-
-std::vector<std::size_t> PlotDataRows(std::size_t n, int decimate) {
-  std::vector<std::size_t> rows;
-  if (n == 0) return rows;
-  const std::size_t d = static_cast<std::size_t>(decimate < 1 ? 1 : decimate);
-  for (std::size_t i = 0; i < n; i += (i < kPlotDenseHead ? 1 : d)) rows.push_back(i);
-  if (rows.back() != n - 1) rows.push_back(n - 1);
-  return rows;
-}
-
-std::string PlotDataText(const std::vector<Sample>& samples, int decimate) {
-  std::string out = "#";
-  for (const std::string& c : kPlotColumns) out += " " + c;
-  out += "\n";
-  char buf[64];
-  for (std::size_t i : PlotDataRows(samples.size(), decimate)) {
-    const Sample& s = samples[i];
-    const double v[] = {s.t,  s.x1, s.x2, s.r, s.v,     s.xd,   s.e1,
-                        s.e2, s.u,  s.s,  s.d, s.d_hat, s.r_dot};
-    for (std::size_t k = 0; k < std::size(v); ++k) {
-      // gnuplot reads "nan" as missing data; keep every row the same width.
-      std::snprintf(buf, sizeof buf, k == 0 ? "%.9g" : " %.9g", v[k]);
-      out += buf;
-    }
-    out += "\n";
-  }
-  return out;
-}
-
 std::string PlotColor(std::size_t i) {
   static const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                   "#9467bd", "#8c564b", "#e377c2", "#17becf"};
   return palette[i % std::size(palette)];
 }
 
+int PlotDash(std::size_t i) {
+  static const int dashes[] = {1, 2, 4, 5, 3};
+  return dashes[i % std::size(dashes)];
+}
+
+double PlotWidth(std::size_t i) { return std::max(1.2, 2.8 - 0.6 * static_cast<double>(i)); }
+
 namespace {
 
-// A gnuplot double-quoted string.
-std::string Quote(const std::string& s) {
-  std::string q = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') q += '\\';
-    q += ch;
-  }
-  return q + "\"";
-}
+std::string Quote(const std::string& s) { return GnuplotQuote(s); }
 
 std::string Num(double v) { return FormatNumber("%g", v); }
 
@@ -94,12 +61,18 @@ std::string PlotBody(const PlotFigure& f) {
     }
     b += "set xlabel " + Quote(p.xlabel) + "\n";
     b += "set ylabel " + Quote(p.ylabel) + "\n";
+    b +=
+        p.log_y ? "set logscale y\nset format y \"10^{%L}\"\n" : "unset logscale y\nset format y\n";
+    if (std::isfinite(p.x_min) && std::isfinite(p.x_max))
+      b += "set xrange [" + Num(p.x_min) + ":" + Num(p.x_max) + "]\n";
+    else
+      b += "set autoscale x\n";
     b += "plot \\\n";
     for (std::size_t i = 0; i < p.curves.size(); ++i) {
       const PlotCurve& c = p.curves[i];
       b += "  " + (c.data_file.empty() ? c.y : Quote(c.data_file) + " using " + c.x + ":" + c.y) +
-           " with lines lw " + Num(c.width) + " dt " + std::to_string(c.dash) + " lc rgb " +
-           Quote(c.color) + " title " + Quote(c.title) + " noenhanced";
+           " with " + c.style + " lw " + Num(c.width) + " dt " + std::to_string(c.dash) +
+           " lc rgb " + Quote(c.color) + " title " + Quote(c.title) + " noenhanced";
       b += i + 1 < p.curves.size() ? ", \\\n" : "\n";
     }
   }
@@ -118,6 +91,8 @@ std::string GnuplotScript(const PlotFigure& f) {
   s += "set key below horizontal box samplen 3 spacing 1.2 height 1 width 2\n";
   s += "set border lw 1\n";
   s += "set xtics nomirror\nset ytics nomirror\n";
+  s += "set offsets graph 0, graph 0, graph " + Num(kPlotYMargin) + ", graph " + Num(kPlotYMargin) +
+       "\n";
   const std::string body = PlotBody(f);
   s += "set terminal pngcairo size 1000,600 enhanced font \"sans,11\"\n";
   s += "set output " + Quote(f.name + ".png") + "\n";
@@ -132,8 +107,10 @@ std::string GnuplotScript(const PlotFigure& f) {
 namespace {
 
 PlotCurve Curve(const PlotRun& r, std::size_t i, const std::string& x, const std::string& y,
-                const std::string& title, int dash = 1, double width = 1.5) {
-  return PlotCurve{r.data_file, x, y, title, r.color.empty() ? PlotColor(i) : r.color, width, dash};
+                const std::string& title) {
+  return PlotCurve{
+      r.data_file,  x,           y,      title, r.color.empty() ? PlotColor(i) : r.color,
+      PlotWidth(i), PlotDash(i), "lines"};
 }
 
 std::string Col(const std::string& name) { return std::to_string(PlotColumn(name)); }
@@ -177,7 +154,7 @@ std::vector<PlotFigure> StandardFigures(const std::string& prefix, const std::st
         p.curves.push_back(Curve(runs[i], i, t, Col("s"), runs[i].label));
     } else if (kind == "u") {
       f.title = title + ": control input u";
-      p.ylabel = "u (input unit)";
+      p.ylabel = "u (N)";
       for (std::size_t i = 0; i < runs.size(); ++i)
         p.curves.push_back(Curve(runs[i], i, t, Col("u"), runs[i].label));
     } else if (kind == "phase") {
@@ -191,17 +168,16 @@ std::vector<PlotFigure> StandardFigures(const std::string& prefix, const std::st
       // (the estimates nearly coincide, so the error is what tells them apart).
       f.title = title + ": disturbance observer estimate d_hat against the true d";
       p.xlabel = "";
-      p.ylabel = "d, d_{hat} (input unit)";
+      p.ylabel = "d, d_{hat} (rad/s^2)";
       PlotPanel err;
       err.xlabel = "t (s)";
-      err.ylabel = "d_{hat} - d (input unit)";
+      err.ylabel = "d_{hat} - d (rad/s^2)";
       const PlotRun* first = nullptr;
       for (std::size_t i = 0; i < runs.size(); ++i) {
         if (!runs[i].has_observer) continue;
         if (first == nullptr) first = &runs[i];
         p.curves.push_back(Curve(runs[i], i, t, Col("d_hat"), "d_hat " + runs[i].label));
-        err.curves.push_back(
-            Curve(runs[i], i, t, "($" + Col("d_hat") + "-$" + Col("d") + ")", runs[i].label));
+        err.curves.push_back(Curve(runs[i], i, t, Col("d_err"), runs[i].label));
       }
       if (first == nullptr) continue;
       p.curves.push_back(PlotCurve{first->data_file, t, Col("d"), "true d", kRefColor, 1.2, 2});
@@ -232,8 +208,7 @@ PlotFigure TrackingFigure(const std::string& name, const std::string& title,
   const std::string t = Col("t");
   for (std::size_t i = 0; i < runs.size(); ++i) {
     top.curves.push_back(Curve(runs[i], i, t, Col("x1"), runs[i].label));
-    bottom.curves.push_back(
-        Curve(runs[i], i, t, "($" + Col("x1") + "-$" + Col("r") + ")", runs[i].label));
+    bottom.curves.push_back(Curve(runs[i], i, t, Col("e_r"), runs[i].label));
   }
   if (!runs.empty()) {
     top.curves.push_back(

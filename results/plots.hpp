@@ -4,16 +4,29 @@
 // Layout of a plots directory (every path inside a script is relative to it, so the directory
 // can be moved and re-rendered with `cd DIR && gnuplot NAME.gp`):
 //   RUN.dat    one per simulated run, whitespace separated, a "#" header naming the columns
-//              (see kPlotColumns); every one of the first kPlotDenseHead control instants
-//              (the initial transient, ~0.1 s), then every kPlotDecimation-th, plus the last
-//              (8000 instants -> 2076 rows, ~300 kB per run)
+//              with their units as NAME[UNIT] (see kPlotColumnTable): every one of the first
+//              kPlotDenseHead control instants (the initial transient), then, per bin of
+//              kPlotBin instants, the samples holding the minimum and the maximum of every
+//              column (in time order), and the last instant (MinMaxRows)
 //   NAME.gp    one per figure; writes NAME.png (pngcairo 1000x600) and NAME.svg
 //   NAME.png, NAME.svg   rendered by gnuplot when it is on PATH
 //
-// Decimation by 4 (every 2 ms at Ts = 1 ms) keeps the files small and is below the resolution
-// of a 1000-pixel-wide 8 s plot (~8 ms per pixel); the metrics are computed from every instant.
+// Decimation never drops an extreme: a column's maximum and minimum over a bin are among the
+// kept samples, so the plotted envelope, and in particular the plotted peak of |u|, is the
+// simulated one (u_max of the metrics table). The metrics are computed from every instant.
+//
+// Units of the data columns are the built-in pendulum's (docs/spec.md section 1: x1 in rad, u a
+// force on the cart in N, d in rad/s^2 since it enters x2'); an expression plant reads its own
+// units for rad and N.
+//
+// Everything that reaches a gnuplot script from outside (titles, legend entries, file names)
+// goes through one quoting function that escapes '"' and '\' and turns every control
+// character (bytes 0x00-0x1f and 0x7f) into visible text ("\n", "\x01"), so no input can end a
+// string or a command line of the script (GnuplotQuote).
 
+#include <cmath>
 #include <iosfwd>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,36 +35,84 @@
 
 namespace smctune {
 
-/// Columns of a plot data file, in order (gnuplot column i+1 is kPlotColumns[i]).
-/// t s, x1 rad, x2 rad/s, r rad (clean reference), v rad (sampled noisy reference), xd rad
-/// (controller's reference), e1 rad, e2 rad/s, u, s, d, d_hat, r_dot rad/s.
-inline const std::vector<std::string> kPlotColumns = {"t",  "x1", "x2", "r", "v",     "xd",   "e1",
-                                                      "e2", "u",  "s",  "d", "d_hat", "r_dot"};
+struct PlotColumnDef {
+  const char* name;
+  const char* unit;
+  const char* meaning;
+};
+/// The columns of a run's data file, in order (gnuplot column i+1 is entry i).
+inline constexpr PlotColumnDef kPlotColumnTable[] = {
+    {"t", "s", "time of the control instant"},
+    {"x1", "rad", "angle (true state)"},
+    {"x2", "rad/s", "rate (true state)"},
+    {"r", "rad", "clean reference"},
+    {"v", "rad", "sampled (noisy) reference given to the controller"},
+    {"xd", "rad", "the controller's reference"},
+    {"e1", "rad", "measured x1 minus the controller's reference"},
+    {"e2", "rad/s", "measured x2 minus the controller's reference rate"},
+    {"u", "N", "applied input"},
+    {"s", "rad", "sliding variable"},
+    {"d", "rad/s^2", "true disturbance"},
+    {"d_hat", "rad/s^2", "observer estimate (0 without observer)"},
+    {"r_dot", "rad/s", "clean reference rate"},
+    {"e_r", "rad", "x1 - r, the tracking error the metrics use"},
+    {"d_err", "rad/s^2", "d_hat - d"},
+};
+/// The column names of kPlotColumnTable, in order.
+inline const std::vector<std::string> kPlotColumns = [] {
+  std::vector<std::string> v;
+  for (const PlotColumnDef& c : kPlotColumnTable) v.emplace_back(c.name);
+  return v;
+}();
 /// gnuplot column number of a name in kPlotColumns (1-based); throws std::logic_error if unknown.
 int PlotColumn(const std::string& name);
-inline constexpr int kPlotDecimation = 4;
-/// The first kPlotDenseHead control instants (the fast initial transient) are all kept.
-inline constexpr std::size_t kPlotDenseHead = 100;
+/// "NAME[UNIT]", the header token of a column.
+std::string PlotColumnHeader(const PlotColumnDef& c);
+/// Every one of the first kPlotDenseHead control instants is kept (0.25 s at Ts = 1 ms).
+inline constexpr std::size_t kPlotDenseHead = 250;
+/// Bin of the min/max decimation after the dense head (16 ms at Ts = 1 ms, 2 pixels of an 8 s
+/// figure 1000 pixels wide).
+inline constexpr std::size_t kPlotBin = 16;
 
-/// The data file text: a header line "# t x1 ..." then one row per kept sample (%.9g).
-std::string PlotDataText(const std::vector<Sample>& samples, int decimate = kPlotDecimation);
-/// Indices of the samples PlotDataText keeps (0, 1, ..., kPlotDenseHead - 1, then every
-/// decimate-th, and the last one).
-std::vector<std::size_t> PlotDataRows(std::size_t n, int decimate = kPlotDecimation);
+/// Rows to keep of a table given column-major (columns[c][k], every column n long; columns whose
+/// name is time are passed too and are monotone, so they add nothing): 0 .. dense_head - 1, then
+/// for each bin of `bin` rows the row of the minimum and the row of the maximum of every column
+/// (NaN ignored; the first such row on ties), then the last row; sorted, without duplicates.
+std::vector<std::size_t> MinMaxRows(const std::vector<std::vector<double>>& columns,
+                                    std::size_t dense_head = kPlotDenseHead,
+                                    std::size_t bin = kPlotBin);
+/// The table text: "# " then the header tokens, then one row per kept index (%.9g, "nan" for
+/// NaN, which gnuplot reads as missing).
+std::string PlotTableText(const std::vector<std::string>& header,
+                          const std::vector<std::vector<double>>& columns,
+                          const std::vector<std::size_t>& rows);
+/// The columns of kPlotColumnTable of a run, column-major.
+std::vector<std::vector<double>> PlotColumnsOf(const std::vector<Sample>& samples);
+/// A run's data file: the header NAME[UNIT] of kPlotColumnTable and the MinMaxRows of the run.
+std::string PlotDataText(const std::vector<Sample>& samples);
+/// Indices of the samples PlotDataText keeps.
+std::vector<std::size_t> PlotDataRows(const std::vector<Sample>& samples);
+
+/// A gnuplot double-quoted string holding s literally (see the top of this file).
+std::string GnuplotQuote(const std::string& s);
 
 struct PlotCurve {
   std::string data_file;  ///< relative to the plots directory
   std::string x;          ///< gnuplot using-expression: "1" or "($2-$4)"
   std::string y;
-  std::string title;   ///< legend entry (rendered literally, no enhanced-text markup)
-  std::string color;   ///< "#rrggbb"
-  double width = 1.5;  ///< line width
-  int dash = 1;        ///< gnuplot dash type (1 solid, 2 dashed, 3 dotted)
+  std::string title;            ///< legend entry (rendered literally, no enhanced-text markup)
+  std::string color;            ///< "#rrggbb"
+  double width = 1.5;           ///< line width
+  int dash = 1;                 ///< gnuplot dash type (1 solid, 2 dashed, 3 dotted, 4 dash-dot)
+  std::string style = "lines";  ///< gnuplot "with" style: "lines", "steps", "points"
 };
 
 struct PlotPanel {
   std::string xlabel, ylabel;  ///< gnuplot enhanced text ("x_1 (rad)")
   std::vector<PlotCurve> curves;
+  bool log_y = false;  ///< logarithmic y axis (curves should give positive values or 1/0)
+  double x_min = std::numeric_limits<double>::quiet_NaN();  ///< NaN: autoscale
+  double x_max = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct PlotFigure {
@@ -61,10 +122,17 @@ struct PlotFigure {
 };
 
 /// The gnuplot script of a figure: pngcairo size 1000,600 to NAME.png, then svg to NAME.svg.
+/// Every y range gets a margin of kPlotYMargin of its span above and below (set offsets), so a
+/// peak such as u_max is never drawn on the frame.
 std::string GnuplotScript(const PlotFigure& f);
+inline constexpr double kPlotYMargin = 0.06;
 
 /// Colour i of the palette used for runs (cycles).
 std::string PlotColor(std::size_t i);
+/// Line style of run i so that coinciding lines stay visible: run 0 (the paper's gains in a
+/// comparison) solid and widest, drawn first; each later run narrower, with its own dash type.
+int PlotDash(std::size_t i);
+double PlotWidth(std::size_t i);
 
 /// One run as figures see it.
 struct PlotRun {
@@ -82,6 +150,26 @@ struct PlotRun {
 std::vector<PlotFigure> StandardFigures(const std::string& prefix, const std::string& title,
                                         const std::vector<PlotRun>& runs,
                                         const std::vector<std::string>& which = {});
+
+/// |e| = |x1 - r| of each run on a logarithmic axis (instants where it is exactly 0 are left out).
+PlotFigure AbsErrorFigure(const std::string& name, const std::string& title,
+                          const std::vector<PlotRun>& runs);
+/// The transient, t in [0, t_end]: e = x1 - r (top) and u (bottom) of each run.
+PlotFigure TransientFigure(const std::string& name, const std::string& title,
+                           const std::vector<PlotRun>& runs, double t_end);
+/// Columns of a difference data file (PlotDifferenceText), with their units.
+inline constexpr PlotColumnDef kPlotDifferenceTable[] = {
+    {"t", "s", "time of the control instant"},
+    {"de_r", "rad", "(x1 - r) of the run minus (x1 - r) of the reference run"},
+    {"du", "N", "u of the run minus u of the reference run"},
+};
+/// The difference data file of run a minus run b over the instants both reached (the same time
+/// grid: the same scenario), min/max decimated like PlotDataText.
+std::string PlotDifferenceText(const std::vector<Sample>& a, const std::vector<Sample>& b);
+/// The difference figure: de_r (top) and du (bottom) of each difference file, with zero lines.
+/// runs[i].data_file names a PlotDifferenceText file.
+PlotFigure DifferenceFigure(const std::string& name, const std::string& title,
+                            const std::vector<PlotRun>& runs);
 
 /// True if an executable `gnuplot` is on PATH.
 bool GnuplotOnPath();

@@ -93,9 +93,10 @@ inline void CollectFormatted(const Json& j, std::set<std::string>& out) {
   }
   if (!j.is_number()) return;
   out.insert(FormatJsonNumber(j));
+  out.insert(FormatTableNumber(j));
   if (j.is_number_float()) {
-    out.insert(Fmt(kPercentFormat, j.get<double>()));
-    out.insert(Fmt(kMagnitudePercentFormat, j.get<double>()));
+    out.insert(FormatPercent(j.get<double>()));
+    out.insert(FormatPercent(j.get<double>(), false));
   }
 }
 

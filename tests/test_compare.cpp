@@ -124,12 +124,12 @@ TEST(CompareReport, EveryNumberInTheMarkdownComesFromTheJson) {
       ASSERT_EQ(cells.size(), 4u) << *r;
       auto value = [&](const Json& x) {
         return x.is_null() ? std::string(m == "arrival_time" ? "never" : "n/a")
-                           : Fmt(kValueFormat, x.get<double>());
+                           : FormatTableNumber(x);
       };
       EXPECT_EQ(cells[1], value(row["paper"])) << *r;
       EXPECT_EQ(cells[2], value(row["sets"][0]["value"])) << *r;
       const Json& rel = row["sets"][0]["rel_change_pct"];
-      EXPECT_EQ(cells[3], rel.is_null() ? "n/a" : Fmt(kPercentFormat, rel.get<double>())) << *r;
+      EXPECT_EQ(cells[3], rel.is_null() ? "n/a" : FormatPercent(rel.get<double>())) << *r;
     }
   }
   // Sample-rate sensitivity and stiffness numbers appear as printed from the JSON.
@@ -138,15 +138,15 @@ TEST(CompareReport, EveryNumberInTheMarkdownComesFromTheJson) {
       for (const Json& e : v["sample_rate_sensitivity"]) {
         const std::string row =
             "| " + v["variant"].get<std::string>() + " | " + e["metric"].get<std::string>() +
-            " | " + FormatJsonNumber(e["value"]) + " | " + FormatJsonNumber(e["value_half_ts"]) +
-            " | " + Fmt(kPercentFormat, e["rel_change_pct"].get<double>()) + " |";
+            " | " + FormatTableNumber(e["value"]) + " | " + FormatTableNumber(e["value_half_ts"]) +
+            " | " + FormatPercent(e["rel_change_pct"].get<double>()) + " |";
         EXPECT_THAT(md, HasSubstr(row));
       }
       const Json& s = v["stiffness"];
       EXPECT_THAT(md, HasSubstr("| " + v["variant"].get<std::string>() + " | " +
-                                FormatJsonNumber(s["rk4_step"]) + " | " +
-                                FormatJsonNumber(s["observer_max_abs_lambda_h"]) + " | " +
-                                FormatJsonNumber(s["differentiator_max_abs_lambda_h"]) + " | "));
+                                FormatTableNumber(s["rk4_step"]) + " | " +
+                                FormatTableNumber(s["observer_max_abs_lambda_h"]) + " | " +
+                                FormatTableNumber(s["differentiator_max_abs_lambda_h"]) + " | "));
     }
   }
 }
@@ -166,7 +166,7 @@ TEST(CompareReport, PaperTable3BesideTheRegeneratedValues) {
   EXPECT_LT(std::abs(t3["rows"][0]["diff_pct"].get<double>()), 5.0);
   EXPECT_THAT(md, HasSubstr("the paper's Table 3 beside the regenerated values"));
   EXPECT_THAT(md, HasSubstr("| ise | 0.00015375 | " +
-                            FormatJsonNumber(t3["rows"][0]["paper_gains"]) + " | "));
+                            FormatTableNumber(t3["rows"][0]["paper_gains"]) + " | "));
   EXPECT_THAT(md, HasSubstr("| iae | 0.005 | "));
   // Short scenario files are not the built-in paper-4.1: no Table 3 block.
   Fixture g("table3b");

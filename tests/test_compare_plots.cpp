@@ -6,6 +6,7 @@ namespace smctune {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 TEST(ComparePlots, DataFilesHoldTheSimulatedSignals) {
   Fixture f("data");
@@ -20,11 +21,13 @@ TEST(ComparePlots, DataFilesHoldTheSimulatedSignals) {
   c.reference_filter = ReferenceFilter::kAtd;
   const Evaluation ev = Evaluate(c, LoadScenario(f.s42), SimOptions{}, true);
   ASSERT_TRUE(ev.sim.ok());
-  const std::vector<std::size_t> rows = PlotDataRows(ev.trajectory.size());
+  const std::vector<std::size_t> rows = PlotDataRows(ev.trajectory);
   std::ifstream in(fs::path(f.args.out_dir) / "plots" / "short42_atd__set1.dat");
   std::string header;
   std::getline(in, header);
-  EXPECT_EQ(header, "# t x1 x2 r v xd e1 e2 u s d d_hat r_dot");
+  EXPECT_EQ(header,
+            "# t[s] x1[rad] x2[rad/s] r[rad] v[rad] xd[rad] e1[rad] e2[rad/s] u[N] s[rad] "
+            "d[rad/s^2] d_hat[rad/s^2] r_dot[rad/s] e_r[rad] d_err[rad/s^2]");
   std::vector<std::vector<double>> data;
   std::string line;
   while (std::getline(in, line)) {
@@ -53,6 +56,8 @@ TEST(ComparePlots, DataFilesHoldTheSimulatedSignals) {
     EXPECT_TRUE(close(d[PlotColumn("s") - 1], s.s)) << k;
     EXPECT_TRUE(close(d[PlotColumn("d_hat") - 1], s.d_hat)) << k;
     EXPECT_TRUE(close(d[PlotColumn("e1") - 1], s.e1)) << k;
+    EXPECT_TRUE(close(d[PlotColumn("e_r") - 1], s.x1 - s.r)) << k;
+    EXPECT_TRUE(close(d[PlotColumn("d_err") - 1], s.d_hat - s.d)) << k;
   }
 }
 
@@ -104,7 +109,142 @@ TEST(ComparePlots, WithoutGnuplotWritesDataAndScripts) {
   fs::remove_all(dir);
 }
 
-// Bad input: one InputError naming the cause, and nothing written.
+TEST(ComparePlots, MinMaxDecimationKeepsEveryExtremeInTimeOrder) {
+  // Three columns: time, a noisy signal with a spike in the middle of a bin, and a sawtooth.
+  const std::size_t n = 5000;
+  std::vector<std::vector<double>> cols(3, std::vector<double>(n));
+  unsigned state = 12345;
+  for (std::size_t k = 0; k < n; ++k) {
+    state = state * 1103515245u + 12345u;
+    cols[0][k] = 1e-3 * static_cast<double>(k);
+    cols[1][k] = static_cast<double>((state >> 8) % 1000) / 1000.0 - 0.5;
+    cols[2][k] = static_cast<double>(k % 37);
+  }
+  cols[1][2345] = 5673.0;   // the issue's peak, off the bin grid
+  cols[1][4001] = -5554.0;  // and a trough
+  const std::vector<std::size_t> rows = MinMaxRows(cols, 100, 16);
+  EXPECT_TRUE(std::is_sorted(rows.begin(), rows.end()));
+  EXPECT_EQ(std::adjacent_find(rows.begin(), rows.end()), rows.end()) << "duplicates";
+  EXPECT_EQ(rows.front(), 0u);
+  EXPECT_EQ(rows.back(), n - 1);
+  EXPECT_LT(rows.size(), n / 2) << "it decimates";
+  for (std::size_t c = 1; c < 3; ++c) {
+    double kmax = -1e300, kmin = 1e300;
+    for (std::size_t r : rows) {
+      kmax = std::max(kmax, cols[c][r]);
+      kmin = std::min(kmin, cols[c][r]);
+    }
+    EXPECT_EQ(kmax, *std::max_element(cols[c].begin(), cols[c].end())) << c;
+    EXPECT_EQ(kmin, *std::min_element(cols[c].begin(), cols[c].end())) << c;
+  }
+  // Every bin keeps its own extremes too (the envelope, not only the global ones).
+  for (std::size_t b = 100; b < n; b += 16) {
+    const std::size_t e = std::min(n, b + 16);
+    const auto mx = std::max_element(cols[1].begin() + b, cols[1].begin() + e) - cols[1].begin();
+    EXPECT_TRUE(std::binary_search(rows.begin(), rows.end(), static_cast<std::size_t>(mx))) << b;
+  }
+}
+
+TEST(ComparePlots, PlottedPeakIsTheTablesUMax) {
+  Fixture f("peak");
+  std::ostringstream out, err;
+  ASSERT_EQ(RunCompareCommand(f.args, out, err), 0) << err.str();
+  const Json j = ReadJsonFile((fs::path(f.args.out_dir) / "comparison.json").string());
+  for (const Json& v : j["variants"])
+    for (const Json& run : v["runs"]) {
+      const std::string file =
+          v["slug"].get<std::string>() + "__" + run["set"].get<std::string>() + ".dat";
+      std::ifstream in(fs::path(f.args.out_dir) / "plots" / file);
+      std::string line;
+      std::getline(in, line);
+      double peak = 0.0;
+      std::size_t nrows = 0;
+      while (std::getline(in, line)) {
+        std::stringstream ss(line);
+        std::vector<double> x;
+        double y;
+        while (ss >> y) x.push_back(y);
+        peak = std::max(peak, std::abs(x[PlotColumn("u") - 1]));
+        ++nrows;
+      }
+      const double u_max = run["metrics"]["u_max"].get<double>();
+      EXPECT_NEAR(peak, u_max, 1e-8 * u_max) << file;
+      EXPECT_LT(nrows, 500u) << file << ": 500 instants, decimated";
+    }
+}
+
+TEST(ComparePlots, FiguresThatShowTheDifference) {
+  Fixture f("difffigs");
+  std::ostringstream out, err;
+  ASSERT_EQ(RunCompareCommand(f.args, out, err), 0) << err.str();
+  const fs::path p = fs::path(f.args.out_dir) / "plots";
+  const std::string abs_e = Slurp(p / "short41_abs_e.gp");
+  EXPECT_THAT(abs_e, HasSubstr("set logscale y"));
+  EXPECT_THAT(abs_e, HasSubstr("abs($" + std::to_string(PlotColumn("e_r"))));
+  const std::string tr = Slurp(p / "short41_transient.gp");
+  // Zoom: 1.5 x the latest arrival, within [0.1, 1] s and the 0.5 s duration.
+  EXPECT_THAT(tr, HasSubstr("set xrange [0:"));
+  const std::string diff = Slurp(p / "short41_diff.gp");
+  EXPECT_THAT(diff, HasSubstr("\"short41__set1-minus-paper.dat\" using 1:2"));
+  EXPECT_THAT(diff, HasSubstr("\"short41__set1-minus-paper.dat\" using 1:3"));
+  // Margins: the y range is padded, so a peak is not drawn on the frame.
+  EXPECT_THAT(Slurp(p / "short41_u.gp"),
+              HasSubstr("set offsets graph 0, graph 0, graph 0.06, graph 0.06"));
+  // Coinciding lines: the paper's line solid and widest, the set's dashed and narrower.
+  const std::string u = Slurp(p / "short41_u.gp");
+  EXPECT_THAT(u, HasSubstr("lw " + FormatNumber("%g", PlotWidth(0)) + " dt 1 "));
+  EXPECT_THAT(u, HasSubstr("lw " + FormatNumber("%g", PlotWidth(1)) + " dt 2 "));
+  EXPECT_GT(PlotWidth(0), PlotWidth(1));
+  // The difference file holds set minus paper at the same instants.
+  std::ifstream in(p / "short41__set1-minus-paper.dat");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "# t[s] de_r[rad] du[N]");
+}
+
+TEST(ComparePlots, ControlCharactersNeverReachAScriptRaw) {
+  EXPECT_EQ(GnuplotQuote("a\"b\\c"), "\"a\\\"b\\\\c\"");
+  EXPECT_EQ(GnuplotQuote("x\ny\tz\x01\x7f"), "\"x\\\\ny\\\\tz\\\\x01\\\\x7f\"");
+  const fs::path dir = MakeTempDir("inject");
+  const std::string pwned = (dir / "pwned").string();
+  PlotFigure fig;
+  fig.name = "fig";
+  fig.title = "t\"\nsystem \"touch " + pwned + "\"\n#\r\x01\x1b";
+  fig.panels.push_back({"t (s)", "x\ny", {{"run.dat", "1", "2", "leg\nend\x02", "#000000"}}});
+  const std::string gp = GnuplotScript(fig);
+  for (char ch : gp) {
+    const auto u = static_cast<unsigned char>(ch);
+    EXPECT_TRUE(ch == '\n' || (u >= 0x20 && u != 0x7f)) << static_cast<int>(u);
+  }
+  EXPECT_THAT(gp, Not(HasSubstr("\nsystem")));
+  if (GnuplotOnPath()) {
+    std::ostringstream log;
+    const PlotOutput o = WritePlots(dir.string(), {{"run.dat", "# t x\n0 1\n1 2\n"}}, {fig}, log);
+    EXPECT_TRUE(o.failures.empty()) << o.failures[0];
+    EXPECT_FALSE(fs::exists(pwned)) << "the title was executed";
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ComparePlots, AGainsFileNameWithANewlineIsEscapedEverywhere) {
+  if (!GnuplotOnPath()) GTEST_SKIP() << "gnuplot not on PATH";
+  Fixture f("newline");
+  // gnuplot runs inside the plots directory: a raw newline would create plots/pwned.
+  const fs::path odd = f.dir / "x\nsystem \"touch pwned\"\n\x01.json";
+  fs::copy_file(f.gains, odd);
+  f.args.gains_files = {odd.string()};
+  f.args.scenarios = {f.s41};
+  std::ostringstream out, err;
+  ASSERT_EQ(RunCompareCommand(f.args, out, err), 0) << err.str();
+  const fs::path plots = fs::path(f.args.out_dir) / "plots";
+  EXPECT_FALSE(fs::exists(plots / "pwned")) << "a file name was executed by gnuplot";
+  EXPECT_THAT(Slurp(plots / "short41_u.gp"),
+              HasSubstr("set1 (x\\\\nsystem \\\"touch pwned\\\"\\\\n\\\\x01.json)"));
+  const std::string md = Slurp(fs::path(f.args.out_dir) / "report.md");
+  EXPECT_THAT(md, HasSubstr("set1 (x\\nsystem \"touch pwned\"\\n\\x01.json)"));
+  EXPECT_EQ(Lines(md)[0], "# Tuned gains vs the paper's gains");
+}
+
 TEST(ComparePaperFigures, WritesFigures3To15) {
   const fs::path dir = MakeTempDir("paperfigs");
   std::ostringstream log;

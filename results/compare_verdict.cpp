@@ -1,0 +1,220 @@
+// The verdict that opens report.md: better or not, by how much, at what effort and chattering,
+// and what got worse (results/compare_report.hpp).
+//
+// comparison.json "verdict": {"worse_threshold_pct", "sets": [per set i >= 1:
+//   {"set", "label", "file",
+//    "tuning": {"annotated", "objective", "objective_assumed", "constraints": [TEXT],
+//               "free": [NAME], "pipeline", "budget", "evaluations", "starts", "seed",
+//               "trained_on", "fragile"}   (missing annotation entries are null),
+//    "variants": [{"variant", "title" (the variant as figures name it), "status" (better|worse|equal|failed|paper_failed), "outcome",
+//                  "message", "t_end", "paper_outcome", "cost", "paper_cost", "cost_rel_pct",
+//                  "objectives": [{"metric", "weight", "value", "paper", "rel_change_pct"}],
+//                  "effort_rel_pct", "tv_u_rel_pct",
+//                  "constraints": [{"constraint", "evaluated", "note", "value", "limit", "g",
+//                                   "satisfied"}],
+//                  "worse": [{"metric", "value", "paper", "rel_change_pct"}]}],
+//    "counts": {"better", "worse", "equal", "failed", "paper_failed"}}]}
+// The cost is objectives/cost.hpp's CompositeCost on the one variant (the paper's gains cost
+// the weight sum) and a constraint's g its ConstraintValues (g <= 0: met; the margin is -g of
+// the limit), so any constraint form cost.hpp reads (METRIC<=L, METRIC<=Fx, and whatever it
+// learns later) is judged by its own formula. A constraint on something that is not a metric
+// of the runs (e.g. a design metric) is listed as not evaluated here.
+#include <cmath>
+
+#include "core/math.hpp"
+#include "objectives/cost.hpp"
+#include "results/compare_report.hpp"
+
+namespace smctune {
+
+namespace {
+
+Json JNum(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+double Rel(double a, double b) {
+  return (b == 0.0 || !std::isfinite(a) || !std::isfinite(b)) ? std::nan("")
+                                                              : 100.0 * (a - b) / std::abs(b);
+}
+
+// t[a][b] when it is a primitive, else null.
+Json Get(const std::optional<Json>& t, const char* a, const char* b = nullptr) {
+  if (!t || !t->is_object() || !t->contains(a)) return nullptr;
+  const Json& x = (*t)[a];
+  if (b == nullptr) return x;
+  if (!x.is_object() || !x.contains(b)) return nullptr;
+  return x[b].is_primitive() ? x[b] : Json(nullptr);
+}
+
+std::string TrainedOn(const std::optional<Json>& t) {
+  const Json e = Get(t, "ensemble");
+  if (e.is_object() && e.contains("train") && e["train"].is_object()) {
+    const Json& tr = e["train"];
+    const long first = tr.value("first", 0L), n = tr.value("samples", 0L);
+    std::string s = std::to_string(n) + " samples (" + std::to_string(first) + ".." +
+                    std::to_string(first + n - 1) + ") of " + e.value("file", std::string("?"));
+    if (e.contains("aggregate") && e["aggregate"].is_string())
+      s += ", aggregate " + e["aggregate"].get<std::string>();
+    return s;
+  }
+  const Json sc = Get(t, "scenarios");
+  if (!sc.is_array()) return "";
+  std::string s;
+  for (const Json& x : sc)
+    if (x.is_object() && x.contains("name") && x["name"].is_string())
+      s += (s.empty() ? "" : ", ") + x["name"].get<std::string>();
+  return s;
+}
+
+Json TuningJson(const CompareSet& set) {
+  const std::optional<Json>& t = set.tuning;
+  Json j;
+  j["annotated"] = t.has_value();
+  const Json obj = Get(t, "objective");
+  j["objective_assumed"] = !obj.is_string();
+  j["objective"] = obj.is_string() ? obj : Json(kCompareAssumedObjective);
+  Json cons = Json::array();
+  if (const Json c = Get(t, "constraints"); c.is_array())
+    for (const Json& x : c)
+      if (x.is_string()) cons.push_back(x);
+  j["constraints"] = cons;
+  Json free = Json::array();
+  if (const Json f = Get(t, "free_parameters"); f.is_array())
+    for (const Json& x : f)
+      if (x.is_object() && x.contains("name")) free.push_back(x["name"]);
+  j["free"] = free;
+  for (const char* k : {"pipeline", "budget", "evaluations", "starts", "seed"})
+    j[k] = Get(t, "provenance", k);
+  const std::string on = TrainedOn(t);
+  j["trained_on"] = on.empty() ? Json(nullptr) : Json(on);
+  const Json fr = Get(t, "fragile");
+  j["fragile"] = fr.is_boolean() ? fr : Json(nullptr);
+  return j;
+}
+
+// The constraints of a set on one variant, each by cost.hpp's own formula.
+Json ConstraintsJson(const Json& texts, const Metrics& m, const Metrics& p, double T) {
+  Json out = Json::array();
+  for (const Json& tx : texts) {
+    const std::string text = tx.get<std::string>();
+    Json c{{"constraint", text}, {"evaluated", false}, {"note", ""},          {"value", nullptr},
+           {"limit", nullptr},   {"g", nullptr},       {"satisfied", nullptr}};
+    try {
+      const MetricConstraint mc = ParseConstraint(text);
+      if (!m.Has(mc.metric) || !p.Has(mc.metric)) {
+        c["note"] = "not a metric of these runs";
+      } else {
+        CostSpec spec;
+        spec.constraints = {mc};
+        const double g = ConstraintValues(spec, {m}, {p}, {T}).at(0);
+        c["evaluated"] = true;
+        c["value"] = JNum(m.Get(mc.metric, T));
+        c["limit"] = JNum(ConstraintLimit(mc, p, T));
+        c["g"] = JNum(g);
+        c["satisfied"] = g <= 0.0;
+      }
+    } catch (const InputError&) {
+      c["note"] = "not evaluated here";
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+Json VariantVerdict(const CompareData& d, std::size_t v, std::size_t i, const Json& tuning) {
+  const CompareVariant& var = d.variants[v];
+  const double T = var.scenario.duration;
+  const Evaluation& run = d.runs[v][i];
+  const Evaluation& paper = d.runs[v][0];
+  Json j;
+  j["variant"] = var.spec;
+  j["title"] = var.title;
+  j["outcome"] = ToString(run.sim.outcome);
+  j["message"] = run.sim.message;
+  j["t_end"] = JNum(run.sim.t_end);
+  j["paper_outcome"] = ToString(paper.sim.outcome);
+  for (const char* k : {"cost", "paper_cost", "cost_rel_pct", "effort_rel_pct", "tv_u_rel_pct"})
+    j[k] = nullptr;
+  j["objectives"] = Json::array();
+  j["constraints"] = Json::array();
+  j["worse"] = Json::array();
+  if (!run.sim.ok()) {
+    j["status"] = "failed";
+    return j;
+  }
+  if (!paper.sim.ok()) {
+    j["status"] = "paper_failed";
+    return j;
+  }
+  const Metrics& m = run.metrics;
+  const Metrics& p = paper.metrics;
+  std::string status = "equal";
+  try {
+    CostSpec spec;
+    spec.terms = ParseObjective(tuning["objective"].get<std::string>());
+    const double c = CompositeCost(spec, {m}, {p}, {T});
+    const double cp = spec.WeightSum();
+    j["cost"] = JNum(c);
+    j["paper_cost"] = JNum(cp);
+    j["cost_rel_pct"] = JNum(Rel(c, cp));
+    const double r = Rel(c, cp);
+    if (r < -kCompareWorseThresholdPct) status = "better";
+    if (r > kCompareWorseThresholdPct) status = "worse";
+    for (const CostTerm& t : spec.terms) {
+      const double a = m.Get(t.metric, T), b = p.Get(t.metric, T);
+      j["objectives"].push_back({{"metric", t.metric},
+                                 {"weight", t.weight},
+                                 {"value", JNum(a)},
+                                 {"paper", JNum(b)},
+                                 {"rel_change_pct", JNum(Rel(a, b))}});
+    }
+  } catch (const InputError& e) {
+    j["cost_note"] = std::string("objective not evaluated: ") + e.what();
+  }
+  j["status"] = status;
+  j["effort_rel_pct"] = JNum(Rel(m.effort, p.effort));
+  j["tv_u_rel_pct"] = JNum(Rel(m.tv_u, p.tv_u));
+  j["constraints"] = ConstraintsJson(tuning["constraints"], m, p, T);
+  for (const std::string& name : MetricNames()) {
+    if (!m.Has(name) || !p.Has(name)) continue;
+    const MetricId id = MetricByName(name).id;
+    const std::optional<double> a = m.Value(id), b = p.Value(id);
+    if (name == "arrival_time" && !a && b) {  // never settled where the paper does
+      j["worse"].push_back(
+          {{"metric", name}, {"value", nullptr}, {"paper", *b}, {"rel_change_pct", nullptr}});
+      continue;
+    }
+    if (!a || !b) continue;
+    const double r = Rel(*a, *b);
+    if (std::isfinite(r) && r > kCompareWorseThresholdPct)
+      j["worse"].push_back({{"metric", name}, {"value", *a}, {"paper", *b}, {"rel_change_pct", r}});
+  }
+  return j;
+}
+
+}  // namespace
+
+Json VerdictJson(const CompareData& d) {
+  Json sets = Json::array();
+  for (std::size_t i = 1; i < d.sets.size(); ++i) {
+    const CompareSet& s = d.sets[i];
+    Json js;
+    js["set"] = s.id;
+    js["label"] = s.label;
+    js["file"] = s.file;
+    js["tuning"] = TuningJson(s);
+    Json vs = Json::array();
+    Json counts{{"better", 0}, {"worse", 0}, {"equal", 0}, {"failed", 0}, {"paper_failed", 0}};
+    for (std::size_t v = 0; v < d.variants.size(); ++v) {
+      Json vj = VariantVerdict(d, v, i, js["tuning"]);
+      const std::string st = vj["status"].get<std::string>();
+      counts[st] = counts[st].get<int>() + 1;
+      vs.push_back(std::move(vj));
+    }
+    js["variants"] = vs;
+    js["counts"] = counts;
+    sets.push_back(std::move(js));
+  }
+  return {{"worse_threshold_pct", kCompareWorseThresholdPct}, {"sets", sets}};
+}
+
+}  // namespace smctune

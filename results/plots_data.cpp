@@ -1,0 +1,121 @@
+// Plot data: the column table, min/max decimation, the table text, and the one gnuplot quoting
+// function (results/plots.hpp).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "results/plots.hpp"
+
+namespace smctune {
+
+int PlotColumn(const std::string& name) {
+  for (std::size_t i = 0; i < kPlotColumns.size(); ++i)
+    if (kPlotColumns[i] == name) return static_cast<int>(i) + 1;
+  throw std::logic_error("unknown plot column " + name);
+}
+
+std::string PlotColumnHeader(const PlotColumnDef& c) {
+  return std::string(c.name) + "[" + c.unit + "]";
+}
+
+std::vector<std::size_t> MinMaxRows(const std::vector<std::vector<double>>& columns,
+                                    std::size_t dense_head, std::size_t bin) {
+  std::vector<std::size_t> rows;
+  const std::size_t n = columns.empty() ? 0 : columns[0].size();
+  if (n == 0) return rows;
+  if (bin < 1) bin = 1;
+  const std::size_t head = std::min(dense_head, n);
+  for (std::size_t i = 0; i < head; ++i) rows.push_back(i);
+  for (std::size_t b = head; b < n; b += bin) {
+    const std::size_t e = std::min(n, b + bin);
+    const std::size_t first_of_bin = rows.size();
+    for (const std::vector<double>& col : columns) {
+      std::size_t imin = n, imax = n;
+      for (std::size_t k = b; k < e; ++k) {
+        const double x = col[k];
+        if (std::isnan(x)) continue;
+        if (imin == n || x < col[imin]) imin = k;
+        if (imax == n || x > col[imax]) imax = k;
+      }
+      if (imin < n) rows.push_back(imin);
+      if (imax < n) rows.push_back(imax);
+    }
+    std::sort(rows.begin() + static_cast<std::ptrdiff_t>(first_of_bin), rows.end());
+    rows.erase(std::unique(rows.begin() + static_cast<std::ptrdiff_t>(first_of_bin), rows.end()),
+               rows.end());
+  }
+  if (rows.back() != n - 1) rows.push_back(n - 1);
+  return rows;
+}
+
+std::string PlotTableText(const std::vector<std::string>& header,
+                          const std::vector<std::vector<double>>& columns,
+                          const std::vector<std::size_t>& rows) {
+  std::string out = "#";
+  for (const std::string& h : header) out += " " + h;
+  out += "\n";
+  char buf[64];
+  for (std::size_t i : rows) {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      // gnuplot reads "nan" as missing data; keep every row the same width.
+      std::snprintf(buf, sizeof buf, c == 0 ? "%.9g" : " %.9g", columns[c][i]);
+      out += buf;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::vector<std::vector<double>> PlotColumnsOf(const std::vector<Sample>& samples) {
+  std::vector<std::vector<double>> cols(std::size(kPlotColumnTable));
+  for (auto& c : cols) c.reserve(samples.size());
+  for (const Sample& s : samples) {
+    const double v[] = {s.t, s.x1, s.x2, s.r,     s.v,     s.xd,       s.e1,         s.e2,
+                        s.u, s.s,  s.d,  s.d_hat, s.r_dot, s.x1 - s.r, s.d_hat - s.d};
+    static_assert(std::size(v) == std::size(kPlotColumnTable), "one value per column");
+    for (std::size_t c = 0; c < cols.size(); ++c) cols[c].push_back(v[c]);
+  }
+  return cols;
+}
+
+std::vector<std::size_t> PlotDataRows(const std::vector<Sample>& samples) {
+  return MinMaxRows(PlotColumnsOf(samples));
+}
+
+std::string PlotDataText(const std::vector<Sample>& samples) {
+  std::vector<std::string> header;
+  for (const PlotColumnDef& c : kPlotColumnTable) header.push_back(PlotColumnHeader(c));
+  const auto cols = PlotColumnsOf(samples);
+  return PlotTableText(header, cols, MinMaxRows(cols));
+}
+
+std::string GnuplotQuote(const std::string& s) {
+  std::string q = "\"";
+  char buf[8];
+  for (char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      q += '\\';
+      q += ch;
+    } else if (u < 0x20 || u == 0x7f) {
+      // Shown as text: an escaped backslash, then n, t, r or xHH.
+      q += "\\\\";
+      if (ch == '\n') {
+        q += 'n';
+      } else if (ch == '\t') {
+        q += 't';
+      } else if (ch == '\r') {
+        q += 'r';
+      } else {
+        std::snprintf(buf, sizeof buf, "x%02x", u);
+        q += buf;
+      }
+    } else {
+      q += ch;
+    }
+  }
+  return q + "\"";
+}
+
+}  // namespace smctune
