@@ -6,12 +6,13 @@
 //    "tuning": {"annotated", "objective", "objective_assumed", "constraints": [TEXT],
 //               "free": [NAME], "pipeline", "budget", "evaluations", "starts", "seed",
 //               "trained_on", "fragile"}   (missing annotation entries are null),
-//    "variants": [{"variant", "title" (the variant as figures name it), "status" (better|worse|equal|failed|paper_failed), "outcome",
+//    "variants": [{"variant", "title" (the variant as figures name it), "status"
+//    (better|worse|equal|failed|paper_failed), "outcome",
 //                  "message", "t_end", "paper_outcome", "cost", "paper_cost", "cost_rel_pct",
 //                  "objectives": [{"metric", "weight", "value", "paper", "rel_change_pct"}],
 //                  "effort_rel_pct", "tv_u_rel_pct",
 //                  "constraints": [{"constraint", "evaluated", "note", "value", "limit", "g",
-//                                   "satisfied"}],
+//                                   "satisfied", "g_paper" (the paper's gains' own g)}],
 //                  "worse": [{"metric", "value", "paper", "rel_change_pct"}]}],
 //    "counts": {"better", "worse", "equal", "failed", "paper_failed"}}]}
 // The cost is objectives/cost.hpp's CompositeCost on the one variant (the paper's gains cost
@@ -96,8 +97,9 @@ Json ConstraintsJson(const Json& texts, const Metrics& m, const Metrics& p, doub
   Json out = Json::array();
   for (const Json& tx : texts) {
     const std::string text = tx.get<std::string>();
-    Json c{{"constraint", text}, {"evaluated", false}, {"note", ""},          {"value", nullptr},
-           {"limit", nullptr},   {"g", nullptr},       {"satisfied", nullptr}};
+    Json c{{"constraint", text},   {"evaluated", false}, {"note", ""},
+           {"value", nullptr},     {"limit", nullptr},   {"g", nullptr},
+           {"satisfied", nullptr}, {"g_paper", nullptr}};
     try {
       const MetricConstraint mc = ParseConstraint(text);
       if (!m.Has(mc.metric) || !p.Has(mc.metric)) {
@@ -111,6 +113,7 @@ Json ConstraintsJson(const Json& texts, const Metrics& m, const Metrics& p, doub
         c["limit"] = JNum(ConstraintLimit(mc, p, T));
         c["g"] = JNum(g);
         c["satisfied"] = g <= 0.0;
+        c["g_paper"] = JNum(ConstraintValues(spec, {p}, {p}, {T}).at(0));
       }
     } catch (const InputError&) {
       c["note"] = "not evaluated here";

@@ -80,6 +80,9 @@ TEST(CompareVerdict, FirstTwentyLinesSayBetterByHowMuchAtWhatCostAndWhatGotWorse
     EXPECT_THAT(head,
                 HasSubstr(g_tv <= 0 ? "tv_u<=1.5x met (margin " + FormatPercent(-100 * g_tv, false)
                                     : "tv_u<=1.5x VIOLATED (" + FormatPercent(100 * g_tv, false)));
+    // The paper's own g beside it (u_max<=50 is absolute: the paper's gains can break it too).
+    EXPECT_NEAR(vv["constraints"][2]["g_paper"].get<double>(), mp["u_max"].get<double>() / 50 - 1,
+                1e-12);
     EXPECT_FALSE(vv["constraints"][3]["evaluated"].get<bool>());
     EXPECT_THAT(head, HasSubstr("observer_damping>=0.3 not"));
     // Worse: exactly the metrics more than 0.1% above the paper's.
