@@ -32,9 +32,16 @@ PlotFigure AbsErrorFigure(const std::string& name, const std::string& title,
   p.xlabel = "t (s)";
   p.ylabel = "|e| = |x_1 - r| (rad)";
   p.log_y = true;
-  const std::string e = "$" + Col("e_r");
-  for (std::size_t i = 0; i < runs.size(); ++i)
-    p.curves.push_back(RunCurve(runs[i], i, "(abs(" + e + ") > 0 ? abs(" + e + ") : 1/0)"));
+  // Appended piecewise: `"literal" + std::string` trips GCC 12's false -Wrestrict (PR 105651).
+  std::string e = "abs($";
+  e += Col("e_r");
+  e += ")";
+  std::string y = "(";
+  y += e;
+  y += " > 0 ? ";
+  y += e;
+  y += " : 1/0)";
+  for (std::size_t i = 0; i < runs.size(); ++i) p.curves.push_back(RunCurve(runs[i], i, y));
   f.panels.push_back(p);
   return f;
 }
@@ -82,19 +89,20 @@ PlotFigure DifferenceFigure(const std::string& name, const std::string& title,
   top.ylabel = "difference in e = x_1 - r (rad)";
   bottom.xlabel = "t (s)";
   bottom.ylabel = "difference in u (N)";
+  // Colour and dash of the set (index i + 1: index 0 is the reference run's).
+  auto curve = [&](std::size_t i, const char* y) {
+    return PlotCurve{runs[i].data_file,
+                     "1",
+                     y,
+                     runs[i].label,
+                     runs[i].color.empty() ? PlotColor(i + 1) : runs[i].color,
+                     PlotWidth(i + 1),
+                     PlotDash(i + 1),
+                     "lines"};
+  };
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    // Colour and dash of the set (index i + 1: index 0 is the reference run's).
-    PlotCurve c{runs[i].data_file,
-                "1",
-                "2",
-                runs[i].label,
-                runs[i].color.empty() ? PlotColor(i + 1) : runs[i].color,
-                PlotWidth(i + 1),
-                PlotDash(i + 1),
-                "lines"};
-    top.curves.push_back(c);
-    c.y = "3";
-    bottom.curves.push_back(c);
+    top.curves.push_back(curve(i, "2"));
+    bottom.curves.push_back(curve(i, "3"));
   }
   top.curves.push_back(ZeroLine("no difference"));
   bottom.curves.push_back(ZeroLine("no difference"));
