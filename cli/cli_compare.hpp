@@ -9,7 +9,9 @@
 // computed fresh (objectives/checks.hpp); DIR/comparison.json, DIR/report.md (rendered from the
 // JSON) and DIR/plots/ (data, gnuplot scripts, PNG/SVG) are written. See
 // results/compare_report.hpp. With --validation VDIR (a `validate --out` folder) the report adds
-// the held-out verdict of the same sets (results/compare_validation.hpp). Bad input throws
+// the held-out verdict of the same sets (results/compare_validation.hpp). A gain set whose folder
+// holds a history.csv (every tune writes one beside gains.json) gets a convergence figure and
+// table (results/compare_history.hpp); a malformed history.csv is bad input. Bad input throws
 // InputError before anything is written (exit code 2 in SmctuneMain).
 
 #include <iosfwd>
