@@ -8,6 +8,7 @@
 #include "cli/cli_compare.hpp"
 #include "cli/cli_sample.hpp"
 #include "cli/cli_validate.hpp"
+#include "cli/mpi.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
 #include "core/parameters.hpp"
@@ -183,6 +184,10 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
       ->capture_default_str();
   cmd->add_option("--starts", t.starts, "independent starts")->capture_default_str();
   cmd->add_option("--threads", t.threads, "worker threads")->capture_default_str();
+  cmd->add_option("--batch-threads", t.batch_threads,
+                  "threads per start for the simulations of each evaluation and batch (0: the "
+                  "threads left over by the starts); results do not depend on it")
+      ->capture_default_str();
   cmd->add_option("--validity-tol", t.validity_tol, "integrator-validity tolerance (relative)")
       ->capture_default_str();
   cmd->add_option("--stiffness-margin", t.stiffness_margin,
@@ -204,6 +209,17 @@ void PrintParameters(bool markdown, std::ostream& out) {
 }
 
 int SmctuneMain(int argc, char** argv) {
+  // Under mpirun / srun every rank runs this same function (cli/mpi.hpp); rank 0 alone prints
+  // and writes, the others serve the work items of `tune` and `validate`.
+  const MpiSession mpi(&argc, &argv);
+  if (!mpi.error().empty()) {
+    std::cerr << "smctune: error: " << mpi.error() << "\n";
+    return 2;
+  }
+  if (MpiRank() != 0) {
+    std::cout.setstate(std::ios::badbit);
+    std::cerr.setstate(std::ios::badbit);
+  }
   CLI::App app{
       "smctune: simulate, evaluate and tune nonsingular fast terminal sliding-mode "
       "controllers (NFTSM + RBF + disturbance observer + tracking differentiator)"};
@@ -301,6 +317,8 @@ int SmctuneMain(int argc, char** argv) {
     return 2;
   }
 
+  // Commands without work items to share run on rank 0 only.
+  if (MpiRank() != 0 && !*tune_cmd && !*val_cmd) return 0;
   try {
     if (*sim_cmd) {
       RunSimulate(sim, std::cout);

@@ -5,6 +5,7 @@
 // on stderr, nothing written), 1 an internal error.
 
 #include <iosfwd>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,12 +63,18 @@ struct TuneArgs {
   unsigned long long seed = 1;
   int starts = 2;
   int threads = 2;
+  /// Threads per start for the (candidate, scenario) simulations of each evaluation and batch
+  /// (TuningSetup::evaluator); 0: the threads left over by the starts,
+  /// max(1, threads / min(threads, starts)). Results do not depend on it.
+  int batch_threads = 0;
   double validity_tol = 0.01;
   double stiffness_margin = 0.5;
   std::string out_dir = "out/tune";
   bool force = false;                 ///< replace a non-empty --out (cli/study_dir.hpp)
   std::optional<std::string> resume;  ///< continue the study in this folder
   std::vector<std::string> command;   ///< the arguments after "tune", recorded in the study
+  /// batch_threads with 0 resolved; throws InputError outside 0 .. 256.
+  int ResolvedBatchThreads() const;
   static constexpr const char* kDefaultPipeline = "GN_CRS2_LM,AUGLAG:LN_BOBYQA";
   static std::vector<std::string> DefaultConstraints() {
     return {"u_max<=50", "tv_u<=1x", "effort<=1x"};
@@ -90,9 +97,12 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t);
 void RunSimulate(const SimulateArgs& a, std::ostream& out);
 
 /// Builds the tuning problem a `tune` command describes (validated; throws InputError).
+/// `evaluator` runs its simulations (null: ResolvedBatchThreads() threads).
 class SimulationTuningProblem;
+class BatchEvaluator;
 struct TuneOptions;
-SimulationTuningProblem MakeTuningProblem(const TuneArgs& a);
+SimulationTuningProblem MakeTuningProblem(const TuneArgs& a,
+                                          std::shared_ptr<const BatchEvaluator> evaluator = {});
 TuneOptions MakeTuneOptions(const TuneArgs& a);
 /// Runs `tune`: writes DIR/gains.json and DIR/history.csv; prints the result to out and
 /// progress to err. Returns the process exit code.

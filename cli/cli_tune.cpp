@@ -7,11 +7,13 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 
 #include "cli/cli.hpp"
 #include "cli/cli_sample.hpp"
+#include "cli/mpi.hpp"
 #include "cli/study_dir.hpp"
 #include "core/math.hpp"
 #include "results/compare_report.hpp"
@@ -78,7 +80,18 @@ Json EnsembleAnnotation(const TuneArgs& a, const Ensemble& e) {
 
 }  // namespace
 
-SimulationTuningProblem MakeTuningProblem(const TuneArgs& a) {
+int TuneArgs::ResolvedBatchThreads() const {
+  if (batch_threads < 0 || batch_threads > 256)
+    throw InputError("--batch-threads = " + std::to_string(batch_threads) +
+                     " violates 0 <= --batch-threads <= 256 (0: the threads left over by the "
+                     "starts)");
+  if (batch_threads > 0) return batch_threads;
+  const int s = std::max(1, starts), t = std::max(1, threads);
+  return std::max(1, t / std::min(t, s));
+}
+
+SimulationTuningProblem MakeTuningProblem(const TuneArgs& a,
+                                          std::shared_ptr<const BatchEvaluator> evaluator) {
   RunArgs run = a.run;
   if (!run.reference_filter && !run.gains_file) run.reference_filter = "atd";
   const ControllerConfig base = ResolveController(run);
@@ -150,11 +163,18 @@ SimulationTuningProblem MakeTuningProblem(const TuneArgs& a) {
     const auto cons = a.constraints.empty() ? TuneArgs::DefaultConstraints() : a.constraints;
     for (const std::string& c : cons) cost.constraints.push_back(ParseConstraint(c));
   }
-  TuningSetup setup{std::move(space), std::move(scenarios), sim, cost, a.stiffness_margin, 1, 1e3,
-                    std::move(groups)};
-  // Threads beyond one per start evaluate a candidate's scenarios in parallel.
-  const int starts = std::max(1, a.starts), threads = std::max(1, a.threads);
-  setup.scenario_threads = std::max(1, threads / std::min(threads, starts));
+  TuningSetup setup{std::move(space),
+                    std::move(scenarios),
+                    sim,
+                    cost,
+                    a.stiffness_margin,
+                    1,
+                    1e3,
+                    std::move(groups),
+                    nullptr};
+  // Threads beyond one per start (or --batch-threads) run the simulations of each evaluation.
+  setup.scenario_threads = a.ResolvedBatchThreads();
+  setup.evaluator = std::move(evaluator);
   return SimulationTuningProblem(std::move(setup));
 }
 
@@ -174,9 +194,27 @@ TuneOptions MakeTuneOptions(const TuneArgs& a) {
 
 int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) {
   // --resume DIR: the study's own command, replayed against its store (tuner/study_store.hpp).
-  const TuneArgs a = given.resume ? ResumedTuneArgs(*given.resume) : given;
-  const TuneOptions opt = MakeTuneOptions(a);
-  const SimulationTuningProblem problem = MakeTuningProblem(a);  // validates all input
+  // Under MPI every rank builds the same problem from the same command line (cli/mpi.hpp); an
+  // input error on any rank stops every rank before anything is created.
+  std::optional<TuneArgs> args;
+  std::optional<TuneOptions> options;
+  std::optional<SimulationTuningProblem> made;
+  std::shared_ptr<const BatchEvaluator> evaluator;
+  SetUpOnEveryRank("the tuning problem", [&] {
+    args.emplace(given.resume ? ResumedTuneArgs(*given.resume) : given);
+    options.emplace(MakeTuneOptions(*args));
+    evaluator = MakeCommandEvaluator(args->ResolvedBatchThreads());
+    made.emplace(MakeTuningProblem(*args, evaluator));  // validates all input
+  });
+  const TuneArgs& a = *args;
+  const TuneOptions& opt = *options;
+  const SimulationTuningProblem& problem = *made;
+  if (MpiRank() != 0) {  // a server rank: answer work items until rank 0 is done
+    if (const auto* mpi = dynamic_cast<const MpiBatchEvaluator*>(evaluator.get()))
+      mpi->Serve(problem.SerialItem());
+    return 0;
+  }
+  const MpiStopGuard release_servers(evaluator.get());
   const std::string inputs = StudyInputs(problem, a).dump();
   // Only now, with every input valid, is anything created: the study lives in DIR.partial
   // until it ends, then DIR.partial becomes DIR in one rename.
@@ -197,6 +235,8 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   for (const auto& c : problem.setup().cost.constraints) prov.constraints.push_back(c.ToString());
   prov.seed = a.seed;
   prov.threads = a.threads;
+  prov.batch_threads = a.ResolvedBatchThreads();
+  prov.mpi_ranks = MpiSize();
   prov.starts = a.starts;
   prov.budget = a.budget;
   prov.max_seconds = a.max_seconds;
@@ -225,7 +265,9 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   err << "[tune] " << problem.setup().space.base().name << ", " << problem.dim()
       << " free parameters, " << problem.setup().scenarios.size() << " scenario(s), pipeline "
       << a.algorithm << ", budget " << a.budget << ", " << a.starts << " start(s) on " << a.threads
-      << " thread(s); paper cost " << problem.paper_cost() << "\n";
+      << " thread(s)"
+      << (MpiSize() > 1 ? " x " + std::to_string(MpiSize()) + " MPI ranks" : std::string())
+      << "; paper cost " << problem.paper_cost() << "\n";
   if (resumed > 0)
     err << "[tune] resuming " << dir.final << ": " << resumed << " stored evaluations\n";
   TuneResult r = RunTune(problem, opt, &g_interrupted, progress, &cached);

@@ -1,11 +1,13 @@
 #include "cli/cli_validate.hpp"
 
 #include <map>
+#include <memory>
+#include <optional>
 #include <ostream>
 
 #include "cli/cli_compare.hpp"
 #include "cli/cli_sample.hpp"
-#include "cli/parallel.hpp"
+#include "cli/mpi.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
 #include "results/ensemble.hpp"
@@ -91,24 +93,56 @@ ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* s
   return d;
 }
 
+namespace {
+
+// Job k * S + s: sample k with set s; its outcome and metrics as bytes (EncodeRun).
+BatchEvaluator::SerialItemFn ValidationItem(const ValidationData& d,
+                                            const std::vector<Scenario>& scenarios) {
+  return [&d, &scenarios](const std::string&, std::size_t job) {
+    const std::size_t ns = d.sets.size();
+    const Evaluation ev = Evaluate(d.sets[job % ns].config, scenarios[job / ns], d.options, false);
+    return EncodeRun(ev.sim.outcome, ev.metrics);
+  };
+}
+
+}  // namespace
+
+void RunValidationSimulations(ValidationData& d, const std::vector<Scenario>& scenarios,
+                              const BatchEvaluator& evaluator) {
+  const std::size_t ns = d.sets.size();
+  const std::vector<std::string> items =
+      evaluator.RunSerialised(scenarios.size() * ns, "", ValidationItem(d, scenarios));
+  d.runs.assign(scenarios.size(), std::vector<ValidationRun>(ns));
+  for (std::size_t job = 0; job < items.size(); ++job) {
+    ValidationRun& run = d.runs[job / ns][job % ns];
+    DecodeRun(items[job], &run.outcome, &run.metrics);
+    run.window_end = scenarios[job / ns].duration;
+  }
+}
+
 void RunValidationSimulations(ValidationData& d, const std::vector<Scenario>& scenarios,
                               int threads) {
-  const std::size_t ns = d.sets.size();
-  d.runs.assign(scenarios.size(), std::vector<ValidationRun>(ns));
-  ParallelFor(scenarios.size() * ns, static_cast<unsigned>(threads), [&](std::size_t job) {
-    const std::size_t k = job / ns, s = job % ns;
-    const Evaluation ev = Evaluate(d.sets[s].config, scenarios[k], d.options, false);
-    d.runs[k][s] = {ev.sim.outcome, ev.metrics, scenarios[k].duration};
-  });
+  RunValidationSimulations(d, scenarios, *MakeBatchEvaluator(threads));
 }
 
 void RunValidateCommand(const ValidateArgs& a, std::ostream& out, std::ostream& err) {
+  // Every MPI rank prepares the same samples and sets (cli/mpi.hpp); rank 0 writes.
   std::vector<Scenario> scenarios;
-  ValidationData d = PrepareValidation(a, &scenarios);
+  std::optional<ValidationData> prepared;
+  SetUpOnEveryRank("the validation", [&] { prepared.emplace(PrepareValidation(a, &scenarios)); });
+  ValidationData& d = *prepared;
+  const std::shared_ptr<const BatchEvaluator> evaluator = MakeCommandEvaluator(a.threads);
+  if (MpiRank() != 0) {
+    if (const auto* mpi = dynamic_cast<const MpiBatchEvaluator*>(evaluator.get()))
+      mpi->Serve(ValidationItem(d, scenarios));
+    return;
+  }
+  const MpiStopGuard release_servers(evaluator.get());
   EnsureOutputDir(a.out_dir);  // fail before any work
   err << "[validate] " << d.sets.size() << " set(s) including the paper's on samples "
-      << Range(a.first, a.samples) << ", " << a.threads << " thread(s)\n";
-  RunValidationSimulations(d, scenarios, a.threads);
+      << Range(a.first, a.samples) << ", " << a.threads << " thread(s)"
+      << (MpiSize() > 1 ? " x " + std::to_string(MpiSize()) + " MPI ranks" : std::string()) << "\n";
+  RunValidationSimulations(d, scenarios, *evaluator);
   const Json j = ValidationJson(d);
   WriteFileAtomic(a.out_dir + "/validation.json", j.dump(2) + "\n");
   WriteFileAtomic(a.out_dir + "/samples.csv", ValidationSamplesCsv(d));

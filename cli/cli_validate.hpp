@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "results/validation.hpp"
+#include "tuner/batch_evaluator.hpp"
 
 namespace smctune {
 
@@ -35,7 +36,12 @@ struct ValidateArgs {
 /// Loads the sets and the ensemble, checks the ranges and draws every sample (no simulation,
 /// nothing written). scenarios receives the drawn scenarios, one per sample.
 ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* scenarios);
-/// Simulates every (sample, set) pair into d.runs on `threads` threads.
+/// Simulates every (sample, set) pair into d.runs: item k * S + s of one serialised batch
+/// (sample k, set s), so an MPI evaluator (cli/mpi.hpp) spreads them over ranks. Identical
+/// results for every evaluator.
+void RunValidationSimulations(ValidationData& d, const std::vector<Scenario>& scenarios,
+                              const BatchEvaluator& evaluator);
+/// The same on `threads` threads.
 void RunValidationSimulations(ValidationData& d, const std::vector<Scenario>& scenarios,
                               int threads);
 /// Runs `validate`. Throws InputError for bad input, before writing anything.

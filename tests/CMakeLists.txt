@@ -38,3 +38,12 @@ add_test(NAME PackageConsumer
           -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
           -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(PackageConsumer PROPERTIES TIMEOUT 300)
+
+# MPI scale-out (cli/mpi.hpp): mpirun -np 1/2/3 gives the outputs of the run without mpirun.
+if(SMCTUNE_HAVE_MPI AND TARGET smctune)
+  add_test(NAME MpiOutputsMatchSerial
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:smctune> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+            -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/mpi-test
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.cmake)
+  set_tests_properties(MpiOutputsMatchSerial PROPERTIES TIMEOUT 600)
+endif()

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
+#include <cstring>
 #include <exception>
+#include <stdexcept>
 #include <thread>
 
 #include "core/math.hpp"
@@ -63,6 +66,61 @@ void ThreadBatchEvaluator::Run(std::size_t n, const RangeFn& range) const {
   for (auto& t : pool) t.join();
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
+}
+
+std::vector<std::string> BatchEvaluator::RunSerialised(std::size_t n, const std::string& payload,
+                                                       const SerialItemFn& item) const {
+  std::vector<std::string> out(n);
+  Run(n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) out[i] = item(payload, i);
+  });
+  return out;
+}
+
+namespace {
+
+template <class T>
+void Put(std::string* s, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  s->append(b, sizeof(T));
+}
+
+template <class T>
+T Take(const std::string& s, std::size_t* at) {
+  if (*at + sizeof(T) > s.size()) throw std::runtime_error("DecodeRun: truncated run bytes");
+  T v;
+  std::memcpy(&v, s.data() + *at, sizeof(T));
+  *at += sizeof(T);
+  return v;
+}
+
+}  // namespace
+
+std::string EncodeRun(Outcome outcome, const Metrics& metrics) {
+  std::string s;
+  Put<std::int32_t>(&s, static_cast<std::int32_t>(outcome));
+  Put<std::int64_t>(&s, metrics.samples);
+  for (const MetricDef& def : kMetricTable) {
+    const std::optional<double> v = metrics.Value(def.id);
+    Put<std::uint8_t>(&s, v ? 1 : 0);
+    Put<double>(&s, v.value_or(0.0));
+  }
+  return s;
+}
+
+void DecodeRun(const std::string& bytes, Outcome* outcome, Metrics* metrics) {
+  std::size_t at = 0;
+  *outcome = static_cast<Outcome>(Take<std::int32_t>(bytes, &at));
+  Metrics m;
+  m.samples = static_cast<long>(Take<std::int64_t>(bytes, &at));
+  for (const MetricDef& def : kMetricTable) {
+    const bool present = Take<std::uint8_t>(bytes, &at) != 0;
+    const double v = Take<double>(bytes, &at);
+    m.Set(def.id, present ? std::optional<double>(v) : std::nullopt);
+  }
+  if (at != bytes.size()) throw std::runtime_error("DecodeRun: trailing run bytes");
+  *metrics = m;
 }
 
 std::unique_ptr<BatchEvaluator> MakeBatchEvaluator(int threads) {

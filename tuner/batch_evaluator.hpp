@@ -20,11 +20,14 @@
 // Adding an implementation:
 //   * SIMD lanes: override lanes() (> 1) and hand out ranges of that width (the last one may
 //     be shorter); a range callable that has a vectorised path evaluates the lanes together.
-//   * MPI: an MPI evaluator runs the same program on every rank (SPMD), so every rank holds the
-//     same callable; rank r runs its static share of ranges, and the results of each slot are
-//     then gathered to every rank. That gathering needs serialisable results, so an MPI
-//     evaluator is used through a typed helper such as EvaluateAll() below (ProblemEvaluation
-//     slots), not through the raw Run(), whose slots it cannot see.
+//   * Processes (MPI): every process runs the same program (SPMD). Run()'s callable and slots
+//     cannot cross a process boundary, so a distributed evaluator runs Run() in its own process
+//     only and distributes RunSerialised(): a batch whose shared input is a byte string
+//     (payload) and whose item i is a pure function of (payload, i) returning bytes. Rank 0
+//     sends the payload, every rank computes its static share of items with the same function
+//     (the other ranks hold it from building the same problem from the same command line), and
+//     rank 0 collects the bytes by index (cli/mpi.hpp). EncodeRun / DecodeRun below are the
+//     bytes of one simulation's outcome and metrics.
 
 #include <cstddef>
 #include <functional>
@@ -32,6 +35,8 @@
 #include <string>
 #include <vector>
 
+#include "core/simulator.hpp"
+#include "objectives/metrics.hpp"
 #include "tuner/problem.hpp"
 
 namespace smctune {
@@ -40,9 +45,19 @@ class BatchEvaluator {
  public:
   /// Evaluates items [begin, end).
   using RangeFn = std::function<void(std::size_t begin, std::size_t end)>;
+  /// Item i of a serialised batch: its result as bytes, a pure function of (payload, i).
+  using SerialItemFn = std::function<std::string(const std::string& payload, std::size_t i)>;
   virtual ~BatchEvaluator() = default;
   /// Runs items 0..n-1 (see the contract above); n == 0 does nothing.
   virtual void Run(std::size_t n, const RangeFn& range) const = 0;
+  /// out[i] = item(payload, i) for i < n, results by index, bit-identical for every evaluator.
+  /// Default: through Run() in this process. A distributed evaluator (cli/mpi.hpp) spreads the
+  /// items over processes, each running the same `item`; an item that throws makes the call
+  /// rethrow (lowest index first) after every item ran.
+  virtual std::vector<std::string> RunSerialised(std::size_t n, const std::string& payload,
+                                                 const SerialItemFn& item) const;
+  /// Processes a serialised batch is spread over (MPI ranks); 1 for in-process evaluators.
+  virtual int processes() const { return 1; }
   /// Items that may run at the same time (threads x lanes); 1 for the serial evaluator.
   virtual int concurrency() const = 0;
   /// Preferred range width for a lock-step (SIMD) callable; 1 when items run one by one.
@@ -84,6 +99,13 @@ class ThreadBatchEvaluator final : public BatchEvaluator {
   ThreadBatchOptions options_;
 };
 
+/// The bytes of one simulation's result as far as costs, constraints and reports use it: the
+/// outcome and every metric of the metric table (objectives/metric_table.hpp) with its
+/// presence, and the sample count; doubles as their IEEE bytes, so the round trip is exact.
+std::string EncodeRun(Outcome outcome, const Metrics& metrics);
+/// Inverse of EncodeRun; throws std::runtime_error for bytes EncodeRun did not produce.
+void DecodeRun(const std::string& bytes, Outcome* outcome, Metrics* metrics);
+
 /// The serial evaluator for threads == 1, a dynamic thread pool otherwise (threads >= 1).
 std::unique_ptr<BatchEvaluator> MakeBatchEvaluator(int threads);
 
@@ -95,17 +117,12 @@ std::vector<ProblemEvaluation> EvaluateAll(const Problem& problem,
 
 /// A Problem that forwards everything to `inner` but evaluates batches with an evaluator:
 /// candidates of one batch run concurrently (each candidate's Evaluate is one work item).
-/// Results are identical to inner.EvaluateBatch for any evaluator. The tune driver wraps the
-/// tuning problem in it; `inner` and `evaluator` must outlive it.
+/// Results are identical to inner.EvaluateBatch for any evaluator. The tune driver wraps a
+/// problem in it when TuneOptions::batch_threads > 1; `inner` and `evaluator` must outlive it.
 ///
-/// Note for SimulationTuningProblem: finer work items are (candidate c, scenario s) pairs,
-/// index c * S + s. Its EvaluateBatch override should (1) decode each candidate and run the
-/// stiffness check serially (cheap; a failing candidate gets no scenario items), (2) run the
-/// Evaluate(config_c, scenario_s) simulations of the survivors as items of one Run() (each item
-/// writes runs[c][s]), (3) per candidate, combine runs[c][*] into cost, constraints, extras and
-/// the failure label exactly as EvaluateConfig does today (first failing scenario in scenario
-/// order names the failure). That keeps a batch bit-identical to per-candidate Evaluate while
-/// filling all threads even when S is small; scenario_threads then becomes the evaluator.
+/// SimulationTuningProblem does not need it: its own EvaluateBatch runs finer work items,
+/// (candidate c, scenario s) pairs, index c * S + s, on the evaluator of its TuningSetup, and
+/// the tune driver hands batches to it whole (TuneOptions::batch_threads == 1).
 class BatchedProblem final : public Problem {
  public:
   BatchedProblem(const Problem& inner, const BatchEvaluator& evaluator)

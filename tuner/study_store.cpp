@@ -263,6 +263,30 @@ ProblemEvaluation CachedProblem::Evaluate(const std::vector<double>& x) const {
   return e;
 }
 
+std::vector<ProblemEvaluation> CachedProblem::EvaluateBatch(
+    const std::vector<std::vector<double>>& xs) const {
+  std::vector<ProblemEvaluation> out(xs.size());
+  std::vector<std::size_t> miss;
+  std::vector<std::vector<double>> miss_x;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    if (auto hit = store_->FindEvaluation(xs[i])) {
+      ++hits_;
+      out[i] = std::move(*hit);
+    } else {
+      miss.push_back(i);
+      miss_x.push_back(xs[i]);
+    }
+  }
+  if (miss.empty()) return out;
+  misses_ += static_cast<long>(miss.size());
+  std::vector<ProblemEvaluation> computed = inner_.EvaluateBatch(miss_x);
+  for (std::size_t j = 0; j < miss.size(); ++j) {
+    store_->AddEvaluation(miss_x[j], computed[j]);
+    out[miss[j]] = std::move(computed[j]);
+  }
+  return out;
+}
+
 bool CachedProblem::Residuals(const std::vector<double>& x, std::vector<double>* r) const {
   bool ok = false;
   if (auto hit = store_->FindResiduals(x, &ok)) {

@@ -99,6 +99,10 @@ class CachedProblem final : public Problem {
   std::size_t num_constraints() const override { return inner_.num_constraints(); }
   std::vector<std::string> extra_names() const override { return inner_.extra_names(); }
   ProblemEvaluation Evaluate(const std::vector<double>& x) const override;
+  /// Answers the stored points from the store and passes the others to inner.EvaluateBatch as
+  /// one batch (in their order), recording each; result i equals Evaluate(xs[i]).
+  std::vector<ProblemEvaluation> EvaluateBatch(
+      const std::vector<std::vector<double>>& xs) const override;
   bool has_residuals() const override { return inner_.has_residuals(); }
   std::size_t num_residuals() const override { return inner_.num_residuals(); }
   bool Residuals(const std::vector<double>& x, std::vector<double>* r) const override;

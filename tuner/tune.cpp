@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -159,9 +160,16 @@ StartOutput RunOneStart(const SimulationTuningProblem& p, const Problem& eval_pr
   StartOutput out;
   out.summary.start = start;
   StartListener lis(p, o, start, t0, stop, total, on_best);
-  // Batches (pagmo generations) run their candidates on batch_threads; identical results.
-  const std::unique_ptr<BatchEvaluator> evaluator = MakeBatchEvaluator(o.batch_threads);
-  const BatchedProblem batched(eval_problem, *evaluator);
+  // Batches (pagmo generations) go to the problem's own EvaluateBatch (for the simulation
+  // problem: (candidate, scenario) items on its evaluator); batch_threads > 1 adds threads over
+  // the candidates of a batch for any problem. Identical results either way.
+  std::unique_ptr<BatchEvaluator> evaluator;
+  std::optional<BatchedProblem> wrapped;
+  if (o.batch_threads > 1) {
+    evaluator = MakeBatchEvaluator(o.batch_threads);
+    wrapped.emplace(eval_problem, *evaluator);
+  }
+  const Problem& batched = wrapped ? static_cast<const Problem&>(*wrapped) : eval_problem;
   std::vector<double> x = StartPoint(p, o.seed, start);
   long remaining = budget;
   if (start == 0 && remaining > 0) {

@@ -6,11 +6,13 @@
 //    unit cube from a generator seeded by (seed, s). Each stage starts from the best point of
 //    the previous stage. Stage seeds derive from (seed, start, stage).
 //  - Every candidate that becomes the best so far of its start (feasible, lower cost) is checked
-//    for integrator validity (objectives/checks.hpp) before it is accepted; one that fails is counted
-//    as an integrator artefact and the start keeps its previous best.
+//    for integrator validity (objectives/checks.hpp) before it is accepted; one that fails is
+//    counted as an integrator artefact and the start keeps its previous best.
 //  - Starts are independent and each runs on one thread, so the result is identical for any
-//    number of threads with the same seed; spare threads evaluate the scenarios of one candidate
-//    in parallel, and batch_threads the candidates of one batch (Problem::EvaluateBatch). The final
+//    number of threads with the same seed; the problem's evaluator (TuningSetup::evaluator:
+//    threads or MPI ranks) runs the (candidate, scenario) simulations of each evaluation and of
+//    each batch (Problem::EvaluateBatch, a pagmo generation), and batch_threads, for any
+//    problem, the candidates of one batch. The final
 //    set is the lowest-cost accepted one (ties: lowest start index).
 //  - Stopping (Ctrl-C, via the stop flag) ends every stage cleanly; the best accepted set so far
 //    is returned.
@@ -43,9 +45,11 @@ struct TuneOptions {
   unsigned long long seed = 1;
   int starts = 2;   ///< independent starts, >= 1
   int threads = 1;  ///< >= 1
-  /// Threads per start for the candidates of one batch (a pagmo generation), >= 1. Candidates
-  /// run through BatchedProblem (tuner/batch_evaluator.hpp), so the result is identical for any
-  /// value; 1 evaluates them in order on the start's thread. Not part of `threads`.
+  /// Threads per start for the candidates of one batch (a pagmo generation), >= 1; > 1 wraps
+  /// the problem in BatchedProblem (tuner/batch_evaluator.hpp), so each candidate's Evaluate is
+  /// one work item; the result is identical for any value. 1: batches go whole to the problem's
+  /// EvaluateBatch (what `smctune tune` uses: its --batch-threads sets TuningSetup::evaluator).
+  /// Not part of `threads`.
   int batch_threads = 1;
   double validity_tol = 0.01;  ///< relative tolerance of the integrator-validity check
   double xtol_rel = 1e-6, ftol_rel = 1e-8;

@@ -88,6 +88,8 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
   pv["ftol_rel"] = o.ftol_rel;
   pv["seed"] = prov.seed;
   pv["threads"] = prov.threads;
+  pv["batch_threads"] = prov.batch_threads;
+  pv["mpi_ranks"] = prov.mpi_ranks;
   pv["starts"] = prov.starts;
   pv["budget"] = prov.budget;
   pv["max_seconds"] = prov.max_seconds;

@@ -23,6 +23,8 @@ struct TuneProvenance {
   std::vector<std::string> constraints;
   unsigned long long seed = 1;
   int threads = 1;
+  int batch_threads = 1;  ///< threads per start for the simulations of an evaluation
+  int mpi_ranks = 1;      ///< processes the work items were spread over (cli/mpi.hpp)
   int starts = 1;
   long budget = 0;
   double max_seconds = 0.0;

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <future>
+#include <cstring>
+#include <stdexcept>
 
 #include "core/math.hpp"
 #include "objectives/metric_residuals.hpp"
@@ -23,6 +24,7 @@ SimulationTuningProblem::SimulationTuningProblem(TuningSetup setup) : setup_(std
     throw InputError("stiffness_margin = " + FormatValue(setup_.stiffness_margin) +
                      " violates 0 < stiffness_margin <= 1");
   if (setup_.scenario_threads < 1) setup_.scenario_threads = 1;
+  if (!setup_.evaluator) setup_.evaluator = MakeBatchEvaluator(setup_.scenario_threads);
   SetUpGroups();
   const ControllerConfig& base = setup_.space.base();
   for (const auto& t : setup_.cost.terms)
@@ -129,23 +131,11 @@ std::vector<Metrics> SimulationTuningProblem::GroupMetrics(const std::vector<Eva
 std::vector<Evaluation> SimulationTuningProblem::RunAll(const ControllerConfig& c) const {
   const std::size_t S = setup_.scenarios.size();
   std::vector<Evaluation> runs(S);
-  const std::size_t T = std::min<std::size_t>(static_cast<std::size_t>(setup_.scenario_threads), S);
-  if (T <= 1) {
-    for (std::size_t s = 0; s < S; ++s)
+  // Every run is a pure function of (c, scenario): the results do not depend on the evaluator.
+  setup_.evaluator->Run(S, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t s = begin; s < end; ++s)
       runs[s] = smctune::Evaluate(c, setup_.scenarios[s], setup_.sim);
-    return runs;
-  }
-  // Scenario s runs on worker s % T; every run is a pure function of (c, scenario), so the
-  // results do not depend on T.
-  std::vector<std::future<void>> fut;
-  for (std::size_t w = 1; w < T; ++w)
-    fut.push_back(std::async(std::launch::async, [&, w] {
-      for (std::size_t s = w; s < S; s += T)
-        runs[s] = smctune::Evaluate(c, setup_.scenarios[s], setup_.sim);
-    }));
-  for (std::size_t s = 0; s < S; s += T)
-    runs[s] = smctune::Evaluate(c, setup_.scenarios[s], setup_.sim);
-  for (auto& f : fut) f.get();
+  });
   return runs;
 }
 
@@ -183,51 +173,57 @@ std::vector<std::string> SimulationTuningProblem::constraint_names() const {
   return out;
 }
 
+std::string SimulationTuningProblem::PreCheck(const ControllerConfig& c,
+                                              StiffnessReport* stiffness) const {
+  std::string err;
+  if (!c.IsValid(&err)) return "invalid";
+  *stiffness = Stiffness(c);
+  return stiffness->pass ? "" : "step_size_check";
+}
+
 CandidateResult SimulationTuningProblem::EvaluateConfig(const ControllerConfig& c) const {
   CandidateResult res;
   res.config = c;
-  ProblemEvaluation& pe = res.eval;
-  std::string err;
-  if (!c.IsValid(&err)) {
-    pe.ok = false;
-    pe.failure = "invalid";
+  res.eval.failure = PreCheck(c, &res.stiffness);
+  if (!res.eval.failure.empty()) {
+    res.eval.ok = false;
     return res;
   }
-  res.stiffness = Stiffness(c);
-  if (!res.stiffness.pass) {
-    pe.ok = false;
-    pe.failure = "step_size_check";
-    return res;
-  }
-  const std::size_t S = setup_.scenarios.size();
   res.runs = RunAll(c);
-  std::vector<Metrics> m;
-  for (std::size_t s = 0; s < S; ++s) m.push_back(res.runs[s].metrics);
+  Combine(c, res.runs, &res.eval);
+  return res;
+}
+
+void SimulationTuningProblem::Combine(const ControllerConfig& c,
+                                      const std::vector<Evaluation>& runs,
+                                      ProblemEvaluation* out) const {
+  ProblemEvaluation& pe = *out;
+  const std::size_t S = setup_.scenarios.size();
   // A failed run fails the candidate unless its group tolerates that many failures.
   std::vector<long> failed;
-  const std::vector<Metrics> mg = GroupMetrics(res.runs, &failed);
+  const std::vector<Metrics> mg = GroupMetrics(runs, &failed);
   for (std::size_t g = 0; g < setup_.groups.size() && pe.failure.empty(); ++g) {
     const ScenarioGroup& grp = setup_.groups[g];
     if (static_cast<double>(failed[g]) <= grp.max_failure_rate * static_cast<double>(grp.count))
       continue;
     for (std::size_t s = grp.first; s < grp.first + grp.count; ++s)
-      if (!res.runs[s].sim.ok()) {
-        pe.failure = ToString(res.runs[s].sim.outcome);
+      if (!runs[s].sim.ok()) {
+        pe.failure = ToString(runs[s].sim.outcome);
         break;
       }
   }
   for (std::size_t s = 0; s < S; ++s)
     for (const std::string& name : MetricNames())
       if (!MetricByName(name).needs_observer || c.use_observer)
-        pe.extras.push_back(res.runs[s].sim.ok() ? m[s].Get(name, durations_[s]) : std::nan(""));
+        pe.extras.push_back(runs[s].sim.ok() ? runs[s].metrics.Get(name, durations_[s])
+                                             : std::nan(""));
   if (!pe.failure.empty()) {
     pe.ok = false;
-    return res;
+    return;
   }
   pe.ok = true;
   pe.cost = CompositeCost(setup_.cost, mg, paper_group_, group_durations_);
   pe.constraints = ConstraintValues(setup_.cost, mg, paper_group_, group_durations_);
-  return res;
 }
 
 StiffnessReport SimulationTuningProblem::Stiffness(const ControllerConfig& c) const {
@@ -241,14 +237,84 @@ StiffnessReport SimulationTuningProblem::Stiffness(const ControllerConfig& c) co
 }
 
 ProblemEvaluation SimulationTuningProblem::Evaluate(const std::vector<double>& u) const {
-  try {
-    return EvaluateConfig(setup_.space.Decode(u)).eval;
-  } catch (const std::exception& e) {
-    ProblemEvaluation pe;
-    pe.ok = false;
-    pe.failure = std::string("exception: ") + e.what();
-    return pe;
+  return EvaluateBatch({u}).front();
+}
+
+namespace {
+
+ProblemEvaluation ExceptionEvaluation(const char* what) {
+  ProblemEvaluation pe;
+  pe.ok = false;
+  pe.failure = std::string("exception: ") + what;
+  return pe;
+}
+
+}  // namespace
+
+BatchEvaluator::SerialItemFn SimulationTuningProblem::SerialItem() const {
+  return [this](const std::string& payload, std::size_t i) -> std::string {
+    try {
+      const std::size_t S = setup_.scenarios.size(), n = dim();
+      const std::size_t c = i / S, s = i % S;
+      if ((c + 1) * n * sizeof(double) > payload.size())
+        throw std::runtime_error("work item " + std::to_string(i) + " is outside the payload");
+      std::vector<double> u(n);
+      std::memcpy(u.data(), payload.data() + c * n * sizeof(double), n * sizeof(double));
+      const Evaluation ev =
+          smctune::Evaluate(setup_.space.Decode(u), setup_.scenarios[s], setup_.sim);
+      return "R" + EncodeRun(ev.sim.outcome, ev.metrics);
+    } catch (const std::exception& e) {
+      return std::string("E") + e.what();
+    }
+  };
+}
+
+std::vector<ProblemEvaluation> SimulationTuningProblem::EvaluateBatch(
+    const std::vector<std::vector<double>>& us) const {
+  const std::size_t K = us.size(), S = setup_.scenarios.size(), n = dim();
+  std::vector<ProblemEvaluation> out(K);
+  std::vector<ControllerConfig> configs(K);
+  std::vector<std::size_t> survivors;
+  std::string payload;
+  for (std::size_t k = 0; k < K; ++k) {
+    try {
+      if (us[k].size() != n)
+        throw InputError("point has " + std::to_string(us[k].size()) + " coordinates, expected " +
+                         std::to_string(n));
+      configs[k] = setup_.space.Decode(us[k]);
+      StiffnessReport stiffness;
+      out[k].failure = PreCheck(configs[k], &stiffness);
+    } catch (const std::exception& e) {
+      out[k] = ExceptionEvaluation(e.what());
+    }
+    if (!out[k].failure.empty()) continue;
+    survivors.push_back(k);
+    payload.append(reinterpret_cast<const char*>(us[k].data()), n * sizeof(double));
   }
+  std::vector<std::string> items;
+  try {
+    items = setup_.evaluator->RunSerialised(survivors.size() * S, payload, SerialItem());
+  } catch (const std::exception& e) {  // the evaluator itself failed (items never throw)
+    for (std::size_t k : survivors) out[k] = ExceptionEvaluation(e.what());
+    return out;
+  }
+  std::vector<Evaluation> runs(S);
+  for (std::size_t j = 0; j < survivors.size(); ++j) {
+    const std::size_t k = survivors[j];
+    try {
+      for (std::size_t s = 0; s < S; ++s) {
+        const std::string& item = items[j * S + s];
+        if (item.empty() || item[0] != 'R')
+          throw std::runtime_error(item.empty() ? "empty work item" : item.substr(1));
+        runs[s] = Evaluation{};
+        DecodeRun(item.substr(1), &runs[s].sim.outcome, &runs[s].metrics);
+      }
+      Combine(configs[k], runs, &out[k]);
+    } catch (const std::exception& e) {
+      out[k] = ExceptionEvaluation(e.what());
+    }
+  }
+  return out;
 }
 
 bool SimulationTuningProblem::Residuals(const std::vector<double>& u,

@@ -15,6 +15,7 @@
 //   constraints: one residual sqrt(mu) max(0, g_j) each.
 // so that sum r^2 = J + mu sum max(0, g)^2 (the penalty form of the other back-ends).
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "objectives/checks.hpp"
 #include "objectives/cost.hpp"
 #include "objectives/evaluate.hpp"
+#include "tuner/batch_evaluator.hpp"
 #include "tuner/parameter_space.hpp"
 #include "tuner/problem.hpp"
 
@@ -49,10 +51,16 @@ struct TuningSetup {
   SimOptions sim;  ///< numerical settings of every evaluation
   CostSpec cost;
   double stiffness_margin = 0.5;  ///< in (0, 1]
-  int scenario_threads = 1;       ///< threads for the scenarios of one evaluation, >= 1
-  double penalty_mu = 1e3;        ///< weight of constraint residuals in the least-squares form
+  /// Threads of the default evaluator (below), >= 1.
+  int scenario_threads = 1;
+  double penalty_mu = 1e3;  ///< weight of constraint residuals in the least-squares form
   /// Empty: every scenario is its own group. Otherwise the groups cover the scenarios in order.
   std::vector<ScenarioGroup> groups;
+  /// Where the simulations run: the work items of Evaluate / EvaluateBatch are (candidate c,
+  /// scenario s) pairs, index c * S + s, run as one RunSerialised batch (so an MPI evaluator
+  /// can spread them over ranks); EvaluateConfig's S runs use Run(). Null: a thread pool of
+  /// scenario_threads. Results are bit-identical for every evaluator.
+  std::shared_ptr<const BatchEvaluator> evaluator = nullptr;
 };
 
 /// Result of one candidate in the problem's own terms.
@@ -74,7 +82,21 @@ class SimulationTuningProblem final : public Problem {
   std::vector<double> upper_bounds() const override;
   std::size_t num_constraints() const override;
   std::vector<std::string> extra_names() const override;
+  /// EvaluateBatch({u})[0].
   ProblemEvaluation Evaluate(const std::vector<double>& u) const override;
+  /// Bit-identical to Evaluate on each point (and to EvaluateConfig(Decode(u)).eval):
+  /// (1) decodes each candidate and runs the validity and stiffness checks serially (a failing
+  /// candidate gets no work items); (2) runs the simulations of the survivors as items
+  /// c * S + s of one evaluator batch (SerialItem); (3) combines each candidate's S runs into
+  /// cost, constraints, extras and the failure label (the first failing scenario, in scenario
+  /// order, of the first group that fails names it), as EvaluateConfig does.
+  std::vector<ProblemEvaluation> EvaluateBatch(
+      const std::vector<std::vector<double>>& us) const override;
+  /// The work item of a batch: payload = the survivors' coordinates (dim() doubles each, IEEE
+  /// bytes), item i = the run of candidate i / S on scenario i % S, as "R" + EncodeRun(...) or,
+  /// if it threw, "E" + the message. Every process that builds the same problem holds the same
+  /// function (an MPI server rank answers batches with it).
+  BatchEvaluator::SerialItemFn SerialItem() const;
   /// Only without aggregated groups: an aggregate (max, cvar, a mean with failures) has no
   /// least-squares form.
   bool has_residuals() const override { return !grouped_; }
@@ -102,8 +124,14 @@ class SimulationTuningProblem final : public Problem {
  private:
   void SetUpGroups();
   const ScenarioGroup& GroupOf(std::size_t scenario) const;
-  /// One run per scenario, on scenario_threads (results independent of the thread count).
+  /// One run per scenario, through the evaluator's Run() (results independent of it).
   std::vector<Evaluation> RunAll(const ControllerConfig& c) const;
+  /// Step (3) of EvaluateBatch and the tail of EvaluateConfig: runs (one per scenario) -> pe.
+  void Combine(const ControllerConfig& c, const std::vector<Evaluation>& runs,
+               ProblemEvaluation* pe) const;
+  /// Step (1): the failure label of a candidate that gets no simulation ("invalid",
+  /// "step_size_check"), empty if it passes.
+  std::string PreCheck(const ControllerConfig& c, StiffnessReport* stiffness) const;
   /// A-priori stiffness check over every scenario's step.
   StiffnessReport Stiffness(const ControllerConfig& c) const;
 

@@ -1,0 +1,102 @@
+// End-to-end: `tune --batch-threads` (the threads that run the (candidate, scenario)
+// simulations of each evaluation and each pagmo generation) changes nothing but provenance;
+// bad values are one-line errors.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "results/json_io.hpp"
+
+#ifndef SMCTUNE_EXE
+#error "SMCTUNE_EXE must name the smctune executable"
+#endif
+
+namespace smctune {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+class CliBatchTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    tmp_ = fs::temp_directory_path() /
+           ("smctune_cli_batch_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_);
+    std::ofstream(tmp_ / "s41.json") << R"({"name": "short-4.1", "duration": 1.0})";
+    std::ofstream(tmp_ / "s42.json")
+        << R"({"name": "short-4.2", "duration": 1.0, "reference": {"type": "paper-eq58"}})";
+  }
+  void TearDown() override { fs::remove_all(tmp_); }
+  int Run(const std::string& args) {
+    const fs::path e = tmp_ / "stderr.txt";
+    const std::string cmd = std::string(SMCTUNE_EXE) + " " + args + " >/dev/null 2>" + e.string();
+    const int st = std::system(cmd.c_str());
+    std::ifstream in(e);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    err_ = ss.str();
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  }
+  std::string Common() const {
+    return "tune --scenario " + (tmp_ / "s41.json").string() + " --scenario " +
+           (tmp_ / "s42.json").string() +
+           " --free alpha1,k3,k4,k --algorithm pagmo:cmaes,LN_BOBYQA --budget 60 --seed 3"
+           " --starts 1 --threads 1";
+  }
+  fs::path tmp_;
+  std::string err_;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST_F(CliBatchTest, GainsAndHistoryDoNotDependOnBatchThreads) {
+  for (const char* t : {"1", "2", "3"})
+    ASSERT_EQ(Run(Common() + " --batch-threads " + t + " --out " + (tmp_ / t).string()), 0) << err_;
+  Json a = ReadJsonFile((tmp_ / "1" / "gains.json").string());
+  EXPECT_EQ(a["tuning"]["provenance"]["batch_threads"], 1);
+  EXPECT_EQ(a["tuning"]["provenance"]["mpi_ranks"], 1);
+  a["tuning"].erase("provenance");
+  auto strip = [](const fs::path& p) {  // history without its wall-time column (the last)
+    std::stringstream in(Slurp(p));
+    std::string all, line;
+    while (std::getline(in, line)) all += line.substr(0, line.rfind(',')) + "\n";
+    return all;
+  };
+  const std::string h1 = strip(tmp_ / "1" / "history.csv");
+  EXPECT_GT(std::count(h1.begin(), h1.end(), '\n'), 50);
+  for (const char* t : {"2", "3"}) {
+    Json b = ReadJsonFile((tmp_ / t / "gains.json").string());
+    EXPECT_EQ(b["tuning"]["provenance"]["batch_threads"], std::atoi(t));
+    b["tuning"].erase("provenance");
+    EXPECT_EQ(a.dump(), b.dump()) << t << " batch threads";
+    EXPECT_EQ(h1, strip(tmp_ / t / "history.csv")) << t << " batch threads";
+  }
+}
+
+TEST_F(CliBatchTest, BadBatchThreadsIsOneLineAndWritesNothing) {
+  for (const char* v : {"-1", "257"}) {
+    const fs::path out = tmp_ / "bad";
+    EXPECT_EQ(Run(Common() + " --batch-threads " + v + " --out " + out.string()), 2);
+    EXPECT_THAT(err_, HasSubstr(std::string("--batch-threads = ") + v +
+                                " violates 0 <= --batch-threads <= 256"));
+    EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+  }
+}
+
+}  // namespace
+}  // namespace smctune
