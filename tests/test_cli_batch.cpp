@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli/mpi.hpp"
+#include "core/math.hpp"
 #include "results/json_io.hpp"
 
 #ifndef SMCTUNE_EXE
@@ -95,6 +97,37 @@ TEST_F(CliBatchTest, BadBatchThreadsIsOneLineAndWritesNothing) {
     EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
     EXPECT_FALSE(fs::exists(out));
     EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+  }
+}
+
+// Without an MPI launcher (this test process) the session is one rank: the command evaluator
+// is the thread pool, the MPI evaluator computes every item in this process, a setup error is
+// the rank's own, and a server loop returns at once.
+TEST(CliMpi, OneRankWithoutALauncher) {
+  EXPECT_EQ(MpiRank(), 0);
+  EXPECT_EQ(MpiSize(), 1);
+  EXPECT_EQ(MakeCommandEvaluator(2)->name(), "threads:2:dynamic");
+  EXPECT_EQ(MakeCommandEvaluator(1)->name(), "serial");
+  const MpiBatchEvaluator mpi(MakeBatchEvaluator(3));
+  EXPECT_EQ(mpi.concurrency(), 3);
+  EXPECT_EQ(mpi.processes(), 1);
+  const auto item = [](const std::string& payload, std::size_t i) {
+    return payload + std::to_string(i * i);
+  };
+  const std::vector<std::string> got = mpi.RunSerialised(5, "p", item);
+  EXPECT_EQ(got, (std::vector<std::string>{"p0", "p1", "p4", "p9", "p16"}));
+  mpi.Serve(item);  // rank 0 serves nothing
+  mpi.Stop();
+  EXPECT_TRUE(MpiAllOk(true));
+  EXPECT_FALSE(MpiAllOk(false));
+  bool ran = false;
+  SetUpOnEveryRank("x", [&] { ran = true; });
+  EXPECT_TRUE(ran);
+  try {
+    SetUpOnEveryRank("x", [] { throw InputError("--budget = 0 violates budget > 0"); });
+    ADD_FAILURE() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--budget = 0 violates budget > 0");
   }
 }
 
