@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "results/validation.hpp"
+#include "tuner/batch_evaluator.hpp"
 
 namespace smctune {
 
@@ -36,7 +37,12 @@ struct ValidateArgs {
 /// Loads the sets and the ensemble, checks the ranges and draws every sample (no simulation,
 /// nothing written). scenarios receives the drawn scenarios, one per sample.
 ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* scenarios);
-/// Simulates every (sample, set) pair into d.runs on `threads` threads.
+/// Simulates every (sample, set) pair into d.runs: item k * S + s of one serialised batch
+/// (sample k, set s), so an MPI evaluator (cli/mpi.hpp) spreads them over ranks. Identical
+/// results for every evaluator.
+void RunValidationSimulations(ValidationData& d, const std::vector<Scenario>& scenarios,
+                              const BatchEvaluator& evaluator);
+/// The same on `threads` threads.
 void RunValidationSimulations(ValidationData& d, const std::vector<Scenario>& scenarios,
                               int threads);
 /// Runs `validate`. Returns 0, or 1 if gnuplot failed on a figure (everything else is written).
