@@ -92,8 +92,10 @@ Json TuningJson(const CompareSet& set) {
   return j;
 }
 
-// The constraints of a set on one variant, each by cost.hpp's own formula.
-Json ConstraintsJson(const Json& texts, const Metrics& m, const Metrics& p, double T) {
+// The constraints of a set on one variant, each by cost.hpp's own formula: a run metric
+// against the paper's run, a design metric of the gains at the variant's sample time.
+Json ConstraintsJson(const Json& texts, const Metrics& m, const Metrics& p, double T,
+                     const ControllerConfig& set, const ControllerConfig& paper, double ts) {
   Json out = Json::array();
   for (const Json& tx : texts) {
     const std::string text = tx.get<std::string>();
@@ -102,18 +104,19 @@ Json ConstraintsJson(const Json& texts, const Metrics& m, const Metrics& p, doub
            {"satisfied", nullptr}, {"g_paper", nullptr}};
     try {
       const MetricConstraint mc = ParseConstraint(text);
-      if (!m.Has(mc.metric) || !p.Has(mc.metric)) {
+      if (!mc.design() && (!m.Has(mc.metric) || !p.Has(mc.metric))) {
         c["note"] = "not a metric of these runs";
       } else {
-        CostSpec spec;
-        spec.constraints = {mc};
-        const double g = ConstraintValues(spec, {m}, {p}, {T}).at(0);
+        const ConstraintReading r =
+            mc.design() ? ReadDesignConstraint(mc, set, paper, ts) : ReadConstraint(mc, m, p, T);
+        const ConstraintReading rp =
+            mc.design() ? ReadDesignConstraint(mc, paper, paper, ts) : ReadConstraint(mc, p, p, T);
         c["evaluated"] = true;
-        c["value"] = JNum(m.Get(mc.metric, T));
-        c["limit"] = JNum(ConstraintLimit(mc, p, T));
-        c["g"] = JNum(g);
-        c["satisfied"] = g <= 0.0;
-        c["g_paper"] = JNum(ConstraintValues(spec, {p}, {p}, {T}).at(0));
+        c["value"] = JNum(r.value);
+        c["limit"] = JNum(r.limit);
+        c["g"] = JNum(r.g);
+        c["satisfied"] = r.g <= 0.0;
+        c["g_paper"] = JNum(rp.g);
       }
     } catch (const InputError&) {
       c["note"] = "not evaluated here";
@@ -176,7 +179,8 @@ Json VariantVerdict(const CompareData& d, std::size_t v, std::size_t i, const Js
   j["status"] = status;
   j["effort_rel_pct"] = JNum(Rel(m.effort, p.effort));
   j["tv_u_rel_pct"] = JNum(Rel(m.tv_u, p.tv_u));
-  j["constraints"] = ConstraintsJson(tuning["constraints"], m, p, T);
+  j["constraints"] = ConstraintsJson(tuning["constraints"], m, p, T, d.sets[i].config,
+                                     d.sets[0].config, var.scenario.sample_time);
   for (const std::string& name : MetricNames()) {
     if (!m.Has(name) || !p.Has(name)) continue;
     const MetricId id = MetricByName(name).id;

@@ -79,11 +79,11 @@ std::string ConstraintText(const Json& c) {
   const double g = c["g"].get<double>();
   if (c["satisfied"].get<bool>())
     return name + " met (margin " + FormatPercent(-100.0 * g, false) + ")";
-  std::string t = name + " VIOLATED (" + FormatPercent(100.0 * g, false) + " over";
+  std::string t = name + " VIOLATED (" + FormatPercent(100.0 * g, false) + " past the limit";
   // A limit the paper's gains break as well is not the set's doing alone: say so.
   if (c["g_paper"].is_number() && c["g_paper"].get<double>() > 0.0)
-    t +=
-        "; the paper's gains " + FormatPercent(100.0 * c["g_paper"].get<double>(), false) + " over";
+    t += "; the paper's gains " + FormatPercent(100.0 * c["g_paper"].get<double>(), false) +
+         " past it";
   return t + ")";
 }
 
