@@ -1,13 +1,16 @@
 #include "cli/cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 
 #include "cli/cli_compare.hpp"
 #include "cli/cli_sample.hpp"
 #include "cli/cli_validate.hpp"
+#include "cli/study_dir.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
 #include "core/parameters.hpp"
@@ -122,33 +125,80 @@ void RunSimulate(const SimulateArgs& a, std::ostream& out) {
   std::string err;
   if (!CheckRunSize(sc.duration, sc.sample_time, o.integrator, a.out_dir.has_value(), &err))
     throw InputError(err);
-  if (a.out_dir) EnsureOutputDir(*a.out_dir);  // fail before any work
+  // Every input is valid: only now is DIR.partial created (fails here if it cannot be).
+  std::optional<OutputRun> dir;
+  if (a.out_dir) dir.emplace(*a.out_dir, a.force);
   const Evaluation ev = Evaluate(c, sc, o, /*record=*/a.out_dir.has_value());
   PrintMetrics(out, c, sc, o, ev);
-  if (a.out_dir) {
+  if (dir) {
     Json summary = RunSummaryJson(c, sc, o, ev);
     if (a.ensemble) summary["ensemble_sample"] = drawn;
-    WriteFileAtomic(*a.out_dir + "/summary.json", summary.dump(2) + "\n");
-    WriteFileAtomic(*a.out_dir + "/trajectory.csv", TrajectoryCsv(ev.trajectory));
-    out << "\nwrote " << *a.out_dir << "/summary.json and " << *a.out_dir << "/trajectory.csv\n";
+    WriteFileAtomic(dir->work() + "/summary.json", summary.dump(2) + "\n");
+    WriteFileAtomic(dir->work() + "/trajectory.csv", TrajectoryCsv(ev.trajectory));
+    dir->Commit();
+    out << "\nwrote " << dir->final() << "/summary.json and " << dir->final()
+        << "/trajectory.csv\n";
   }
 }
 
-// CLI11 reads "-1" into an unsigned option as 2^64 - 1; this refuses it by name.
+int RunPaperCommand(const PaperArgs& a, std::ostream& out) {
+  const SimOptions o = ResolveSimOptions(a.run);
+  if (a.plots && !a.out_dir) throw InputError("--plots needs --out DIR");
+  std::optional<OutputRun> dir;
+  if (a.out_dir) dir.emplace(*a.out_dir, a.force);
+  const PaperReport rep = RunPaperReport(o);
+  const std::string md = PaperReportMarkdown(rep);
+  out << md;
+  if (!dir) return 0;
+  WriteFileAtomic(dir->work() + "/table3.json", PaperReportJson(rep).dump(2) + "\n");
+  WriteFileAtomic(dir->work() + "/table3.md", md);
+  const bool plots_ok = !a.plots || WritePaperFigures(dir->work(), out).failures.empty();
+  dir->Commit();
+  out << "\nwrote " << dir->final() << "/table3.json and " << dir->final() << "/table3.md";
+  if (a.plots) out << " and the figures in " << dir->final() << "/plots";
+  out << "\n";
+  return plots_ok ? 0 : 1;
+}
+
+// CLI11 reads "-1" into an unsigned option as 2^64 - 1 (and may saturate 2^64); this refuses
+// both by name: digits only, and a value that fits in 64 bits.
 const CLI::Validator kNonNegativeInteger(
     [](std::string& v) {
       const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
-      return digits ? std::string() : "\"" + v + "\" is not a non-negative integer";
+      if (!digits) return "\"" + v + "\" is not a non-negative integer";
+      errno = 0;
+      (void)std::strtoull(v.c_str(), nullptr, 10);
+      return errno == ERANGE ? "\"" + v + "\" is not a non-negative integer below 2^64"
+                             : std::string();
     },
     "UINT");
+
+// CLI11 saturates a 64-bit option given out of range ("--samples 99999999999999999999" reads
+// as 2^63 - 1, and the message would name that value); this refuses the text as given.
+const CLI::Validator kInteger64(
+    [](std::string& v) {
+      errno = 0;
+      char* end = nullptr;
+      (void)std::strtoll(v.c_str(), &end, 10);
+      return errno == ERANGE ? "\"" + v + "\" is outside the 64-bit integer range" : std::string();
+    },
+    "INT");
+
+void AddForceFlag(CLI::App* cmd, bool& force) {
+  cmd->add_flag("--force", force,
+                "replace a non-empty --out whole (and discard a DIR.partial left by a killed run)");
+}
 
 void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--scenario", t.scenarios,
                   "scenario(s): paper-4.1, paper-4.2 or FILE (default both; none with --ensemble)");
   cmd->add_option("--ensemble", t.ensemble,
                   "robust tuning over the training samples of this ensemble file");
-  cmd->add_option("--train", t.train, "training samples of --ensemble")->capture_default_str();
+  cmd->add_option("--train", t.train, "training samples of --ensemble")
+      ->check(kInteger64)
+      ->capture_default_str();
   cmd->add_option("--train-first", t.train_first, "index of the first training sample")
+      ->check(kInteger64)
       ->capture_default_str();
   cmd->add_option("--aggregate", t.aggregate,
                   "aggregate of each metric over the training samples: mean | max | "
@@ -176,7 +226,9 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
                   "pipeline of stages, e.g. GN_CRS2_LM,LN_BOBYQA, GN_ISRES@2000,ceres or "
                   "pagmo:cmaes,AUGLAG:LN_BOBYQA")
       ->capture_default_str();
-  cmd->add_option("--budget", t.budget, "evaluations over all starts")->capture_default_str();
+  cmd->add_option("--budget", t.budget, "evaluations over all starts")
+      ->check(kInteger64)
+      ->capture_default_str();
   cmd->add_option("--max-seconds", t.max_seconds, "wall-time limit (0: none)");
   cmd->add_option("--seed", t.seed, "seed of starts and stochastic algorithms")
       ->check(kNonNegativeInteger)
@@ -190,7 +242,7 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
       ->capture_default_str();
   cmd->add_option("--out", t.out_dir, "output directory (must be empty, see --force)")
       ->capture_default_str();
-  cmd->add_flag("--force", t.force, "replace a non-empty --out (or a killed study's DIR.partial)");
+  AddForceFlag(cmd, t.force);
 }
 
 void PrintParameters(bool markdown, std::ostream& out) {
@@ -215,21 +267,22 @@ int SmctuneMain(int argc, char** argv) {
   sim_cmd->add_option("--scenario", sim.scenario,
                       "paper-4.1 | paper-4.2 | scenario JSON file (default paper-4.1)");
   sim_cmd->add_option("--ensemble", sim.ensemble, "ensemble JSON file (with --sample)");
-  sim_cmd->add_option("--sample", sim.sample, "index of the ensemble sample to simulate");
+  sim_cmd->add_option("--sample", sim.sample, "index of the ensemble sample to simulate")
+      ->check(kInteger64);
   AddRunOptions(sim_cmd, sim.run);
   sim_cmd->add_option("--out", sim.out_dir, "write DIR/summary.json and DIR/trajectory.csv");
+  AddForceFlag(sim_cmd, sim.force);
 
-  std::optional<std::string> paper_out;
-  RunArgs paper_run;
+  PaperArgs paper;
   CLI::App* paper_cmd =
       app.add_subcommand("paper", "regenerate the paper's Table 3 and the paper-4.2 comparison");
-  paper_cmd->add_option("--out", paper_out, "write DIR/table3.json and DIR/table3.md");
-  paper_cmd->add_option("--integrator", paper_run.integrator, "rk4 | dopri5")
+  paper_cmd->add_option("--out", paper.out_dir, "write DIR/table3.json and DIR/table3.md");
+  AddForceFlag(paper_cmd, paper.force);
+  paper_cmd->add_option("--integrator", paper.run.integrator, "rk4 | dopri5")
       ->capture_default_str();
-  paper_cmd->add_option("--substeps", paper_run.substeps, "RK4 steps per control period")
+  paper_cmd->add_option("--substeps", paper.run.substeps, "RK4 steps per control period")
       ->capture_default_str();
-  bool paper_plots = false;
-  paper_cmd->add_flag("--plots", paper_plots,
+  paper_cmd->add_flag("--plots", paper.plots,
                       "also regenerate figures 3-15 with gnuplot into DIR/plots (needs --out)");
 
   TuneArgs tune;
@@ -247,26 +300,33 @@ int SmctuneMain(int argc, char** argv) {
                       "variant NAME[:none|fd|atd] (repeatable; default paper-4.1, "
                       "paper-4.2:atd, paper-4.2:fd)");
   cmp_cmd->add_option("--out", cmp.out_dir, "output directory")->capture_default_str();
+  AddForceFlag(cmp_cmd, cmp.force);
 
   SampleArgs smp;
   CLI::App* smp_cmd = app.add_subcommand(
       "sample", "draw scenarios of an uncertainty ensemble into DIR/samples.jsonl");
   smp_cmd->add_option("--ensemble", smp.ensemble, "ensemble JSON file")->required();
-  smp_cmd->add_option("--first", smp.first, "index of the first sample")->capture_default_str();
-  smp_cmd->add_option("--samples", smp.samples, "number of samples")->required();
+  smp_cmd->add_option("--first", smp.first, "index of the first sample")
+      ->check(kInteger64)
+      ->capture_default_str();
+  smp_cmd->add_option("--samples", smp.samples, "number of samples")->check(kInteger64)->required();
   smp_cmd->add_option("--out", smp.out_dir, "output directory")->required();
+  AddForceFlag(smp_cmd, smp.force);
 
   ValidateArgs val;
   CLI::App* val_cmd = app.add_subcommand(
       "validate", "gain sets against the paper's gains on held-out ensemble samples");
   val_cmd->add_option("--gains", val.gains_files, "gain-set JSON file (repeatable)")->required();
   val_cmd->add_option("--ensemble", val.ensemble, "ensemble JSON file")->required();
-  val_cmd->add_option("--first", val.first, "index of the first sample")->capture_default_str();
-  val_cmd->add_option("--samples", val.samples, "number of samples")->required();
+  val_cmd->add_option("--first", val.first, "index of the first sample")
+      ->check(kInteger64)
+      ->capture_default_str();
+  val_cmd->add_option("--samples", val.samples, "number of samples")->check(kInteger64)->required();
   val_cmd->add_option("--threads", val.threads, "worker threads")->capture_default_str();
   val_cmd->add_flag("--allow-overlap", val.allow_overlap,
                     "accept samples inside a set's training range (tuning.ensemble.train)");
   val_cmd->add_option("--out", val.out_dir, "output directory")->capture_default_str();
+  AddForceFlag(val_cmd, val.force);
 
   bool params_markdown = false;
   CLI::App* params_cmd = app.add_subcommand(
@@ -322,19 +382,7 @@ int SmctuneMain(int argc, char** argv) {
     } else if (*params_cmd) {
       PrintParameters(params_markdown, std::cout);
     } else if (*paper_cmd) {
-      const SimOptions o = ResolveSimOptions(paper_run);
-      if (paper_plots && !paper_out) throw InputError("--plots needs --out DIR");
-      if (paper_out) EnsureOutputDir(*paper_out);
-      const PaperReport rep = RunPaperReport(o);
-      const std::string md = PaperReportMarkdown(rep);
-      std::cout << md;
-      if (paper_out) {
-        WriteFileAtomic(*paper_out + "/table3.json", PaperReportJson(rep).dump(2) + "\n");
-        WriteFileAtomic(*paper_out + "/table3.md", md);
-        std::cout << "\nwrote " << *paper_out << "/table3.json and " << *paper_out
-                  << "/table3.md\n";
-        if (paper_plots && !WritePaperFigures(*paper_out, std::cout).failures.empty()) return 1;
-      }
+      return RunPaperCommand(paper, std::cout);
     }
   } catch (const InputError& e) {
     std::cerr << "smctune: error: " << e.what() << "\n";

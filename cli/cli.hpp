@@ -40,6 +40,14 @@ struct SimulateArgs {
   std::optional<std::string> ensemble;  ///< instead of scenario: an ensemble file and
   std::optional<long long> sample;      ///< the index of its sample
   std::optional<std::string> out_dir;
+  bool force = false;  ///< replace a non-empty --out (cli/study_dir.hpp)
+};
+
+struct PaperArgs {
+  RunArgs run;  ///< only integrator and substeps are options of `paper`
+  std::optional<std::string> out_dir;
+  bool force = false;
+  bool plots = false;  ///< figures 3-15 into DIR/plots (needs out_dir)
 };
 
 struct TuneArgs {
@@ -82,12 +90,17 @@ Scenario ResolveScenario(const std::string& name_or_path, const RunArgs& a);
 Scenario ApplyScenarioOverrides(Scenario s, const RunArgs& a);
 SimOptions ResolveSimOptions(const RunArgs& a);
 
+/// Registers --force ("replace a non-empty --out whole") on a subcommand that writes --out.
+void AddForceFlag(CLI::App* cmd, bool& force);
 /// Registers the options of `tune` (shared by the command line and --resume, which re-parses
 /// the command a study recorded).
 void AddTuneOptions(CLI::App* cmd, TuneArgs& t);
 
 /// Runs `simulate`; prints the metrics table to out. Throws InputError.
 void RunSimulate(const SimulateArgs& a, std::ostream& out);
+/// Runs `paper`: Table 3 on out; with --out, DIR/table3.json, table3.md (and the figures with
+/// --plots). Returns 1 if gnuplot failed on a figure (everything else is written), else 0.
+int RunPaperCommand(const PaperArgs& a, std::ostream& out);
 
 /// Builds the tuning problem a `tune` command describes (validated; throws InputError).
 class SimulationTuningProblem;

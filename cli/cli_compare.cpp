@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cli/parallel.hpp"
+#include "cli/study_dir.hpp"
 #include "core/math.hpp"
 #include "objectives/checks.hpp"
 #include "results/run_io.hpp"
@@ -119,19 +120,20 @@ void RunCompareSimulations(CompareData& d) {
 
 int RunCompareCommand(const CompareArgs& a, std::ostream& out, std::ostream& err) {
   CompareData d = PrepareCompare(a);
-  const std::string plots_dir = a.out_dir + "/plots";
-  EnsureOutputDir(a.out_dir);  // fail before any work
+  OutputRun dir(a.out_dir, a.force);  // every input is valid: only now is DIR.partial created
+  const std::string plots_dir = dir.work() + "/plots";
   EnsureOutputDir(plots_dir);
   err << "[compare] " << d.sets.size() - 1 << " set(s) and the paper's " << d.sets[0].config.name
       << " on " << d.variants.size() << " variant(s)\n";
   RunCompareSimulations(d);
   const PlotOutput plots = WritePlots(plots_dir, CompareDataFiles(d), CompareFigures(d), err);
   const Json j = ComparisonJson(d, plots);
-  WriteFileAtomic(a.out_dir + "/comparison.json", j.dump(2) + "\n");
-  WriteFileAtomic(a.out_dir + "/report.md", CompareReportMarkdown(j));
+  WriteFileAtomic(dir.work() + "/comparison.json", j.dump(2) + "\n");
+  WriteFileAtomic(dir.work() + "/report.md", CompareReportMarkdown(j));
+  dir.Commit();
   for (const std::string& f : plots.failures) err << "[compare] " << f << "\n";
-  out << "wrote " << a.out_dir << "/report.md, " << a.out_dir << "/comparison.json and "
-      << plots.scripts.size() << " figure script(s) in " << plots_dir;
+  out << "wrote " << dir.final() << "/report.md, " << dir.final() << "/comparison.json and "
+      << plots.scripts.size() << " figure script(s) in " << dir.final() << "/plots";
   if (plots.gnuplot_found) out << " (" << plots.pngs.size() << " PNG rendered)";
   out << "\n";
   return plots.failures.empty() ? 0 : 1;

@@ -21,6 +21,7 @@ struct CompareArgs {
   std::vector<std::string> gains_files;  ///< at least one
   std::vector<std::string> scenarios;    ///< variants; empty: DefaultCompareVariants()
   std::string out_dir = "out/compare";
+  bool force = false;  ///< replace a non-empty out_dir (cli/study_dir.hpp)
 };
 
 inline constexpr double kCompareStiffnessMargin = 0.5;

@@ -3,6 +3,7 @@
 #include <limits>
 #include <ostream>
 
+#include "cli/study_dir.hpp"
 #include "core/math.hpp"
 
 namespace smctune {
@@ -39,10 +40,11 @@ void RunSampleCommand(const SampleArgs& a, std::ostream& out) {
   std::string text;
   for (long long i = a.first; i < a.first + a.samples; ++i)
     text += SampleToJson(DrawSample(e, static_cast<std::uint64_t>(i))).dump() + "\n";
-  EnsureOutputDir(a.out_dir);
-  WriteFileAtomic(a.out_dir + "/samples.jsonl", text);
+  OutputRun dir(a.out_dir, a.force);  // every input is valid: only now is DIR.partial created
+  WriteFileAtomic(dir.work() + "/samples.jsonl", text);
+  dir.Commit();
   out << "wrote " << a.samples << " sample(s) " << a.first << ".." << a.first + a.samples - 1
-      << " to " << a.out_dir << "/samples.jsonl\n";
+      << " to " << dir.final() << "/samples.jsonl\n";
 }
 
 }  // namespace smctune

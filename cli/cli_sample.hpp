@@ -28,6 +28,7 @@ struct SampleArgs {
   long long first = 0;    ///< >= 0
   long long samples = 0;  ///< 1 .. kMaxEnsembleSamples, required
   std::string out_dir;    ///< required
+  bool force = false;     ///< replace a non-empty out_dir (cli/study_dir.hpp)
 };
 
 /// Checks --first and --samples (first >= 0, 1 <= samples <= cap, first + samples <= 2^63).

@@ -261,7 +261,9 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   store->Flush();
   store->SetMeta("status", r.interrupted ? "interrupted" : "done");
   WriteFileAtomic(dir.work + "/gains.json", gains.dump(2) + "\n");
-  WriteFileAtomic(dir.work + "/history.csv", HistoryCsv(problem, r));
+  // history.csv is the export of the store's history table (one source of truth).
+  store->SetHistory(HistoryOf(problem, r));
+  WriteFileAtomic(dir.work + "/history.csv", HistoryCsv(store->GetHistory()));
   store.reset();  // closes the database (and checkpoints its WAL) before the rename
   dir.Commit();
   out << TuneResultMarkdown(problem, r);

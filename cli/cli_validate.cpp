@@ -6,6 +6,7 @@
 #include "cli/cli_compare.hpp"
 #include "cli/cli_sample.hpp"
 #include "cli/parallel.hpp"
+#include "cli/study_dir.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
 #include "results/ensemble.hpp"
@@ -105,16 +106,17 @@ void RunValidationSimulations(ValidationData& d, const std::vector<Scenario>& sc
 void RunValidateCommand(const ValidateArgs& a, std::ostream& out, std::ostream& err) {
   std::vector<Scenario> scenarios;
   ValidationData d = PrepareValidation(a, &scenarios);
-  EnsureOutputDir(a.out_dir);  // fail before any work
+  OutputRun dir(a.out_dir, a.force);  // every input is valid: only now is DIR.partial created
   err << "[validate] " << d.sets.size() << " set(s) including the paper's on samples "
       << Range(a.first, a.samples) << ", " << a.threads << " thread(s)\n";
   RunValidationSimulations(d, scenarios, a.threads);
   const Json j = ValidationJson(d);
-  WriteFileAtomic(a.out_dir + "/validation.json", j.dump(2) + "\n");
-  WriteFileAtomic(a.out_dir + "/samples.csv", ValidationSamplesCsv(d));
-  WriteFileAtomic(a.out_dir + "/report.md", ValidationReportMarkdown(j));
-  out << "wrote " << a.out_dir << "/report.md, " << a.out_dir << "/validation.json and "
-      << a.out_dir << "/samples.csv\n";
+  WriteFileAtomic(dir.work() + "/validation.json", j.dump(2) + "\n");
+  WriteFileAtomic(dir.work() + "/samples.csv", ValidationSamplesCsv(d));
+  WriteFileAtomic(dir.work() + "/report.md", ValidationReportMarkdown(j));
+  dir.Commit();
+  out << "wrote " << dir.final() << "/report.md, " << dir.final() << "/validation.json and "
+      << dir.final() << "/samples.csv\n";
 }
 
 }  // namespace smctune

@@ -30,6 +30,7 @@ struct ValidateArgs {
   int threads = 2;                       ///< 1 .. kMaxValidateThreads
   bool allow_overlap = false;
   std::string out_dir = "out/validate";
+  bool force = false;  ///< replace a non-empty out_dir (cli/study_dir.hpp)
 };
 
 /// Loads the sets and the ensemble, checks the ranges and draws every sample (no simulation,

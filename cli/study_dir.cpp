@@ -48,28 +48,51 @@ void StudyDir::Commit() const {
   if (!old.empty()) fs::remove_all(old, ec);
 }
 
-StudyDir CreateStudyDir(const std::string& out, bool force) {
+StudyDir CreateOutputDir(const std::string& out, bool force, const std::string& hint) {
   StudyDir d;
   d.final = Trim(out);
   d.work = d.final + ".partial";
   d.replace = force;
   std::error_code ec;
   if (d.final.empty()) throw InputError("--out is empty");
+  const std::string leaf = fs::path(d.final).filename().string();
+  if (leaf == "." || leaf == ".." || d.final == "/")
+    throw InputError("--out " + d.final + " must name a folder of its own (not ., .. or /)");
   if (fs::exists(d.final, ec) && !fs::is_directory(d.final, ec))
     throw InputError("--out " + d.final + " exists and is not a folder");
   if (!force && NonEmptyDir(d.final))
-    throw InputError("--out " + d.final +
-                     " is not empty: pass --force to replace it, or --resume " + d.final +
-                     " to continue the study it holds");
-  if (fs::exists(d.work, ec)) {
+    throw InputError("--out " + d.final + " is not empty: pass --force to replace it" + hint);
+  if (fs::exists(d.work, ec) || fs::is_symlink(d.work, ec)) {
     if (!force)
-      throw InputError("an interrupted study is in " + d.work + ": continue it with --resume " +
-                       d.final + ", or pass --force to discard it");
+      throw InputError("an interrupted run is in " + d.work + ": pass --force to discard it" +
+                       hint);
     fs::remove_all(d.work, ec);
     if (ec) throw InputError("cannot remove " + d.work + ": " + ec.message());
   }
-  EnsureOutputDir(d.work);
+  try {
+    EnsureOutputDir(d.work);
+  } catch (const InputError& e) {
+    std::error_code ignored;
+    fs::remove(d.work, ignored);  // EnsureOutputDir may have created it before failing
+    throw InputError("--out " + d.final + ": " + e.what());
+  }
   return d;
+}
+
+StudyDir CreateStudyDir(const std::string& out, bool force) {
+  return CreateOutputDir(out, force,
+                         ", or --resume " + Trim(out) + " to continue the study it holds");
+}
+
+OutputRun::~OutputRun() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(dir_.work, ec);
+}
+
+void OutputRun::Commit() {
+  dir_.Commit();
+  committed_ = true;
 }
 
 StudyDir ResumeStudyDir(const std::string& dir, const std::string& inputs) {

@@ -1,14 +1,18 @@
 #pragma once
-// Output folders of a study (`smctune tune`): a run's files appear together or not at all.
+// Output folders (--out DIR of every subcommand that writes one): a run's files appear
+// together or not at all.
 //
-//  - The study works in the sibling folder DIR.partial (its store study.db is written there as
-//    the run goes); when the run ends, cleanly or by SIGINT/SIGTERM, its outputs are written
-//    there too and DIR.partial is renamed to DIR in one step.
+//  - The run works in the sibling folder DIR.partial (a study's store study.db is written there
+//    as the run goes); when the run ends (a study: cleanly or by SIGINT/SIGTERM) its outputs
+//    are written there too and DIR.partial is renamed to DIR in one step.
 //  - DIR.partial is created only after every input has been validated, so bad input creates
-//    nothing.
+//    nothing; an unwritable DIR (under a regular file, in /proc, ...) is refused before any work.
 //  - A DIR that is not empty (another run's outputs, or anything else) is refused unless
 //    --force, which replaces it whole when the new run ends; a DIR.partial left by a killed run
-//    is refused unless --force (which discards it) or --resume DIR (which continues it).
+//    is refused unless --force (which discards it) or, for a study, --resume DIR (which
+//    continues it).
+//  - CreateOutputDir is the one implementation; CreateStudyDir (tune) and OutputRun (simulate,
+//    paper, compare, validate, sample) are it with their messages and clean-up.
 
 #include <string>
 
@@ -29,9 +33,32 @@ struct StudyDir {
   void Commit() const;
 };
 
-/// For a new study into `out`. Throws InputError (nothing created) if `out` is not empty and
-/// !force, or a DIR.partial exists and !force.
+/// Checks `out` and creates DIR.partial (removing a stale one when `force`). Throws InputError
+/// (nothing created) if `out` is empty or names ".", ".." or "/", exists and is not a folder,
+/// is not empty and !force, a DIR.partial exists and !force, or DIR.partial cannot be created
+/// and written. `hint` is appended to the refusals that --force would lift (e.g. ", or --resume
+/// DIR to continue the study it holds").
+StudyDir CreateOutputDir(const std::string& out, bool force, const std::string& hint = "");
+/// For a new study into `out`: CreateOutputDir with the --resume hints.
 StudyDir CreateStudyDir(const std::string& out, bool force);
+
+/// The output folder of one run of simulate, paper, compare, validate or sample: created by
+/// CreateOutputDir, written in work(), renamed to final() by Commit(); a run that ends without
+/// Commit (an exception) removes DIR.partial, so it leaves nothing behind.
+class OutputRun {
+ public:
+  OutputRun(const std::string& out, bool force) : dir_(CreateOutputDir(out, force)) {}
+  ~OutputRun();
+  OutputRun(const OutputRun&) = delete;
+  OutputRun& operator=(const OutputRun&) = delete;
+  const std::string& work() const { return dir_.work; }
+  const std::string& final() const { return dir_.final; }
+  void Commit();
+
+ private:
+  StudyDir dir_;
+  bool committed_ = false;
+};
 /// For `--resume dir`: the study's folder (DIR.partial of a killed run, or DIR of a run that was
 /// stopped by a signal or has ended), whose recorded inputs must equal `inputs`.
 StudyDir ResumeStudyDir(const std::string& dir, const std::string& inputs);

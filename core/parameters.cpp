@@ -28,9 +28,9 @@ const UsedBy kNtsmOnly = UsedBy::Surface(kNtsm);
 const UsedBy kExpOnly = UsedBy::Reaching(kExp);
 const UsedBy kSpOnly = UsedBy::Reaching(kSp);
 
-// Bounds: around the paper's values (Table 2, Table 4, docs/spec.md section 15) by one to two decades,
-// inside each domain; log scale for positive scale-free gains. Units: e1 in rad, e2 in rad/s,
-// s in rad, R(s) and d in rad/s^2, u in N (plant.hpp).
+// Bounds: around the paper's values (Table 2, Table 4, docs/spec.md section 15) by one to two
+// decades, inside each domain; log scale for positive scale-free gains. Units: e1 in rad, e2 in
+// rad/s, s in rad, R(s) and d in rad/s^2, u in N (plant.hpp).
 // clang-format off
 const std::vector<ParameterInfo>& Table() {
   static const std::vector<ParameterInfo> t = {
@@ -128,7 +128,9 @@ std::string Bound(double v) { return FormatValue(v); }
 }  // namespace
 
 bool Domain::Contains(double v) const {
-  if (!std::isfinite(v)) return false;
+  // Subnormal values (0 < |v| < DBL_MIN) are no gain: their reciprocals overflow (1/beta of the
+  // NTSM surface is inf and inf * 0 = NaN at e2 = 0), so every domain excludes them.
+  if (!std::isfinite(v) || (v != 0.0 && !std::isnormal(v))) return false;
   if (lo_closed ? !(v >= lo) : !(v > lo)) return false;
   if (hi_closed ? !(v <= hi) : !(v < hi)) return false;
   return true;
@@ -203,6 +205,10 @@ bool CheckDomain(const ParameterInfo& p, double v, std::string* error) {
   if (p.domain.Contains(v)) return true;  // the common case builds no text
   const std::string path(p.path);
   if (!CheckFinite(error, path, v)) return false;
+  if (v != 0.0 && !std::isnormal(v))
+    return Fail(error, path, v,
+                "|" + std::string(p.name) +
+                    "| >= " + FormatValue(std::numeric_limits<double>::min()) + " (subnormal)");
   return Fail(error, path, v, p.domain.Rule(p.name));
 }
 

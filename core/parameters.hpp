@@ -35,7 +35,8 @@ std::string ToString(Scale s);
 /// The part of the controller a parameter belongs to (whose IsValid checks it).
 enum class Part { kSurface, kReachingLaw, kController, kObserver, kRbf, kDifferentiator };
 
-/// One-field domain lo (<|<=) v (<|<=) hi; infinite ends are open. Values must be finite.
+/// One-field domain lo (<|<=) v (<|<=) hi; infinite ends are open. Values must be finite and
+/// not subnormal (0 < |v| < DBL_MIN: a gain whose reciprocal overflows).
 struct Domain {
   double lo = -std::numeric_limits<double>::infinity();
   bool lo_closed = false;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/math.hpp"
+#include "results/json_detail.hpp"
 
 #include "smctune_git_version.h"  // generated at build time by results/git_version.cmake
 
@@ -89,6 +90,13 @@ Json RunSummaryJson(const ControllerConfig& c, const Scenario& sc, const SimOpti
   return j;
 }
 
+const std::vector<std::string>& RunSummaryKeys() {
+  static const std::vector<std::string> k = {"smctune",  "scenario",       "design_model",
+                                             "gain_set", "simulation",     "result",
+                                             "metrics",  "ensemble_sample"};
+  return k;
+}
+
 std::string TrajectoryCsv(const std::vector<Sample>& samples) {
   std::string out = "t,x1,x2,r,v,xd,xd_dot,xd_ddot,e1,e2,u,s,d,d_hat,f_hat,b_hat\n";
   out.reserve(out.size() + samples.size() * 200);
@@ -107,8 +115,10 @@ std::string TrajectoryCsv(const std::vector<Sample>& samples) {
 ControllerConfig LoadGainSetFile(const std::string& path) {
   Json j = ReadJsonFile(path);
   try {
-    if (j.is_object() && j.contains("gain_set") && !j.contains("controller"))
+    if (j.is_object() && j.contains("gain_set") && !j.contains("controller")) {
+      json_detail::CheckKnownKeys(j, "", RunSummaryKeys());  // a summary: no stray keys
       return GainSetFromJson(j["gain_set"]);
+    }
     if (j.is_object()) j.erase(kGainSetAnnotationKey);
     return GainSetFromJson(j);
   } catch (const InputError& e) {
@@ -124,8 +134,10 @@ Scenario LoadScenario(const std::string& name_or_path) {
                      "\" is neither a built-in (paper-4.1, paper-4.2) nor an existing file");
   Json j = ReadJsonFile(name_or_path);
   try {
-    if (j.is_object() && j.contains("scenario") && j["scenario"].is_object())
+    if (j.is_object() && j.contains("scenario") && j["scenario"].is_object()) {
+      json_detail::CheckKnownKeys(j, "", RunSummaryKeys());  // a summary: no stray keys
       return ScenarioFromJson(j["scenario"]);
+    }
     return ScenarioFromJson(j);
   } catch (const InputError& e) {
     throw InputError(name_or_path + ": " + e.what());

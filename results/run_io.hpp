@@ -29,6 +29,10 @@ Json SimResultToJson(const SimResult& r);
 /// scenario.design_model, or the plant when absent), gain_set, simulation, result, metrics.
 Json RunSummaryJson(const ControllerConfig& c, const Scenario& sc, const SimOptions& o,
                     const Evaluation& ev);
+/// The top-level keys a summary may hold: those RunSummaryJson writes and "ensemble_sample"
+/// (`simulate --ensemble`). A file read as a summary (LoadGainSetFile, LoadScenario) with any
+/// other key is an error naming it.
+const std::vector<std::string>& RunSummaryKeys();
 
 /// CSV with a header row: t, x1, x2, r, v, xd, xd_dot, xd_ddot, e1, e2, u, s, d, d_hat, f_hat,
 /// b_hat (SI units: s, rad, rad/s, rad/s^2, input unit).
@@ -39,9 +43,12 @@ std::string TrajectoryCsv(const std::vector<Sample>& samples);
 inline constexpr const char* kGainSetAnnotationKey = "tuning";
 
 /// Loads a gain set from FILE: a plain gain set (an optional "tuning" annotation is ignored) or
-/// a summary written by `simulate --out` (its "gain_set"). Throws InputError naming the file.
+/// a summary written by `simulate --out` (its "gain_set"; a file with "gain_set" and no
+/// "controller" is a summary, its keys checked against RunSummaryKeys). Throws InputError naming
+/// the file.
 ControllerConfig LoadGainSetFile(const std::string& path);
-/// A built-in scenario name, or a scenario file (plain, or a summary's "scenario").
+/// A built-in scenario name, or a scenario file (plain, or a summary's "scenario": a file whose
+/// "scenario" is an object, its keys checked against RunSummaryKeys).
 Scenario LoadScenario(const std::string& name_or_path);
 
 }  // namespace smctune

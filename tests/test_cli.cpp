@@ -2,7 +2,6 @@
 // bad input, replay of written summaries and tuned gain sets, determinism across threads.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <array>
 #include <cmath>
@@ -11,59 +10,25 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_test_util.hpp"
 #include "core/parameters.hpp"
 #include "results/checks_json.hpp"
 #include "results/json_io.hpp"
-
-#ifndef SMCTUNE_EXE
-#error "SMCTUNE_EXE must name the smctune executable"
-#endif
+#include "tuner/study_store.hpp"
+#include "tuner/tune_report.hpp"
 
 namespace smctune {
 namespace {
 
 namespace fs = std::filesystem;
+using cli_test::CmdResult;
+using cli_test::ExpectBadInput;
+using cli_test::Smctune;
 using ::testing::HasSubstr;
 
-struct CmdResult {
-  int code = -1;
-  std::string out, err;
-};
-
-// Runs smctune with args (a shell-quoted string), capturing stdout and stderr.
-// env: "NAME=value " assignments put before the command.
-CmdResult Smctune(const std::string& args, const fs::path& tmp, const std::string& env = "") {
-  const fs::path o = tmp / "stdout.txt", e = tmp / "stderr.txt";
-  const std::string cmd = env + std::string(SMCTUNE_EXE) + " " + args + " >" + o.string() + " 2>" +
-                          e.string() + " </dev/null";
-  const int st = std::system(cmd.c_str());
-  CmdResult r;
-  // A child killed by a signal shows as 128 + signal (what the shell reports).
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  r.out = slurp(o);
-  r.err = slurp(e);
-  return r;
-}
-
-class CliTest : public ::testing::Test {
+class CliTest : public cli_test::TempDirTest {
  protected:
-  void SetUp() override {
-    tmp_ = fs::temp_directory_path() /
-           ("smctune_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
-  }
-  void TearDown() override { fs::remove_all(tmp_); }
-  void Write(const std::string& name, const std::string& text) {
-    std::ofstream(tmp_ / name) << text;
-  }
+  CliTest() : TempDirTest("smctune_cli_") {}
   // A one-second paper-4.1 (and paper-4.2) to keep the end-to-end runs short.
   void WriteShortScenarios() {
     Write("s41.json", R"({"name": "short-4.1", "duration": 1.0})");
@@ -71,14 +36,7 @@ class CliTest : public ::testing::Test {
           R"({"name": "short-4.2", "duration": 1.0, "reference": {"type": "paper-eq58"},
               "noise": {"eta": 1e-4, "seed": 1}})");
   }
-  fs::path tmp_;
 };
-
-void ExpectBadInput(const CmdResult& r, const std::string& needle) {
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_THAT(r.err, HasSubstr(needle));
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;  // one line
-}
 
 TEST_F(CliTest, ParamsPrintsTheGeneratedReference) {
   const CmdResult md = Smctune("params --markdown", tmp_);
@@ -302,6 +260,16 @@ TEST_F(CliTest, OutputFoldersAreRefusedOrReplacedWhole) {
   ASSERT_EQ(Smctune(common + out.string() + " --force", tmp_).code, 0);
   EXPECT_FALSE(fs::exists(out / "stale.txt"));
   for (const char* f : {"gains.json", "history.csv", "study.db"}) EXPECT_TRUE(fs::exists(out / f));
+  // history.csv is the export of the store's history table, one row per evaluation.
+  {
+    const StudyStore store((out / "study.db").string());
+    const StudyStore::History h = store.GetHistory();
+    EXPECT_EQ(cli_test::Slurp(out / "history.csv"), HistoryCsv(h));
+    EXPECT_EQ(h.parameters, std::vector<std::string>{"k3"});
+    const Json g = ReadJsonFile((out / "gains.json").string());
+    EXPECT_EQ(h.rows.size(), g["tuning"]["provenance"]["evaluations"].get<std::size_t>());
+    EXPECT_GT(h.rows.size(), 0u);
+  }
   // An empty folder is fine; bad input creates nothing at all.
   fs::create_directories(tmp_ / "empty");
   EXPECT_EQ(Smctune(common + (tmp_ / "empty").string(), tmp_).code, 0);
@@ -314,6 +282,54 @@ TEST_F(CliTest, OutputFoldersAreRefusedOrReplacedWhole) {
   // A study whose input files changed since it began is not resumed.
   Write("s41.json", R"({"name": "short-4.1", "duration": 0.5})");
   ExpectBadInput(Smctune("tune --resume " + out.string(), tmp_), "inputs changed");
+}
+
+// Every other subcommand that writes --out follows tune's rules (cli/study_dir.hpp, one
+// implementation): a non-empty folder is refused unless --force, which replaces it whole; the
+// files appear together (no DIR.partial is left); bad input creates nothing.
+TEST_F(CliTest, EveryOutputFolderFollowsTheRulesOfTune) {
+  Write("s.json", R"({"name": "short", "duration": 0.05})");
+  Write("g.json", R"({"controller": "SPNFTSM", "gains": {"k3": 80}})");
+  Write("e.json", R"({"base": {"name": "short", "duration": 0.05},
+    "uncertain": {"x0.0": {"dist": "uniform", "low": -0.1, "high": 0.1}}, "seed": 3})");
+  const std::string s = (tmp_ / "s.json").string(), g = (tmp_ / "g.json").string(),
+                    e = (tmp_ / "e.json").string();
+  struct Case {
+    std::string cmd;
+    std::vector<std::string> files;
+  };
+  const std::vector<Case> cases = {
+      {"simulate --scenario " + s, {"summary.json", "trajectory.csv"}},
+      {"paper", {"table3.json", "table3.md"}},
+      {"compare --gains " + g + " --scenario " + s, {"report.md", "comparison.json", "plots"}},
+      {"validate --gains " + g + " --ensemble " + e + " --samples 2",
+       {"validation.json", "samples.csv", "report.md"}},
+      {"sample --ensemble " + e + " --samples 2", {"samples.jsonl"}},
+  };
+  int n = 0;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.cmd);
+    const fs::path out = tmp_ / ("o" + std::to_string(n++));
+    fs::create_directories(out);
+    std::ofstream(out / "stale.txt") << "another run\n";
+    ExpectBadInput(Smctune(c.cmd + " --out " + out.string(), tmp_),
+                   "--out " + out.string() + " is not empty: pass --force to replace it");
+    EXPECT_TRUE(fs::exists(out / "stale.txt"));
+    EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+    const CmdResult r = Smctune(c.cmd + " --out " + out.string() + " --force", tmp_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_FALSE(fs::exists(out / "stale.txt"));  // replaced whole
+    EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+    for (const std::string& f : c.files) EXPECT_TRUE(fs::exists(out / f)) << f;
+    EXPECT_THAT(r.out, HasSubstr("wrote ")) << r.out;
+    EXPECT_EQ(r.out.find(".partial"), std::string::npos) << "names the final folder: " << r.out;
+    // A run killed half-way leaves DIR.partial: refused without --force.
+    const fs::path fresh = tmp_ / ("p" + std::to_string(n));
+    fs::create_directories(fresh.string() + ".partial");
+    ExpectBadInput(Smctune(c.cmd + " --out " + fresh.string(), tmp_),
+                   "an interrupted run is in " + fresh.string() + ".partial");
+    EXPECT_FALSE(fs::exists(fresh));
+  }
 }
 
 TEST_F(CliTest, AWarmStartNeverReturnsASetWorseThanItsStart) {

@@ -2,20 +2,16 @@
 // replay of one sample alone, bad input (exit 2, one line, nothing created).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "cli_test_util.hpp"
 #include "core/math.hpp"
 #include "results/ensemble.hpp"
 #include "results/json_io.hpp"
-
-#ifndef SMCTUNE_EXE
-#error "SMCTUNE_EXE must name the smctune executable"
-#endif
 
 namespace smctune {
 namespace {
@@ -23,14 +19,11 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class CliEnsembleTest : public ::testing::Test {
+class CliEnsembleTest : public cli_test::TempDirTest {
  protected:
+  CliEnsembleTest() : TempDirTest("smctune_ens_") {}
   void SetUp() override {
-    tmp_ = fs::temp_directory_path() /
-           ("smctune_ens_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
+    TempDirTest::SetUp();
     Write("e.json", R"({"base": {"name": "short", "duration": 1.0},
       "uncertain": {"x0.0": {"dist": "uniform", "low": -0.15, "high": 0.15},
                     "disturbance.amplitude": {"dist": "normal", "mean": 5, "sd": 1,
@@ -38,26 +31,14 @@ class CliEnsembleTest : public ::testing::Test {
                     "noise.seed": {"dist": "seed"}},
       "seed": 3})");
   }
-  void TearDown() override { fs::remove_all(tmp_); }
-  void Write(const std::string& name, const std::string& text) {
-    std::ofstream(tmp_ / name) << text;
-  }
   /// Runs smctune with args; returns the exit code, stderr in err_.
   int Run(const std::string& args) {
-    const std::string cmd = std::string(SMCTUNE_EXE) + " " + args + " >" +
-                            (tmp_ / "stdout.txt").string() + " 2>" +
-                            (tmp_ / "stderr.txt").string() + " </dev/null";
-    const int st = std::system(cmd.c_str());
-    std::ifstream in(tmp_ / "stderr.txt");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    err_ = ss.str();
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    const cli_test::CmdResult r = cli_test::Smctune(args, tmp_);
+    err_ = r.err;
+    return r.code;
   }
   void ExpectBad(const std::string& args, const std::string& needle) {
-    EXPECT_EQ(Run(args), 2) << err_;
-    EXPECT_THAT(err_, HasSubstr(needle));
-    EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+    cli_test::ExpectBadInput(cli_test::Smctune(args, tmp_), needle);
   }
   std::vector<Json> Lines(const fs::path& p) {
     std::ifstream in(p);
@@ -66,7 +47,6 @@ class CliEnsembleTest : public ::testing::Test {
     return out;
   }
   std::string E() const { return (tmp_ / "e.json").string(); }
-  fs::path tmp_;
   std::string err_;
 };
 

@@ -187,6 +187,7 @@ TEST(CompareReport, WritesFilesAndIsDeterministic) {
   EXPECT_EQ(CompareReportMarkdown(ReadJsonFile((o / "comparison.json").string())), md1);
   EXPECT_EQ(md1.find(f.dir.string() + "/out"), std::string::npos) << "no output paths";
   std::ostringstream out2, err2;
+  f.args.force = true;  // a second run into the same folder replaces it (cli/study_dir.hpp)
   ASSERT_EQ(RunCompareCommand(f.args, out2, err2), 0) << err2.str();
   EXPECT_EQ(Slurp(o / "report.md"), md1);
   EXPECT_EQ(Slurp(o / "comparison.json"), js1);

@@ -208,7 +208,7 @@ ControllerConfig AwkwardConfig() {
   c.reaching.c3 = std::nextafter(1.0, 2.0);
   c.k = std::numbers::pi;
   c.observer.R = 21.0 / 19.0;
-  c.observer.a1 = 4.9406564584124654e-324;  // smallest subnormal
+  c.observer.a1 = 2.2250738585072014e-308;  // smallest normal (subnormal gains are refused)
   c.observer.model = ObserverModel::kEstimated;
   c.rbf.centres = {{-0.0, 0.0}, {0.1 + 0.2, -27.0 / 19.0}, {1e-300, -1e300}};
   c.rbf.widths = {std::numbers::e, 1e-10 / 3.0, 123456789.123456789};

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "core/math.hpp"
+#include "results/json_io.hpp"
 
 namespace smctune {
 namespace {
@@ -99,6 +100,11 @@ StudyStore::StudyStore(const std::string& path) : path_(path) {
     Exec(
         "CREATE TABLE IF NOT EXISTS evaluations(id INTEGER PRIMARY KEY, kind INTEGER NOT NULL, "
         "x BLOB NOT NULL, value BLOB NOT NULL)");
+    Exec(
+        "CREATE TABLE IF NOT EXISTS history(start INTEGER NOT NULL, idx INTEGER NOT NULL, "
+        "stage INTEGER NOT NULL, vals BLOB NOT NULL, eval BLOB NOT NULL, "
+        "accepted_best INTEGER NOT NULL, artefact INTEGER NOT NULL, wall_seconds REAL NOT NULL, "
+        "PRIMARY KEY(start, idx))");
     const auto schema = GetMeta("schema");
     if (schema && *schema != "1")
       throw InputError("study store " + path + " has schema " + *schema + ", expected 1");
@@ -238,6 +244,83 @@ void StudyStore::FlushLocked() {
   }
   Exec("COMMIT");
   pending_.clear();
+}
+
+void StudyStore::SetHistory(const History& h) {
+  Json columns;
+  columns["parameters"] = h.parameters;
+  columns["extras"] = h.extras;
+  SetMeta("history_columns", columns.dump());
+  std::lock_guard<std::mutex> lk(mu_);
+  Exec("BEGIN");
+  Exec("DELETE FROM history");
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db_,
+                     "INSERT INTO history(start, idx, stage, vals, eval, accepted_best, artefact, "
+                     "wall_seconds) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+                     -1, &st, nullptr);
+  bool ok = true;
+  for (const HistoryRow& r : h.rows) {
+    std::string vals;
+    PutDoubles(vals, r.values);
+    const std::string eval = EncodeEvaluation(r.eval);
+    sqlite3_bind_int(st, 1, r.start);
+    sqlite3_bind_int64(st, 2, r.index);
+    sqlite3_bind_int(st, 3, r.stage);
+    sqlite3_bind_blob(st, 4, vals.data(), static_cast<int>(vals.size()), SQLITE_TRANSIENT);
+    sqlite3_bind_blob(st, 5, eval.data(), static_cast<int>(eval.size()), SQLITE_TRANSIENT);
+    sqlite3_bind_int(st, 6, r.accepted_best ? 1 : 0);
+    sqlite3_bind_int(st, 7, r.artefact ? 1 : 0);
+    sqlite3_bind_double(st, 8, r.wall_seconds);
+    ok = ok && sqlite3_step(st) == SQLITE_DONE;
+    sqlite3_reset(st);
+  }
+  sqlite3_finalize(st);
+  if (!ok) {
+    const std::string why = sqlite3_errmsg(db_);
+    Exec("ROLLBACK");
+    throw InputError("study store " + path_ + ": cannot record the history: " + why);
+  }
+  Exec("COMMIT");
+}
+
+StudyStore::History StudyStore::GetHistory() const {
+  History h;
+  if (const auto columns = GetMeta("history_columns")) {
+    const Json j = Json::parse(*columns);
+    h.parameters = j.at("parameters").get<std::vector<std::string>>();
+    h.extras = j.at("extras").get<std::vector<std::string>>();
+  }
+  std::lock_guard<std::mutex> lk(mu_);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db_,
+                     "SELECT start, idx, stage, vals, eval, accepted_best, artefact, wall_seconds "
+                     "FROM history ORDER BY start, idx",
+                     -1, &st, nullptr);
+  auto blob = [st](int col) {
+    const auto* b = static_cast<const char*>(sqlite3_column_blob(st, col));
+    return std::string(b ? b : "", static_cast<std::size_t>(sqlite3_column_bytes(st, col)));
+  };
+  try {
+    while (sqlite3_step(st) == SQLITE_ROW) {
+      HistoryRow r;
+      r.start = sqlite3_column_int(st, 0);
+      r.index = static_cast<long>(sqlite3_column_int64(st, 1));
+      r.stage = sqlite3_column_int(st, 2);
+      const std::string vals = blob(3);
+      r.values = Reader(vals).Doubles();
+      r.eval = DecodeEvaluation(blob(4));
+      r.accepted_best = sqlite3_column_int(st, 5) != 0;
+      r.artefact = sqlite3_column_int(st, 6) != 0;
+      r.wall_seconds = sqlite3_column_double(st, 7);
+      h.rows.push_back(std::move(r));
+    }
+  } catch (...) {
+    sqlite3_finalize(st);
+    throw;
+  }
+  sqlite3_finalize(st);
+  return h;
 }
 
 long StudyStore::size() const {

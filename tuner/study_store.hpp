@@ -20,6 +20,14 @@
 //   evaluations(id INTEGER PRIMARY KEY, kind INTEGER, x BLOB, value BLOB)
 //     kind 0: value = ProblemEvaluation (ok, failure, cost, constraints, extras)
 //     kind 1: value = residuals (empty blob: the point could not be evaluated)
+//   history(start INTEGER, idx INTEGER, stage INTEGER, vals BLOB, eval BLOB,
+//           accepted_best INTEGER, artefact INTEGER, wall_seconds REAL,
+//           PRIMARY KEY(start, idx))
+//     the run's evaluations in order (tuner/tune.hpp HistoryRow: free parameters in gain
+//     units, the ProblemEvaluation as above), written when the run ends (SetHistory; a resumed
+//     run replaces it with its full replayed history); meta "history_columns" holds the names
+//     of vals and of the evaluation's extras. history.csv is its export (HistoryCsv in
+//     tuner/tune_report.hpp).
 
 #include <atomic>
 #include <cstdint>
@@ -32,6 +40,7 @@
 #include <vector>
 
 #include "tuner/problem.hpp"
+#include "tuner/tune.hpp"
 
 struct sqlite3;
 
@@ -57,6 +66,17 @@ class StudyStore {
   void AddResiduals(const std::vector<double>& x, bool ok, const std::vector<double>& r);
   /// Writes the pending batch in one transaction. Thread-safe.
   void Flush();
+
+  /// The history table: column names of the free parameters (HistoryRow::values) and of the
+  /// evaluations' extras (Problem::extra_names), and the rows ordered by (start, index).
+  struct History {
+    std::vector<std::string> parameters, extras;
+    std::vector<HistoryRow> rows;
+  };
+  /// Replaces the history table with h (one transaction). Throws InputError.
+  void SetHistory(const History& h);
+  /// The history table (empty if none was written). Throws InputError if it is unreadable.
+  History GetHistory() const;
 
   /// Evaluations held (stored and pending), and how many were loaded when the store was opened.
   long size() const;

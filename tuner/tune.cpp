@@ -53,11 +53,22 @@ bool TuneOptions::IsValid(std::string* error) const {
     return false;
   }
   if (budget <= 0) return Fail(error, "budget", budget, "budget > 0");
+  // Integer fields: named with their integer values ("budget = 2000000 violates ...").
+  auto fail_int = [error](const char* field, long long v, const std::string& rule) {
+    if (error) *error = std::string(field) + " = " + std::to_string(v) + " violates " + rule;
+    return false;
+  };
+  if (budget > kMaxTuneBudget)
+    return fail_int("budget", budget, "budget <= " + std::to_string(kMaxTuneBudget));
   if (!(max_seconds >= 0.0)) return Fail(error, "max_seconds", max_seconds, "max_seconds >= 0");
   if (starts < 1) return Fail(error, "starts", starts, "starts >= 1");
-  if (threads < 1) return Fail(error, "threads", threads, "threads >= 1");
+  if (starts > budget)
+    return fail_int("starts", starts, "starts <= budget (= " + std::to_string(budget) + ")");
+  if (threads < 1 || threads > kMaxTuneThreads)
+    return fail_int("threads", threads, "1 <= threads <= " + std::to_string(kMaxTuneThreads));
   if (batch_threads < 1) return Fail(error, "batch_threads", batch_threads, "batch_threads >= 1");
-  if (!(validity_tol > 0.0)) return Fail(error, "validity_tol", validity_tol, "validity_tol > 0");
+  if (!(validity_tol > 0.0) || !std::isfinite(validity_tol))
+    return Fail(error, "validity_tol", validity_tol, "0 < validity_tol < inf");
   return true;
 }
 

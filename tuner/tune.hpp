@@ -6,8 +6,8 @@
 //    unit cube from a generator seeded by (seed, s). Each stage starts from the best point of
 //    the previous stage. Stage seeds derive from (seed, start, stage).
 //  - Every candidate that becomes the best so far of its start (feasible, lower cost) is checked
-//    for integrator validity (objectives/checks.hpp) before it is accepted; one that fails is counted
-//    as an integrator artefact and the start keeps its previous best.
+//    for integrator validity (objectives/checks.hpp) before it is accepted; one that fails is
+//    counted as an integrator artefact and the start keeps its previous best.
 //  - Starts are independent and each runs on one thread, so the result is identical for any
 //    number of threads with the same seed; spare threads evaluate the scenarios of one candidate
 //    in parallel, and batch_threads the candidates of one batch (Problem::EvaluateBatch). The final
@@ -36,13 +36,18 @@ struct PipelineStage {
 /// Throws InputError for an unknown algorithm (listing the valid ones) or a bad budget.
 std::vector<PipelineStage> ParsePipeline(const std::string& text);
 
+/// Limits of one run: the history of every evaluation is kept in memory (a few hundred bytes
+/// each), and a thread per start.
+inline constexpr long kMaxTuneBudget = 1000000;
+inline constexpr int kMaxTuneThreads = 256;
+
 struct TuneOptions {
   std::vector<PipelineStage> pipeline;  ///< at least one stage
-  long budget = 3000;                   ///< evaluations over all starts (checks not included), > 0
-  double max_seconds = 0.0;             ///< wall time over the whole run, 0: none
+  long budget = 3000;  ///< evaluations over all starts (checks not included), 1 .. kMaxTuneBudget
+  double max_seconds = 0.0;  ///< wall time over the whole run, 0: none
   unsigned long long seed = 1;
-  int starts = 2;   ///< independent starts, >= 1
-  int threads = 1;  ///< >= 1
+  int starts = 2;   ///< independent starts, 1 .. budget
+  int threads = 1;  ///< 1 .. kMaxTuneThreads
   /// Threads per start for the candidates of one batch (a pagmo generation), >= 1. Candidates
   /// run through BatchedProblem (tuner/batch_evaluator.hpp), so the result is identical for any
   /// value; 1 evaluates them in order on the start's thread. Not part of `threads`.

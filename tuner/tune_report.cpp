@@ -120,11 +120,19 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
   return j;
 }
 
-std::string HistoryCsv(const SimulationTuningProblem& p, const TuneResult& r) {
+StudyStore::History HistoryOf(const SimulationTuningProblem& p, const TuneResult& r) {
+  StudyStore::History h;
+  for (const FreeParameter& f : p.setup().space.parameters()) h.parameters.push_back(f.name);
+  h.extras = p.extra_names();
+  h.rows = r.history;
+  return h;
+}
+
+std::string HistoryCsv(const StudyStore::History& table) {
   std::string out = "start,stage,index";
-  for (const FreeParameter& f : p.setup().space.parameters()) out += "," + f.name;
+  for (const std::string& n : table.parameters) out += "," + n;
   out += ",cost,feasible,outcome";
-  for (const std::string& n : p.extra_names()) out += "," + n;
+  for (const std::string& n : table.extras) out += "," + n;
   out += ",accepted_best,artefact,wall_seconds\n";
   char buf[64];
   auto num = [&](double v) {
@@ -132,11 +140,11 @@ std::string HistoryCsv(const SimulationTuningProblem& p, const TuneResult& r) {
     std::snprintf(buf, sizeof buf, "%.17g", v);
     return std::string(buf);
   };
-  const std::size_t nextra = p.extra_names().size();
-  for (const HistoryRow& h : r.history) {
+  const std::size_t nextra = table.extras.size(), dim = table.parameters.size();
+  for (const HistoryRow& h : table.rows) {
     out += std::to_string(h.start) + "," + std::to_string(h.stage) + "," + std::to_string(h.index);
     // Appended piecewise: `"," + std::string(...)` trips GCC 12's false -Wrestrict (GCC PR 105651).
-    for (std::size_t i = 0; i < p.dim(); ++i) {
+    for (std::size_t i = 0; i < dim; ++i) {
       out += ',';
       if (i < h.values.size()) out += num(h.values[i]);
     }

@@ -8,11 +8,15 @@
 //                 wall time);
 //   history.csv - one row per evaluation: start, stage, index, free parameters, cost, feasible,
 //                 outcome, metrics per scenario, accepted_best, artefact, wall_seconds (last, so
-//                 that two runs compare equal apart from that column).
+//                 that two runs compare equal apart from that column). It is the export of the
+//                 study store's history table (tuner/study_store.hpp): the run's rows go into
+//                 the store (HistoryOf, StudyStore::SetHistory) and the file is
+//                 HistoryCsv(store.GetHistory()).
 
 #include <string>
 
 #include "results/json_io.hpp"
+#include "tuner/study_store.hpp"
 #include "tuner/tune.hpp"
 
 namespace smctune {
@@ -30,7 +34,10 @@ struct TuneProvenance {
 
 Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
                     const TuneProvenance& prov, const TuneResult& r);
-std::string HistoryCsv(const SimulationTuningProblem& p, const TuneResult& r);
+/// The run's history as the study store's table: column names and rows (r.history).
+StudyStore::History HistoryOf(const SimulationTuningProblem& p, const TuneResult& r);
+/// history.csv from a history table (doubles with %.17g, non-finite values empty).
+std::string HistoryCsv(const StudyStore::History& h);
 /// A short human summary (Markdown) of the result for stdout.
 std::string TuneResultMarkdown(const SimulationTuningProblem& p, const TuneResult& r);
 
