@@ -10,7 +10,8 @@
 // out-of-domain values through --set and through a gain-set file, a mistyped and an
 // overflowing value in a file, and the entry given to a structure that does not use it.
 //
-// Over the length guide: the rows are the test; splitting them would split one table.
+// Over the length guide (the file, and FlagRows over 80 lines): the rows are the test; splitting
+// them would split one table.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -548,10 +549,13 @@ TEST_F(CliBadInputs, OutputFoldersThatCannotOrMustNotBeWritten) {
 }
 
 TEST(CliBadInputsTable, HoldsAtLeast200Rows) {
-  const std::size_t n = ParameterRows().size() + FileRows().size() + SpecialFileRows().size() +
-                        FlagRows().size() + OutputRows().size();
-  EXPECT_GE(n, 200u);
-  std::printf("bad-input rows: %zu\n", n);
+  const std::size_t p = ParameterRows().size(), f = FileRows().size(),
+                    sp = SpecialFileRows().size(), fl = FlagRows().size(), o = OutputRows().size();
+  EXPECT_GE(p + f + sp + fl + o, 200u);
+  std::printf(
+      "bad-input rows: %zu (parameter table %zu, files and keys %zu, special files %zu, "
+      "flags %zu, output folders %zu)\n",
+      p + f + sp + fl + o, p, f, sp, fl, o);
 }
 
 }  // namespace
