@@ -27,6 +27,7 @@ struct CompareArgs {
   std::vector<std::string> scenarios;    ///< variants; empty: DefaultCompareVariants()
   std::string out_dir = "out/compare";
   std::string validation_dir;  ///< a validate output folder; "" for none
+  bool force = false;          ///< replace a non-empty out_dir (cli/study_dir.hpp)
 };
 
 inline constexpr double kCompareStiffnessMargin = 0.5;

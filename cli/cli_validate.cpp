@@ -8,6 +8,7 @@
 #include "cli/cli_compare.hpp"
 #include "cli/cli_sample.hpp"
 #include "cli/mpi.hpp"
+#include "cli/study_dir.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
 #include "results/ensemble.hpp"
@@ -139,8 +140,8 @@ int RunValidateCommand(const ValidateArgs& a, std::ostream& out, std::ostream& e
     return 0;
   }
   const MpiStopGuard release_servers(evaluator.get());
-  const std::string plots_dir = a.out_dir + "/plots";
-  EnsureOutputDir(a.out_dir);  // fail before any work
+  OutputRun dir(a.out_dir, a.force);  // every input is valid: only now is DIR.partial created
+  const std::string plots_dir = dir.work() + "/plots";
   EnsureOutputDir(plots_dir);
   err << "[validate] " << d.sets.size() << " set(s) including the paper's on samples "
       << Range(a.first, a.samples) << ", " << a.threads << " thread(s)"
@@ -150,11 +151,13 @@ int RunValidateCommand(const ValidateArgs& a, std::ostream& out, std::ostream& e
   const PlotOutput rendered = WriteValidationPlots(plots_dir, plots, err);
   for (const std::string& f : rendered.failures) err << "[validate] " << f << "\n";
   const Json j = ValidationJson(d, ValidationPlotsJson(plots, rendered));
-  WriteFileAtomic(a.out_dir + "/validation.json", j.dump(2) + "\n");
-  WriteFileAtomic(a.out_dir + "/samples.csv", ValidationSamplesCsv(d));
-  WriteFileAtomic(a.out_dir + "/report.md", ValidationReportMarkdown(j));
-  out << "wrote " << a.out_dir << "/report.md, " << a.out_dir << "/validation.json, " << a.out_dir
-      << "/samples.csv and " << rendered.scripts.size() << " figure script(s) in " << plots_dir;
+  WriteFileAtomic(dir.work() + "/validation.json", j.dump(2) + "\n");
+  WriteFileAtomic(dir.work() + "/samples.csv", ValidationSamplesCsv(d));
+  WriteFileAtomic(dir.work() + "/report.md", ValidationReportMarkdown(j));
+  dir.Commit();
+  out << "wrote " << dir.final() << "/report.md, " << dir.final() << "/validation.json, "
+      << dir.final() << "/samples.csv and " << rendered.scripts.size() << " figure script(s) in "
+      << dir.final() << "/plots";
   if (rendered.gnuplot_found) out << " (" << rendered.pngs.size() << " PNG rendered)";
   out << "\n";
   return rendered.failures.empty() ? 0 : 1;

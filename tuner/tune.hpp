@@ -38,13 +38,18 @@ struct PipelineStage {
 /// Throws InputError for an unknown algorithm (listing the valid ones) or a bad budget.
 std::vector<PipelineStage> ParsePipeline(const std::string& text);
 
+/// Limits of one run: the history of every evaluation is kept in memory (a few hundred bytes
+/// each), and a thread per start.
+inline constexpr long kMaxTuneBudget = 1000000;
+inline constexpr int kMaxTuneThreads = 256;
+
 struct TuneOptions {
   std::vector<PipelineStage> pipeline;  ///< at least one stage
-  long budget = 3000;                   ///< evaluations over all starts (checks not included), > 0
-  double max_seconds = 0.0;             ///< wall time over the whole run, 0: none
+  long budget = 3000;  ///< evaluations over all starts (checks not included), 1 .. kMaxTuneBudget
+  double max_seconds = 0.0;  ///< wall time over the whole run, 0: none
   unsigned long long seed = 1;
-  int starts = 2;   ///< independent starts, >= 1
-  int threads = 1;  ///< >= 1
+  int starts = 2;   ///< independent starts, 1 .. budget
+  int threads = 1;  ///< 1 .. kMaxTuneThreads
   /// Threads per start for the candidates of one batch (a pagmo generation), >= 1; > 1 wraps
   /// the problem in BatchedProblem (tuner/batch_evaluator.hpp), so each candidate's Evaluate is
   /// one work item; the result is identical for any value. 1: batches go whole to the problem's
