@@ -7,6 +7,7 @@
 
 #include "cli/cli_compare.hpp"
 #include "cli/cli_sample.hpp"
+#include "cli/cli_sensitivity.hpp"
 #include "cli/cli_validate.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
@@ -135,6 +136,7 @@ void RunSimulate(const SimulateArgs& a, std::ostream& out) {
 }
 
 // CLI11 reads "-1" into an unsigned option as 2^64 - 1; this refuses it by name.
+extern const CLI::Validator kNonNegativeInteger;  // also used by cli_sensitivity.cpp
 const CLI::Validator kNonNegativeInteger(
     [](std::string& v) {
       const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
@@ -247,6 +249,8 @@ int SmctuneMain(int argc, char** argv) {
                       "variant NAME[:none|fd|atd] (repeatable; default paper-4.1, "
                       "paper-4.2:atd, paper-4.2:fd)");
   cmp_cmd->add_option("--out", cmp.out_dir, "output directory")->capture_default_str();
+  cmp_cmd->add_flag("--sensitivity", cmp.sensitivity,
+                    "also the local sensitivities of each set on the first variant");
 
   SampleArgs smp;
   CLI::App* smp_cmd = app.add_subcommand(
@@ -267,6 +271,11 @@ int SmctuneMain(int argc, char** argv) {
   val_cmd->add_flag("--allow-overlap", val.allow_overlap,
                     "accept samples inside a set's training range (tuning.ensemble.train)");
   val_cmd->add_option("--out", val.out_dir, "output directory")->capture_default_str();
+
+  SensitivityArgs sens;
+  CLI::App* sens_cmd = app.add_subcommand(
+      "sensitivity", "local sensitivities and Morris screening of a gain set's metrics");
+  AddSensitivityOptions(sens_cmd, sens);
 
   bool params_markdown = false;
   CLI::App* params_cmd = app.add_subcommand(
@@ -319,6 +328,10 @@ int SmctuneMain(int argc, char** argv) {
       RunSampleCommand(smp, std::cout);
     } else if (*val_cmd) {
       RunValidateCommand(val, std::cout, std::cerr);
+    } else if (*sens_cmd) {
+      for (int i = 1; i < argc; ++i)
+        if (std::string(argv[i]) == "sensitivity") sens.command.assign(argv + i + 1, argv + argc);
+      return RunSensitivityCommand(sens, std::cout, std::cerr);
     } else if (*params_cmd) {
       PrintParameters(params_markdown, std::cout);
     } else if (*paper_cmd) {

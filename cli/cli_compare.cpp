@@ -9,6 +9,7 @@
 #include <set>
 #include <thread>
 
+#include "cli/cli_sensitivity.hpp"
 #include "cli/parallel.hpp"
 #include "core/math.hpp"
 #include "objectives/checks.hpp"
@@ -117,6 +118,23 @@ void RunCompareSimulations(CompareData& d) {
   ParallelFor(jobs.size(), std::min(hw, 4u), [&jobs](std::size_t k) { jobs[k](); });
 }
 
+Json CompareSensitivityJson(const CompareData& d) {
+  const CompareVariant& v = d.variants.front();
+  Json sets = Json::array();
+  for (const CompareSet& s : d.sets) {
+    SensitivityArgs sa;
+    if (s.file.empty())
+      sa.controller = s.config.name;
+    else
+      sa.gains_file = s.file;
+    sa.scenarios = {v.scenario_arg};
+    sa.reference_filter = ToString(ConfigFor(s, v).reference_filter);
+    sa.no_morris = true;
+    sets.push_back({{"set", s.label}, {"sensitivity", RunSensitivityJson(sa)}});
+  }
+  return {{"variant", v.spec}, {"sets", sets}};
+}
+
 int RunCompareCommand(const CompareArgs& a, std::ostream& out, std::ostream& err) {
   CompareData d = PrepareCompare(a);
   const std::string plots_dir = a.out_dir + "/plots";
@@ -126,7 +144,8 @@ int RunCompareCommand(const CompareArgs& a, std::ostream& out, std::ostream& err
       << " on " << d.variants.size() << " variant(s)\n";
   RunCompareSimulations(d);
   const PlotOutput plots = WritePlots(plots_dir, CompareDataFiles(d), CompareFigures(d), err);
-  const Json j = ComparisonJson(d, plots);
+  Json j = ComparisonJson(d, plots);
+  if (a.sensitivity) j["sensitivity"] = CompareSensitivityJson(d);
   WriteFileAtomic(a.out_dir + "/comparison.json", j.dump(2) + "\n");
   WriteFileAtomic(a.out_dir + "/report.md", CompareReportMarkdown(j));
   for (const std::string& f : plots.failures) err << "[compare] " << f << "\n";

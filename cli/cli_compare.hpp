@@ -21,6 +21,9 @@ struct CompareArgs {
   std::vector<std::string> gains_files;  ///< at least one
   std::vector<std::string> scenarios;    ///< variants; empty: DefaultCompareVariants()
   std::string out_dir = "out/compare";
+  /// Also the local sensitivities of every set on the first variant (~4 x free parameters
+  /// evaluations per set; cli/cli_sensitivity.hpp), in comparison.json and report.md.
+  bool sensitivity = false;
 };
 
 inline constexpr double kCompareStiffnessMargin = 0.5;
@@ -33,6 +36,9 @@ const std::vector<std::string>& CompareValidityMetrics();
 CompareData PrepareCompare(const CompareArgs& a);
 /// Simulates every (variant, set) pair with trajectories, then computes the checks of each set.
 void RunCompareSimulations(CompareData& d);
+
+/// The local sensitivities of every set on the first variant (compare --sensitivity).
+Json CompareSensitivityJson(const CompareData& d);
 
 /// Runs `compare`. Returns 0, or 1 if gnuplot failed on a figure (everything else is written).
 /// Throws InputError for bad input, before writing anything.

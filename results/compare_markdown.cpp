@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "results/compare_report.hpp"
+#include "results/sensitivity_report.hpp"
 
 namespace smctune {
 
@@ -276,6 +277,8 @@ std::string CompareReportMarkdown(const Json& c) {
   for (const Json& ch : c["checks"]) md += SetChecksMarkdown(ch);
 
   md += PlotsMarkdown(c["plots"]);
+  if (c.contains("sensitivity"))  // compare --sensitivity (results/sensitivity_report.hpp)
+    md += CompareSensitivityMarkdown(c["sensitivity"]["sets"], Str(c["sensitivity"], "variant"));
   return md;
 }
 

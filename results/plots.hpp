@@ -47,6 +47,9 @@ struct PlotCurve {
   std::string color;   ///< "#rrggbb"
   double width = 1.5;  ///< line width
   int dash = 1;        ///< gnuplot dash type (1 solid, 2 dashed, 3 dotted)
+  /// gnuplot plot style after "with": "lines", or e.g. "boxxyerror fs solid 0.7" (bars; y then
+  /// holds the further using-columns, "1:(lo):(hi):($1-0.4):($1+0.4):ytic(3)").
+  std::string style = "lines";
 };
 
 struct PlotPanel {

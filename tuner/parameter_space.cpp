@@ -105,31 +105,44 @@ ControllerConfig ParameterSpace::Decode(const std::vector<double>& u) const {
   if (u.size() != free_.size())
     throw InputError("point has " + std::to_string(u.size()) + " coordinates, space has " +
                      std::to_string(free_.size()));
+  std::vector<double> v(free_.size());
+  for (std::size_t i = 0; i < free_.size(); ++i) v[i] = FromUnit(free_[i], u[i]);
+  return WithSearched(v);
+}
+
+ControllerConfig ParameterSpace::WithSearched(const std::vector<double>& v) const {
+  if (v.size() != free_.size())
+    throw InputError("point has " + std::to_string(v.size()) + " values, space has " +
+                     std::to_string(free_.size()));
   ControllerConfig c = base_;
-  // Plain values first, then every "> other" entry as other + delta: delta from u when the
+  // Plain values first, then every "> other" entry as other + delta: delta from v when the
   // entry is free, else the base's delta (gamma follows a free q_over_p and stays above it).
   for (std::size_t i = 0; i < free_.size(); ++i)
-    if (info_[i]->greater_than.empty()) info_[i]->Set(c, FromUnit(free_[i], u[i]));
+    if (info_[i]->greater_than.empty()) info_[i]->Set(c, v[i]);
   for (const ParameterInfo& p : GainParameters()) {
     if (p.greater_than.empty() || !AppliesTo(p, base_)) continue;
     const ParameterInfo& other = ParameterNamed(p.greater_than);
     double delta = p.Get(base_) - other.Get(base_);
     for (std::size_t i = 0; i < free_.size(); ++i)
-      if (info_[i] == &p) delta = FromUnit(free_[i], u[i]);
+      if (info_[i] == &p) delta = v[i];
     p.Set(c, other.Get(c) + delta);
   }
   return c;
 }
 
 std::vector<double> ParameterSpace::Encode(const ControllerConfig& c) const {
-  std::vector<double> u(free_.size());
+  std::vector<double> u = Searched(c);
+  for (std::size_t i = 0; i < free_.size(); ++i) u[i] = ToUnit(free_[i], u[i]);
+  return u;
+}
+
+std::vector<double> ParameterSpace::Searched(const ControllerConfig& c) const {
+  std::vector<double> v(free_.size());
   for (std::size_t i = 0; i < free_.size(); ++i) {
     const ParameterInfo& p = *info_[i];
-    const double v =
-        p.greater_than.empty() ? p.Get(c) : p.Get(c) - ParameterNamed(p.greater_than).Get(c);
-    u[i] = ToUnit(free_[i], v);
+    v[i] = p.greater_than.empty() ? p.Get(c) : p.Get(c) - ParameterNamed(p.greater_than).Get(c);
   }
-  return u;
+  return v;
 }
 
 std::vector<double> ParameterSpace::Values(const ControllerConfig& c) const {

@@ -45,6 +45,11 @@ class ParameterSpace {
   std::vector<double> Encode(const ControllerConfig& c) const;
   /// The free parameter values (in gain units; gamma reported as gamma itself) of c.
   std::vector<double> Values(const ControllerConfig& c) const;
+  /// The searched values of c: the values, except delta = gamma - q_over_p for an offset entry.
+  std::vector<double> Searched(const ControllerConfig& c) const;
+  /// Gains with the free parameters at searched values v (unclamped: v may lie outside the
+  /// bounds; the caller keeps it in each domain). Decode(u) = WithSearched(values at u).
+  ControllerConfig WithSearched(const std::vector<double>& v) const;
 
   /// Every parameter name that applies to a structure.
   static std::vector<std::string> ApplicableNames(const ControllerConfig& c);
