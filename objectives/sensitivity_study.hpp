@@ -47,9 +47,10 @@ struct SensitivityStudy {
   LocalDesign local_design;
   LocalResult local;
   std::optional<MorrisDesign> morris_design;
-  std::optional<MorrisResult> morris;
-  long simulations = 0;    ///< candidate evaluations (each runs every scenario)
-  long scenario_runs = 0;  ///< simulations x scenarios
+  std::optional<MorrisResult> morris;      ///< elementary effects of m
+  std::optional<MorrisResult> morris_log;  ///< elementary effects of ln m (points with m <= 0 fail)
+  long simulations = 0;                    ///< candidate evaluations (each runs every scenario)
+  long scenario_runs = 0;                  ///< simulations x scenarios
 };
 
 }  // namespace smctune

@@ -55,8 +55,9 @@ Json MorrisJson(const SensitivityStudy& s) {
   for (std::size_t i = 0; i < s.parameters.size(); ++i)
     for (std::size_t o = 0; o < s.outputs.size(); ++o) {
       const MorrisEntry& e = s.morris->entries[i][o];
+      const MorrisEntry& l = s.morris_log->entries[i][o];
       const double base = s.local.base[o];
-      const bool any = e.effects > 0;
+      const bool any = e.effects > 0, any_log = l.effects > 0;
       entries.push_back(
           {{"parameter", s.parameters[i].name},
            {"output", s.outputs[o].label},
@@ -65,7 +66,11 @@ Json MorrisJson(const SensitivityStudy& s) {
            {"mu_star", any ? Num(e.mu_star) : Json(nullptr)},
            {"sigma", e.sigma ? Num(*e.sigma) : Json(nullptr)},
            {"mu_star_rel", any && base > 0.0 ? Num(e.mu_star / base) : Json(nullptr)},
-           {"sigma_rel", e.sigma && base > 0.0 ? Num(*e.sigma / base) : Json(nullptr)}});
+           {"sigma_rel", e.sigma && base > 0.0 ? Num(*e.sigma / base) : Json(nullptr)},
+           {"effects_log", l.effects},
+           {"mu_log", any_log ? Num(l.mu) : Json(nullptr)},
+           {"mu_star_log", any_log ? Num(l.mu_star) : Json(nullptr)},
+           {"sigma_log", l.sigma ? Num(*l.sigma) : Json(nullptr)}});
     }
   return {{"trajectories", mo.trajectories},
           {"levels", mo.levels},
@@ -119,7 +124,7 @@ Json SensitivityJson(const SensitivityStudy& s) {
     });
     r["morris"] = s.morris ? Ranked(s,
                                     [&](std::size_t i) {
-                                      const MorrisEntry& e = s.morris->entries[i][o];
+                                      const MorrisEntry& e = s.morris_log->entries[i][o];
                                       return e.effects > 0 ? e.mu_star : nan;
                                     })
                            : Json(nullptr);

@@ -37,9 +37,10 @@ std::string LocalCell(const Json& e) {
 }
 
 std::string MorrisCell(const Json& e) {
-  if (!e["mu_star_rel"].is_number())
-    return "n/a (" + std::to_string(e["effects"].get<long>()) + " effects)";
-  return Fmt("%.3g", e["mu_star_rel"]) + " (σ " + Fmt("%.2g", e["sigma_rel"]) + ")";
+  if (!e["mu_star_log"].is_number())
+    return "n/a (" + std::to_string(e["effects_log"].get<long>()) + " effects)";
+  return Fmt("%.3g", e["mu_star_log"]) + " (σ " + Fmt("%.2g", e["sigma_log"]) + ", " +
+         std::to_string(e["effects_log"].get<long>()) + ")";
 }
 
 std::string TopList(const Json& names, const std::function<std::string(const std::string&)>& v,
@@ -94,7 +95,7 @@ std::string SensitivityReportMarkdown(const Json& s) {
   const bool morris = !s["morris"].is_null();
   std::string md = "# Sensitivity of " + Str(s["controller"]) + "\n\n## Verdict\n\n";
   md += "The gains that matter most, per metric (local: |d ln m / d ln theta| at the gain set; ";
-  md += morris ? "Morris: mu* over the tuning bounds, relative to the gain set's value):\n\n"
+  md += morris ? "Morris: mu* of ln m over the tuning bounds):\n\n"
                : "Morris screening not run):\n\n";
   for (std::size_t o = 0; o < s["outputs"].size(); ++o) {
     const Json& r = s["ranking"][o];
@@ -104,7 +105,7 @@ std::string SensitivityReportMarkdown(const Json& s) {
           });
     if (morris)
       md += "; Morris " + TopList(r["morris"], [&](const std::string& n) {
-              return "mu* " + Fmt("%.3g", Entry(s, "morris", ParamIndex(s, n), o)["mu_star_rel"]);
+              return "mu* " + Fmt("%.3g", Entry(s, "morris", ParamIndex(s, n), o)["mu_star_log"]);
             });
     md += "\n";
   }
@@ -123,7 +124,11 @@ std::string SensitivityReportMarkdown(const Json& s) {
           std::to_string(m["failed_points"].get<long>()) + " failed";
     std::string f;
     for (const Json& x : m["failures"]) f += (f.empty() ? "" : ", ") + Str(x);
-    md += (f.empty() ? "" : " (" + f + ")") + ". Cells: mu* / base value (σ / base value).\n\n";
+    md += (f.empty() ? "" : " (" + f + ")") +
+          ". Cells: mu* of ln m (σ of ln m, elementary effects that exist: a failed point drops "
+          "the two effects it ends or starts). An effect is the change of ln m per unit of the "
+          "parameter's tuning coordinate (0 at lo, 1 at hi); mu* and σ of m itself, and "
+          "relative to the set's value, are in sensitivity.json.\n\n";
     md += Header(s, "parameter [lo, hi] scale");
     for (std::size_t p = 0; p < s["parameters"].size(); ++p) {
       const Json& par = s["parameters"][p];
@@ -183,10 +188,10 @@ std::vector<std::pair<std::string, std::string>> SensitivityDataFiles(const Json
       t += Row(k++, {v}, Str(s["parameters"][p]["name"]));
     files.emplace_back("local_" + slug + ".dat", t);
     if (s["morris"].is_null()) continue;
-    t = "# rank mu_star_rel sigma_rel name\n";
+    t = "# rank mu_star_log sigma_log name\n";
     k = 0;
-    for (const auto& [v, p] : Sorted(s, "morris", "mu_star_rel", o)) {
-      const Json& sig = Entry(s, "morris", p, o)["sigma_rel"];
+    for (const auto& [v, p] : Sorted(s, "morris", "mu_star_log", o)) {
+      const Json& sig = Entry(s, "morris", p, o)["sigma_log"];
       t +=
           Row(k++, {v, sig.is_number() ? sig.get<double>() : 0.0}, Str(s["parameters"][p]["name"]));
     }
@@ -219,16 +224,16 @@ std::vector<PlotFigure> SensitivityFigures(const Json& s) {
     PlotCurve mu{f,
                  "(0)",
                  "1:(0):2:($1+0.02):($1+0.38):ytic(4)",
-                 "mu* / base",
+                 "mu* of ln " + label,
                  PlotColor(0),
                  1.0,
                  1,
                  "boxxyerror fs solid 0.7"};
-    PlotCurve sg{f,   "(0)", "1:(0):3:($1-0.38):($1-0.02)", "sigma / base", PlotColor(1),
+    PlotCurve sg{f,   "(0)", "1:(0):3:($1-0.38):($1-0.02)", "sigma of ln " + label, PlotColor(1),
                  1.0, 1,     "boxxyerror fs solid 0.7"};
     figs.push_back({"morris_" + slug,
                     who + ": Morris screening of " + label,
-                    {{"elementary effect per unit range / base value", "parameter", {mu, sg}}}});
+                    {{"elementary effect on ln m per unit range", "parameter", {mu, sg}}}});
   }
   return figs;
 }

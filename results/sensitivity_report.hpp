@@ -14,8 +14,9 @@
 //                           "error" (= |s_h - s_h2|)}]}        (null numbers when not ok),
 //    "morris": null | {"trajectories", "levels", "delta", "seed", "points", "failed_points",
 //              "failures": [...], "entries": [{"parameter", "output", "effects", "mu",
-//              "mu_star", "sigma", "mu_star_rel" (mu* / base), "sigma_rel"}]},
-//    "ranking": [{"output", "local": [names by |value|], "morris": [names by mu*]}],
+//              "mu_star", "sigma", "mu_star_rel" (mu* / base), "sigma_rel", and of ln m:
+//              "effects_log", "mu_log", "mu_star_log", "sigma_log"}]},
+//    "ranking": [{"output", "local": [names by |value|], "morris": [names by mu* of ln m]}],
 //    "simulations", "scenario_runs"}
 // The command adds "provenance" (version, commit, command, wall_seconds): the only entries that
 // differ between two runs of the same command.
@@ -44,7 +45,7 @@ std::string SensitivityReportMarkdown(const Json& sensitivity);
 /// replaced by '_'.
 std::string SensitivitySlug(const std::string& label);
 /// Data files and figures, per output: local_SLUG (tornado of the local values, largest on
-/// top) and, with Morris, morris_SLUG (mu* and sigma relative to the base value).
+/// top) and, with Morris, morris_SLUG (mu* and sigma of ln m).
 std::vector<std::pair<std::string, std::string>> SensitivityDataFiles(const Json& sensitivity);
 std::vector<PlotFigure> SensitivityFigures(const Json& sensitivity);
 

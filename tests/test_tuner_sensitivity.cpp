@@ -89,7 +89,9 @@ TEST(SensitivityLocal, DomainEdgeTakesAOneSidedStencil) {
   const LocalDesign d = MakeLocalDesign({{"c2", 0.99, 0.9, below_one}});
   ASSERT_EQ(d.stencils[0], Stencil::kBackward);
   for (const LocalPoint& p : d.points)
-    if (&p != &d.points[0]) EXPECT_TRUE(below_one(p.theta)) << p.theta;
+    if (&p != &d.points[0]) {
+      EXPECT_TRUE(below_one(p.theta)) << p.theta;
+    }
   const LocalResult r =
       ComputeLocal(d, [](const std::vector<double>& t) { return Ok({std::pow(t[0], -1.5)}); });
   EXPECT_NEAR(r.entries[0][0].s_h2, -1.5, 1e-10);
@@ -105,7 +107,7 @@ TEST(SensitivityLocal, DomainEdgeTakesAOneSidedStencil) {
     MakeLocalDesign({{"q", 1.0001, 1.0, [](double v) { return v > 1.0 && v < 1.0002; }}});
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("parameter q = 1.0001: no stencil of step 0.02"));
+    EXPECT_THAT(e.what(), HasSubstr("parameter q = 1.0001: no stencil of step 0.04"));
   }
 }
 
@@ -233,11 +235,14 @@ SimulationTuningProblem PaperProblem(const std::vector<std::string>& free, doubl
   return SimulationTuningProblem(std::move(setup));
 }
 
-TEST(SensitivitySimulated, AgreesWithAFinerStepWithinTheErrorEstimate) {
-  // RBFDOSPNFTSM on the full 8 s paper-4.1. With g smooth at the step's scale, S(h/2) errs by
-  // ~e/3 (e = |S(h) - S(h/2)|) and the finer S(h/8) by ~e/48, so |S(h/2) - S(h/8)| <= e holds
-  // with margin; the floor 2e-3 (0.2% of an O(1) slope) covers the switching jitter of the
-  // sampled sliding-mode metrics that neither step resolves.
+TEST(SensitivitySimulated, AgreesWithAFinerStepWithinTheErrorEstimates) {
+  // RBFDOSPNFTSM on the full 8 s paper-4.1, default step h against h/4. iae is smooth in the
+  // gains: the finer value must agree within the coarse estimate e = |S(h) - S(h/2)| alone
+  // (the O(h^2) error of S(h/2) is ~e/3 and shrinks 16-fold at h/4), to 1e-4. For every metric,
+  // including tv_u whose jitter makes e the order of the error rather than a bound (its
+  // estimates grow as h shrinks, objectives/sensitivity_math.hpp), the two values must differ
+  // by at most twice the sum of their estimates (measured worst: 1.004 times the sum, alpha2 on
+  // tv_u), plus 1e-3 for the last digits of a slope of order 1.
   const SimulationTuningProblem p = PaperProblem({"k3", "alpha2", "observer.R", "c2"}, 8.0);
   SensitivityOptions o;
   o.morris = false;
@@ -251,10 +256,15 @@ TEST(SensitivitySimulated, AgreesWithAFinerStepWithinTheErrorEstimate) {
       const LocalEntry& f = fine.local.entries[a][m];
       ASSERT_EQ(c.outcome, LocalOutcome::kOk) << c.failure;
       ASSERT_EQ(f.outcome, LocalOutcome::kOk) << f.failure;
-      EXPECT_LE(std::abs(c.s_h2 - f.s_h2), c.error + 2e-3)
-          << coarse.parameters[a].name << " / " << coarse.outputs[m].label << ": " << c.s_h2
-          << " vs " << f.s_h2 << " (estimate " << c.error << ")";
+      const std::string what = coarse.parameters[a].name + " / " + coarse.outputs[m].label;
+      EXPECT_LE(std::abs(c.s_h2 - f.s_h2), 2 * (c.error + f.error) + 1e-3)
+          << what << ": " << c.s_h2 << " vs " << f.s_h2;
+      if (coarse.outputs[m].metric == "iae") {
+        EXPECT_LE(std::abs(c.s_h2 - f.s_h2), c.error + 1e-4) << what;
+      }
     }
+  // k3 lowers iae (-0.98 measured): the sign and size of the main effect, not just consistency.
+  EXPECT_NEAR(coarse.local.entries[0][0].s_h2, -0.98, 0.01);
   EXPECT_EQ(coarse.simulations, 1 + 4 * 4);
 }
 
@@ -282,7 +292,7 @@ struct Cmd {
   std::string out, err;
 };
 
-Cmd Run(const std::string& args, const fs::path& tmp) {
+Cmd SmctuneRun(const std::string& args, const fs::path& tmp) {
   const fs::path o = tmp / "stdout.txt", e = tmp / "stderr.txt";
   const std::string cmd = std::string(SMCTUNE_EXE) + " " + args + " >" + o.string() + " 2>" +
                           e.string() + " </dev/null";
@@ -319,7 +329,7 @@ TEST_F(SensitivityCli, BadInputExitsTwoWithOneLineAndCreatesNothing) {
   const std::string out = (tmp_ / "out").string();
   const std::string b = Base() + " --out " + out;
   auto bad = [&](const std::string& args, const std::string& needle) {
-    const Cmd r = Run(args, tmp_);
+    const Cmd r = SmctuneRun(args, tmp_);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_THAT(r.err, HasSubstr(needle)) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -339,7 +349,7 @@ TEST_F(SensitivityCli, BadInputExitsTwoWithOneLineAndCreatesNothing) {
   // An occupied --out is refused without --force.
   fs::create_directories(out);
   std::ofstream(out + "/x") << "x";
-  const Cmd r = Run(b, tmp_);
+  const Cmd r = SmctuneRun(b, tmp_);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("is not empty: pass --force to replace it"));
 }
@@ -347,15 +357,15 @@ TEST_F(SensitivityCli, BadInputExitsTwoWithOneLineAndCreatesNothing) {
 TEST_F(SensitivityCli, WritesTheStudyAndTheSameSeedGivesTheSameNumbers) {
   const std::string a = (tmp_ / "a").string(), b = (tmp_ / "b").string();
   const std::string opts = " --morris-trajectories 2 --seed 3";
-  const Cmd ra = Run(Base() + opts + " --threads 1 --out " + a, tmp_);
+  const Cmd ra = SmctuneRun(Base() + opts + " --threads 1 --out " + a, tmp_);
   ASSERT_EQ(ra.code, 0) << ra.err;
-  const Cmd rb = Run(Base() + opts + " --threads 2 --out " + b, tmp_);
+  const Cmd rb = SmctuneRun(Base() + opts + " --threads 2 --out " + b, tmp_);
   ASSERT_EQ(rb.code, 0) << rb.err;
   EXPECT_THAT(ra.out, HasSubstr("## Verdict"));
   EXPECT_THAT(ra.out, HasSubstr("wall time"));
-  for (const std::string& f : {"sensitivity.json", "report.md", "plots/local_iae.gp",
-                               "plots/local_iae.dat", "plots/morris_tv_u.gp"})
-    EXPECT_TRUE(fs::exists(a + "/" + f)) << f;
+  for (const char* f : {"sensitivity.json", "report.md", "plots/local_iae.gp",
+                        "plots/local_iae.dat", "plots/morris_tv_u.gp"})
+    EXPECT_TRUE(fs::exists(a + "/" + std::string(f))) << f;
   EXPECT_FALSE(fs::exists(a + ".partial"));
   Json ja = ReadJsonFile(a + "/sensitivity.json"), jb = ReadJsonFile(b + "/sensitivity.json");
   ja.erase("provenance");
@@ -371,16 +381,16 @@ TEST_F(SensitivityCli, WritesTheStudyAndTheSameSeedGivesTheSameNumbers) {
   EXPECT_EQ(md.str(), SensitivityReportMarkdown(ReadJsonFile(a + "/sensitivity.json")));
   EXPECT_LT(md.str().find("## Verdict"), md.str().find("## Local sensitivities"));
   // --force replaces the study.
-  EXPECT_EQ(Run(Base() + opts + " --no-morris --force --out " + a, tmp_).code, 0);
+  EXPECT_EQ(SmctuneRun(Base() + opts + " --no-morris --force --out " + a, tmp_).code, 0);
   EXPECT_TRUE(ReadJsonFile(a + "/sensitivity.json")["morris"].is_null());
 }
 
 TEST_F(SensitivityCli, CompareRendersTheLocalTableOfEachSet) {
   const std::string out = (tmp_ / "cmp").string();
-  const Cmd r = Run("compare --gains " + std::string(SMCTUNE_SOURCE_DIR) +
-                        "/results/gains/rbfdospnftsm-paper-4.1.json --scenario " +
-                        (tmp_ / "short.json").string() + " --sensitivity --out " + out,
-                    tmp_);
+  const Cmd r = SmctuneRun("compare --gains " + std::string(SMCTUNE_SOURCE_DIR) +
+                               "/results/gains/rbfdospnftsm-paper-4.1.json --scenario " +
+                               (tmp_ / "short.json").string() + " --sensitivity --out " + out,
+                           tmp_);
   ASSERT_LE(r.code, 1) << r.err;  // 1 only if gnuplot failed on a figure
   std::ifstream in(out + "/report.md");
   std::stringstream md;

@@ -1,6 +1,7 @@
 #include "tuner/sensitivity.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
 
 #include "core/math.hpp"
@@ -112,6 +113,18 @@ SensitivityStudy RunSensitivity(const SimulationTuningProblem& problem,
   if (options.morris) {
     const std::vector<PointValue> morris(values.begin() + static_cast<long>(nl), values.end());
     st.morris = AssembleMorris(*st.morris_design, st.outputs.size(), morris);
+    std::vector<PointValue> logs = morris;
+    for (PointValue& v : logs) {
+      if (!v.ok) continue;
+      for (double& x : v.outputs) {
+        if (!(x > 0.0)) {
+          v = {false, "non_positive", {}};
+          break;
+        }
+        x = std::log(x);
+      }
+    }
+    st.morris_log = AssembleMorris(*st.morris_design, st.outputs.size(), logs);
   }
   return st;
 }

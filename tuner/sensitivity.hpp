@@ -3,7 +3,10 @@
 //   local   normalised sensitivities d ln m / d ln theta at the gain set (the math, stencils,
 //           error estimate and the treatment of theta <= 0: objectives/sensitivity_math.hpp);
 //   morris  elementary-effects screening over the tuning bounds (the unit cube of the
-//           problem's ParameterSpace, u -> gains by ParameterSpace::Decode).
+//           problem's ParameterSpace, u -> gains by ParameterSpace::Decode), of m and of ln m.
+//           Over the bounds a metric spans decades (on paper-4.1 the effort of the worst corner
+//           is ~1e4 times the tuned set's), so mu* of m is dominated by the few worst points;
+//           an effect on ln m is a relative change, and mu* of ln m ranks the gains (reports).
 // Every point is evaluated through SimulationTuningProblem::EvaluateConfig, so a point is what
 // the tuner would see: the a-priori stiffness check first (failure "step_size_check"), then a
 // run per scenario, metrics aggregated per scenario group (an ensemble's training samples).
