@@ -243,8 +243,13 @@ MorrisResult AssembleMorris(const MorrisDesign& design, std::size_t outputs,
   for (const PointValue& v : values)
     if (!v.ok) {
       ++r.failed_points;
-      if (std::find(r.failures.begin(), r.failures.end(), v.failure) == r.failures.end())
+      const auto it = std::find(r.failures.begin(), r.failures.end(), v.failure);
+      if (it == r.failures.end()) {
         r.failures.push_back(v.failure);
+        r.failure_counts.push_back(1);
+      } else {
+        ++r.failure_counts[static_cast<std::size_t>(it - r.failures.begin())];
+      }
     }
   // effects[i][o]: the elementary effects of coordinate i on output o.
   std::vector<std::vector<std::vector<double>>> ee(k, std::vector<std::vector<double>>(outputs));

@@ -153,6 +153,7 @@ struct MorrisResult {
   std::vector<std::vector<MorrisEntry>> entries;
   long failed_points = 0;
   std::vector<std::string> failures;  ///< distinct failure labels, first seen first
+  std::vector<long> failure_counts;   ///< points failed with each label
 };
 MorrisResult AssembleMorris(const MorrisDesign& design, std::size_t outputs,
                             const std::vector<PointValue>& values);

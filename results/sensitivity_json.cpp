@@ -79,6 +79,7 @@ Json MorrisJson(const SensitivityStudy& s) {
           {"points", s.morris_design->points.size()},
           {"failed_points", s.morris->failed_points},
           {"failures", s.morris->failures},
+          {"failure_counts", s.morris->failure_counts},
           {"entries", entries}};
 }
 

@@ -123,7 +123,9 @@ std::string SensitivityReportMarkdown(const Json& s) {
           std::to_string(m["points"].get<long>()) + " points, " +
           std::to_string(m["failed_points"].get<long>()) + " failed";
     std::string f;
-    for (const Json& x : m["failures"]) f += (f.empty() ? "" : ", ") + Str(x);
+    for (std::size_t i = 0; i < m["failures"].size(); ++i)
+      f += (f.empty() ? "" : ", ") + Str(m["failures"][i]) + " " +
+           std::to_string(m["failure_counts"][i].get<long>());
     md += (f.empty() ? "" : " (" + f + ")") +
           ". Cells: mu* of ln m (σ of ln m, elementary effects that exist: a failed point drops "
           "the two effects it ends or starts). An effect is the change of ln m per unit of the "

@@ -13,9 +13,10 @@
 //                           "failure" (null when ok), "s_h", "s_h2", "value" (= s_h2),
 //                           "error" (= |s_h - s_h2|)}]}        (null numbers when not ok),
 //    "morris": null | {"trajectories", "levels", "delta", "seed", "points", "failed_points",
-//              "failures": [...], "entries": [{"parameter", "output", "effects", "mu",
-//              "mu_star", "sigma", "mu_star_rel" (mu* / base), "sigma_rel", and of ln m:
-//              "effects_log", "mu_log", "mu_star_log", "sigma_log"}]},
+//              "failures": [labels], "failure_counts": [points per label], "entries":
+//              [{"parameter", "output", "effects", "mu", "mu_star", "sigma", "mu_star_rel" (mu* /
+//              base), "sigma_rel", and of ln m: "effects_log", "mu_log", "mu_star_log",
+//              "sigma_log"}]},
 //    "ranking": [{"output", "local": [names by |value|], "morris": [names by mu* of ln m]}],
 //    "simulations", "scenario_runs"}
 // The command adds "provenance" (version, commit, command, wall_seconds): the only entries that
