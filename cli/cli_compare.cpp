@@ -130,7 +130,11 @@ Json CompareSensitivityJson(const CompareData& d) {
     sa.scenarios = {v.scenario_arg};
     sa.reference_filter = ToString(ConfigFor(s, v).reference_filter);
     sa.no_morris = true;
-    sets.push_back({{"set", s.label}, {"sensitivity", RunSensitivityJson(sa)}});
+    try {
+      sets.push_back({{"set", s.label}, {"sensitivity", RunSensitivityJson(sa)}});
+    } catch (const InputError& e) {  // e.g. the set fails on the variant: say so, go on
+      sets.push_back({{"set", s.label}, {"error", e.what()}});
+    }
   }
   return {{"variant", v.spec}, {"sets", sets}};
 }
@@ -143,9 +147,10 @@ int RunCompareCommand(const CompareArgs& a, std::ostream& out, std::ostream& err
   err << "[compare] " << d.sets.size() - 1 << " set(s) and the paper's " << d.sets[0].config.name
       << " on " << d.variants.size() << " variant(s)\n";
   RunCompareSimulations(d);
+  const Json sensitivity = a.sensitivity ? CompareSensitivityJson(d) : Json();
   const PlotOutput plots = WritePlots(plots_dir, CompareDataFiles(d), CompareFigures(d), err);
   Json j = ComparisonJson(d, plots);
-  if (a.sensitivity) j["sensitivity"] = CompareSensitivityJson(d);
+  if (a.sensitivity) j["sensitivity"] = sensitivity;
   WriteFileAtomic(a.out_dir + "/comparison.json", j.dump(2) + "\n");
   WriteFileAtomic(a.out_dir + "/report.md", CompareReportMarkdown(j));
   for (const std::string& f : plots.failures) err << "[compare] " << f << "\n";

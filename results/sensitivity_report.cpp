@@ -243,7 +243,10 @@ std::vector<PlotFigure> SensitivityFigures(const Json& s) {
 std::string CompareSensitivityMarkdown(const Json& sets, const std::string& variant) {
   std::string md = "## Local sensitivities on " + variant + "\n\n";
   for (const Json& x : sets)
-    md += "### " + Str(x["set"]) + "\n\n" + SensitivityLocalTableMarkdown(x["sensitivity"]) + "\n";
+    md += "### " + Str(x["set"]) + "\n\n" +
+          (x.contains("error") ? "not computed: " + Str(x["error"]) + "\n"
+                               : SensitivityLocalTableMarkdown(x["sensitivity"])) +
+          "\n";
   return md;
 }
 

@@ -51,7 +51,8 @@ std::vector<std::pair<std::string, std::string>> SensitivityDataFiles(const Json
 std::vector<PlotFigure> SensitivityFigures(const Json& sensitivity);
 
 /// The section `compare --sensitivity` appends: per set {"set": label, "sensitivity": JSON}
-/// its local table on the variant named.
+/// its local table on the variant named ({"set", "error": message} when the study could not
+/// run, e.g. the set fails there).
 std::string CompareSensitivityMarkdown(const Json& sets, const std::string& variant);
 
 }  // namespace smctune

@@ -386,11 +386,21 @@ TEST_F(SensitivityCli, WritesTheStudyAndTheSameSeedGivesTheSameNumbers) {
 }
 
 TEST_F(SensitivityCli, CompareRendersTheLocalTableOfEachSet) {
+  // A set whose recorded free list is malformed: compare still runs, its section says why.
+  const std::string bad = (tmp_ / "bad-annotation.json").string();
+  std::ofstream(bad) << R"({"controller": "RBFDOSPNFTSM", "tuning": {"free_parameters": 3}})";
+  const std::string why = "tuning.free_parameters must be a non-empty array";
+  const Cmd rb =
+      SmctuneRun("sensitivity --gains " + bad + " --out " + (tmp_ / "never").string(), tmp_);
+  EXPECT_EQ(rb.code, 2);
+  EXPECT_THAT(rb.err, HasSubstr(why));
+  EXPECT_FALSE(fs::exists(tmp_ / "never"));
   const std::string out = (tmp_ / "cmp").string();
-  const Cmd r = SmctuneRun("compare --gains " + std::string(SMCTUNE_SOURCE_DIR) +
-                               "/results/gains/rbfdospnftsm-paper-4.1.json --scenario " +
-                               (tmp_ / "short.json").string() + " --sensitivity --out " + out,
-                           tmp_);
+  const Cmd r =
+      SmctuneRun("compare --gains " + std::string(SMCTUNE_SOURCE_DIR) +
+                     "/results/gains/rbfdospnftsm-paper-4.1.json --gains " + bad + " --scenario " +
+                     (tmp_ / "short.json").string() + " --sensitivity --out " + out,
+                 tmp_);
   ASSERT_LE(r.code, 1) << r.err;  // 1 only if gnuplot failed on a figure
   std::ifstream in(out + "/report.md");
   std::stringstream md;
@@ -399,7 +409,8 @@ TEST_F(SensitivityCli, CompareRendersTheLocalTableOfEachSet) {
   EXPECT_THAT(md.str(), HasSubstr("### paper (RBFDOSPNFTSM)"));
   EXPECT_THAT(md.str(), HasSubstr("| k3 = "));
   const Json j = ReadJsonFile(out + "/comparison.json");
-  EXPECT_EQ(j["sensitivity"]["sets"].size(), 2u);
+  EXPECT_EQ(j["sensitivity"]["sets"].size(), 3u);
+  EXPECT_THAT(md.str(), HasSubstr("not computed: " + bad + ": " + why));
 }
 
 }  // namespace
