@@ -20,7 +20,10 @@
 //                                                                theta(+h) does (backward)
 // The reported value is S(h/2); the error estimate is |S(h) - S(h/2)|. For a smooth g the error
 // of S(h/2) is about |S(h) - S(h/2)| / 3 (both errors scale with h^2), so the estimate bounds it
-// with margin; for a power law m = a theta^p it is 0 (g is linear in z). A point that fails (a
+// with margin; for a power law m = a theta^p it is 0 (g is linear in z). For a metric that
+// jitters at the step's scale (tv_u, a switching input's total variation) it is the order of
+// the error, not a bound (against h/4: within twice the sum of both estimates, tested in
+// tests/test_tuner_sensitivity.cpp). A point that fails (a
 // typed failure of the evaluation) or gives m <= 0 makes the entry a typed outcome, never NaN.
 //
 // Morris elementary effects (Morris 1991; Campolongo et al. 2007 for mu*), over the unit cube
