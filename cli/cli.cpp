@@ -9,6 +9,7 @@
 
 #include "cli/cli_compare.hpp"
 #include "cli/cli_sample.hpp"
+#include "cli/cli_sensitivity.hpp"
 #include "cli/cli_validate.hpp"
 #include "cli/mpi.hpp"
 #include "cli/study_dir.hpp"
@@ -164,6 +165,7 @@ int RunPaperCommand(const PaperArgs& a, std::ostream& out) {
 
 // CLI11 reads "-1" into an unsigned option as 2^64 - 1 (and may saturate 2^64); this refuses
 // both by name: digits only, and a value that fits in 64 bits.
+extern const CLI::Validator kNonNegativeInteger;  // also used by cli_sensitivity.cpp
 const CLI::Validator kNonNegativeInteger(
     [](std::string& v) {
       const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
@@ -322,6 +324,8 @@ int SmctuneMain(int argc, char** argv) {
   cmp_cmd->add_option("--validation", cmp.validation_dir,
                       "a validate output folder: add its held-out verdict of the same sets");
   AddForceFlag(cmp_cmd, cmp.force);
+  cmp_cmd->add_flag("--sensitivity", cmp.sensitivity,
+                    "also the local sensitivities of each set on the first variant");
 
   SampleArgs smp;
   CLI::App* smp_cmd = app.add_subcommand(
@@ -348,6 +352,11 @@ int SmctuneMain(int argc, char** argv) {
                     "accept samples inside a set's training range (tuning.ensemble.train)");
   val_cmd->add_option("--out", val.out_dir, "output directory")->capture_default_str();
   AddForceFlag(val_cmd, val.force);
+
+  SensitivityArgs sens;
+  CLI::App* sens_cmd = app.add_subcommand(
+      "sensitivity", "local sensitivities and Morris screening of a gain set's metrics");
+  AddSensitivityOptions(sens_cmd, sens);
 
   bool params_markdown = false;
   CLI::App* params_cmd = app.add_subcommand(
@@ -402,6 +411,10 @@ int SmctuneMain(int argc, char** argv) {
       RunSampleCommand(smp, std::cout);
     } else if (*val_cmd) {
       return RunValidateCommand(val, std::cout, std::cerr);
+    } else if (*sens_cmd) {
+      for (int i = 1; i < argc; ++i)
+        if (std::string(argv[i]) == "sensitivity") sens.command.assign(argv + i + 1, argv + argc);
+      return RunSensitivityCommand(sens, std::cout, std::cerr);
     } else if (*params_cmd) {
       PrintParameters(params_markdown, std::cout);
     } else if (*paper_cmd) {

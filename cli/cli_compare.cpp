@@ -9,6 +9,7 @@
 #include <set>
 #include <thread>
 
+#include "cli/cli_sensitivity.hpp"
 #include "cli/parallel.hpp"
 #include "cli/study_dir.hpp"
 #include "core/math.hpp"
@@ -121,6 +122,27 @@ void RunCompareSimulations(CompareData& d) {
   ParallelFor(jobs.size(), std::min(hw, 4u), [&jobs](std::size_t k) { jobs[k](); });
 }
 
+Json CompareSensitivityJson(const CompareData& d) {
+  const CompareVariant& v = d.variants.front();
+  Json sets = Json::array();
+  for (const CompareSet& s : d.sets) {
+    SensitivityArgs sa;
+    if (s.file.empty())
+      sa.controller = s.config.name;
+    else
+      sa.gains_file = s.file;
+    sa.scenarios = {v.scenario_arg};
+    sa.reference_filter = ToString(ConfigFor(s, v).reference_filter);
+    sa.no_morris = true;
+    try {
+      sets.push_back({{"set", s.label}, {"sensitivity", RunSensitivityJson(sa)}});
+    } catch (const InputError& e) {  // e.g. the set fails on the variant: say so, go on
+      sets.push_back({{"set", s.label}, {"error", e.what()}});
+    }
+  }
+  return {{"variant", v.spec}, {"sets", sets}};
+}
+
 int RunCompareCommand(const CompareArgs& a, std::ostream& out, std::ostream& err) {
   CompareData d = PrepareCompare(a);
   const Json validation = a.validation_dir.empty()
@@ -132,9 +154,11 @@ int RunCompareCommand(const CompareArgs& a, std::ostream& out, std::ostream& err
   err << "[compare] " << d.sets.size() - 1 << " set(s) and the paper's " << d.sets[0].config.name
       << " on " << d.variants.size() << " variant(s)\n";
   RunCompareSimulations(d);
+  const Json sensitivity = a.sensitivity ? CompareSensitivityJson(d) : Json();
   const PlotOutput plots = WritePlots(plots_dir, CompareDataFiles(d), CompareFigures(d), err);
   Json j = ComparisonJson(d, plots);
   if (!validation.is_null()) j["validation"] = validation;
+  if (a.sensitivity) j["sensitivity"] = sensitivity;
   WriteFileAtomic(dir.work() + "/comparison.json", j.dump(2) + "\n");
   WriteFileAtomic(dir.work() + "/report.md", CompareReportMarkdown(j));
   dir.Commit();

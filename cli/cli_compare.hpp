@@ -28,6 +28,9 @@ struct CompareArgs {
   std::string out_dir = "out/compare";
   std::string validation_dir;  ///< a validate output folder; "" for none
   bool force = false;          ///< replace a non-empty out_dir (cli/study_dir.hpp)
+  /// Also the local sensitivities of every set on the first variant (~4 x free parameters
+  /// evaluations per set; cli/cli_sensitivity.hpp), in comparison.json and report.md.
+  bool sensitivity = false;
 };
 
 inline constexpr double kCompareStiffnessMargin = 0.5;
@@ -40,6 +43,9 @@ const std::vector<std::string>& CompareValidityMetrics();
 CompareData PrepareCompare(const CompareArgs& a);
 /// Simulates every (variant, set) pair with trajectories, then computes the checks of each set.
 void RunCompareSimulations(CompareData& d);
+
+/// The local sensitivities of every set on the first variant (compare --sensitivity).
+Json CompareSensitivityJson(const CompareData& d);
 
 /// Runs `compare`. Returns 0, or 1 if gnuplot failed on a figure (everything else is written).
 /// Throws InputError for bad input, before writing anything.

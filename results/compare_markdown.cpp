@@ -4,6 +4,7 @@
 
 #include "results/compare_report.hpp"
 #include "results/compare_validation.hpp"
+#include "results/sensitivity_report.hpp"
 
 namespace smctune {
 
@@ -369,6 +370,8 @@ std::string CompareReportMarkdown(const Json& c) {
   if (c.contains("convergence") && !c["convergence"].empty())
     md += ConvergenceMarkdown(c["convergence"]);
   md += PlotsMarkdown(c["plots"]);
+  if (c.contains("sensitivity"))  // compare --sensitivity (results/sensitivity_report.hpp)
+    md += CompareSensitivityMarkdown(c["sensitivity"]["sets"], Str(c["sensitivity"], "variant"));
   return md;
 }
 

@@ -100,11 +100,13 @@ struct PlotCurve {
   std::string data_file;  ///< relative to the plots directory
   std::string x;          ///< gnuplot using-expression: "1" or "($2-$4)"
   std::string y;
-  std::string title;            ///< legend entry (rendered literally, no enhanced-text markup)
-  std::string color;            ///< "#rrggbb"
-  double width = 1.5;           ///< line width
-  int dash = 1;                 ///< gnuplot dash type (1 solid, 2 dashed, 3 dotted, 4 dash-dot)
-  std::string style = "lines";  ///< gnuplot "with" style: "lines", "steps", "points"
+  std::string title;   ///< legend entry (rendered literally, no enhanced-text markup)
+  std::string color;   ///< "#rrggbb"
+  double width = 1.5;  ///< line width
+  int dash = 1;        ///< gnuplot dash type (1 solid, 2 dashed, 3 dotted, 4 dash-dot)
+  /// gnuplot plot style after "with": "lines", "steps", "points", or e.g. "boxxyerror fs solid
+  /// 0.7" (bars; y then holds the further using-columns, "1:(lo):(hi):($1-0.4):($1+0.4):ytic(3)").
+  std::string style = "lines";
 };
 
 struct PlotPanel {
