@@ -1,6 +1,16 @@
 // Google Benchmark: a full 8 s closed-loop simulation of each paper controller on each
 // scenario, metrics streamed (no trajectory stored). items_per_second = RK4 steps per second.
 // Accumulate: the streaming metrics alone, per sample.
+// BatchSimulate/...: runs of the same controller and scenario (each lane with its own gains,
+// plant, x0 and noise seed, metrics streamed per run) through the lane-batched simulator
+// (core/batch_simulator.hpp, default kernel, xsimd math; /libm: the bit-identical libm math;
+// /<isa>: another kernel). Compare its items_per_second (runs/s) with the scalar case's "runs"
+// counter (runs/s) of the same benchmark run:
+//
+//   ./build/tests/smctune_bench
+//       --benchmark_filter='(Batch)?Simulate/(SPNFTSM/paper-4.1|RBFDOSPNFTSM/paper-4.2/atd)'
+//       --benchmark_repetitions=10 --benchmark_report_aggregates_only=true   (one line)
+//
 // SimulateExpression/...: the same runs on paper-4.1 with the plant read from
 // examples/plants/pendulum.json (muParser expressions, identical results), to compare in one run:
 //
@@ -11,6 +21,7 @@
 //       --benchmark_report_aggregates_only=true   (one command line)
 #include <benchmark/benchmark.h>
 
+#include "core/batch_simulator.hpp"
 #include "core/simulator.hpp"
 #include "objectives/metrics.hpp"
 #include "results/json_io.hpp"
@@ -39,6 +50,45 @@ void BM_Simulate(benchmark::State& state, PaperController pc, const char* scenar
     if (!r.ok()) state.SkipWithError(r.message.c_str());
   }
   state.SetItemsProcessed(steps);
+  state.counters["runs"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+// kBatchRuns runs per iteration (a multiple of every kernel's width), lane i with k3, alpha1,
+// the pendulum mass and x0 scaled by 1 + 0.01 i and its own noise seed.
+constexpr int kBatchRuns = 16;
+
+void BM_BatchSimulate(benchmark::State& state, PaperController pc, const char* scenario,
+                      ReferenceFilter filter, LaneMath math, std::string isa) {
+  std::vector<LaneRun> runs;
+  for (int i = 0; i < kBatchRuns; ++i) {
+    LaneRun r{PaperPreset(pc), BuiltinScenario(scenario)};
+    r.controller.reference_filter = filter;
+    const double f = 1.0 + 0.01 * i;
+    r.controller.reaching.k3 *= f;
+    r.controller.surface.alpha1 *= f;
+    std::get<InvertedPendulum::Params>(r.scenario.plant).mp *= f;
+    r.scenario.x0[0] *= f;
+    r.scenario.noise_seed = 1 + i;
+    runs.push_back(std::move(r));
+  }
+  const SimOptions opt;
+  for (auto _ : state) {
+    std::vector<MetricAccumulator> acc;
+    acc.reserve(runs.size());
+    std::vector<SampleSink*> sinks;
+    for (const LaneRun& r : runs) {
+      acc.emplace_back(r.scenario.sample_time, r.scenario.metrics, r.controller.use_observer);
+      sinks.push_back(&acc.back());
+    }
+    const std::vector<SimResult> res = SimulateLanes(runs, opt, sinks, math, isa);
+    for (std::size_t i = 0; i < res.size(); ++i) {
+      benchmark::DoNotOptimize(acc[i].Result().ise);
+      if (!res[i].ok()) state.SkipWithError(res[i].message.c_str());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * kBatchRuns);
+  state.SetLabel(LaneIsaName(isa) + " x" + std::to_string(LaneWidth(isa)));
 }
 
 // The metric accumulator alone on a recorded 8 s run (items = samples): what the streaming
@@ -69,6 +119,23 @@ void Register() {
         const std::string name = "Simulate/" + ToString(pc) + "/" + sc + "/" + ToString(f);
         benchmark::RegisterBenchmark(name.c_str(), BM_Simulate, pc, sc, f)
             ->Unit(benchmark::kMillisecond);
+        const std::string batch = "Batch" + name;
+        benchmark::RegisterBenchmark(batch.c_str(), BM_BatchSimulate, pc, sc, f, LaneMath::kSimd,
+                                     std::string())
+            ->Unit(benchmark::kMillisecond);
+        // The two target cases also with libm math and with each other kernel.
+        const bool target = (pc == PaperController::kSpnftsm && std::string(sc) == "paper-4.1") ||
+                            (pc == PaperController::kRbfdospnftsm &&
+                             std::string(sc) == "paper-4.2" && f == ReferenceFilter::kAtd);
+        if (!target) continue;
+        benchmark::RegisterBenchmark((batch + "/libm").c_str(), BM_BatchSimulate, pc, sc, f,
+                                     LaneMath::kLibm, std::string())
+            ->Unit(benchmark::kMillisecond);
+        for (const std::string& isa : LaneIsas())
+          if (isa != LaneIsaName())
+            benchmark::RegisterBenchmark((batch + "/" + isa).c_str(), BM_BatchSimulate, pc, sc, f,
+                                         LaneMath::kSimd, isa)
+                ->Unit(benchmark::kMillisecond);
       }
     }
     // The expression pendulum (paper-4.1 with the plant from pendulum.json).

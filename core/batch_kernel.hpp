@@ -1,0 +1,108 @@
+#pragma once
+// Internal interface between the lane-batched simulator's host (core/batch_simulator.cpp,
+// compiled for the baseline instruction set) and its SIMD kernel (core/batch_kernel_impl.hpp,
+// compiled once per instruction set in core/batch_kernel_<isa>.cpp).
+//
+// The kernel TUs are built with ISA flags (-mavx2, -mavx512f), so anything they define that the
+// linker could merge with a baseline copy (inline functions, templates instantiated on plain
+// types) would be a hazard: the linker may keep the AVX-512 copy and the baseline path then
+// executes AVX-512 instructions. Hence this interface is plain data (arrays of kMaxLanes doubles
+// per parameter, enums, pointers) plus one abstract class whose functions are defined in the
+// host, and the kernel code lives in a namespace named after its ISA (SMCTUNE_LANE_NS), with
+// xsimd types, whose template names carry the architecture.
+
+#include "core/controller.hpp"
+
+namespace smctune::lanes {
+
+inline constexpr int kMaxLanes = 8;
+using LaneArray = double[kMaxLanes];
+
+/// Everything the kernel needs about one group of runs; per-lane values at index lane (entries
+/// past the group's live lanes repeat lane 0's values and are masked out).
+struct GroupSetup {
+  int width = 0;  ///< lanes of the kernel (its batch size)
+  // Structure (equal across lanes).
+  SurfaceKind surface = SurfaceKind::kNftsm;
+  ReachingKind reaching = ReachingKind::kSecondPower;
+  bool rbf = false;
+  int nodes = 0;
+  bool observer = false;
+  bool observer_estimated = false;  ///< observer model kEstimated with the RBF model
+  ReferenceFilter filter = ReferenceFilter::kFd;
+  bool any_sensed = false;
+  bool libm = false;  ///< per-lane libm exp/log/sin/cos (bit-identical) instead of xsimd's
+  /// RK4 with one substep: the disturbance's time part comes from one sin/cos per period and a
+  /// rotation (sim::DisturbanceClock), computed in the kernel; otherwise Host::TimeParts.
+  bool clock_in_kernel = false;
+  long steps = 0;
+  double ts = 0.0;
+  int substeps = 1;
+  // Per lane.
+  bool sensed[kMaxLanes] = {};
+  LaneArray x0_1{}, x0_2{};
+  LaneArray g{}, mp{}, l{}, inv_m{};      // true pendulum
+  LaneArray dg{}, dmp{}, dl{}, dinv_m{};  // design pendulum
+  LaneArray dist_gain{}, dist_offset{};
+  LaneArray amp{}, omega{}, rot_c{}, rot_s{};  ///< disturbance time part and its rotation
+  LaneArray alpha1{}, alpha2{}, gamma{}, qp{}, beta{};
+  LaneArray w{}, rho{}, k3{}, k4{}, c2{}, c3{};
+  LaneArray k{}, u_limit{};
+  LaneArray w0{}, v0{}, r1{}, r2{}, b_floor{};
+  const double* cx1 = nullptr;  ///< RBF centre j, lane i at [j * kMaxLanes + i]
+  const double* cx2 = nullptr;
+  const double* width_ = nullptr;
+  LaneArray oR{}, oa1{}, oa2{}, ob1{}, ob2{};
+  LaneArray dR{}, da0{}, da1{}, da2{}, da3{}, db{};
+};
+
+/// What the host gives at control instant k.
+struct InstantIn {
+  LaneArray v, x1m, x2m;  ///< sampled reference and measured state
+  double r_dot, r_ddot;   ///< clean reference derivatives (filter kNone)
+};
+
+/// What the kernel computed at instant k (true state, controller's values). Both structs are
+/// trivial (no member initialisers), so no constructor is emitted in a kernel TU.
+struct InstantOut {
+  LaneArray x1, x2, sin_x1;  ///< sin_x1: SinCosSmall's sine of the true x1
+  LaneArray xd, xd_dot, xd_ddot, e1, e2;
+  LaneArray u, s, g, d_hat, f_hat, b_hat;
+  LaneArray d_time;  ///< the disturbance's time part at t_k (clock_in_kernel only)
+  bool floor[kMaxLanes], saturated[kMaxLanes];
+};
+
+/// Per-lane scalar parts (reference, noise, sensor, actuator, disturbance clock, checks,
+/// samples), implemented by the host. alive[i] false: lane i stopped (or is padding).
+class Host {
+ public:
+  virtual ~Host();
+  /// Begins period [t, t_next) and fills in (x1, x2: the true state at t).
+  virtual void Instant(long k, double t, double t_next, const double* x1, const double* x2,
+                       InstantIn* in) = 0;
+  /// Applies the actuator (u_plant), streams samples, checks the instant; clears alive[i] for a
+  /// lane that stops here.
+  virtual void AfterControl(long k, double t, const InstantOut& out, double* u_plant,
+                            bool* alive) = 0;
+  /// The disturbance's time part of every lane at stage time t (unless clock_in_kernel).
+  virtual void TimeParts(double t, double* out) = 0;
+  /// Checks the state after the period (nonfinite[i]: some entry of lane i's state is not
+  /// finite); clears alive[i] for a lane that stops here.
+  virtual void AfterAdvance(double t, double t_next, const double* x1, const double* x2,
+                            const bool* nonfinite, bool* alive) = 0;
+};
+
+}  // namespace smctune::lanes
+
+namespace smctune::lanes::sse2 {
+void RunGroup(const GroupSetup& setup, Host& host, bool* alive);
+}
+namespace smctune::lanes::avx2 {
+void RunGroup(const GroupSetup& setup, Host& host, bool* alive);
+}
+namespace smctune::lanes::avx512f {
+void RunGroup(const GroupSetup& setup, Host& host, bool* alive);
+}
+namespace smctune::lanes::portable {
+void RunGroup(const GroupSetup& setup, Host& host, bool* alive);
+}

@@ -1,0 +1,405 @@
+#include "core/batch_simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <variant>
+
+#include "core/batch_kernel.hpp"
+#include "core/limits.hpp"
+#include "core/math.hpp"
+#include "core/sim_parts.hpp"
+
+namespace smctune {
+
+namespace lanes {
+Host::~Host() = default;
+}  // namespace lanes
+
+namespace {
+
+using lanes::kMaxLanes;
+using KernelFn = void (*)(const lanes::GroupSetup&, lanes::Host&, bool*);
+
+struct Kernel {
+  const char* name;
+  int width;
+  KernelFn fn;
+};
+
+// The kernels this build holds, widest first, and whether the running CPU can execute them.
+std::vector<Kernel> AvailableKernels() {
+  std::vector<Kernel> out;
+#if defined(SMCTUNE_LANES_X86)
+  __builtin_cpu_init();
+#if defined(SMCTUNE_LANES_AVX512F)
+  if (__builtin_cpu_supports("avx512f")) out.push_back({"avx512f", 8, lanes::avx512f::RunGroup});
+#endif
+#if defined(SMCTUNE_LANES_AVX2)
+  if (__builtin_cpu_supports("avx2")) out.push_back({"avx2", 4, lanes::avx2::RunGroup});
+#endif
+  out.push_back({"sse2", 2, lanes::sse2::RunGroup});
+#else
+  out.push_back({"portable", SMCTUNE_LANES_PORTABLE_WIDTH, lanes::portable::RunGroup});
+#endif
+  return out;
+}
+
+const Kernel& ChooseKernel(const std::string& isa) {
+  static const std::vector<Kernel> all = AvailableKernels();
+  if (isa.empty()) return all.front();
+  for (const Kernel& k : all)
+    if (isa == k.name) return k;
+  std::string names;
+  for (const Kernel& k : all) names += (names.empty() ? "" : ", ") + std::string(k.name);
+  throw InputError("lane instruction set \"" + isa + "\" is not one of this CPU's: " + names);
+}
+
+const InvertedPendulum::Params* Pendulum(const PlantSpec& spec) {
+  return std::get_if<InvertedPendulum::Params>(&spec);
+}
+
+// One run's scalar parts: what Runner (core/simulator.cpp) keeps per run besides the ODE state.
+struct Lane {
+  Lane(const LaneRun& r, const SimOptions& opt, SampleSink* k)
+      : run(&r),
+        sink(k),
+        noise(r.scenario.noise_seed),
+        sensor(r.scenario.sensor),
+        actuator(r.scenario.actuator, r.scenario.sample_time),
+        clock(r.scenario.disturbance, r.scenario.sample_time, opt.integrator),
+        sensed(r.scenario.sensor.Active()) {}
+  const LaneRun* run;
+  SampleSink* sink;
+  NoiseSource noise;
+  Sensor sensor;
+  Actuator actuator;
+  sim::DisturbanceClock clock;
+  bool sensed;
+  SimResult res;
+  Sample smp;
+  double v = 0.0;
+  Measurement xm;
+};
+
+// The host side of one group: reference, noise, sensor, actuator, disturbance clock, samples,
+// checks and outcomes, per lane and in the scalar simulator's order (Runner::Run).
+class GroupHost final : public lanes::Host {
+ public:
+  GroupHost(std::vector<Lane>& lanes, const SimOptions& opt, bool exact_model, int width,
+            bool clock_in_kernel)
+      : lanes_(lanes),
+        opt_(opt),
+        exact_model_(exact_model),
+        width_(width),
+        clock_in_kernel_(clock_in_kernel) {}
+
+  void Instant(long, double t, double t_next, const double* x1, const double* x2,
+               lanes::InstantIn* in) override;
+  void AfterControl(long k, double t, const lanes::InstantOut& out, double* u_plant,
+                    bool* alive) override;
+  void TimeParts(double t, double* out) override {
+    for (int i = 0; i < width_; ++i) out[i] = Live(i) ? lanes_[i].clock.TimePart(t) : 0.0;
+  }
+  void AfterAdvance(double t, double t_next, const double* x1, const double* x2,
+                    const bool* nonfinite, bool* alive) override;
+  void SetAlive(const bool* alive) { alive_ = alive; }
+
+ private:
+  bool Live(int i) const { return i < static_cast<int>(lanes_.size()) && alive_[i]; }
+  static void Stop(Lane& ln, Outcome o, double t, const std::string& why) {
+    ln.res.outcome = o;
+    ln.res.t_end = t;
+    ln.res.message = why + " at t = " + FormatValue(t) + " s";
+  }
+  bool CheckInstant(Lane& ln, double t, const lanes::InstantOut& out, int i) const;
+  void Emit(Lane& ln, long k, double t, const lanes::InstantOut& out, int i, double u_plant);
+
+  std::vector<Lane>& lanes_;
+  const SimOptions& opt_;
+  bool exact_model_;
+  int width_;
+  bool clock_in_kernel_;
+  const bool* alive_ = nullptr;
+  RefSample ref_;
+};
+
+void GroupHost::Instant(long k, double t, double t_next, const double* x1, const double* x2,
+                        lanes::InstantIn* in) {
+  ref_ = lanes_.front().run->scenario.reference.Eval(t);  // equal across lanes
+  in->r_dot = ref_.r_dot;
+  in->r_ddot = ref_.r_ddot;
+  for (int i = 0; i < width_; ++i) {
+    in->v[i] = 0.0;
+    in->x1m[i] = x1[i];
+    in->x2m[i] = x2[i];
+    if (!Live(i)) continue;
+    Lane& ln = lanes_[i];
+    const Scenario& sc = ln.run->scenario;
+    if (!clock_in_kernel_) ln.clock.BeginPeriod(t, t_next);
+    ln.v = ref_.r + (sc.noise_eta > 0.0 ? sc.noise_eta * ln.noise.Next() : 0.0);
+    ln.xm = ln.sensed ? ln.sensor.Measure(k, x1[i], x2[i]) : Measurement{x1[i], x2[i]};
+    in->v[i] = ln.v;
+    in->x1m[i] = ln.xm.x1;
+    in->x2m[i] = ln.xm.x2;
+  }
+}
+
+void GroupHost::Emit(Lane& ln, long k, double t, const lanes::InstantOut& out, int i,
+                     double u_plant) {
+  const Disturbance& dist = ln.run->scenario.disturbance;
+  Sample& s = ln.smp;
+  s.k = k;
+  s.t = t;
+  s.x1 = out.x1[i];
+  s.x2 = out.x2[i];
+  s.x1_meas = ln.xm.x1;
+  s.x2_meas = ln.xm.x2;
+  s.r = ref_.r;
+  s.r_dot = ref_.r_dot;
+  s.v = ln.v;
+  s.xd = out.xd[i];
+  s.xd_dot = out.xd_dot[i];
+  s.xd_ddot = out.xd_ddot[i];
+  s.e1 = out.e1[i];
+  s.e2 = out.e2[i];
+  s.u = u_plant;
+  s.u_cmd = out.u[i];
+  s.s = out.s[i];
+  // Runner::DisturbanceAt: the cached SinCosSmall sine with the exact model, libm's otherwise.
+  s.d = (exact_model_ ? dist.StatePartFromSin(out.sin_x1[i]) : dist.StatePart(out.x1[i])) +
+        (clock_in_kernel_ ? out.d_time[i] : ln.clock.TimePart(t));
+  s.d_hat = out.d_hat[i];
+  s.f_hat = out.f_hat[i];
+  s.b_hat = out.b_hat[i];
+  s.b_floor_active = out.floor[i];
+  s.saturated = out.saturated[i];
+  ln.sink->OnSample(s);
+}
+
+// Runner::CheckInstant.
+bool GroupHost::CheckInstant(Lane& ln, double t, const lanes::InstantOut& out, int i) const {
+  const ControllerConfig& c = ln.run->controller;
+  const double u = out.u[i];
+  if (out.floor[i]) {
+    ++ln.res.b_floor_hits;
+    if (opt_.fail_on_b_floor) {
+      Stop(ln, Outcome::kBHatFloor, t, "b_hat fell below its floor " + FormatValue(c.rbf.b_floor));
+      return false;
+    }
+  }
+  if (out.saturated[i]) {
+    ++ln.res.saturated_steps;
+    if (opt_.fail_on_saturation) {
+      Stop(ln, Outcome::kSaturated, t,
+           "|u| exceeded scenario.actuator.u_limit " +
+               FormatValue(ln.run->scenario.actuator.u_limit));
+      return false;
+    }
+  }
+  if (!std::isfinite(u)) {
+    Stop(ln, Outcome::kNonFinite, t, "control input became non-finite");
+    return false;
+  }
+  if (std::abs(u) > opt_.max_input) {
+    Stop(ln, Outcome::kDiverged, t, "|u| = " + FormatValue(std::abs(u)) + " exceeded max_input");
+    return false;
+  }
+  return true;
+}
+
+void GroupHost::AfterControl(long k, double t, const lanes::InstantOut& out, double* u_plant,
+                             bool* alive) {
+  for (int i = 0; i < width_; ++i) {
+    u_plant[i] = 0.0;
+    if (!Live(i)) continue;
+    Lane& ln = lanes_[i];
+    u_plant[i] = ln.actuator.Apply(out.u[i]);
+    if (ln.sink) Emit(ln, k, t, out, i, u_plant[i]);
+    ln.res.control_steps = k + 1;
+    if (!CheckInstant(ln, t, out, i)) alive[i] = false;
+  }
+}
+
+// Integrator statistics of the period and Runner::Advance's checks.
+void GroupHost::AfterAdvance(double t, double t_next, const double* x1, const double* x2,
+                             const bool* nonfinite, bool* alive) {
+  const int substeps = opt_.integrator.substeps;
+  const double h = (t_next - t) / substeps;
+  for (int i = 0; i < width_; ++i) {
+    if (!Live(i)) continue;
+    Lane& ln = lanes_[i];
+    IntegratorStats& st = ln.res.integrator;
+    st.accepted += substeps;
+    st.rhs_evals += 4L * substeps;
+    st.h_smallest = std::min(st.h_smallest, h);
+    st.h_largest = std::max(st.h_largest, h);
+    if (nonfinite[i]) {
+      Stop(ln, Outcome::kNonFinite, t_next, "state became non-finite");
+      alive[i] = false;
+    } else if (std::abs(x1[i]) >= opt_.fall_angle) {
+      Stop(ln, Outcome::kFellOver, t_next,
+           "|x1| = " + FormatValue(std::abs(x1[i])) + " rad >= fall angle");
+      alive[i] = false;
+    } else if (std::abs(x2[i]) > opt_.max_rate) {
+      Stop(ln, Outcome::kDiverged, t_next,
+           "|x2| = " + FormatValue(std::abs(x2[i])) + " rad/s exceeded max_rate");
+      alive[i] = false;
+    } else {
+      ln.res.t_end = t_next;
+    }
+  }
+}
+
+void SetPendulum(const InvertedPendulum::Params& p, int i, double* g, double* mp, double* l,
+                 double* inv_m) {
+  g[i] = p.g;
+  mp[i] = p.mp;
+  l[i] = p.l;
+  inv_m[i] = 1.0 / (p.mc + p.mp);  // as InvertedPendulum's constructor
+}
+
+// Lane i of the setup from run r (RBF node arrays into nodes, [j * kMaxLanes + i]).
+void SetLane(lanes::GroupSetup& s, int i, const LaneRun& r, std::vector<double>& nodes) {
+  const ControllerConfig& c = r.controller;
+  const Scenario& sc = r.scenario;
+  s.sensed[i] = sc.sensor.Active();
+  s.x0_1[i] = sc.x0[0];
+  s.x0_2[i] = sc.x0[1];
+  SetPendulum(*Pendulum(sc.plant), i, s.g, s.mp, s.l, s.inv_m);
+  SetPendulum(*Pendulum(sc.DesignModelSpec()), i, s.dg, s.dmp, s.dl, s.dinv_m);
+  s.dist_gain[i] = sc.disturbance.state_gain;
+  s.dist_offset[i] = sc.disturbance.offset;
+  const Disturbance& d = sc.disturbance;  // sim::DisturbanceClock's constructor
+  s.amp[i] = d.amplitude;
+  s.omega[i] = d.omega;
+  s.rot_c[i] = std::cos(0.5 * d.omega * sc.sample_time);
+  s.rot_s[i] = std::sin(0.5 * d.omega * sc.sample_time);
+  const SurfaceParams& sp = c.surface;
+  s.alpha1[i] = sp.alpha1, s.alpha2[i] = sp.alpha2, s.gamma[i] = sp.gamma;
+  s.qp[i] = sp.q_over_p, s.beta[i] = sp.beta;
+  const ReachingLawParams& rp = c.reaching;
+  s.w[i] = rp.w, s.rho[i] = rp.rho, s.k3[i] = rp.k3, s.k4[i] = rp.k4, s.c2[i] = rp.c2;
+  s.c3[i] = rp.c3;
+  s.k[i] = c.k;
+  s.u_limit[i] = sc.actuator.u_limit;
+  const RbfParams& rb = c.rbf;
+  s.w0[i] = rb.w0, s.v0[i] = rb.v0, s.r1[i] = rb.r1, s.r2[i] = rb.r2, s.b_floor[i] = rb.b_floor;
+  const std::size_t m = static_cast<std::size_t>(s.nodes);
+  for (std::size_t j = 0; j < m; ++j) {
+    nodes[(0 * m + j) * kMaxLanes + i] = rb.centres[j][0];
+    nodes[(1 * m + j) * kMaxLanes + i] = rb.centres[j][1];
+    nodes[(2 * m + j) * kMaxLanes + i] = rb.widths[j];
+  }
+  const ObserverParams& op = c.observer;
+  s.oR[i] = op.R, s.oa1[i] = op.a1, s.oa2[i] = op.a2, s.ob1[i] = op.b1, s.ob2[i] = op.b2;
+  const DifferentiatorParams& dp = c.differentiator;
+  s.dR[i] = dp.R, s.da0[i] = dp.a0, s.da1[i] = dp.a1, s.da2[i] = dp.a2, s.da3[i] = dp.a3;
+  s.db[i] = dp.b;
+}
+
+// One group of at most width runs through the kernel.
+void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOptions& opt,
+              std::span<SampleSink* const> sinks, LaneMath math, std::span<SimResult> out) {
+  const LaneRun& first = runs.front();
+  const ControllerConfig& c = first.controller;
+  lanes::GroupSetup s;
+  s.width = kern.width;
+  s.surface = c.surface.kind;
+  s.reaching = c.reaching.kind;
+  s.rbf = c.model == ModelKind::kRbf;
+  s.nodes = s.rbf ? static_cast<int>(c.rbf.nodes()) : 0;
+  s.observer = c.use_observer;
+  s.observer_estimated = s.rbf && c.observer.model == ObserverModel::kEstimated;
+  s.filter = c.reference_filter;
+  s.libm = math == LaneMath::kLibm;
+  s.steps = first.scenario.Steps();
+  s.ts = first.scenario.sample_time;
+  s.substeps = opt.integrator.substeps;
+  s.clock_in_kernel = s.substeps == 1;  // RK4 (LaneStructureError), as DisturbanceClock rotates
+  std::vector<double> nodes(3 * static_cast<std::size_t>(s.nodes) * kMaxLanes, 0.0);
+  std::vector<Lane> lanes;
+  lanes.reserve(runs.size());
+  for (int i = 0; i < kMaxLanes; ++i) {
+    const std::size_t src = i < static_cast<int>(runs.size()) ? i : 0;  // padding: lane 0
+    SetLane(s, i, runs[src], nodes);
+    if (src == static_cast<std::size_t>(i))
+      lanes.emplace_back(runs[i], opt, sinks.empty() ? nullptr : sinks[i]);
+  }
+  for (int i = 0; i < static_cast<int>(runs.size()); ++i) s.any_sensed |= s.sensed[i];
+  const std::size_t m = static_cast<std::size_t>(s.nodes);
+  s.cx1 = nodes.data();
+  s.cx2 = nodes.data() + m * kMaxLanes;
+  s.width_ = nodes.data() + 2 * m * kMaxLanes;
+  bool alive[kMaxLanes] = {};
+  for (std::size_t i = 0; i < runs.size(); ++i) alive[i] = true;
+  GroupHost host(lanes, opt, !s.rbf, kern.width, s.clock_in_kernel);
+  host.SetAlive(alive);
+  kern.fn(s, host, alive);
+  for (std::size_t i = 0; i < runs.size(); ++i) out[i] = std::move(lanes[i].res);
+}
+
+}  // namespace
+
+std::string LaneStructureError(const LaneRun& first, const LaneRun& r, const SimOptions& opt) {
+  if (opt.integrator.kind != IntegratorKind::kRk4)
+    return "options.integrator.kind: lane-batched runs integrate with rk4 only";
+  if (opt.jacobian_probe_every != 0)
+    return "options.jacobian_probe_every: lane-batched runs have no Jacobian probe (must be 0)";
+  const Scenario &a = first.scenario, &b = r.scenario;
+  if (!Pendulum(b.plant) || !Pendulum(b.DesignModelSpec()))
+    return "scenario.plant: lane-batched runs need the built-in inverted_pendulum as plant and "
+           "design model";
+  const ControllerConfig &ca = first.controller, &cb = r.controller;
+  if (ca.surface.kind != cb.surface.kind) return "surface: the kind differs from runs[0]";
+  if (ca.reaching.kind != cb.reaching.kind) return "reaching_law: the kind differs from runs[0]";
+  if (ca.model != cb.model) return "structure.model differs from runs[0]";
+  if (ca.model == ModelKind::kRbf && ca.rbf.nodes() != cb.rbf.nodes())
+    return "rbf.centres: the node count differs from runs[0]";
+  if (ca.use_observer != cb.use_observer) return "structure.observer differs from runs[0]";
+  if (ca.use_observer && ca.observer.model != cb.observer.model)
+    return "observer.model differs from runs[0]";
+  if (ca.reference_filter != cb.reference_filter) return "reference_filter differs from runs[0]";
+  if (a.reference.kind != b.reference.kind || a.reference.value != b.reference.value)
+    return "scenario.reference differs from runs[0]";
+  if (a.sample_time != b.sample_time) return "scenario.sample_time differs from runs[0]";
+  if (a.duration != b.duration) return "scenario.duration differs from runs[0]";
+  return {};
+}
+
+std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOptions& options,
+                                     std::span<SampleSink* const> sinks, LaneMath math,
+                                     const std::string& isa) {
+  if (!sinks.empty() && sinks.size() != runs.size())
+    throw InputError("sinks: " + std::to_string(sinks.size()) + " sinks for " +
+                     std::to_string(runs.size()) + " runs; give none or one per run");
+  std::string err;
+  if (!options.IsValid(&err)) throw InputError(err);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const LaneRun& r = runs[i];
+    if (!r.controller.IsValid(&err) || !r.scenario.IsValid(&err) ||
+        !CheckRunSize(r.scenario.duration, r.scenario.sample_time, options.integrator, false,
+                      &err) ||
+        !(err = LaneStructureError(runs[0], r, options)).empty())
+      throw InputError("runs[" + std::to_string(i) + "]: " + err);
+  }
+  const Kernel& kern = ChooseKernel(isa);
+  std::vector<SimResult> out(runs.size());
+  const std::size_t w = static_cast<std::size_t>(kern.width);
+  for (std::size_t at = 0; at < runs.size(); at += w) {
+    const std::size_t n = std::min(w, runs.size() - at);
+    RunGroup(kern, runs.subspan(at, n), options, sinks.empty() ? sinks : sinks.subspan(at, n), math,
+             std::span<SimResult>(out).subspan(at, n));
+  }
+  return out;
+}
+
+int LaneWidth(const std::string& isa) { return ChooseKernel(isa).width; }
+std::string LaneIsaName(const std::string& isa) { return ChooseKernel(isa).name; }
+
+std::vector<std::string> LaneIsas() {
+  std::vector<std::string> out;
+  for (const Kernel& k : AvailableKernels()) out.emplace_back(k.name);
+  return out;
+}
+
+}  // namespace smctune

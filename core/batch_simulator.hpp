@@ -1,0 +1,71 @@
+#pragma once
+// Lane-batched simulation: W independent closed-loop runs of ONE controller structure advanced
+// together in structure-of-arrays form, one SIMD lane per run (docs/spec.md section
+// "Simulation" for the loop itself; core/simulator.hpp for the scalar simulator it reproduces).
+//
+// What may differ between the runs of one call: every gain of the controller (surface, reaching
+// law, k, RBF centres, widths and adaptation gains, observer and differentiator gains), the
+// plant and design-model parameters (built-in pendulum), the disturbance, x0, the noise stream
+// (eta, seed), the actuator (u_limit, rate limit, delay) and the sensor. What must be equal (the
+// structure, LaneStructureError names the first difference): the surface and reaching-law kinds,
+// model kind and RBF node count, observer on/off and its model, the reference filter, the
+// reference, sample_time, duration, the built-in pendulum as plant and design model, and
+// SimOptions (RK4 only, no Jacobian probe).
+//
+// Each lane computes exactly the scalar simulator's operations in the same order (no FMA
+// contraction in the lane code), masked where the scalar code branches: sign, |x|^p at x = 0,
+// the b_hat floor, saturation, sin/cos range reduction, tanh's small-argument series. A lane
+// that stops early (any Outcome but kOk) is masked out from that instant on; its SimResult and
+// sample stream are those of the scalar run. Two ways to compute exp and log:
+//
+//   LaneMath::kLibm  per-lane calls of the C library's exp and log: every lane is bit-identical
+//                    to Simulate() (tested: every sample and every SimResult field);
+//   LaneMath::kSimd  xsimd's vectorised exp and log (about 1 ulp from glibc's): metrics agree
+//                    with Simulate() to 1e-12 relative on the paper scenarios (tested), outcomes
+//                    and step counts exactly.
+//
+// Instruction set: the lane kernel is compiled for SSE2 (x86-64 baseline), AVX2 and AVX-512F
+// where the compiler accepts the flags, and the widest one the running CPU supports is chosen at
+// run time (LaneIsaName()); on other architectures one portable build of the kernel is used.
+// Runs are grouped into SIMD groups of LaneWidth() in the order given; results are by index and
+// independent of the grouping.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/controller.hpp"
+#include "core/scenario.hpp"
+#include "core/simulator.hpp"
+
+namespace smctune {
+
+enum class LaneMath { kLibm, kSimd };
+
+struct LaneRun {
+  ControllerConfig controller;
+  Scenario scenario;
+};
+
+/// Empty if run `r` can join a batch whose first run is `first` (same structure, supported
+/// options); otherwise one line naming the first field that differs or is not supported.
+std::string LaneStructureError(const LaneRun& first, const LaneRun& r, const SimOptions& opt);
+
+/// Simulates every run; result i belongs to runs[i]. sinks (empty, or one per run, entries may be
+/// null) receive each run's samples exactly as Simulate() would give them. isa: "" for the
+/// widest kernel this CPU runs, or one of LaneIsas(). Throws InputError for an invalid run (the
+/// scalar simulator's message, prefixed by "runs[i]: "), a structure that LaneStructureError
+/// rejects, a sinks count that is neither 0 nor runs.size(), or an unknown isa; numerical
+/// failures are typed outcomes per run.
+std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOptions& options,
+                                     std::span<SampleSink* const> sinks = {},
+                                     LaneMath math = LaneMath::kSimd, const std::string& isa = "");
+
+/// Runs per SIMD group of a kernel (2 SSE2, 4 AVX2, 8 AVX-512F); "" is the default kernel.
+int LaneWidth(const std::string& isa = "");
+/// The kernel's name: "avx512f", "avx2", "sse2" or "portable" ("" is the default kernel).
+std::string LaneIsaName(const std::string& isa = "");
+/// The kernels this build holds that the running CPU executes, widest (the default) first.
+std::vector<std::string> LaneIsas();
+
+}  // namespace smctune
