@@ -28,12 +28,14 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
     set_source_files_properties(batch_kernel_avx2.cpp PROPERTIES
                                 COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
   endif()
-  check_cxx_compiler_flag(-mavx512f SMCTUNE_HAVE_MAVX512F)
-  if(SMCTUNE_HAVE_MAVX512F)
-    target_compile_definitions(smctune_core PRIVATE SMCTUNE_LANES_AVX512F)
-    target_sources(smctune_core PRIVATE batch_kernel_avx512f.cpp)
-    set_source_files_properties(batch_kernel_avx512f.cpp PROPERTIES
-                                COMPILE_OPTIONS "-mavx512f;-ffp-contract=off")
+  # GCC 12 reports false "(may be) used uninitialized" warnings inside xsimd's AVX-512 code (intrinsics
+  # header); silenced for that file only.
+  check_cxx_compiler_flag(-mavx512f SMCTUNE_HAVE_MAVX512)
+  if(SMCTUNE_HAVE_MAVX512)
+    target_compile_definitions(smctune_core PRIVATE SMCTUNE_LANES_AVX512)
+    target_sources(smctune_core PRIVATE batch_kernel_avx512.cpp)
+    set_source_files_properties(batch_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
+      "-mavx512f;-ffp-contract=off;-Wno-maybe-uninitialized;-Wno-uninitialized")
   endif()
 else()
   # Other processors: one kernel for xsimd's default architecture of the compiler's flags.

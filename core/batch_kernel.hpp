@@ -3,7 +3,7 @@
 // compiled for the baseline instruction set) and its SIMD kernel (core/batch_kernel_impl.hpp,
 // compiled once per instruction set in core/batch_kernel_<isa>.cpp).
 //
-// The kernel TUs are built with ISA flags (-mavx2, -mavx512f), so anything they define that the
+// The kernel TUs are built with ISA flags (-mavx2, -mavx512f ...), so anything they define that the
 // linker could merge with a baseline copy (inline functions, templates instantiated on plain
 // types) would be a hazard: the linker may keep the AVX-512 copy and the baseline path then
 // executes AVX-512 instructions. Hence this interface is plain data (arrays of kMaxLanes doubles
@@ -94,15 +94,15 @@ class Host {
 
 }  // namespace smctune::lanes
 
-namespace smctune::lanes::sse2 {
-void RunGroup(const GroupSetup& setup, Host& host, bool* alive);
-}
-namespace smctune::lanes::avx2 {
-void RunGroup(const GroupSetup& setup, Host& host, bool* alive);
-}
-namespace smctune::lanes::avx512f {
-void RunGroup(const GroupSetup& setup, Host& host, bool* alive);
-}
-namespace smctune::lanes::portable {
-void RunGroup(const GroupSetup& setup, Host& host, bool* alive);
-}
+// One kernel per instruction set: RunGroup simulates one group; Exp is the kernel's vectorised
+// exp (LaneMath::kSimd) on n values, n a multiple of 8 (for its test).
+#define SMCTUNE_LANE_KERNEL(ns)                                    \
+  namespace smctune::lanes::ns {                                   \
+  void RunGroup(const GroupSetup& setup, Host& host, bool* alive); \
+  void Exp(const double* x, double* out, long n);                  \
+  }
+SMCTUNE_LANE_KERNEL(sse2)
+SMCTUNE_LANE_KERNEL(avx2)
+SMCTUNE_LANE_KERNEL(avx512)
+SMCTUNE_LANE_KERNEL(portable)
+#undef SMCTUNE_LANE_KERNEL

@@ -17,6 +17,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/batch_kernel.hpp"
@@ -42,11 +44,52 @@ M LoadMask(const bool* in) {
   return B::load_unaligned(tmp) != B(0.0);
 }
 
-// exp and log: per-lane libm calls (bit-identical to the scalar simulator) or xsimd's.
+// exp without division or int conversion (xsimd's exp has a division, and without AVX-512DQ it
+// converts to 64-bit integers lane by lane): exp(x) = 2^n exp(r), n = round(x / ln 2) by the
+// 1.5 * 2^52 shift, r = x - n ln 2 in two parts (|r| <= ln 2 / 2), exp(r) by its Taylor
+// polynomial to degree 13 (truncation below 4e-18 relative), 2^n in two factors so that
+// subnormal results round once. Measured against glibc over [-745, 709.7] in
+// tests/test_core_batch_simulator.cpp: within 2 ulp. Overflow gives +inf, underflow +0, NaN NaN.
+B ExpPoly(const B& x) {
+  using I = xsimd::batch<std::int64_t, SMCTUNE_LANE_ARCH>;
+  constexpr double kLog2e = 1.4426950408889634, kShift = 0x1.8p52;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
+  const B xc = xsimd::min(xsimd::max(x, B(-746.0)), B(710.0));
+  const B n = (xc * kLog2e + kShift) - kShift;
+  const B r = (xc - n * kLn2Hi) - n * kLn2Lo;
+  B p(1.0 / 6227020800.0);  // 1/13!
+  constexpr double kInvFact[] = {1.0 / 479001600.0,
+                                 1.0 / 39916800.0,
+                                 1.0 / 3628800.0,
+                                 1.0 / 362880.0,
+                                 1.0 / 40320.0,
+                                 1.0 / 5040.0,
+                                 1.0 / 720.0,
+                                 1.0 / 120.0,
+                                 1.0 / 24.0,
+                                 1.0 / 6.0,
+                                 0.5,
+                                 1.0,
+                                 1.0};
+  for (double c : kInvFact) p = p * r + c;
+  const B h = (n * 0.5 + kShift) - kShift;  // n = h + (n - h), both in [-538, 512]
+  const I shift_bits = xsimd::bitwise_cast<I>(B(kShift));
+  const auto pow2 = [&](const B& e) {
+    const I bits = (xsimd::bitwise_cast<I>(e + kShift) - shift_bits + I(1023)) << 52;
+    return xsimd::bitwise_cast<B>(bits);
+  };
+  const B out = p * pow2(h) * pow2(n - h);
+  const B inf(std::numeric_limits<double>::infinity());
+  return xsimd::select(
+      xsimd::isnan(x), x,
+      xsimd::select(x > 709.782712893384, inf, xsimd::select(x < -745.2, B(0.0), out)));
+}
+
+// exp and log: per-lane libm calls (bit-identical to the scalar simulator) or vectorised.
 struct Math {
   bool libm;
   B Exp(const B& x) const {
-    if (!libm) return xsimd::exp(x);
+    if (!libm) return ExpPoly(x);
     alignas(64) double a[kW];
     x.store_unaligned(a);
     for (int i = 0; i < kW; ++i) a[i] = std::exp(a[i]);
@@ -118,11 +161,16 @@ void SinCos(const B& x, B* s, B* c) {
   const B a = xsimd::abs(x);
   const B zero(0.0);
   const B s_small = KernelSin(x, zero, false), c_small = KernelCos(x, zero);
+  const M tiny = a < 0x1p-26, small = a <= kPio4;
+  if (xsimd::all(small)) {  // the usual case: skip the reduced branch
+    *s = xsimd::select(tiny, x, s_small);
+    *c = xsimd::select(tiny, B(1.0), c_small);
+    return;
+  }
   const B hi = kPio2Hi - a;
   const B r = hi + kPio2Lo;
   const B y = (hi - r) + kPio2Lo;
   const B s_mid = xsimd::copysign(KernelCos(r, y), x), c_mid = KernelSin(r, y, true);
-  const M tiny = a < 0x1p-26, small = a <= kPio4;
   *s = xsimd::select(tiny, x, xsimd::select(small, s_small, s_mid));
   *c = xsimd::select(tiny, B(1.0), xsimd::select(small, c_small, c_mid));
   const M big = !(a < kPio2Hi);
@@ -277,7 +325,7 @@ class Group {
   B Reaching(const B& s) const;
   void BeginPeriod(double t0, double t1);
   B TimePart(double t, int stage);
-  void Rhs(const B& time_part, const B* y, B* dy);
+  void Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state = false);
   void Advance(double t0, double t1);
 
   const GroupSetup& s_;
@@ -286,9 +334,12 @@ class Group {
   Math m_;
   std::size_t nodes_, w_at_ = 0, v_at_ = 0, obs_at_ = 0, filt_at_ = 0, n_ = 0;
   std::vector<B> y_, y_init_, k1_, k2_, k3_, k4_, yt_, h_;
-  B v1_{0.0}, v2_{0.0};                 // fd filter: v_{k-1}, v_{k-2}
-  B dk_[3] = {B(0.0), B(0.0), B(0.0)};  // time part at t_k, the midpoint and t_k+1
-  B u_{0.0}, u_plant_{0.0}, v_{0.0}, gs_{0.0}, err1_{0.0}, err2_{0.0};  // held over the period
+  B v1_ = B(0.0), v2_ = B(0.0);  // fd filter: v_{k-1}, v_{k-2}
+  B dk_[3] = {B(0.0), B(0.0), B(0.0)};
+  B sin0_ = B(0.0),
+    cos0_ = B(1.0);  // sin/cos of y_[0] at the instant  // time part at t_k, the midpoint and t_k+1
+  B u_ = B(0.0), u_plant_ = B(0.0), v_ = B(0.0), gs_ = B(0.0), err1_ = B(0.0),
+    err2_ = B(0.0);  // held over the period
 };
 
 // EvalSurface (core/surface.cpp) with N.
@@ -349,6 +400,8 @@ void Group::Control(long k, const InstantIn& in, InstantOut* out) {
   const B e1 = x1 - xd, e2 = x2 - xd_dot;
   B sn, cs;
   SinCos(y_[0], &sn, &cs);
+  sin0_ = sn;  // RK4's first stage starts from this state (Rhs reuses it)
+  cos0_ = cs;
   Store(sn, out->sin_x1);
   B f_hat, b_hat;
   M floor(false);
@@ -409,10 +462,10 @@ B Group::TimePart(double t, int stage) {
 }
 
 // ClosedLoop::operator() (core/simulator.cpp) with the parts' Derivative calls.
-void Group::Rhs(const B& time_part, const B* y, B* dy) {
+void Group::Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state) {
   const B x1 = y[0], x2 = y[1];
-  B sn, cs, f, b;
-  SinCos(x1, &sn, &cs);
+  B sn = sin0_, cs = cos0_, f, b;
+  if (!at_instant_state) SinCos(x1, &sn, &cs);
   p_.plant.Eval(x2, sn, cs, &f, &b);
   const B d_state = p_.dist_gain * sn + p_.dist_offset;
   dy[0] = x2;
@@ -473,7 +526,7 @@ void Group::Advance(double t0, double t1) {
     const double t_end = i + 1 == s_.substeps ? t1 : t0 + (i + 1) * h;
     B *y = y_.data(), *yt = yt_.data();
     B *k1 = k1_.data(), *k2 = k2_.data(), *k3 = k3_.data(), *k4 = k4_.data();
-    Rhs(TimePart(t, 0), y, k1);
+    Rhs(TimePart(t, 0), y, k1, i == 0);
     for (std::size_t j = 0; j < n; ++j) yt[j] = y[j] + 0.5 * h * k1[j];
     Rhs(TimePart(t + 0.5 * h, 1), yt, k2);
     for (std::size_t j = 0; j < n; ++j) yt[j] = y[j] + 0.5 * h * k2[j];
@@ -490,6 +543,10 @@ void Group::Advance(double t0, double t1) {
 void RunGroup(const GroupSetup& setup, Host& host, bool* alive) {
   Group g(setup, host);
   g.Run(alive);
+}
+
+void Exp(const double* x, double* out, long n) {
+  for (long i = 0; i + kW <= n; i += kW) Store(ExpPoly(Load(x + i)), out + i);
 }
 
 }  // namespace smctune::lanes::SMCTUNE_LANE_NS

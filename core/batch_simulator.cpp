@@ -19,11 +19,13 @@ namespace {
 
 using lanes::kMaxLanes;
 using KernelFn = void (*)(const lanes::GroupSetup&, lanes::Host&, bool*);
+using ExpFn = void (*)(const double*, double*, long);
 
 struct Kernel {
   const char* name;
   int width;
   KernelFn fn;
+  ExpFn exp;
 };
 
 // The kernels this build holds, widest first, and whether the running CPU can execute them.
@@ -31,15 +33,18 @@ std::vector<Kernel> AvailableKernels() {
   std::vector<Kernel> out;
 #if defined(SMCTUNE_LANES_X86)
   __builtin_cpu_init();
-#if defined(SMCTUNE_LANES_AVX512F)
-  if (__builtin_cpu_supports("avx512f")) out.push_back({"avx512f", 8, lanes::avx512f::RunGroup});
+#if defined(SMCTUNE_LANES_AVX512)
+  if (__builtin_cpu_supports("avx512f"))
+    out.push_back({"avx512", 8, lanes::avx512::RunGroup, lanes::avx512::Exp});
 #endif
 #if defined(SMCTUNE_LANES_AVX2)
-  if (__builtin_cpu_supports("avx2")) out.push_back({"avx2", 4, lanes::avx2::RunGroup});
+  if (__builtin_cpu_supports("avx2"))
+    out.push_back({"avx2", 4, lanes::avx2::RunGroup, lanes::avx2::Exp});
 #endif
-  out.push_back({"sse2", 2, lanes::sse2::RunGroup});
+  out.push_back({"sse2", 2, lanes::sse2::RunGroup, lanes::sse2::Exp});
 #else
-  out.push_back({"portable", SMCTUNE_LANES_PORTABLE_WIDTH, lanes::portable::RunGroup});
+  out.push_back(
+      {"portable", SMCTUNE_LANES_PORTABLE_WIDTH, lanes::portable::RunGroup, lanes::portable::Exp});
 #endif
   return out;
 }
@@ -395,6 +400,16 @@ std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOpt
 
 int LaneWidth(const std::string& isa) { return ChooseKernel(isa).width; }
 std::string LaneIsaName(const std::string& isa) { return ChooseKernel(isa).name; }
+
+std::vector<double> LaneExp(std::span<const double> x, const std::string& isa) {
+  const Kernel& k = ChooseKernel(isa);
+  std::vector<double> in(x.begin(), x.end()), out;
+  in.resize((in.size() + kMaxLanes - 1) / kMaxLanes * kMaxLanes, 0.0);
+  out.resize(in.size());
+  k.exp(in.data(), out.data(), static_cast<long>(in.size()));
+  out.resize(x.size());
+  return out;
+}
 
 std::vector<std::string> LaneIsas() {
   std::vector<std::string> out;

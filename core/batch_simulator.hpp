@@ -20,9 +20,12 @@
 //
 //   LaneMath::kLibm  per-lane calls of the C library's exp and log: every lane is bit-identical
 //                    to Simulate() (tested: every sample and every SimResult field);
-//   LaneMath::kSimd  xsimd's vectorised exp and log (about 1 ulp from glibc's): metrics agree
-//                    with Simulate() to 1e-12 relative on the paper scenarios (tested), outcomes
-//                    and step counts exactly.
+//   LaneMath::kSimd  vectorised exp (the kernel's own, within 2 ulp of glibc's, tested) and
+//                    xsimd's log and sincos: outcomes and step counts equal Simulate()'s; metrics
+//                    agree to 1e-12 relative for the exact-model controllers (tv_u, the
+//                    chattering sum, to 1e-9) and to the closed loop's own sensitivity to 1-ulp
+//                    changes of exp with the RBF model (measured tolerances in
+//                    tests/test_core_batch_simulator.cpp; README "Lane-batched simulation").
 //
 // Instruction set: the lane kernel is compiled for SSE2 (x86-64 baseline), AVX2 and AVX-512F
 // where the compiler accepts the flags, and the widest one the running CPU supports is chosen at
@@ -61,10 +64,12 @@ std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOpt
                                      std::span<SampleSink* const> sinks = {},
                                      LaneMath math = LaneMath::kSimd, const std::string& isa = "");
 
-/// Runs per SIMD group of a kernel (2 SSE2, 4 AVX2, 8 AVX-512F); "" is the default kernel.
+/// Runs per SIMD group of a kernel (2 SSE2, 4 AVX2, 8 AVX-512); "" is the default kernel.
 int LaneWidth(const std::string& isa = "");
-/// The kernel's name: "avx512f", "avx2", "sse2" or "portable" ("" is the default kernel).
+/// The kernel's name: "avx512", "avx2", "sse2" or "portable" ("" is the default kernel).
 std::string LaneIsaName(const std::string& isa = "");
+/// The vectorised exp of LaneMath::kSimd (kernel isa, "" the default), for its accuracy test.
+std::vector<double> LaneExp(std::span<const double> x, const std::string& isa = "");
 /// The kernels this build holds that the running CPU executes, widest (the default) first.
 std::vector<std::string> LaneIsas();
 
