@@ -47,31 +47,38 @@ M LoadMask(const bool* in) {
 // exp without division or int conversion (xsimd's exp has a division, and without AVX-512DQ it
 // converts to 64-bit integers lane by lane): exp(x) = 2^n exp(r), n = round(x / ln 2) by the
 // 1.5 * 2^52 shift, r = x - n ln 2 in two parts (|r| <= ln 2 / 2), exp(r) by its Taylor
-// polynomial to degree 13 (truncation below 4e-18 relative), 2^n in two factors so that
+// polynomial to degree 13 (truncation below 4e-18 relative) by Estrin's scheme, 2^n in two factors so that
 // subnormal results round once. Measured against glibc over [-745, 709.7] in
 // tests/test_core_batch_simulator.cpp: within 2 ulp. Overflow gives +inf, underflow +0, NaN NaN.
-B ExpPoly(const B& x) {
+[[gnu::always_inline]] inline B ExpPoly(const B& x) {
   using I = xsimd::batch<std::int64_t, SMCTUNE_LANE_ARCH>;
   constexpr double kLog2e = 1.4426950408889634, kShift = 0x1.8p52;
   constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
   const B xc = xsimd::min(xsimd::max(x, B(-746.0)), B(710.0));
   const B n = (xc * kLog2e + kShift) - kShift;
   const B r = (xc - n * kLn2Hi) - n * kLn2Lo;
-  B p(1.0 / 6227020800.0);  // 1/13!
-  constexpr double kInvFact[] = {1.0 / 479001600.0,
-                                 1.0 / 39916800.0,
-                                 1.0 / 3628800.0,
-                                 1.0 / 362880.0,
-                                 1.0 / 40320.0,
-                                 1.0 / 5040.0,
-                                 1.0 / 720.0,
-                                 1.0 / 120.0,
-                                 1.0 / 24.0,
-                                 1.0 / 6.0,
-                                 0.5,
-                                 1.0,
-                                 1.0};
-  for (double c : kInvFact) p = p * r + c;
+  // Estrin's scheme (depth 4 instead of Horner's 13: the chain's latency bounded the kernel).
+  constexpr double c[14] = {1.0,
+                            1.0,
+                            0.5,
+                            1.0 / 6.0,
+                            1.0 / 24.0,
+                            1.0 / 120.0,
+                            1.0 / 720.0,
+                            1.0 / 5040.0,
+                            1.0 / 40320.0,
+                            1.0 / 362880.0,
+                            1.0 / 3628800.0,
+                            1.0 / 39916800.0,
+                            1.0 / 479001600.0,
+                            1.0 / 6227020800.0};
+  const B r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const B q0 = c[0] + c[1] * r, q1 = c[2] + c[3] * r, q2 = c[4] + c[5] * r,
+          q3 = c[6] + c[7] * r, q4 = c[8] + c[9] * r, q5 = c[10] + c[11] * r,
+          q6 = c[12] + c[13] * r;
+  const B s0 = q0 + q1 * r2, s1 = q2 + q3 * r2, s2 = q4 + q5 * r2;
+  const B t0 = s0 + s1 * r4, t1 = s2 + q6 * r4;
+  const B p = t0 + t1 * r8;
   const B h = (n * 0.5 + kShift) - kShift;  // n = h + (n - h), both in [-538, 512]
   const I shift_bits = xsimd::bitwise_cast<I>(B(kShift));
   const auto pow2 = [&](const B& e) {
