@@ -37,6 +37,7 @@ struct GroupSetup {
   bool clock_in_kernel = false;
   long steps = 0;
   double ts = 0.0;
+  double max_input = 0.0, fall_angle = 0.0, max_rate = 0.0;  ///< SimOptions' limits
   int substeps = 1;
   // Per lane.
   bool sensed[kMaxLanes] = {};
@@ -70,6 +71,8 @@ struct InstantOut {
   LaneArray u, s, g, d_hat, f_hat, b_hat;
   LaneArray d_time;  ///< the disturbance's time part at t_k (clock_in_kernel only)
   bool floor[kMaxLanes], saturated[kMaxLanes];
+  /// floor, saturated, u not finite or |u| > max_input: the host checks this lane's instant.
+  bool check[kMaxLanes];
 };
 
 /// Per-lane scalar parts (reference, noise, sensor, actuator, disturbance clock, checks,
@@ -86,10 +89,11 @@ class Host {
                             bool* alive) = 0;
   /// The disturbance's time part of every lane at stage time t (unless clock_in_kernel).
   virtual void TimeParts(double t, double* out) = 0;
-  /// Checks the state after the period (nonfinite[i]: some entry of lane i's state is not
-  /// finite); clears alive[i] for a lane that stops here.
-  virtual void AfterAdvance(double t, double t_next, const double* x1, const double* x2,
-                            const bool* nonfinite, bool* alive) = 0;
+  /// After the period: nonfinite[i], some entry of lane i's state is not finite; any_check, some
+  /// lane is non-finite, |x1| >= fall_angle or |x2| > max_rate (only then the host looks at
+  /// the lanes). Clears alive[i] for a lane that stops here.
+  virtual void AfterAdvance(long k, double t, double t_next, const double* x1, const double* x2,
+                            const bool* nonfinite, bool any_check, bool* alive) = 0;
 };
 
 }  // namespace smctune::lanes

@@ -290,10 +290,12 @@ class Group {
       M bad = !xsimd::isfinite(y_[0]);
       for (std::size_t i = 1; i < n_; ++i) bad = bad || !xsimd::isfinite(y_[i]);
       bool nonfinite[kMaxLanes] = {};
-      StoreMask(bad, nonfinite);
+      const M check = bad || xsimd::abs(y_[0]) >= s_.fall_angle || xsimd::abs(y_[1]) > s_.max_rate;
+      const bool any_check = xsimd::any(check);
+      if (any_check) StoreMask(bad, nonfinite);
       Store(y_[0], x1);
       Store(y_[1], x2);
-      host_.AfterAdvance(t, t_next, x1, x2, nonfinite, alive);
+      host_.AfterAdvance(k, t, t_next, x1, x2, nonfinite, any_check, alive);
       if (!Any(alive)) return;
     }
   }
@@ -445,6 +447,7 @@ void Group::Control(long k, const InstantIn& in, InstantOut* out) {
   Store(b_hat, out->b_hat);
   StoreMask(floor, out->floor);
   StoreMask(sat, out->saturated);
+  StoreMask(floor || sat || !xsimd::isfinite(u) || xsimd::abs(u) > s_.max_input, out->check);
 }
 
 // DisturbanceClock::BeginPeriod (core/sim_parts.hpp); a lane with amplitude 0 has time part +0.

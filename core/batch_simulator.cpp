@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <variant>
 
 #include "core/batch_kernel.hpp"
@@ -72,7 +73,8 @@ struct Lane {
         sensor(r.scenario.sensor),
         actuator(r.scenario.actuator, r.scenario.sample_time),
         clock(r.scenario.disturbance, r.scenario.sample_time, opt.integrator),
-        sensed(r.scenario.sensor.Active()) {}
+        sensed(r.scenario.sensor.Active()),
+        actuated(r.scenario.actuator.delay > 0 || std::isfinite(r.scenario.actuator.rate_limit)) {}
   const LaneRun* run;
   SampleSink* sink;
   NoiseSource noise;
@@ -80,6 +82,7 @@ struct Lane {
   Actuator actuator;
   sim::DisturbanceClock clock;
   bool sensed;
+  bool actuated;  // delay line or rate limit (Actuator::Apply is the identity otherwise)
   SimResult res;
   Sample smp;
   double v = 0.0;
@@ -105,9 +108,11 @@ class GroupHost final : public lanes::Host {
   void TimeParts(double t, double* out) override {
     for (int i = 0; i < width_; ++i) out[i] = Live(i) ? lanes_[i].clock.TimePart(t) : 0.0;
   }
-  void AfterAdvance(double t, double t_next, const double* x1, const double* x2,
-                    const bool* nonfinite, bool* alive) override;
+  void AfterAdvance(long k, double t, double t_next, const double* x1, const double* x2,
+                    const bool* nonfinite, bool any_check, bool* alive) override;
   void SetAlive(const bool* alive) { alive_ = alive; }
+  /// Control steps, integrator statistics and t_end of the lanes that ran to the end.
+  void Finish();
 
  private:
   bool Live(int i) const { return i < static_cast<int>(lanes_.size()) && alive_[i]; }
@@ -117,6 +122,16 @@ class GroupHost final : public lanes::Host {
     ln.res.message = why + " at t = " + FormatValue(t) + " s";
   }
   bool CheckInstant(Lane& ln, double t, const lanes::InstantOut& out, int i) const;
+  // What every live lane shares: periods advanced, the smallest and largest RK4 step so far,
+  // the last period's end. A lane takes them when it stops or at the end (Snapshot).
+  void Snapshot(Lane& ln, long control_steps) const {
+    ln.res.control_steps = control_steps;
+    IntegratorStats& st = ln.res.integrator;
+    st.accepted = advanced_ * opt_.integrator.substeps;
+    st.rhs_evals = 4 * st.accepted;
+    st.h_smallest = h_smallest_;
+    st.h_largest = h_largest_;
+  }
   void Emit(Lane& ln, long k, double t, const lanes::InstantOut& out, int i, double u_plant);
 
   std::vector<Lane>& lanes_;
@@ -126,6 +141,9 @@ class GroupHost final : public lanes::Host {
   bool clock_in_kernel_;
   const bool* alive_ = nullptr;
   RefSample ref_;
+  long advanced_ = 0, control_steps_ = 0;
+  double h_smallest_ = std::numeric_limits<double>::infinity(), h_largest_ = 0.0;
+  double t_end_ = 0.0;
 };
 
 void GroupHost::Instant(long k, double t, double t_next, const double* x1, const double* x2,
@@ -214,45 +232,54 @@ bool GroupHost::CheckInstant(Lane& ln, double t, const lanes::InstantOut& out, i
 
 void GroupHost::AfterControl(long k, double t, const lanes::InstantOut& out, double* u_plant,
                              bool* alive) {
+  control_steps_ = k + 1;
   for (int i = 0; i < width_; ++i) {
     u_plant[i] = 0.0;
     if (!Live(i)) continue;
     Lane& ln = lanes_[i];
-    u_plant[i] = ln.actuator.Apply(out.u[i]);
+    u_plant[i] = ln.actuated ? ln.actuator.Apply(out.u[i]) : out.u[i];  // inactive: identity
     if (ln.sink) Emit(ln, k, t, out, i, u_plant[i]);
-    ln.res.control_steps = k + 1;
-    if (!CheckInstant(ln, t, out, i)) alive[i] = false;
+    if (out.check[i] && !CheckInstant(ln, t, out, i)) {
+      Snapshot(ln, k + 1);
+      alive[i] = false;
+    }
   }
 }
 
 // Integrator statistics of the period and Runner::Advance's checks.
-void GroupHost::AfterAdvance(double t, double t_next, const double* x1, const double* x2,
-                             const bool* nonfinite, bool* alive) {
-  const int substeps = opt_.integrator.substeps;
-  const double h = (t_next - t) / substeps;
+void GroupHost::AfterAdvance(long k, double t, double t_next, const double* x1, const double* x2,
+                             const bool* nonfinite, bool any_check, bool* alive) {
+  const double h = (t_next - t) / opt_.integrator.substeps;  // as Integrator::Advance
+  ++advanced_;
+  h_smallest_ = std::min(h_smallest_, h);
+  h_largest_ = std::max(h_largest_, h);
+  t_end_ = t_next;
+  if (!any_check) return;
   for (int i = 0; i < width_; ++i) {
     if (!Live(i)) continue;
     Lane& ln = lanes_[i];
-    IntegratorStats& st = ln.res.integrator;
-    st.accepted += substeps;
-    st.rhs_evals += 4L * substeps;
-    st.h_smallest = std::min(st.h_smallest, h);
-    st.h_largest = std::max(st.h_largest, h);
     if (nonfinite[i]) {
       Stop(ln, Outcome::kNonFinite, t_next, "state became non-finite");
-      alive[i] = false;
     } else if (std::abs(x1[i]) >= opt_.fall_angle) {
       Stop(ln, Outcome::kFellOver, t_next,
            "|x1| = " + FormatValue(std::abs(x1[i])) + " rad >= fall angle");
-      alive[i] = false;
     } else if (std::abs(x2[i]) > opt_.max_rate) {
       Stop(ln, Outcome::kDiverged, t_next,
            "|x2| = " + FormatValue(std::abs(x2[i])) + " rad/s exceeded max_rate");
-      alive[i] = false;
     } else {
-      ln.res.t_end = t_next;
+      continue;
     }
+    Snapshot(ln, k + 1);
+    alive[i] = false;
   }
+}
+
+void GroupHost::Finish() {
+  for (int i = 0; i < static_cast<int>(lanes_.size()); ++i)
+    if (alive_[i]) {
+      Snapshot(lanes_[i], control_steps_);
+      lanes_[i].res.t_end = t_end_;
+    }
 }
 
 void SetPendulum(const InvertedPendulum::Params& p, int i, double* g, double* mp, double* l,
@@ -320,6 +347,9 @@ void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOption
   s.steps = first.scenario.Steps();
   s.ts = first.scenario.sample_time;
   s.substeps = opt.integrator.substeps;
+  s.max_input = opt.max_input;
+  s.fall_angle = opt.fall_angle;
+  s.max_rate = opt.max_rate;
   s.clock_in_kernel = s.substeps == 1;  // RK4 (LaneStructureError), as DisturbanceClock rotates
   std::vector<double> nodes(3 * static_cast<std::size_t>(s.nodes) * kMaxLanes, 0.0);
   std::vector<Lane> lanes;
@@ -340,6 +370,7 @@ void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOption
   GroupHost host(lanes, opt, !s.rbf, kern.width, s.clock_in_kernel);
   host.SetAlive(alive);
   kern.fn(s, host, alive);
+  host.Finish();
   for (std::size_t i = 0; i < runs.size(); ++i) out[i] = std::move(lanes[i].res);
 }
 
