@@ -47,8 +47,8 @@ M LoadMask(const bool* in) {
 // exp without division or int conversion (xsimd's exp has a division, and without AVX-512DQ it
 // converts to 64-bit integers lane by lane): exp(x) = 2^n exp(r), n = round(x / ln 2) by the
 // 1.5 * 2^52 shift, r = x - n ln 2 in two parts (|r| <= ln 2 / 2), exp(r) by its Taylor
-// polynomial to degree 13 (truncation below 4e-18 relative) by Estrin's scheme, 2^n in two factors so that
-// subnormal results round once. Measured against glibc over [-745, 709.7] in
+// polynomial to degree 13 (truncation below 4e-18 relative) by Estrin's scheme, 2^n in two factors
+// so that subnormal results round once. Measured against glibc over [-745, 709.7] in
 // tests/test_core_batch_simulator.cpp: within 2 ulp. Overflow gives +inf, underflow +0, NaN NaN.
 [[gnu::always_inline]] inline B ExpPoly(const B& x) {
   using I = xsimd::batch<std::int64_t, SMCTUNE_LANE_ARCH>;
@@ -73,9 +73,8 @@ M LoadMask(const bool* in) {
                             1.0 / 479001600.0,
                             1.0 / 6227020800.0};
   const B r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-  const B q0 = c[0] + c[1] * r, q1 = c[2] + c[3] * r, q2 = c[4] + c[5] * r,
-          q3 = c[6] + c[7] * r, q4 = c[8] + c[9] * r, q5 = c[10] + c[11] * r,
-          q6 = c[12] + c[13] * r;
+  const B q0 = c[0] + c[1] * r, q1 = c[2] + c[3] * r, q2 = c[4] + c[5] * r, q3 = c[6] + c[7] * r,
+          q4 = c[8] + c[9] * r, q5 = c[10] + c[11] * r, q6 = c[12] + c[13] * r;
   const B s0 = q0 + q1 * r2, s1 = q2 + q3 * r2, s2 = q4 + q5 * r2;
   const B t0 = s0 + s1 * r4, t1 = s2 + q6 * r4;
   const B p = t0 + t1 * r8;
@@ -212,10 +211,12 @@ struct Params {
   Pendulum plant, design;
   B dist_gain, dist_offset, amp, omega, rot_c, rot_s;
   B alpha1, alpha2, gamma, qp, beta, w, rho, k3, k4, c2, c3, k, u_limit;
-  std::vector<B> cx1, cx2, width;  // RBF node j: centre and width
+  std::vector<B> cx1, cx2, width;     // RBF node j: centre and width
+  std::vector<B> two_w2, inv_two_w2;  // 2 g_j^2 (as rbf.cpp computes it) and its reciprocal
   B w0, v0, r1, r2, b_floor;
   B oR, oa1, oa2, ob1, ob2;
   B dR, da0, da1, da2, da3, db;
+  B hb, dir, dr2, inv_oR;
   M sensed;
 
   explicit Params(const GroupSetup& s) {
@@ -231,11 +232,16 @@ struct Params {
       cx1.push_back(Load(s.cx1 + j * kMaxLanes));
       cx2.push_back(Load(s.cx2 + j * kMaxLanes));
       width.push_back(Load(s.width_ + j * kMaxLanes));
+      two_w2.push_back(2.0 * width.back() * width.back());
+      inv_two_w2.push_back(1.0 / two_w2.back());
     }
     w0 = Load(s.w0), v0 = Load(s.v0), r1 = Load(s.r1), r2 = Load(s.r2), b_floor = Load(s.b_floor);
     oR = Load(s.oR), oa1 = Load(s.oa1), oa2 = Load(s.oa2), ob1 = Load(s.ob1), ob2 = Load(s.ob2);
     dR = Load(s.dR), da0 = Load(s.da0), da1 = Load(s.da1), da2 = Load(s.da2), da3 = Load(s.da3);
     db = Load(s.db);
+    // Loop invariants of the differentiator and the observer, the same roundings as computed
+    // at every stage (DifferentiatorDerivative: hb, 1/R, R^2).
+    hb = 0.5 * db, dir = 1.0 / dR, dr2 = dR * dR, inv_oR = 1.0 / oR;
     sensed = LoadMask(s.sensed);
   }
 };
@@ -320,7 +326,9 @@ class Group {
     for (std::size_t j = 0; j < nodes_; ++j) {
       const B d1 = x1 - p_.cx1[j];
       const B d2 = x2 - p_.cx2[j];
-      h_[j] = m_.Exp(-(d1 * d1 + d2 * d2) / (2.0 * p_.width[j] * p_.width[j]));
+      // kSimd multiplies by the reciprocal (1 ulp, like its exp); kLibm divides as rbf.cpp.
+      const B q = -(d1 * d1 + d2 * d2);
+      h_[j] = m_.Exp(m_.libm ? q / p_.two_w2[j] : q * p_.inv_two_w2[j]);
     }
   }
   B Dot(const B* y, std::size_t at) const {
@@ -508,14 +516,13 @@ void Group::Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state) {
     dy[o] = mf + mb * u_ + y[o + 1];
     dy[o + 1] =
         -p_.oR * p_.oR *
-        (p_.oa1 * m_.Tanh(p_.ob1 * (y[o] - x2s)) + p_.oa2 * m_.Tanh(p_.ob2 * y[o + 1] / p_.oR));
+        (p_.oa1 * m_.Tanh(p_.ob1 * (y[o] - x2s)) +
+         p_.oa2 * m_.Tanh(m_.libm ? p_.ob2 * y[o + 1] / p_.oR : p_.ob2 * y[o + 1] * p_.inv_oR));
   }
   if (s_.filter == ReferenceFilter::kAtd) {
     const B* z = y + filt_at_;
     B* dz = dy + filt_at_;
-    const B hb = 0.5 * p_.db;
-    const B ir = 1.0 / p_.dR;
-    const B r2 = p_.dR * p_.dR;
+    const B hb = p_.hb, ir = p_.dir, r2 = p_.dr2;
     const B sum =
         0.5 * (p_.da0 * m_.Tanh(hb * (z[0] - z[4])) + p_.da1 * m_.Tanh(hb * z[1] * ir) +
                p_.da2 * m_.Tanh(hb * z[2] * ir * ir) + p_.da3 * m_.Tanh(hb * z[3] * ir * ir * ir));
