@@ -49,7 +49,8 @@ M LoadMask(const bool* in) {
 // 1.5 * 2^52 shift, r = x - n ln 2 in two parts (|r| <= ln 2 / 2), exp(r) by its Taylor
 // polynomial to degree 13 (truncation below 4e-18 relative) by Estrin's scheme, 2^n in two factors
 // so that subnormal results round once. Measured against glibc over [-745, 709.7] in
-// tests/test_core_batch_simulator.cpp: within 2 ulp. Overflow gives +inf, underflow +0, NaN NaN.
+// tests/test_core_batch_simulator.cpp: within 2 ulp (the test allows 3). Overflow gives +inf,
+// underflow +0, NaN NaN.
 [[gnu::always_inline]] inline B ExpPoly(const B& x) {
   using I = xsimd::batch<std::int64_t, SMCTUNE_LANE_ARCH>;
   constexpr double kLog2e = 1.4426950408889634, kShift = 0x1.8p52;

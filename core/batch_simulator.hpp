@@ -20,7 +20,7 @@
 //
 //   LaneMath::kLibm  per-lane calls of the C library's exp and log: every lane is bit-identical
 //                    to Simulate() (tested: every sample and every SimResult field);
-//   LaneMath::kSimd  vectorised exp (the kernel's own, within 2 ulp of glibc's, tested) and
+//   LaneMath::kSimd  vectorised exp (the kernel's own, within 2 ulp of glibc's, measured) and
 //                    xsimd's log and sincos: outcomes and step counts equal Simulate()'s; metrics
 //                    agree to 1e-12 relative for the exact-model controllers (tv_u, the
 //                    chattering sum, to 1e-9) and to the closed loop's own sensitivity to 1-ulp

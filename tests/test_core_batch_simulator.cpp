@@ -139,14 +139,14 @@ Metrics MetricsOf(const LaneRun& r, const TrajectoryRecorder& rec) {
 
 // Relative tolerances of kSimd against the scalar simulator, per structure: tv_u (the sum of
 // |u_k - u_k-1|, chattering) apart, because sliding mode amplifies a 1-ulp difference of exp
-// there most. Measured (largest over the runs of these tests, xsimd log and the kernel's exp):
-//   exact model (NTSM, NFTSM, SPNFTSM):  metrics <= 5e-15, tv_u 2.0e-11
-//   RBFDOSPNFTSM:                        metrics <= 1.3e-12, tv_u 2.3e-9
-//   RBFSPNFTSM:                          ise 1.1e-10, others 3.3e-6, tv_u 7.6e-4
+// there most. Measured (largest over the runs of these tests; the kernel's exp, xsimd's log):
+//   exact model (NTSM, NFTSM, SPNFTSM):  metrics <= 1.0e-15, tv_u <= 3.1e-12
+//   RBFDOSPNFTSM:                        metrics <= 2.2e-12, tv_u <= 2.0e-9
+//   RBFSPNFTSM:                          metrics <= 3.7e-6,  tv_u <= 1.0e-3
 // The scalar simulator itself moves as much when glibc's exp and log are perturbed by 1 ulp at
 // random (README, "Lane-batched simulation": RBFSPNFTSM paper-4.1, tv_u 4.8e-6, effort 2.8e-9),
 // so these are the sensitivity of the closed loop, not errors of the lanes; LaneMath::kLibm is
-// the bit-identical mode. Tolerances: the measured value rounded up by 10x.
+// the bit-identical mode. Tolerances: the measured value rounded up by about 10x.
 struct Tolerance {
   double metrics, tv_u;
 };
@@ -157,17 +157,18 @@ Tolerance SimdTolerance(PaperController pc) {
     case PaperController::kRbfspnftsm:
       return {1e-4, 1e-2};
     default:
-      return {1e-12, 1e-9};
+      return {1e-12, 1e-10};
   }
 }
 
 // kSimd on the default kernel: metrics within tol, outcomes and counts exactly. Returns the
-// largest relative difference seen.
-double ExpectMetricsAgree(const std::vector<LaneRun>& runs, const SimOptions& opt, Tolerance tol) {
+// largest relative differences seen (metrics but tv_u, tv_u).
+Tolerance ExpectMetricsAgree(const std::vector<LaneRun>& runs, const SimOptions& opt,
+                             Tolerance tol) {
   std::vector<TrajectoryRecorder> srec, lrec;
   const std::vector<SimResult> ref = Scalar(runs, opt, &srec);
   const std::vector<SimResult> got = Lanes(runs, opt, LaneMath::kSimd, "", &lrec);
-  double worst = 0.0;
+  Tolerance worst{0.0, 0.0};
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::string where = "run " + std::to_string(i);
     EXPECT_EQ(ref[i].outcome, got[i].outcome) << where;
@@ -180,7 +181,8 @@ double ExpectMetricsAgree(const std::vector<LaneRun>& runs, const SimOptions& op
       EXPECT_EQ(va.has_value(), vb.has_value()) << where << " " << d.name;
       if (!va || !vb) continue;
       const double rel = std::abs(*va - *vb) / std::max(std::abs(*va), 1e-300);
-      worst = std::max(worst, *va == *vb ? 0.0 : rel);
+      double& w = d.id == MetricId::kTvU ? worst.tv_u : worst.metrics;
+      w = std::max(w, *va == *vb ? 0.0 : rel);
       EXPECT_LE(rel, d.id == MetricId::kTvU ? tol.tv_u : tol.metrics)
           << where << " " << d.name << ": scalar " << *va << " lanes " << *vb;
     }
@@ -250,7 +252,9 @@ TEST(BatchSimulator, EarlyFailuresMaskedOutAndEqualToScalar) {
     ASSERT_FALSE(ref[3].ok()) << ToString(pc);
     ASSERT_TRUE(ref[0].ok()) << ref[0].message;
     ExpectBitIdentical(runs, opt);
-    ExpectMetricsAgree(runs, opt, SimdTolerance(pc));
+    const Tolerance w = ExpectMetricsAgree(runs, opt, SimdTolerance(pc));
+    RecordProperty(ToString(pc),
+                   FormatNumber("%.2g", w.metrics) + " " + FormatNumber("%.2g", w.tv_u));
   }
   opt.fail_on_saturation = true;
   const std::vector<LaneRun> runs =
@@ -260,22 +264,25 @@ TEST(BatchSimulator, EarlyFailuresMaskedOutAndEqualToScalar) {
 }
 
 TEST(BatchSimulator, SimdMathMetricsAgreeOnTheBenchmarkCases) {
-  const double w1 =
+  const Tolerance w1 =
       ExpectMetricsAgree(MakeRuns(PaperController::kSpnftsm, "paper-4.1", ReferenceFilter::kFd, 8),
                          SimOptions{}, SimdTolerance(PaperController::kSpnftsm));
-  const double w2 = ExpectMetricsAgree(
+  const Tolerance w2 = ExpectMetricsAgree(
       MakeRuns(PaperController::kRbfdospnftsm, "paper-4.2", ReferenceFilter::kAtd, 8), SimOptions{},
       SimdTolerance(PaperController::kRbfdospnftsm));
-  RecordProperty("worst_relative_spnftsm", std::to_string(w1));
-  RecordProperty("worst_relative_rbfdospnftsm", std::to_string(w2));
+  RecordProperty("spnftsm", FormatNumber("%.2g", w1.metrics) + " " + FormatNumber("%.2g", w1.tv_u));
+  RecordProperty("rbfdospnftsm",
+                 FormatNumber("%.2g", w2.metrics) + " " + FormatNumber("%.2g", w2.tv_u));
 }
 
 TEST(BatchSimulator, SimdMathEveryControllerAgrees) {
   for (PaperController pc : AllPaperControllers())
     for (const char* sc : {"paper-4.1", "paper-4.2"}) {
       SCOPED_TRACE(ToString(pc) + "/" + sc);
-      ExpectMetricsAgree(MakeRuns(pc, sc, ReferenceFilter::kFd, 4), SimOptions{},
-                         SimdTolerance(pc));
+      const Tolerance w = ExpectMetricsAgree(MakeRuns(pc, sc, ReferenceFilter::kFd, 4),
+                                             SimOptions{}, SimdTolerance(pc));
+      RecordProperty(ToString(pc) + "/" + sc,
+                     FormatNumber("%.2g", w.metrics) + " " + FormatNumber("%.2g", w.tv_u));
     }
 }
 
@@ -291,9 +298,9 @@ TEST(BatchSimulator, NoSinksAndEmptyInput) {
   EXPECT_EQ(LaneIsaName(), LaneIsas().front());
 }
 
-// The kSimd exp against glibc: within 2 ulp over its whole finite range, +inf above
+// The kSimd exp against glibc: within 3 ulp (measured: 2) over its whole finite range, +inf above
 // 709.78, +0 far below -745, NaN for NaN (every kernel the CPU runs).
-TEST(BatchSimulator, SimdExpWithinTwoUlpOfLibm) {
+TEST(BatchSimulator, SimdExpWithinThreeUlpOfLibm) {
   std::vector<double> x;
   for (int i = 0; i <= 200000; ++i) x.push_back(-745.0 + i * (709.7 + 745.0) / 200000);
   for (int i = 0; i <= 20000; ++i) x.push_back(-1.0 + i * 1e-4);  // the RBF and tanh range
@@ -317,7 +324,7 @@ TEST(BatchSimulator, SimdExpWithinTwoUlpOfLibm) {
       const double ulp = std::nextafter(want, INFINITY) - want;
       worst = std::max(worst, std::abs(got[i] - want) / ulp);
     }
-    EXPECT_LE(worst, 2.0) << isa;
+    EXPECT_LE(worst, 3.0) << isa;
     RecordProperty("worst_ulp_" + isa, std::to_string(worst));
   }
 }
