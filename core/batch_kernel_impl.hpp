@@ -102,22 +102,8 @@ struct Math {
     for (int i = 0; i < kW; ++i) a[i] = std::exp(a[i]);
     return Load(a);
   }
-  void SinCosLibm(const B& x, B* s, B* c) const {
-    if (!libm) {
-      const auto sc = xsimd::sincos(x);
-      *s = sc.first;
-      *c = sc.second;
-      return;
-    }
-    alignas(64) double a[kW], sa[kW], ca[kW];
-    x.store_unaligned(a);
-    for (int i = 0; i < kW; ++i) {
-      sa[i] = std::sin(a[i]);
-      ca[i] = std::cos(a[i]);
-    }
-    *s = Load(sa);
-    *c = Load(ca);
-  }
+  // sin, cos of any argument (the disturbance's omega t_k): libm per lane, or SinCosReduced.
+  void SinCosAny(const B& x, B* s, B* c) const;
   B Log(const B& x) const {
     if (!libm) return xsimd::log(x);
     alignas(64) double a[kW];
@@ -196,6 +182,53 @@ void SinCos(const B& x, B* s, B* c) {
     *s = Load(ss);
     *c = Load(cs);
   }
+}
+
+// sin and cos of any x for LaneMath::kSimd, without xsimd's sincos (its large-argument path is a
+// non-template inline function: the linker would keep one ISA's copy for all kernels). Cody-Waite
+// reduction by pi/2 in three parts (fdlibm's pio2_1, pio2_2, pio2_2t; n pio2_k exact for
+// |n| < 2^20), the fdlibm kernels on the remainder, the quadrant from n mod 4; lanes with
+// |x| >= 2^19 pi or not finite take libm.
+void SinCosReduced(const B& x, B* s, B* c) {
+  constexpr double kInvPio2 = 6.36619772367581382433e-01, kShift = 0x1.8p52;
+  constexpr double kPio2_1 = 1.57079632673412561417e+00, kPio2_2 = 6.07710050630396597660e-11,
+                   kPio2_2t = 2.02226624879595063154e-21;
+  const B n = (x * kInvPio2 + kShift) - kShift;
+  const B y = ((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_2t;
+  const B zero(0.0);
+  const B sy = KernelSin(y, zero, false), cy = KernelCos(y, zero);
+  const B q = n - 4.0 * xsimd::floor(n * 0.25);  // 0, 1, 2, 3
+  const M q1 = q == 1.0, q2 = q == 2.0, q3 = q == 3.0;
+  *s = xsimd::select(q1, cy, xsimd::select(q2, -sy, xsimd::select(q3, -cy, sy)));
+  *c = xsimd::select(q1, -sy, xsimd::select(q2, -cy, xsimd::select(q3, sy, cy)));
+  const M far = !(xsimd::abs(x) < 0x1p19 * 3.14159265358979311600e+00);
+  if (xsimd::any(far)) {
+    alignas(64) double xs[kW], ss[kW], cs[kW];
+    bool fr[kW];
+    x.store_unaligned(xs);
+    s->store_unaligned(ss);
+    c->store_unaligned(cs);
+    StoreMask(far, fr);
+    for (int i = 0; i < kW; ++i)
+      if (fr[i]) {
+        ss[i] = std::sin(xs[i]);
+        cs[i] = std::cos(xs[i]);
+      }
+    *s = Load(ss);
+    *c = Load(cs);
+  }
+}
+
+void Math::SinCosAny(const B& x, B* s, B* c) const {
+  if (!libm) return SinCosReduced(x, s, c);
+  alignas(64) double a[kW], sa[kW], ca[kW];
+  x.store_unaligned(a);
+  for (int i = 0; i < kW; ++i) {
+    sa[i] = std::sin(a[i]);
+    ca[i] = std::cos(a[i]);
+  }
+  *s = Load(sa);
+  *c = Load(ca);
 }
 
 // InvertedPendulum::EvalWithSin.
@@ -463,7 +496,7 @@ void Group::Control(long k, const InstantIn& in, InstantOut* out) {
 void Group::BeginPeriod(double t0, double t1) {
   (void)t1;
   B s0, c0;
-  m_.SinCosLibm(p_.omega * t0, &s0, &c0);
+  m_.SinCosAny(p_.omega * t0, &s0, &c0);
   const B sm = s0 * p_.rot_c + c0 * p_.rot_s, cm = c0 * p_.rot_c - s0 * p_.rot_s;
   const M on = p_.amp != 0.0;
   const B zero(0.0);

@@ -31,6 +31,15 @@ if(SMCTUNE_BUILD_BENCHMARKS)
   endif()
 endif()
 
+# The lane kernels share no code with the baseline build (tests/check_lane_kernel_symbols.sh).
+find_program(SMCTUNE_NM nm)
+if(SMCTUNE_NM AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_test(NAME LaneKernelObjectsShareNoCode
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_lane_kernel_symbols.sh ${SMCTUNE_NM}
+            "$<TARGET_OBJECTS:smctune_core>"
+    COMMAND_EXPAND_LISTS)
+endif()
+
 # Install into a temporary prefix, build examples/consumer against it, check Table 3's ISE.
 add_test(NAME PackageConsumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

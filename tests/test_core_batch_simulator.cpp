@@ -139,14 +139,16 @@ Metrics MetricsOf(const LaneRun& r, const TrajectoryRecorder& rec) {
 
 // Relative tolerances of kSimd against the scalar simulator, per structure: tv_u (the sum of
 // |u_k - u_k-1|, chattering) apart, because sliding mode amplifies a 1-ulp difference of exp
-// there most. Measured (largest over the runs of these tests; the kernel's exp, xsimd's log):
-//   exact model (NTSM, NFTSM, SPNFTSM):  metrics <= 1.0e-15, tv_u <= 3.1e-12
+// there most. Measured (largest over the runs of these tests; the kernel's exp and sincos,
+// xsimd's log):
+//   exact model (NTSM, NFTSM, SPNFTSM):  metrics <= 1.5e-15, tv_u <= 5.3e-12
 //   RBFDOSPNFTSM:                        metrics <= 2.2e-12, tv_u <= 2.0e-9
-//   RBFSPNFTSM:                          metrics <= 3.7e-6,  tv_u <= 1.0e-3
+//   RBFSPNFTSM:                          metrics <= 2.2e-5,  tv_u <= 6.4e-3
 // The scalar simulator itself moves as much when glibc's exp and log are perturbed by 1 ulp at
 // random (README, "Lane-batched simulation": RBFSPNFTSM paper-4.1, tv_u 4.8e-6, effort 2.8e-9),
 // so these are the sensitivity of the closed loop, not errors of the lanes; LaneMath::kLibm is
 // the bit-identical mode. Tolerances: the measured value rounded up by about 10x.
+// RBFSPNFTSM's are weak on purpose: its perturbed-gain lanes chatter, and chattering is chaotic.
 struct Tolerance {
   double metrics, tv_u;
 };
@@ -155,7 +157,7 @@ Tolerance SimdTolerance(PaperController pc) {
     case PaperController::kRbfdospnftsm:
       return {1e-11, 1e-8};
     case PaperController::kRbfspnftsm:
-      return {1e-4, 1e-2};
+      return {1e-3, 1e-1};
     default:
       return {1e-12, 1e-10};
   }
