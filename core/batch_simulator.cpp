@@ -1,3 +1,7 @@
+// The host side of the lane-batched simulator (batch_simulator.hpp): validation, grouping, the
+// per-lane scalar parts of core/simulator.cpp's Runner and the kernel dispatch. Over the ~400-line
+// guide because it mirrors Runner's per-run logic in one place (messages, checks, counts) that
+// the bit-identity tests compare field by field; every function is below 80 lines.
 #include "core/batch_simulator.hpp"
 
 #include <algorithm>
