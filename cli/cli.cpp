@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cli/cli_compare.hpp"
+#include "cli/cli_pareto.hpp"
 #include "cli/cli_sample.hpp"
 #include "cli/cli_validate.hpp"
 #include "core/limits.hpp"
@@ -142,7 +143,7 @@ const CLI::Validator kNonNegativeInteger(
     },
     "UINT");
 
-void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
+void AddProblemOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--scenario", t.scenarios,
                   "scenario(s): paper-4.1, paper-4.2 or FILE (default both; none with --ensemble)");
   cmd->add_option("--ensemble", t.ensemble,
@@ -165,6 +166,10 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--bounds", t.bounds,
                   "NAME=LO:HI[:log|:linear] (repeatable; for gamma the bounds apply to "
                   "gamma - q_over_p)");
+}
+
+void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
+  AddProblemOptions(cmd, t);
   cmd->add_option("--objective", t.objective,
                   "weighted metrics, each normalised by the paper's value")
       ->capture_default_str();
@@ -268,6 +273,9 @@ int SmctuneMain(int argc, char** argv) {
                     "accept samples inside a set's training range (tuning.ensemble.train)");
   val_cmd->add_option("--out", val.out_dir, "output directory")->capture_default_str();
 
+  ParetoArgs pareto;
+  CLI::App* pareto_cmd = AddParetoCommand(app, pareto);
+
   bool params_markdown = false;
   CLI::App* params_cmd = app.add_subcommand(
       "params", "list the gain-set parameters (names, JSON paths, rules, bounds)");
@@ -319,6 +327,8 @@ int SmctuneMain(int argc, char** argv) {
       RunSampleCommand(smp, std::cout);
     } else if (*val_cmd) {
       RunValidateCommand(val, std::cout, std::cerr);
+    } else if (*pareto_cmd) {
+      return RunParetoCommand(pareto, std::cout, std::cerr);
     } else if (*params_cmd) {
       PrintParameters(params_markdown, std::cout);
     } else if (*paper_cmd) {

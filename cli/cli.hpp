@@ -85,6 +85,10 @@ SimOptions ResolveSimOptions(const RunArgs& a);
 /// Registers the options of `tune` (shared by the command line and --resume, which re-parses
 /// the command a study recorded).
 void AddTuneOptions(CLI::App* cmd, TuneArgs& t);
+/// The problem options tune shares with pareto: --scenario, --ensemble, --train, --train-first,
+/// --aggregate, --max-failure-rate, the run options (--controller, --gains, --set, ...), --free
+/// and --bounds (what MakeTuningProblem reads besides objective and constraints).
+void AddProblemOptions(CLI::App* cmd, TuneArgs& t);
 
 /// Runs `simulate`; prints the metrics table to out. Throws InputError.
 void RunSimulate(const SimulateArgs& a, std::ostream& out);

@@ -98,8 +98,8 @@ std::string PlotBody(const PlotFigure& f) {
     for (std::size_t i = 0; i < p.curves.size(); ++i) {
       const PlotCurve& c = p.curves[i];
       b += "  " + (c.data_file.empty() ? c.y : Quote(c.data_file) + " using " + c.x + ":" + c.y) +
-           " with lines lw " + Num(c.width) + " dt " + std::to_string(c.dash) + " lc rgb " +
-           Quote(c.color) + " title " + Quote(c.title) + " noenhanced";
+           " with " + c.with + " lw " + Num(c.width) + " dt " + std::to_string(c.dash) +
+           " lc rgb " + Quote(c.color) + " title " + Quote(c.title) + " noenhanced";
       b += i + 1 < p.curves.size() ? ", \\\n" : "\n";
     }
   }

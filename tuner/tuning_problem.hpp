@@ -89,6 +89,8 @@ class SimulationTuningProblem final : public Problem {
   /// The paper's gains' aggregated metrics, one per group.
   const std::vector<Metrics>& paper_group_metrics() const { return paper_group_; }
   const std::vector<ScenarioGroup>& groups() const { return setup_.groups; }
+  /// Window end of each group (the longest duration of its scenarios), for Metrics::Get.
+  const std::vector<double>& group_durations() const { return group_durations_; }
   /// Metrics of each group aggregated over the runs that succeeded; `failed` counts the others
   /// per group. Runs are one per scenario.
   std::vector<Metrics> GroupMetrics(const std::vector<Evaluation>& runs,
