@@ -43,11 +43,12 @@ struct PlotCurve {
   std::string data_file;  ///< relative to the plots directory
   std::string x;          ///< gnuplot using-expression: "1" or "($2-$4)"
   std::string y;
-  std::string title;           ///< legend entry (rendered literally, no enhanced-text markup)
-  std::string color;           ///< "#rrggbb"
-  double width = 1.5;          ///< line width
-  int dash = 1;                ///< gnuplot dash type (1 solid, 2 dashed, 3 dotted)
-  std::string with = "lines";  ///< gnuplot style, e.g. "points pt 7 ps 1" for a scatter
+  std::string title;   ///< legend entry (rendered literally, no enhanced-text markup)
+  std::string color;   ///< "#rrggbb"
+  double width = 1.5;  ///< line width
+  int dash = 1;        ///< gnuplot dash type (1 solid, 2 dashed, 3 dotted)
+  /// gnuplot style: "lines", or e.g. "points pt 7 ps 1" for a scatter
+  std::string with = "lines";
 };
 
 struct PlotPanel {
