@@ -66,11 +66,13 @@ TEST(TunerPareto, KneeOfHandMadeFronts) {
   // (0.1,0.3,0.3) at 0.3/sqrt(3).
   k = FindKnee({{0.1, 0.3, 0.3}, {1, 0, 0}, {0, 1, 0}, {0.2, 0.2, 0.2}, {0, 0, 1}});
   ASSERT_TRUE(k.index);
+  EXPECT_EQ(k.method, "hyperplane");
   EXPECT_EQ(*k.index, 3u);
   EXPECT_NEAR(k.distance, 0.4 / std::sqrt(3.0), 1e-15);
-  // A straight front: every point on the line, distance 0, the lowest index wins.
+  // A straight front: every point on the line, the largest distance is 0 (to rounding).
   k = FindKnee({{0.5, 0.5}, {0.0, 1.0}, {1.0, 0.0}});
-  EXPECT_EQ(*k.index, 0u);
+  ASSERT_TRUE(k.index);
+  EXPECT_EQ(k.method, "hyperplane");
   EXPECT_NEAR(k.distance, 0.0, 1e-15);
 }
 
@@ -159,7 +161,7 @@ TEST(TunerPareto, TinyRunIsDeterministicAndIndependentOfThreads) {
     EXPECT_EQ(p.dominates_paper, Dominates(p.ratio, std::vector<double>(3, 1.0)));
   }
   EXPECT_EQ(f1.objectives, (std::vector<std::string>{"iae", "effort", "tv_u"}));
-  EXPECT_EQ(f1.constraints, (std::vector<std::string>{"u_max<=50"}));
+  EXPECT_EQ(f1.constraints, (std::vector<std::string>{ParseConstraint("u_max<=50").ToString()}));
 }
 
 struct CmdResult {

@@ -82,6 +82,8 @@ double Hypervolume(const std::vector<std::vector<double>>& f, const std::vector<
 
 namespace {
 
+constexpr double kAsfWeight = 1e-6;  // weight of the other axes in an extreme point's ASF
+
 // The point nearest the ideal point z in objectives scaled by their range (zero ranges left out).
 KneeResult IdealDistanceKnee(const std::vector<std::vector<double>>& f,
                              const std::vector<double>& z) {
@@ -122,17 +124,18 @@ KneeResult FindKnee(const std::vector<std::vector<double>>& f) {
   std::vector<double> z = f[0];
   for (const auto& p : f)
     for (std::size_t k = 0; k < K; ++k) z[k] = std::min(z[k], p[k]);
-  // Extreme point of each objective: smallest f_k, then smallest sum of the others, then index.
+  // Extreme point of axis k: the minimum of the achievement scalarising function
+  // max_j (f_j - z_j) / w_j, w_k = 1, w_j = 1e-6 otherwise (ties: the lowest index).
   std::vector<std::size_t> ext(K, 0);
   for (std::size_t k = 0; k < K; ++k) {
-    auto others = [&](std::size_t i) {
-      double s = 0.0;
-      for (std::size_t j = 0; j < K; ++j) s += j == k ? 0.0 : f[i][j];
-      return s;
+    auto asf = [&](std::size_t i) {
+      double a = 0.0;
+      for (std::size_t j = 0; j < K; ++j)
+        a = std::max(a, (f[i][j] - z[j]) / (j == k ? 1.0 : kAsfWeight));
+      return a;
     };
     for (std::size_t i = 1; i < N; ++i)
-      if (f[i][k] < f[ext[k]][k] || (f[i][k] == f[ext[k]][k] && others(i) < others(ext[k])))
-        ext[k] = i;
+      if (asf(i) < asf(ext[k])) ext[k] = i;
   }
   std::vector<std::size_t> distinct = ext;
   std::sort(distinct.begin(), distinct.end());

@@ -20,12 +20,14 @@
 // (1.1, ..., 1.1); points not strictly inside the box [.., 1.1)^K add nothing and are left out
 // (pagmo refuses them). The paper's point alone has 0.1^K.
 //
-// Knee (FindKnee): on the front's ratio vectors. The extreme point of objective k is the point
-// with the smallest f_k (ties: smallest sum of the other objectives, then the lowest index).
-// The hyperplane H through the K extreme points has unit normal n oriented so that the ideal
-// point z (component-wise minimum) lies on its positive side; the knee is the point of largest
-// signed distance n . (p - e_1) to H (ties: lowest index): the point that bulges most towards
-// the ideal point. Degenerate cases:
+// Knee (FindKnee): on the front's ratio vectors, with z the ideal point (component-wise minimum).
+// The extreme point of axis k minimises the achievement scalarising function
+// max_j (f_j - z_j) / w_j with w_k = 1 and w_j = 1e-6 for j != k (ties: the lowest index), the
+// point nearest the axis through z (the extreme points of NSGA-III's normalisation, Deb and Jain
+// 2014); with two objectives these are the two ends of the front. The hyperplane H through the
+// K extreme points has unit normal n oriented so that z lies on its positive side; the knee is
+// the point of largest signed distance n . (p - e_1) to H (ties: lowest index): the point that
+// bulges most towards the ideal point (an extreme point has distance 0). Degenerate cases:
 //   - no point: no knee (method "none");
 //   - one point: that point (method "single");
 //   - the extreme points do not span a hyperplane (fewer than K distinct extremes, or affinely
