@@ -19,9 +19,9 @@ using namespace json_detail;
 
 // ---- scenario keys ---------------------------------------------------------------------------
 
-const std::vector<std::string> kScenarioKeys = {
-    "name",      "plant", "design_model", "disturbance", "x0",     "duration",
-    "sample_time", "reference", "noise", "metrics", "actuator", "sensor"};
+const std::vector<std::string> kScenarioKeys = {"name",  "plant",    "design_model", "disturbance",
+                                                "x0",    "duration", "sample_time",  "reference",
+                                                "noise", "metrics",  "actuator",     "sensor"};
 const std::vector<std::string> kPlantKeys = {"type", "mc", "mp", "l", "g"};
 const std::vector<std::string> kExpressionPlantKeys = {"type", "parameters", "f", "b", "valid"};
 const std::vector<std::string> kDisturbanceKeys = {"state_gain", "amplitude", "omega", "offset"};

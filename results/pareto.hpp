@@ -14,7 +14,7 @@
 //   {"objectives": ["iae", ...], "raw_columns": [...], "groups": [...],
 //    "paper": {"ratio": {"iae": 1, ...}, "raw": {COLUMN: value}, "free": {PATH: value}},
 //    "hypervolume": {"value", "reference": [1.1, ...], "paper": 0.1^K, "points_inside"},
-//    "knee": {"index" (null without a knee), "method", "distance"},
+//    "knee": {"index" (null without a knee), "method", "distance", "region"},
 //    "dominating_paper": [index, ...],
 //    "free_parameters": [{"name", "path", "lo", "hi", "scale", "paper"}],
 //    "constraints": ["u_max<=50", ...], "run": {algorithm, budget, seed, population, ...},
@@ -92,6 +92,7 @@ struct ParetoFront {
   long hv_points = 0;            ///< front points strictly inside the reference box
   std::optional<std::size_t> knee;
   std::string knee_method;  ///< "hyperplane", "ideal-distance", "single", "none"
+  std::string knee_region;  ///< "reference box" or "whole front" (tuner/pareto.hpp)
   double knee_distance = 0.0;
   std::vector<std::size_t> dominating;  ///< indices of points that dominate the paper's gains
   ParetoRunInfo run;

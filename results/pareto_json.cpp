@@ -82,7 +82,8 @@ Json ParetoFrontJson(const ParetoFront& f) {
                       {"points_inside", f.hv_points}};
   j["knee"] = {{"index", f.knee ? Json(*f.knee) : Json(nullptr)},
                {"method", f.knee_method},
-               {"distance", f.knee ? Json(f.knee_distance) : Json(nullptr)}};
+               {"distance", f.knee ? Json(f.knee_distance) : Json(nullptr)},
+               {"region", f.knee_region}};
   j["dominating_paper"] = f.dominating;
   Json fp = Json::array();
   for (const ParetoFreeParameter& p : f.free)

@@ -35,8 +35,8 @@ std::string Verdict(const ParetoFront& f) {
        std::to_string(f.hv_points) + " points inside the reference box).\n";
   if (f.knee) {
     const ParetoPoint& k = f.points[*f.knee];
-    s += "Knee: point " + std::to_string(*f.knee) + " (" + f.knee_method + "), " +
-         RatiosText(f, k) + " the paper's" +
+    s += "Knee: point " + std::to_string(*f.knee) + " (" + f.knee_method + " on the " +
+         f.knee_region + "), " + RatiosText(f, k) + " the paper's" +
          (k.dominates_paper ? "; it dominates the paper's gains" : "") + ".\n";
   } else {
     s += "No knee: the front is empty (no feasible evaluation).\n";
@@ -95,7 +95,8 @@ void HowMade(const ParetoFront& f, std::string* md) {
       "1e3 sum max(0, g)^2, and failures as 1e6 in every objective\n";
   *md +=
       "- knee: the point farthest from the hyperplane through the extreme points, towards "
-      "the ideal point (tuner/pareto.hpp for the degenerate cases)\n";
+      "the ideal point, among the points inside the reference box (all points if none is); "
+      "tuner/pareto.hpp for the degenerate cases\n";
 }
 
 }  // namespace

@@ -160,6 +160,15 @@ TEST(TunerPareto, TinyRunIsDeterministicAndIndependentOfThreads) {
     for (const ParetoPoint& q : f1.points) EXPECT_FALSE(Dominates(q.ratio, p.ratio));
     EXPECT_EQ(p.dominates_paper, Dominates(p.ratio, std::vector<double>(3, 1.0)));
   }
+  // The knee lies in the reference box when any point does (tuner/pareto.hpp).
+  bool any_in_box = false;
+  for (const ParetoPoint& p : f1.points)
+    any_in_box = any_in_box || *std::max_element(p.ratio.begin(), p.ratio.end()) < 1.1;
+  EXPECT_EQ(f1.knee_region, any_in_box ? "reference box" : "whole front");
+  ASSERT_TRUE(f1.knee);
+  if (any_in_box) {
+    for (double r : f1.points[*f1.knee].ratio) EXPECT_LT(r, 1.1);
+  }
   EXPECT_EQ(f1.objectives, (std::vector<std::string>{"iae", "effort", "tv_u"}));
   EXPECT_EQ(f1.constraints, (std::vector<std::string>{ParseConstraint("u_max<=50").ToString()}));
 }

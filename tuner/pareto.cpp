@@ -510,8 +510,20 @@ ParetoFront BuildFront(const SimulationTuningProblem& problem, const ParetoProbl
   front.hv_reference = o.hv_reference;
   front.hypervolume = Hypervolume(fr, std::vector<double>(K, o.hv_reference), &front.hv_points);
   front.paper_hypervolume = std::pow(o.hv_reference - 1.0, static_cast<double>(K));
-  const KneeResult knee = FindKnee(fr);
-  front.knee = knee.index;
+  // The knee of the region the hypervolume measures (every ratio < reference), else of all.
+  std::vector<std::size_t> region;
+  for (std::size_t i = 0; i < fr.size(); ++i)
+    if (std::all_of(fr[i].begin(), fr[i].end(), [&](double r) { return r < o.hv_reference; }))
+      region.push_back(i);
+  front.knee_region = region.empty() ? "whole front" : "reference box";
+  if (region.empty()) {
+    region.resize(fr.size());
+    std::iota(region.begin(), region.end(), std::size_t{0});
+  }
+  std::vector<std::vector<double>> kf;
+  for (std::size_t i : region) kf.push_back(fr[i]);
+  const KneeResult knee = FindKnee(kf);
+  if (knee.index) front.knee = region[*knee.index];
   front.knee_method = knee.method;
   front.knee_distance = knee.distance;
   return front;

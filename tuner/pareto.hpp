@@ -34,6 +34,11 @@
 //     dependent: singular value of the edge matrix below 1e-12 of the largest), or z lies on H:
 //     the point nearest z in objectives scaled by their range over the front (an objective with
 //     zero range is left out), ties lowest index (method "ideal-distance").
+// RunPareto applies FindKnee to the front points inside the hypervolume's reference box (every
+// ratio < 1.1: at most 10% worse than the paper's gains in any objective), or to the whole front
+// when the box holds none. A front spans orders of magnitude (IAE from 0.64x to 109x the
+// paper's on paper-4.1, where effort is halved by barely controlling); through such extremes
+// the hyperplane describes the extremes, not the trade-off near the paper's gains.
 
 #include <atomic>
 #include <cstddef>
