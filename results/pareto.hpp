@@ -111,7 +111,8 @@ std::string ParetoFrontCsv(const ParetoFront& f);
 std::string ParetoReportMarkdown(const ParetoFront& f);
 
 /// Figures (results/plots.hpp) of a front: "front_A_vs_B" for every pair of objectives (the
-/// ratios of the front points, the paper's point at (1, 1) and the knee marked) and
+/// ratios of the front points, the paper's point at (1, 1) and the knee marked), the same as
+/// "front_A_vs_B_box" for the points inside the reference box (every ratio < 1.1), and
 /// "gains_parallel" (parallel coordinates: every free gain as its search coordinate in [0, 1]
 /// along the front, the paper's gains and the knee drawn thick). Data files and figures.
 struct ParetoPlots {

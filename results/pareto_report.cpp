@@ -11,6 +11,15 @@ namespace {
 std::string G4(double v) { return FormatNumber("%.4g", v); }
 std::string Ratio(double v) { return FormatNumber("%.3f", v) + "x"; }
 
+// A short axis label for a parameter name: "observer.R" -> "obs.R", "differentiator.a0" ->
+// "td.a0" (twelve labels share 1000 pixels).
+std::string TickLabel(std::string name) {
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"observer.", "obs."}, {"differentiator.", "td."}})
+    if (name.rfind(from, 0) == 0) name = to + name.substr(from.size());
+  return name;
+}
+
 std::string ObjectiveList(const ParetoFront& f) {
   std::string s;
   for (const std::string& o : f.objectives) s += (s.empty() ? "" : ", ") + o;
@@ -135,28 +144,44 @@ ParetoPlots ParetoFigures(const ParetoFront& f) {
   if (f.knee)
     out.data_files.push_back(
         {"knee.dat", "# index ratios\n" + std::to_string(*f.knee) + row(f.points[*f.knee].ratio)});
-  for (std::size_t a = 0; a < K; ++a)
-    for (std::size_t b = a + 1; b < K; ++b) {
-      const std::string x = std::to_string(a + 2), y = std::to_string(b + 2);
-      PlotPanel p;
-      p.xlabel = f.objectives[a] + " / paper";
-      p.ylabel = f.objectives[b] + " / paper";
-      p.curves.push_back(
-          {"front.dat", x, y, "front points", PlotColor(0), 1.0, 1, "points pt 7 ps 0.8"});
-      p.curves.push_back(
-          {"paper.dat", x, y, "paper's gains", "#000000", 2.0, 1, "points pt 5 ps 1.8"});
-      if (f.knee)
-        p.curves.push_back({"knee.dat", x, y, "knee", PlotColor(1), 2.5, 1, "points pt 6 ps 2.5"});
-      out.figures.push_back({"front_" + f.objectives[a] + "_vs_" + f.objectives[b],
-                             "Pareto front: " + f.objectives[a] + " vs " + f.objectives[b] +
-                                 " (projection, ratios to the paper's gains)",
-                             {p}});
-    }
+  // The points inside the reference box (every ratio < reference): the region the hypervolume
+  // and the knee use, drawn again on its own scale.
+  std::string box = front.substr(0, front.find('\n') + 1);
+  for (std::size_t i = 0; i < f.points.size(); ++i) {
+    bool in = true;
+    for (double r : f.points[i].ratio) in = in && r < f.hv_reference;
+    if (in) box += std::to_string(i) + row(f.points[i].ratio);
+  }
+  out.data_files.push_back({"front_box.dat", box});
+  for (const bool zoom : {false, true})
+    for (std::size_t a = 0; a < K; ++a)
+      for (std::size_t b = a + 1; b < K; ++b) {
+        const std::string x = std::to_string(a + 2), y = std::to_string(b + 2);
+        PlotPanel p;
+        p.xlabel = f.objectives[a] + " / paper";
+        p.ylabel = f.objectives[b] + " / paper";
+        p.curves.push_back({zoom ? "front_box.dat" : "front.dat", x, y,
+                            zoom ? "front points inside the reference box" : "front points",
+                            PlotColor(0), 1.0, 1, "points pt 7 ps 0.8"});
+        p.curves.push_back(
+            {"paper.dat", x, y, "paper's gains", "#000000", 2.0, 1, "points pt 5 ps 1.8"});
+        if (f.knee)
+          p.curves.push_back(
+              {"knee.dat", x, y, "knee", PlotColor(1), 2.5, 1, "points pt 6 ps 2.5"});
+        const std::string pair = f.objectives[a] + "_vs_" + f.objectives[b];
+        out.figures.push_back(
+            {"front_" + pair + (zoom ? "_box" : ""),
+             "Pareto front: " + f.objectives[a] + " vs " + f.objectives[b] +
+                 (zoom ? " inside the reference box (every ratio < " + G4(f.hv_reference) + ")"
+                       : " (projection, ratios to the paper's gains)"),
+             {p}});
+      }
   // Parallel coordinates: one block per point (blank line between), x = gain number.
   auto block = [&](const std::vector<double>& unit) {
     std::string s;
     for (std::size_t j = 0; j < f.free.size(); ++j)
-      s += std::to_string(j + 1) + FormatNumber(" %.9g ", unit[j]) + f.free[j].path + "\n";
+      s += std::to_string(j + 1) + FormatNumber(" %.9g ", unit[j]) + TickLabel(f.free[j].name) +
+           "\n";
     return s + "\n";
   };
   std::string all = "# gain u path (blocks: front points in index order)\n";
@@ -166,7 +191,7 @@ ParetoPlots ParetoFigures(const ParetoFront& f) {
   out.data_files.push_back({"gains_front.dat", all});
   out.data_files.push_back({"gains_paper.dat", "# gain u path\n" + block(paper_unit)});
   PlotPanel p;
-  p.xlabel = "free gain";
+  p.xlabel = "free gain (obs. = observer, td. = differentiator)";
   p.ylabel = "search coordinate u in [0, 1] (log or linear scale of the bounds)";
   p.curves.push_back({"gains_front.dat", "1", "2", "front points", "#9ecae1", 1.0, 1, "lines"});
   if (f.knee) {
