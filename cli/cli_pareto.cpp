@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <ostream>
 #include <sstream>
 
@@ -117,6 +118,18 @@ std::size_t ResolvePick(const std::string& pick, const Json& front, const std::s
 
 namespace {
 
+// CreateStudyDir (cli/study_dir.hpp) with messages that do not offer tune's --resume.
+StudyDir CreateOutputDir(std::string out, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  while (out.size() > 1 && out.back() == '/') out.pop_back();
+  if (!force && fs::is_directory(out, ec) && !fs::is_empty(out, ec))
+    throw InputError("--out " + out + " is not empty: pass --force to replace it");
+  if (!force && fs::exists(out + ".partial", ec))
+    throw InputError(out + ".partial is left by an interrupted run: pass --force to discard it");
+  return CreateStudyDir(out, force);
+}
+
 int RunPick(const ParetoArgs& a, std::ostream& out) {
   if (!a.from) throw InputError("--pick needs --from DIR (a folder written by smctune pareto)");
   if (!a.out_dir) throw InputError("--pick needs --out DIR2 (where gains.json is written)");
@@ -129,7 +142,7 @@ int RunPick(const ParetoArgs& a, std::ostream& out) {
   Json plain = gains;
   plain.erase(kGainSetAnnotationKey);
   GainSetFromJson(plain);  // validates the gain set before anything is created
-  StudyDir dir = CreateStudyDir(*a.out_dir, a.force);
+  StudyDir dir = CreateOutputDir(*a.out_dir, a.force);
   WriteFileAtomic(dir.work + "/gains.json", gains.dump(2) + "\n");
   dir.Commit();
   out << "point " << i << " of " << file << " -> " << dir.final << "/gains.json\n";
@@ -143,7 +156,7 @@ int RunParetoCommand(const ParetoArgs& a, std::ostream& out, std::ostream& err) 
   if (a.from) throw InputError("--from DIR needs --pick knee|index:I");
   const ParetoOptions opt = MakeParetoOptions(a);
   const SimulationTuningProblem problem = MakeParetoProblem(a);  // validates all input
-  StudyDir dir = CreateStudyDir(a.out_dir.value_or("out/pareto"), a.force);
+  StudyDir dir = CreateOutputDir(a.out_dir.value_or("out/pareto"), a.force);
   err << "[pareto] " << problem.setup().space.base().name << ", " << problem.dim()
       << " free parameters, " << problem.setup().scenarios.size() << " scenario(s), objectives "
       << a.objectives << ", " << opt.algorithm << ", population " << opt.Population() << ", budget "

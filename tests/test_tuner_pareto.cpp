@@ -267,6 +267,11 @@ TEST_F(ParetoCli, FrontPointsReplayWithSimulateAndPickWritesAGainSet) {
       "pareto --pick knee --from " + (tmp_ / "missing").string() + " --out " + none.string(),
       "cannot open", none);
   ExpectBadInput("pareto --pick knee --out " + none.string(), "--pick needs --from", none);
+  // A non-empty --out is refused without --force (the front is left as it was).
+  const CmdResult again = Run("pareto --pick knee --from " + dir + " --out " + dir);
+  EXPECT_EQ(again.code, 2);
+  EXPECT_THAT(again.err, HasSubstr("is not empty: pass --force to replace it"));
+  EXPECT_TRUE(fs::exists(dir + "/front.json"));
 }
 
 TEST_F(ParetoCli, BadInputByMessageCreatesNothing) {

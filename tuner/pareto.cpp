@@ -1,5 +1,5 @@
-// Pareto fronts with pagmo2 (tuner/pareto.hpp): the objectives problem, the algorithm driver, and
-// the front's dominance, hypervolume and knee.
+// Pareto fronts with pagmo2 (tuner/pareto.hpp): the objectives problem, the algorithm driver and
+// the assembly of the front (its figures of merit: tuner/pareto_front.cpp).
 //
 // Algorithms (pagmo 2.18), population P (ParetoOptions::Population), G = (budget - P) / P
 // generations of P evaluations each after the P initial ones, so at most P (G + 1) <= budget:
@@ -9,8 +9,7 @@
 //   pagmo:moead  MOEA/D-DE, "low discrepancy" weights (any P), Tchebycheff decomposition,
 //                min(20, P - 1) neighbours, pagmo's other defaults. It is steady state: each
 //                offspring depends on the fitness of the previous one, so its evaluations are
-//                batches of one (the scenarios of one evaluation still run one per thread only
-//                through the tuning problem's scenario threads, which `pareto` leaves at 1).
+//                batches of one and run on one thread.
 //   pagmo:nspso  non-dominated sorting PSO, pagmo's defaults, memory on (velocities carried
 //                between the one-generation evolve calls); generations go to the bfe.
 // Initial population: the paper's gains (the space's base, encoded) as individual 0, the others
@@ -20,7 +19,6 @@
 
 #include "tuner/pareto.hpp"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -35,7 +33,6 @@
 #include <pagmo/bfe.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
-#include <pagmo/utils/hypervolume.hpp>
 #include <random>
 #include <stdexcept>
 
@@ -45,132 +42,6 @@
 #include "tuner/batch_evaluator.hpp"
 
 namespace smctune {
-
-bool Dominates(const std::vector<double>& a, const std::vector<double>& b) {
-  bool strictly = false;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    if (!(a[k] <= b[k])) return false;
-    strictly = strictly || a[k] < b[k];
-  }
-  return strictly;
-}
-
-std::vector<std::size_t> NonDominated(const std::vector<std::vector<double>>& f) {
-  std::vector<std::size_t> out;
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    bool keep = true;
-    for (std::size_t j = 0; j < f.size() && keep; ++j)
-      keep = !(Dominates(f[j], f[i]) || (j < i && f[j] == f[i]));
-    if (keep) out.push_back(i);
-  }
-  return out;
-}
-
-double Hypervolume(const std::vector<std::vector<double>>& f, const std::vector<double>& reference,
-                   long* used) {
-  std::vector<pagmo::vector_double> inside;
-  for (const auto& p : f) {
-    bool in = p.size() == reference.size();
-    for (std::size_t k = 0; k < p.size() && in; ++k) in = p[k] < reference[k];
-    if (in) inside.push_back(p);
-  }
-  if (used) *used = static_cast<long>(inside.size());
-  if (inside.empty()) return 0.0;
-  const pagmo::hypervolume hv(inside, true);
-  return hv.compute(reference);
-}
-
-namespace {
-
-constexpr double kAsfWeight = 1e-6;  // weight of the other axes in an extreme point's ASF
-
-// The point nearest the ideal point z in objectives scaled by their range (zero ranges left out).
-KneeResult IdealDistanceKnee(const std::vector<std::vector<double>>& f,
-                             const std::vector<double>& z) {
-  const std::size_t K = z.size();
-  std::vector<double> range(K, 0.0);
-  for (const auto& p : f)
-    for (std::size_t k = 0; k < K; ++k) range[k] = std::max(range[k], p[k] - z[k]);
-  KneeResult r;
-  r.method = "ideal-distance";
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    double s = 0.0;
-    for (std::size_t k = 0; k < K; ++k)
-      if (range[k] > 0.0) s += std::pow((f[i][k] - z[k]) / range[k], 2);
-    if (std::sqrt(s) < best) {
-      best = std::sqrt(s);
-      r.index = i;
-    }
-  }
-  r.distance = best;
-  return r;
-}
-
-}  // namespace
-
-KneeResult FindKnee(const std::vector<std::vector<double>>& f) {
-  KneeResult r;
-  if (f.empty()) {
-    r.method = "none";
-    return r;
-  }
-  if (f.size() == 1) {
-    r.index = 0;
-    r.method = "single";
-    return r;
-  }
-  const std::size_t K = f[0].size(), N = f.size();
-  std::vector<double> z = f[0];
-  for (const auto& p : f)
-    for (std::size_t k = 0; k < K; ++k) z[k] = std::min(z[k], p[k]);
-  // Extreme point of axis k: the minimum of the achievement scalarising function
-  // max_j (f_j - z_j) / w_j, w_k = 1, w_j = 1e-6 otherwise (ties: the lowest index).
-  std::vector<std::size_t> ext(K, 0);
-  for (std::size_t k = 0; k < K; ++k) {
-    auto asf = [&](std::size_t i) {
-      double a = 0.0;
-      for (std::size_t j = 0; j < K; ++j)
-        a = std::max(a, (f[i][j] - z[j]) / (j == k ? 1.0 : kAsfWeight));
-      return a;
-    };
-    for (std::size_t i = 1; i < N; ++i)
-      if (asf(i) < asf(ext[k])) ext[k] = i;
-  }
-  std::vector<std::size_t> distinct = ext;
-  std::sort(distinct.begin(), distinct.end());
-  if (std::unique(distinct.begin(), distinct.end()) != distinct.end())
-    return IdealDistanceKnee(f, z);
-  // Normal of the hyperplane through the extremes: null vector of the edges e_j - e_0.
-  Eigen::MatrixXd edges(static_cast<Eigen::Index>(K - 1), static_cast<Eigen::Index>(K));
-  for (std::size_t j = 1; j < K; ++j)
-    for (std::size_t k = 0; k < K; ++k)
-      edges(static_cast<Eigen::Index>(j - 1), static_cast<Eigen::Index>(k)) =
-          f[ext[j]][k] - f[ext[0]][k];
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(edges, Eigen::ComputeFullV);
-  const auto& sv = svd.singularValues();
-  if (!(sv(sv.size() - 1) > 1e-12 * sv(0))) return IdealDistanceKnee(f, z);
-  Eigen::VectorXd n = svd.matrixV().col(static_cast<Eigen::Index>(K - 1));
-  auto signed_distance = [&](const std::vector<double>& p) {
-    double d = 0.0;
-    for (std::size_t k = 0; k < K; ++k)
-      d += n(static_cast<Eigen::Index>(k)) * (p[k] - f[ext[0]][k]);
-    return d;
-  };
-  const double side = signed_distance(z);
-  if (!(std::abs(side) > 1e-12)) return IdealDistanceKnee(f, z);
-  if (side < 0.0) n = -n;
-  r.method = "hyperplane";
-  r.distance = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < N; ++i) {
-    const double d = signed_distance(f[i]);
-    if (d > r.distance) {
-      r.distance = d;
-      r.index = i;
-    }
-  }
-  return r;
-}
 
 // ---------------------------------------------------------------------------------------------
 // ParetoProblem
@@ -430,9 +301,10 @@ ParetoFront RunPareto(const SimulationTuningProblem& problem, const ParetoOption
 }
 
 namespace {
-ParetoFront BuildFront(const SimulationTuningProblem& problem, const ParetoProblem& pp,
-                       const Archive& a, const ParetoOptions& o) {
-  const std::size_t K = pp.num_objectives();
+
+// What the front is of: objectives, raw columns, the paper's values, free parameters, run.
+ParetoFront DescribeFront(const SimulationTuningProblem& problem, const ParetoProblem& pp,
+                          const Archive& a, const ParetoOptions& o) {
   const ParameterSpace& space = problem.setup().space;
   const auto& groups = problem.groups();
   const auto& paper = problem.paper_group_metrics();
@@ -462,27 +334,32 @@ ParetoFront BuildFront(const SimulationTuningProblem& problem, const ParetoProbl
   front.run.evaluations = static_cast<long>(a.evals.size());
   front.scenarios = problem.setup().scenarios;
   front.sim = problem.setup().sim;
+  return front;
+}
 
+// The non-dominated feasible evaluations as points, sorted by the first ratio, then index.
+void AddPoints(const SimulationTuningProblem& problem, const Archive& a, ParetoFront* front) {
+  const std::size_t K = front->objectives.size(), G = problem.groups().size();
+  const ParameterSpace& space = problem.setup().space;
   std::vector<std::size_t> feasible;
   std::vector<std::vector<double>> ratios;
   for (std::size_t i = 0; i < a.evals.size(); ++i) {
     const ProblemEvaluation& e = a.evals[i];
     if (!e.ok) {
-      ++front.run.failures[e.failure];
+      ++front->run.failures[e.failure];
     } else if (!e.Feasible(kConstraintTol)) {
-      ++front.run.infeasible;
+      ++front->run.infeasible;
     } else {
       feasible.push_back(i);
       ratios.emplace_back(e.extras.begin(), e.extras.begin() + static_cast<long>(K));
     }
   }
-  front.run.feasible = static_cast<long>(feasible.size());
+  front->run.feasible = static_cast<long>(feasible.size());
   std::vector<std::size_t> nd = NonDominated(ratios);
   std::stable_sort(nd.begin(), nd.end(),
                    [&](std::size_t x, std::size_t y) { return ratios[x][0] < ratios[y][0]; });
   const std::vector<std::string> cnames = problem.constraint_names();
-  const std::vector<double> ones(K, 1.0);
-  std::vector<std::vector<double>> fr;
+  const auto& cons = problem.setup().cost.constraints;
   for (std::size_t j : nd) {
     const std::size_t i = feasible[j];
     const ProblemEvaluation& e = a.evals[i];
@@ -491,31 +368,36 @@ ParetoFront BuildFront(const SimulationTuningProblem& problem, const ParetoProbl
     p.gains = space.Decode(a.xs[i]);
     p.ratio = ratios[j];
     p.raw.assign(e.extras.begin() + static_cast<long>(K),
-                 e.extras.begin() + static_cast<long>(K + K * groups.size()));
+                 e.extras.begin() + static_cast<long>(K + K * G));
     p.free_values = space.Values(p.gains);
     p.free_unit = a.xs[i];
-    const auto& cons = problem.setup().cost.constraints;
     for (std::size_t c = 0; c < cons.size(); ++c)
-      for (std::size_t g = 0; g < groups.size(); ++g) {
-        const std::size_t at = c * groups.size() + g;
-        const double value = e.extras[K + K * groups.size() + at];
-        const double limit = ConstraintLimit(cons[c], paper[g], d[g]);
+      for (std::size_t g = 0; g < G; ++g) {
+        const std::size_t at = c * G + g;
+        const double value = e.extras[K + K * G + at];
+        const double limit = ConstraintLimit(cons[c], problem.paper_group_metrics()[g],
+                                             problem.group_durations()[g]);
         p.constraints.push_back({cnames[at], value, limit, limit - value, e.constraints[at]});
       }
-    p.dominates_paper = Dominates(p.ratio, ones);
-    if (p.dominates_paper) front.dominating.push_back(front.points.size());
-    fr.push_back(p.ratio);
-    front.points.push_back(std::move(p));
+    p.dominates_paper = Dominates(p.ratio, std::vector<double>(K, 1.0));
+    if (p.dominates_paper) front->dominating.push_back(front->points.size());
+    front->points.push_back(std::move(p));
   }
-  front.hv_reference = o.hv_reference;
-  front.hypervolume = Hypervolume(fr, std::vector<double>(K, o.hv_reference), &front.hv_points);
-  front.paper_hypervolume = std::pow(o.hv_reference - 1.0, static_cast<double>(K));
-  // The knee of the region the hypervolume measures (every ratio < reference), else of all.
+}
+
+// Hypervolume and knee (the knee among the points inside the reference box, else all).
+void AddFiguresOfMerit(const ParetoOptions& o, ParetoFront* front) {
+  const std::size_t K = front->objectives.size();
+  std::vector<std::vector<double>> fr;
+  for (const ParetoPoint& p : front->points) fr.push_back(p.ratio);
+  front->hv_reference = o.hv_reference;
+  front->hypervolume = Hypervolume(fr, std::vector<double>(K, o.hv_reference), &front->hv_points);
+  front->paper_hypervolume = std::pow(o.hv_reference - 1.0, static_cast<double>(K));
   std::vector<std::size_t> region;
   for (std::size_t i = 0; i < fr.size(); ++i)
     if (std::all_of(fr[i].begin(), fr[i].end(), [&](double r) { return r < o.hv_reference; }))
       region.push_back(i);
-  front.knee_region = region.empty() ? "whole front" : "reference box";
+  front->knee_region = region.empty() ? "whole front" : "reference box";
   if (region.empty()) {
     region.resize(fr.size());
     std::iota(region.begin(), region.end(), std::size_t{0});
@@ -523,11 +405,19 @@ ParetoFront BuildFront(const SimulationTuningProblem& problem, const ParetoProbl
   std::vector<std::vector<double>> kf;
   for (std::size_t i : region) kf.push_back(fr[i]);
   const KneeResult knee = FindKnee(kf);
-  if (knee.index) front.knee = region[*knee.index];
-  front.knee_method = knee.method;
-  front.knee_distance = knee.distance;
+  if (knee.index) front->knee = region[*knee.index];
+  front->knee_method = knee.method;
+  front->knee_distance = knee.distance;
+}
+
+ParetoFront BuildFront(const SimulationTuningProblem& problem, const ParetoProblem& pp,
+                       const Archive& a, const ParetoOptions& o) {
+  ParetoFront front = DescribeFront(problem, pp, a, o);
+  AddPoints(problem, a, &front);
+  AddFiguresOfMerit(o, &front);
   return front;
 }
+
 }  // namespace
 
 }  // namespace smctune
