@@ -111,8 +111,10 @@ std::size_t ResolvePick(const std::string& pick, const Json& front, const std::s
     throw InputError("--pick \"" + pick + "\" must read knee or index:I (I a front index)");
   const std::size_t i = std::stoul(digits);
   if (i >= n)
-    throw InputError("--pick " + pick + ": the front in " + from + " has " + std::to_string(n) +
-                     " points (index 0.." + std::to_string(n == 0 ? 0 : n - 1) + ")");
+    throw InputError("--pick " + pick + ": the front in " + from +
+                     (n == 0 ? std::string(" has no points")
+                             : " has " + std::to_string(n) + " points (index 0.." +
+                                   std::to_string(n - 1) + ")"));
   return i;
 }
 
