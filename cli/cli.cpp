@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/cli_compare.hpp"
+#include "cli/cli_pareto.hpp"
 #include "cli/cli_sample.hpp"
 #include "cli/cli_sensitivity.hpp"
 #include "cli/cli_validate.hpp"
@@ -193,7 +194,7 @@ void AddForceFlag(CLI::App* cmd, bool& force) {
                 "replace a non-empty --out whole (and discard a DIR.partial left by a killed run)");
 }
 
-void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
+void AddProblemOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--scenario", t.scenarios,
                   "scenario(s): paper-4.1, paper-4.2 or FILE (default both; none with --ensemble)");
   cmd->add_option("--ensemble", t.ensemble,
@@ -219,6 +220,10 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--bounds", t.bounds,
                   "NAME=LO:HI[:log|:linear] (repeatable; for gamma the bounds apply to "
                   "gamma - q_over_p)");
+}
+
+void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
+  AddProblemOptions(cmd, t);
   cmd->add_option("--objective", t.objective,
                   "weighted metrics, each normalised by the paper's value")
       ->capture_default_str();
@@ -358,6 +363,9 @@ int SmctuneMain(int argc, char** argv) {
       "sensitivity", "local sensitivities and Morris screening of a gain set's metrics");
   AddSensitivityOptions(sens_cmd, sens);
 
+  ParetoArgs pareto;
+  CLI::App* pareto_cmd = AddParetoCommand(app, pareto);
+
   bool params_markdown = false;
   CLI::App* params_cmd = app.add_subcommand(
       "params", "list the gain-set parameters (names, JSON paths, rules, bounds)");
@@ -415,6 +423,8 @@ int SmctuneMain(int argc, char** argv) {
       for (int i = 1; i < argc; ++i)
         if (std::string(argv[i]) == "sensitivity") sens.command.assign(argv + i + 1, argv + argc);
       return RunSensitivityCommand(sens, std::cout, std::cerr);
+    } else if (*pareto_cmd) {
+      return RunParetoCommand(pareto, std::cout, std::cerr);
     } else if (*params_cmd) {
       PrintParameters(params_markdown, std::cout);
     } else if (*paper_cmd) {
