@@ -120,18 +120,6 @@ std::size_t ResolvePick(const std::string& pick, const Json& front, const std::s
 
 namespace {
 
-// CreateStudyDir (cli/study_dir.hpp) with messages that do not offer tune's --resume.
-StudyDir CreateOutputDir(std::string out, bool force) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  while (out.size() > 1 && out.back() == '/') out.pop_back();
-  if (!force && fs::is_directory(out, ec) && !fs::is_empty(out, ec))
-    throw InputError("--out " + out + " is not empty: pass --force to replace it");
-  if (!force && fs::exists(out + ".partial", ec))
-    throw InputError(out + ".partial is left by an interrupted run: pass --force to discard it");
-  return CreateStudyDir(out, force);
-}
-
 int RunPick(const ParetoArgs& a, std::ostream& out) {
   if (!a.from) throw InputError("--pick needs --from DIR (a folder written by smctune pareto)");
   if (!a.out_dir) throw InputError("--pick needs --out DIR2 (where gains.json is written)");

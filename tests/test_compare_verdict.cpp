@@ -83,8 +83,12 @@ TEST(CompareVerdict, FirstTwentyLinesSayBetterByHowMuchAtWhatCostAndWhatGotWorse
     // The paper's own g beside it (u_max<=50 is absolute: the paper's gains can break it too).
     EXPECT_NEAR(vv["constraints"][2]["g_paper"].get<double>(), mp["u_max"].get<double>() / 50 - 1,
                 1e-12);
-    EXPECT_FALSE(vv["constraints"][3]["evaluated"].get<bool>());
-    EXPECT_THAT(head, HasSubstr("observer_damping>=0.3 not"));
+    // A design metric of the gains (free gains k3, alpha2 leave the observer at Table 2's:
+    // damping a2 b2 / (2 sqrt(a1 b1)) = 0.5, docs/spec.md section 7), g = 1 - 0.5 / 0.3.
+    EXPECT_TRUE(vv["constraints"][3]["evaluated"].get<bool>());
+    EXPECT_NEAR(vv["constraints"][3]["value"].get<double>(), 0.5, 1e-12);
+    EXPECT_NEAR(vv["constraints"][3]["g"].get<double>(), 1.0 - 0.5 / 0.3, 1e-12);
+    EXPECT_THAT(head, HasSubstr("observer_damping>=0.3 met (margin 66.7%)"));
     // Worse: exactly the metrics more than 0.1% above the paper's.
     std::string worse;
     for (const Json& row : var["metrics_table"]) {

@@ -54,8 +54,14 @@ TEST(RobustnessCheck, CommittedGainSetsCarryTheirVerdict) {
     const ControllerConfig c = LoadGainSetFile(f.path().string());
     ControllerConfig paper = PaperSetFor(c);
     paper.reference_filter = c.reference_filter;
-    const RobustnessReport r = CheckRobustness(c, paper, BuiltinScenario("paper-4.1"), {});
-    std::printf("%s: fragile=%d p90 iae %.4g/%.4g effort %.4g/%.4g %s\n",
+    // The base the tune checked on (cli/cli_tune.cpp): an ensemble's base for a robust tune,
+    // else the first tuned scenario (paper-4.1 for every committed nominal set).
+    const Json& t = j["tuning"];
+    const Scenario base = t.contains("ensemble")
+                              ? ScenarioFromJson(EnsembleFromJson(t["ensemble"]["contents"]).base)
+                              : BuiltinScenario("paper-4.1");
+    const RobustnessReport r = CheckRobustness(c, paper, base, {});
+    std::printf("%s: fragile=%d p90 iae %.17g/%.17g effort %.17g/%.17g %s\n",
                 f.path().filename().c_str(), r.fragile, r.tuned_p90_iae, r.paper_p90_iae,
                 r.tuned_p90_effort, r.paper_p90_effort, r.reason.c_str());
     EXPECT_TRUE(j["tuning"].contains("fragile"));
