@@ -40,7 +40,8 @@ void CheckConstraintMetric(const std::string& name, const std::string& where) {
 }  // namespace
 
 std::string MetricConstraint::ToString() const {
-  return metric + (sense == ConstraintSense::kAtLeast ? ">=" : "<=") + FormatValue(limit) +
+  return metric + (aggregate ? "@" + aggregate->ToString() : std::string()) +
+         (sense == ConstraintSense::kAtLeast ? ">=" : "<=") + FormatValue(limit) +
          (relative_to_paper ? "x" : "");
 }
 
@@ -109,7 +110,19 @@ MetricConstraint ParseConstraint(const std::string& text) {
   MetricConstraint c;
   c.sense = le == std::string::npos ? ConstraintSense::kAtLeast : ConstraintSense::kAtMost;
   c.metric = Trim(t.substr(0, op));
+  if (const auto at = c.metric.find('@'); at != std::string::npos) {
+    const std::string agg = Trim(c.metric.substr(at + 1));
+    c.metric = Trim(c.metric.substr(0, at));
+    try {
+      c.aggregate = ParseAggregation(agg);
+    } catch (const InputError& e) {
+      throw InputError(where + ": " + e.what());
+    }
+  }
   CheckConstraintMetric(c.metric, where);
+  if (c.aggregate && c.design())
+    throw InputError(where + ": a design metric is a property of the gains, not of a sample; " +
+                     "it takes no @aggregate");
   std::string lim = Trim(t.substr(op + 2));
   if (!lim.empty() && (lim.back() == 'x' || lim.back() == 'X')) {
     c.relative_to_paper = true;

@@ -26,7 +26,10 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "core/controller.hpp"
+#include "objectives/aggregate.hpp"
 #include "objectives/design_metrics.hpp"
 #include "objectives/metrics.hpp"
 
@@ -44,7 +47,13 @@ struct MetricConstraint {
   ConstraintSense sense = ConstraintSense::kAtMost;
   double limit = 0.0;              ///< > 0
   bool relative_to_paper = false;  ///< limit is a multiple of the paper's value
-  std::string ToString() const;    ///< "u_max<=50", "tv_u<=1x", "observer_damping>=0.3"
+  /// "METRIC@AGG<=...": the constraint's own aggregate over an ensemble group's samples (e.g.
+  /// effort@quantile:0.9<=1x holds the p90 effort at the paper's p90 while the objective uses
+  /// the tune's --aggregate). Empty: the group's aggregate. A plain scenario is a group of one,
+  /// where every aggregate is the value itself. Run metrics only.
+  std::optional<Aggregation> aggregate;
+  std::string ToString()
+      const;  ///< "u_max<=50", "effort@quantile:0.9<=1x", "observer_damping>=0.3"
   /// The design metric constrained, or nullptr for a run metric.
   const DesignMetricDef* design() const { return FindDesignMetric(metric); }
   /// g above for the value m against the limit L (> 0).

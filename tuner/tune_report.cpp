@@ -28,7 +28,7 @@ std::vector<ConstraintReading> Readings(const SimulationTuningProblem& p,
                                         const CandidateResult& c) {
   if (!c.eval.ok) return {};
   std::vector<long> failed;
-  return p.ConstraintReadings(c.config, p.GroupMetrics(c.runs, &failed));
+  return p.ConstraintReadings(c.config, p.GroupMetrics(c.runs, &failed), &c.runs);
 }
 
 // The design metrics that apply to the structure, of the tuned and the paper's gains at the first

@@ -44,6 +44,7 @@ SimulationTuningProblem::SimulationTuningProblem(TuningSetup setup) : setup_(std
   }
   std::vector<long> failed;
   paper_group_ = GroupMetrics(runs, &failed);
+  paper_runs_ = runs;
   for (std::size_t g = 0; g < setup_.groups.size(); ++g) {
     const ScenarioGroup& grp = setup_.groups[g];
     if (failed[g] == static_cast<long>(grp.count))
@@ -97,23 +98,46 @@ void SimulationTuningProblem::SetUpConstraints() {
   }
 }
 
+Metrics SimulationTuningProblem::OwnAggregate(const MetricConstraint& mc, std::size_t g,
+                                              const std::vector<Evaluation>& runs,
+                                              Metrics mg) const {
+  const ScenarioGroup& grp = setup_.groups[g];
+  const MetricDef& def = MetricByName(mc.metric);
+  std::vector<double> values;
+  for (std::size_t s = grp.first; s < grp.first + grp.count; ++s)
+    if (runs[s].sim.ok() && runs[s].metrics.Has(mc.metric))
+      values.push_back(runs[s].metrics.Get(def.id, setup_.scenarios[s].duration));
+  if (!values.empty()) mg.Set(def.id, Aggregate(*mc.aggregate, values));
+  return mg;
+}
+
 std::vector<ConstraintReading> SimulationTuningProblem::ConstraintReadings(
-    const ControllerConfig& c, const std::vector<Metrics>& mg) const {
+    const ControllerConfig& c, const std::vector<Metrics>& mg,
+    const std::vector<Evaluation>* runs) const {
   std::vector<ConstraintReading> out;
   out.reserve(slots_.size());
   for (const ConstraintSlot& sl : slots_) {
     const MetricConstraint& mc = setup_.cost.constraints[sl.constraint];
-    out.push_back(mc.design() ? ReadDesignConstraint(mc, c, setup_.space.base(), sl.ts)
-                              : ReadConstraint(mc, mg[sl.group], paper_group_[sl.group],
-                                               group_durations_[sl.group]));
+    if (mc.design()) {
+      out.push_back(ReadDesignConstraint(mc, c, setup_.space.base(), sl.ts));
+    } else if (mc.aggregate && runs) {
+      const std::size_t g = sl.group;
+      out.push_back(ReadConstraint(mc, OwnAggregate(mc, g, *runs, mg[g]),
+                                   OwnAggregate(mc, g, paper_runs_, paper_group_[g]),
+                                   group_durations_[g]));
+    } else {
+      out.push_back(
+          ReadConstraint(mc, mg[sl.group], paper_group_[sl.group], group_durations_[sl.group]));
+    }
   }
   return out;
 }
 
 std::vector<double> SimulationTuningProblem::ConstraintValuesFor(
-    const ControllerConfig& c, const std::vector<Metrics>& mg) const {
+    const ControllerConfig& c, const std::vector<Metrics>& mg,
+    const std::vector<Evaluation>* runs) const {
   std::vector<double> g;
-  for (const ConstraintReading& r : ConstraintReadings(c, mg)) g.push_back(r.g);
+  for (const ConstraintReading& r : ConstraintReadings(c, mg, runs)) g.push_back(r.g);
   return g;
 }
 
@@ -269,7 +293,7 @@ void SimulationTuningProblem::Combine(const ControllerConfig& c,
   }
   pe.ok = true;
   pe.cost = CompositeCost(setup_.cost, mg, paper_group_, group_durations_);
-  pe.constraints = ConstraintValuesFor(c, mg);
+  pe.constraints = ConstraintValuesFor(c, mg, &runs);
 }
 
 StiffnessReport SimulationTuningProblem::Stiffness(const ControllerConfig& c) const {

@@ -130,15 +130,22 @@ class SimulationTuningProblem final : public Problem {
   /// Constraint labels, in the order of ProblemEvaluation::constraints.
   std::vector<std::string> constraint_names() const;
   /// Every constraint (value, limit, g) of gain set c whose group metrics (GroupMetrics of its
-  /// runs) are mg, in the order of constraint_names().
-  std::vector<ConstraintReading> ConstraintReadings(const ControllerConfig& c,
-                                                    const std::vector<Metrics>& mg) const;
+  /// runs) are mg, in the order of constraint_names(). A constraint with its own aggregate
+  /// (METRIC@AGG) is aggregated from `runs` (the candidate's, one per scenario) over the
+  /// samples that succeeded, against the paper's gains' runs under the same aggregate; without
+  /// runs it reads mg (right for groups of one, the least-squares form).
+  std::vector<ConstraintReading> ConstraintReadings(
+      const ControllerConfig& c, const std::vector<Metrics>& mg,
+      const std::vector<Evaluation>* runs = nullptr) const;
   /// Their g values: ProblemEvaluation::constraints.
-  std::vector<double> ConstraintValuesFor(const ControllerConfig& c,
-                                          const std::vector<Metrics>& mg) const;
+  std::vector<double> ConstraintValuesFor(const ControllerConfig& c, const std::vector<Metrics>& mg,
+                                          const std::vector<Evaluation>* runs = nullptr) const;
 
  private:
   void SetUpGroups();
+  /// mg's group g with metric mc.metric re-aggregated over runs by mc's own aggregate.
+  Metrics OwnAggregate(const MetricConstraint& mc, std::size_t g,
+                       const std::vector<Evaluation>& runs, Metrics mg) const;
   /// Checks the constraints against the structure and the paper's values; fills slots_.
   void SetUpConstraints();
   const ScenarioGroup& GroupOf(std::size_t scenario) const;
@@ -156,6 +163,7 @@ class SimulationTuningProblem final : public Problem {
   TuningSetup setup_;
   std::vector<Metrics> paper_;
   std::vector<Metrics> paper_group_;
+  std::vector<Evaluation> paper_runs_;  ///< the paper's gains on every scenario
   std::vector<double> group_durations_;
   bool grouped_ = false;
   std::vector<double> durations_;
