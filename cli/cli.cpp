@@ -229,7 +229,8 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
       ->capture_default_str();
   cmd->add_option("--constraint", t.constraints,
                   "METRIC<=LIMIT, METRIC>=LIMIT, or the same with FACTORx (x: times the "
-                  "paper's value); METRIC is a run metric or a design metric (" +
+                  "paper's value); METRIC is a run metric (METRIC@AGG: its own aggregate over the "
+                  "training samples) or a design metric (" +
                       DesignMetricNameList() +
                       "); repeatable, replaces the default u_max<=50, tv_u<=1x, effort<=1x");
   cmd->add_flag("--no-constraints", t.no_constraints, "drop the metric constraints");
