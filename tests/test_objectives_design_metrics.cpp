@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/math.hpp"
+#include "input_error_util.hpp"
 #include "objectives/cost.hpp"
 #include "objectives/design_metrics.hpp"
 
@@ -70,14 +71,7 @@ TEST(DesignMetrics, AbsentPartsHaveNoValue) {
   EXPECT_EQ(FindDesignMetric("no_such_metric"), nullptr);
 }
 
-std::string MessageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no InputError>";
-}
+using testing_util::MessageOf;
 
 using ::testing::HasSubstr;
 

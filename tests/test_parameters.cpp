@@ -15,6 +15,7 @@
 #include "core/controller.hpp"
 #include "core/math.hpp"
 #include "core/parameters.hpp"
+#include "input_error_util.hpp"
 #include "results/json_io.hpp"
 #include "results/run_io.hpp"
 #include "tuner/parameter_space.hpp"
@@ -86,14 +87,7 @@ bool PartIsValid(const ParameterInfo& p, const ControllerConfig& c, std::string*
   return true;
 }
 
-std::string MessageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no InputError>";
-}
+using testing_util::MessageOf;
 
 TEST(ParameterTable, NamesAndPathsAreUniqueAndFindable) {
   std::set<std::string> names, paths;

@@ -11,6 +11,7 @@
 
 #include "core/integrator.hpp"
 #include "core/math.hpp"
+#include "input_error_util.hpp"
 #include "objectives/checks.hpp"
 #include "results/checks_json.hpp"
 #include "results/run_io.hpp"
@@ -29,14 +30,7 @@ std::set<std::string> Keys(const Json& j) {
   return k;
 }
 
-std::string MessageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no InputError>";
-}
+using testing_util::MessageOf;
 
 Scenario Short(const std::string& name) {
   Scenario s = BuiltinScenario(name);

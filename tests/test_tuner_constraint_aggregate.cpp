@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "core/math.hpp"
+#include "input_error_util.hpp"
 #include "objectives/aggregate.hpp"
 #include "objectives/cost.hpp"
 #include "tuner/parameter_space.hpp"
@@ -18,14 +19,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string MessageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no InputError>";
-}
+using testing_util::MessageOf;
 
 TEST(ConstraintAggregate, ParsesPrintsAndRefuses) {
   const MetricConstraint c = ParseConstraint("effort@quantile:0.9<=1x");

@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "core/math.hpp"
+#include "input_error_util.hpp"
 #include "objectives/cost.hpp"
 #include "tuner/parameter_space.hpp"
 #include "tuner/tune.hpp"
@@ -19,14 +20,7 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-std::string MessageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no InputError>";
-}
+using testing_util::MessageOf;
 
 ControllerConfig Rbfdo() { return PaperPreset(PaperController::kRbfdospnftsm); }
 

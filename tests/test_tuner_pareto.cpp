@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "cli/cli_pareto.hpp"
+#include "cli_test_util.hpp"
 #include "results/json_io.hpp"
 #include "results/pareto.hpp"
 #include "results/run_io.hpp"
@@ -173,17 +174,8 @@ TEST(TunerPareto, TinyRunIsDeterministicAndIndependentOfThreads) {
   EXPECT_EQ(f1.constraints, (std::vector<std::string>{ParseConstraint("u_max<=50").ToString()}));
 }
 
-struct CmdResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cli_test::CmdResult;
+using cli_test::Slurp;
 
 class ParetoCli : public ::testing::Test {
  protected:
@@ -195,17 +187,7 @@ class ParetoCli : public ::testing::Test {
     fs::create_directories(tmp_);
   }
   void TearDown() override { fs::remove_all(tmp_); }
-  CmdResult Run(const std::string& args) {
-    const fs::path o = tmp_ / "stdout.txt", e = tmp_ / "stderr.txt";
-    const std::string cmd = std::string(SMCTUNE_EXE) + " " + args + " >" + o.string() + " 2>" +
-                            e.string() + " </dev/null";
-    const int st = std::system(cmd.c_str());
-    CmdResult r;
-    r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    r.out = Slurp(o);
-    r.err = Slurp(e);
-    return r;
-  }
+  CmdResult Run(const std::string& args) { return cli_test::Smctune(args, tmp_); }
   void ExpectBadInput(const std::string& args, const std::string& needle, const fs::path& out) {
     const CmdResult r = Run(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;

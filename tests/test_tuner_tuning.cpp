@@ -7,6 +7,7 @@
 #include <random>
 
 #include "core/math.hpp"
+#include "input_error_util.hpp"
 #include "objectives/checks.hpp"
 #include "objectives/cost.hpp"
 #include "tuner/parameter_space.hpp"
@@ -18,14 +19,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string MessageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no InputError>";
-}
+using testing_util::MessageOf;
 
 ControllerConfig Rbfdo() { return PaperPreset(PaperController::kRbfdospnftsm); }
 
