@@ -333,7 +333,8 @@ TEST(TunerPagmo, TuneHistoryIndependentOfBatchThreads) {
                   cost,
                   0.5,
                   1,
-                  1e3});
+                  1e3,
+                  {}});
   TuneOptions o;
   o.pipeline = ParsePipeline("pagmo:cmaes,LN_BOBYQA");
   o.budget = 150;

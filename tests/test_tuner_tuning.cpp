@@ -53,7 +53,8 @@ SimulationTuningProblem MakeProblem(ControllerConfig base, std::vector<std::stri
                     DefaultCost(),
                     margin,
                     1,
-                    1e3};
+                    1e3,
+                    {}};
   return SimulationTuningProblem(std::move(setup));
 }
 
@@ -187,7 +188,8 @@ TEST(TunerCost, ResidualsSquareToTheCostForEveryMetricAndWeight) {
                         cost,
                         0.5,
                         1,
-                        1e3};
+                        1e3,
+                        {}};
       const SimulationTuningProblem p(std::move(setup));
       std::vector<double> u = p.setup().space.Encode(base);
       for (std::size_t i = 0; i < u.size(); ++i) u[i] = 0.9 * u[i] + 0.1 * (i % 2 ? 0.3 : 0.7);
