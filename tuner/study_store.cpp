@@ -46,6 +46,7 @@ class Reader {
  private:
   void Take(void* out, std::size_t n) {
     if (pos_ + n > s_.size()) throw InputError("study store: a stored evaluation is truncated");
+    if (n == 0) return;  // out may be the null data() of an empty vector (memcpy wants non-null)
     std::memcpy(out, s_.data() + pos_, n);
     pos_ += n;
   }
