@@ -4,6 +4,7 @@
 
 #include <csignal>
 #include <cstring>
+#include <functional>
 
 #include "core/math.hpp"
 #include "results/json_io.hpp"
@@ -223,17 +224,16 @@ void StudyStore::Flush() {
   FlushLocked();
 }
 
-void StudyStore::FlushLocked() {
-  if (pending_.empty() || !db_) return;
+void StudyStore::InsertAll(const char* sql, std::size_t n,
+                           const std::function<void(sqlite3_stmt*, std::size_t)>& bind,
+                           const std::string& what, const char* first) {
   Exec("BEGIN");
+  if (first) Exec(first);
   sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db_, "INSERT INTO evaluations(kind, x, value) VALUES(?1, ?2, ?3)", -1, &st,
-                     nullptr);
+  sqlite3_prepare_v2(db_, sql, -1, &st, nullptr);
   bool ok = true;
-  for (const Row& r : pending_) {
-    sqlite3_bind_int(st, 1, r.kind);
-    sqlite3_bind_blob(st, 2, r.x.data(), static_cast<int>(r.x.size()), SQLITE_TRANSIENT);
-    sqlite3_bind_blob(st, 3, r.value.data(), static_cast<int>(r.value.size()), SQLITE_TRANSIENT);
+  for (std::size_t i = 0; i < n; ++i) {
+    bind(st, i);
     ok = ok && sqlite3_step(st) == SQLITE_DONE;
     sqlite3_reset(st);
   }
@@ -241,9 +241,23 @@ void StudyStore::FlushLocked() {
   if (!ok) {
     const std::string why = sqlite3_errmsg(db_);
     Exec("ROLLBACK");
-    throw InputError("study store " + path_ + ": cannot record evaluations: " + why);
+    throw InputError("study store " + path_ + ": cannot record " + what + ": " + why);
   }
   Exec("COMMIT");
+}
+
+void StudyStore::FlushLocked() {
+  if (pending_.empty() || !db_) return;
+  InsertAll(
+      "INSERT INTO evaluations(kind, x, value) VALUES(?1, ?2, ?3)", pending_.size(),
+      [&](sqlite3_stmt* st, std::size_t i) {
+        const Row& r = pending_[i];
+        sqlite3_bind_int(st, 1, r.kind);
+        sqlite3_bind_blob(st, 2, r.x.data(), static_cast<int>(r.x.size()), SQLITE_TRANSIENT);
+        sqlite3_bind_blob(st, 3, r.value.data(), static_cast<int>(r.value.size()),
+                          SQLITE_TRANSIENT);
+      },
+      "evaluations");
   pending_.clear();
 }
 
@@ -253,36 +267,25 @@ void StudyStore::SetHistory(const History& h) {
   columns["extras"] = h.extras;
   SetMeta("history_columns", columns.dump());
   std::lock_guard<std::mutex> lk(mu_);
-  Exec("BEGIN");
-  Exec("DELETE FROM history");
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db_,
-                     "INSERT INTO history(start, idx, stage, vals, eval, accepted_best, artefact, "
-                     "wall_seconds) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
-                     -1, &st, nullptr);
-  bool ok = true;
-  for (const HistoryRow& r : h.rows) {
-    std::string vals;
-    PutDoubles(vals, r.values);
-    const std::string eval = EncodeEvaluation(r.eval);
-    sqlite3_bind_int(st, 1, r.start);
-    sqlite3_bind_int64(st, 2, r.index);
-    sqlite3_bind_int(st, 3, r.stage);
-    sqlite3_bind_blob(st, 4, vals.data(), static_cast<int>(vals.size()), SQLITE_TRANSIENT);
-    sqlite3_bind_blob(st, 5, eval.data(), static_cast<int>(eval.size()), SQLITE_TRANSIENT);
-    sqlite3_bind_int(st, 6, r.accepted_best ? 1 : 0);
-    sqlite3_bind_int(st, 7, r.artefact ? 1 : 0);
-    sqlite3_bind_double(st, 8, r.wall_seconds);
-    ok = ok && sqlite3_step(st) == SQLITE_DONE;
-    sqlite3_reset(st);
-  }
-  sqlite3_finalize(st);
-  if (!ok) {
-    const std::string why = sqlite3_errmsg(db_);
-    Exec("ROLLBACK");
-    throw InputError("study store " + path_ + ": cannot record the history: " + why);
-  }
-  Exec("COMMIT");
+  InsertAll(
+      "INSERT INTO history(start, idx, stage, vals, eval, accepted_best, artefact, "
+      "wall_seconds) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+      h.rows.size(),
+      [&](sqlite3_stmt* st, std::size_t i) {
+        const HistoryRow& r = h.rows[i];
+        std::string vals;
+        PutDoubles(vals, r.values);
+        const std::string eval = EncodeEvaluation(r.eval);
+        sqlite3_bind_int(st, 1, r.start);
+        sqlite3_bind_int64(st, 2, r.index);
+        sqlite3_bind_int(st, 3, r.stage);
+        sqlite3_bind_blob(st, 4, vals.data(), static_cast<int>(vals.size()), SQLITE_TRANSIENT);
+        sqlite3_bind_blob(st, 5, eval.data(), static_cast<int>(eval.size()), SQLITE_TRANSIENT);
+        sqlite3_bind_int(st, 6, r.accepted_best ? 1 : 0);
+        sqlite3_bind_int(st, 7, r.artefact ? 1 : 0);
+        sqlite3_bind_double(st, 8, r.wall_seconds);
+      },
+      "the history", "DELETE FROM history");
 }
 
 StudyStore::History StudyStore::GetHistory() const {

@@ -31,6 +31,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -43,6 +44,7 @@
 #include "tuner/tune.hpp"
 
 struct sqlite3;
+struct sqlite3_stmt;
 
 namespace smctune {
 
@@ -96,6 +98,12 @@ class StudyStore {
   void AddRow(int kind, const std::vector<double>& x, std::string value);
   void FlushLocked();
   void Exec(const char* sql);
+  /// One transaction: `first` (if any), then the statement `sql` once per row i in 0..n-1 with
+  /// bind(statement, i) setting its parameters; rolled back, and InputError naming `what`, if a
+  /// step fails.
+  void InsertAll(const char* sql, std::size_t n,
+                 const std::function<void(sqlite3_stmt*, std::size_t)>& bind,
+                 const std::string& what, const char* first = nullptr);
 
   std::string path_;
   sqlite3* db_ = nullptr;

@@ -44,7 +44,6 @@ SimulationTuningProblem::SimulationTuningProblem(TuningSetup setup) : setup_(std
   }
   std::vector<long> failed;
   paper_group_ = GroupMetrics(runs, &failed);
-  paper_runs_ = runs;
   for (std::size_t g = 0; g < setup_.groups.size(); ++g) {
     const ScenarioGroup& grp = setup_.groups[g];
     if (failed[g] == static_cast<long>(grp.count))
@@ -56,7 +55,7 @@ SimulationTuningProblem::SimulationTuningProblem(TuningSetup setup) : setup_(std
         throw InputError("objective " + t.metric + " is zero for the paper's gains on " + grp.name +
                          "; it cannot be normalised");
   }
-  SetUpConstraints();
+  SetUpConstraints(runs);
   paper_cost_ = CompositeCost(setup_.cost, paper_group_, paper_group_, group_durations_);
   for (const Scenario& sc : setup_.scenarios) {
     const long n = WindowSampleCount(sc);
@@ -67,7 +66,7 @@ SimulationTuningProblem::SimulationTuningProblem(TuningSetup setup) : setup_(std
   num_residuals_ += num_constraints();
 }
 
-void SimulationTuningProblem::SetUpConstraints() {
+void SimulationTuningProblem::SetUpConstraints(const std::vector<Evaluation>& paper_runs) {
   const ControllerConfig& base = setup_.space.base();
   std::vector<double> ts;  // distinct sample times, in order of first appearance
   for (const Scenario& sc : setup_.scenarios)
@@ -83,7 +82,7 @@ void SimulationTuningProblem::SetUpConstraints() {
         if (c.relative_to_paper && !(*d->eval(base, ts[k]) > 0.0))
           throw InputError(where + " is relative to the paper's value " +
                            FormatValue(*d->eval(base, ts[k])) + "; it must be > 0");
-        slots_.push_back({i, 0, ts[k], label + c.ToString()});
+        slots_.push_back({i, 0, ts[k], label + c.ToString(), {}});
       }
       continue;
     }
@@ -93,7 +92,10 @@ void SimulationTuningProblem::SetUpConstraints() {
       const ScenarioGroup& grp = setup_.groups[g];
       if (c.relative_to_paper && !(paper_group_[g].Get(c.metric, group_durations_[g]) > 0.0))
         throw InputError(where + " is relative to a zero paper value on " + grp.name);
-      slots_.push_back({i, g, 0.0, grp.name + ": " + c.ToString()});
+      // The paper's side of the slot is fixed: with its own aggregate, re-aggregated once here.
+      slots_.push_back(
+          {i, g, 0.0, grp.name + ": " + c.ToString(),
+           c.aggregate ? OwnAggregate(c, g, paper_runs, paper_group_[g]) : paper_group_[g]});
     }
   }
 }
@@ -122,12 +124,10 @@ std::vector<ConstraintReading> SimulationTuningProblem::ConstraintReadings(
       out.push_back(ReadDesignConstraint(mc, c, setup_.space.base(), sl.ts));
     } else if (mc.aggregate && runs) {
       const std::size_t g = sl.group;
-      out.push_back(ReadConstraint(mc, OwnAggregate(mc, g, *runs, mg[g]),
-                                   OwnAggregate(mc, g, paper_runs_, paper_group_[g]),
-                                   group_durations_[g]));
-    } else {
       out.push_back(
-          ReadConstraint(mc, mg[sl.group], paper_group_[sl.group], group_durations_[sl.group]));
+          ReadConstraint(mc, OwnAggregate(mc, g, *runs, mg[g]), sl.paper, group_durations_[g]));
+    } else {
+      out.push_back(ReadConstraint(mc, mg[sl.group], sl.paper, group_durations_[sl.group]));
     }
   }
   return out;

@@ -147,7 +147,7 @@ class SimulationTuningProblem final : public Problem {
   Metrics OwnAggregate(const MetricConstraint& mc, std::size_t g,
                        const std::vector<Evaluation>& runs, Metrics mg) const;
   /// Checks the constraints against the structure and the paper's values; fills slots_.
-  void SetUpConstraints();
+  void SetUpConstraints(const std::vector<Evaluation>& paper_runs);
   const ScenarioGroup& GroupOf(std::size_t scenario) const;
   /// One run per scenario, through the evaluator's Run() (results independent of it).
   std::vector<Evaluation> RunAll(const ControllerConfig& c) const;
@@ -163,7 +163,6 @@ class SimulationTuningProblem final : public Problem {
   TuningSetup setup_;
   std::vector<Metrics> paper_;
   std::vector<Metrics> paper_group_;
-  std::vector<Evaluation> paper_runs_;  ///< the paper's gains on every scenario
   std::vector<double> group_durations_;
   bool grouped_ = false;
   std::vector<double> durations_;
@@ -176,6 +175,7 @@ class SimulationTuningProblem final : public Problem {
     std::size_t constraint = 0, group = 0;
     double ts = 0.0;
     std::string label;
+    Metrics paper;  ///< run metrics: the paper's group metrics, under the constraint's aggregate
   };
   std::vector<ConstraintSlot> slots_;
 };
