@@ -14,6 +14,7 @@
 #include "cli/cli_validate.hpp"
 #include "cli/mpi.hpp"
 #include "cli/study_dir.hpp"
+#include "core/batch_simulator.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
 #include "core/parameters.hpp"
@@ -194,6 +195,16 @@ void AddForceFlag(CLI::App* cmd, bool& force) {
                 "replace a non-empty --out whole (and discard a DIR.partial left by a killed run)");
 }
 
+void AddLanesOption(CLI::App* cmd, std::string& lanes) {
+  cmd->add_option("--lanes", lanes,
+                  "simulate consecutive runs of one controller structure together on SIMD lanes "
+                  "(on) or one by one (off); results are bit-identical either way")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+}
+
+int LaneCount(const std::string& lanes) { return lanes == "on" ? LaneWidth() : 1; }
+
 void AddProblemOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--scenario", t.scenarios,
                   "scenario(s): paper-4.1, paper-4.2 or FILE (default both; none with --ensemble)");
@@ -251,6 +262,7 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
                   "threads per start for the simulations of each evaluation and batch (0: the "
                   "threads left over by the starts); results do not depend on it")
       ->capture_default_str();
+  AddLanesOption(cmd, t.lanes);
   cmd->add_option("--validity-tol", t.validity_tol, "integrator-validity tolerance (relative)")
       ->capture_default_str();
   cmd->add_option("--stiffness-margin", t.stiffness_margin,
@@ -354,6 +366,7 @@ int SmctuneMain(int argc, char** argv) {
       ->capture_default_str();
   val_cmd->add_option("--samples", val.samples, "number of samples")->check(kInteger64)->required();
   val_cmd->add_option("--threads", val.threads, "worker threads")->capture_default_str();
+  AddLanesOption(val_cmd, val.lanes);
   val_cmd->add_flag("--allow-overlap", val.allow_overlap,
                     "accept samples inside a set's training range (tuning.ensemble.train)");
   val_cmd->add_option("--out", val.out_dir, "output directory")->capture_default_str();

@@ -203,7 +203,7 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   SetUpOnEveryRank("the tuning problem", [&] {
     args.emplace(given.resume ? ResumedTuneArgs(*given.resume) : given);
     options.emplace(MakeTuneOptions(*args));
-    evaluator = MakeCommandEvaluator(args->ResolvedBatchThreads());
+    evaluator = MakeCommandEvaluator(args->ResolvedBatchThreads(), LaneCount(args->lanes));
     made.emplace(MakeTuningProblem(*args, evaluator));  // validates all input
   });
   const TuneArgs& a = *args;
@@ -211,7 +211,7 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   const SimulationTuningProblem& problem = *made;
   if (MpiRank() != 0) {  // a server rank: answer work items until rank 0 is done
     if (const auto* mpi = dynamic_cast<const MpiBatchEvaluator*>(evaluator.get()))
-      mpi->Serve(problem.SerialItem());
+      mpi->Serve(problem.SerialRange());
     return 0;
   }
   const MpiStopGuard release_servers(evaluator.get());
@@ -236,6 +236,7 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   prov.seed = a.seed;
   prov.threads = a.threads;
   prov.batch_threads = a.ResolvedBatchThreads();
+  prov.lanes = evaluator->lanes();
   prov.mpi_ranks = MpiSize();
   prov.starts = a.starts;
   prov.budget = a.budget;

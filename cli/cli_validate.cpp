@@ -5,6 +5,7 @@
 #include <optional>
 #include <ostream>
 
+#include "cli/cli.hpp"
 #include "cli/cli_compare.hpp"
 #include "cli/cli_sample.hpp"
 #include "cli/mpi.hpp"
@@ -97,13 +98,20 @@ ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* s
 
 namespace {
 
-// Job k * S + s: sample k with set s; its outcome and metrics as bytes (EncodeRun).
-BatchEvaluator::SerialItemFn ValidationItem(const ValidationData& d,
-                                            const std::vector<Scenario>& scenarios) {
-  return [&d, &scenarios](const std::string&, std::size_t job) {
-    const std::size_t ns = d.sets.size();
-    const Evaluation ev = Evaluate(d.sets[job % ns].config, scenarios[job / ns], d.options, false);
-    return EncodeRun(ev.sim.outcome, ev.metrics);
+// Job s * K + k: set s on sample k of K (set-major, so that consecutive jobs share a
+// controller structure and fill the lanes); its outcome and metrics as bytes (EncodeRun). A
+// range of jobs goes to EvaluateRuns on `lanes` lanes (the same bytes for any lane count).
+BatchEvaluator::SerialRangeFn ValidationRange(const ValidationData& d,
+                                              const std::vector<Scenario>& scenarios, int lanes) {
+  return [&d, &scenarios, lanes](const std::string&, std::size_t begin, std::size_t end) {
+    const std::size_t K = scenarios.size();
+    std::vector<LaneRun> runs;
+    for (std::size_t job = begin; job < end; ++job)
+      runs.push_back({d.sets[job / K].config, scenarios[job % K]});
+    std::vector<std::string> out;
+    for (const Evaluation& ev : EvaluateRuns(runs, d.options, lanes))
+      out.push_back(EncodeRun(ev.sim.outcome, ev.metrics));
+    return out;
   };
 }
 
@@ -111,14 +119,14 @@ BatchEvaluator::SerialItemFn ValidationItem(const ValidationData& d,
 
 void RunValidationSimulations(ValidationData& d, const std::vector<Scenario>& scenarios,
                               const BatchEvaluator& evaluator) {
-  const std::size_t ns = d.sets.size();
+  const std::size_t ns = d.sets.size(), K = scenarios.size();
   const std::vector<std::string> items =
-      evaluator.RunSerialised(scenarios.size() * ns, "", ValidationItem(d, scenarios));
-  d.runs.assign(scenarios.size(), std::vector<ValidationRun>(ns));
+      evaluator.RunSerialised(K * ns, "", ValidationRange(d, scenarios, evaluator.lanes()));
+  d.runs.assign(K, std::vector<ValidationRun>(ns));
   for (std::size_t job = 0; job < items.size(); ++job) {
-    ValidationRun& run = d.runs[job / ns][job % ns];
+    ValidationRun& run = d.runs[job % K][job / K];
     DecodeRun(items[job], &run.outcome, &run.metrics);
-    run.window_end = scenarios[job / ns].duration;
+    run.window_end = scenarios[job % K].duration;
   }
 }
 
@@ -133,10 +141,10 @@ int RunValidateCommand(const ValidateArgs& a, std::ostream& out, std::ostream& e
   std::optional<ValidationData> prepared;
   SetUpOnEveryRank("the validation", [&] { prepared.emplace(PrepareValidation(a, &scenarios)); });
   ValidationData& d = *prepared;
-  const std::shared_ptr<const BatchEvaluator> evaluator = MakeCommandEvaluator(a.threads);
+  const std::shared_ptr<const BatchEvaluator> evaluator = MakeCommandEvaluator(a.threads, LaneCount(a.lanes));
   if (MpiRank() != 0) {
     if (const auto* mpi = dynamic_cast<const MpiBatchEvaluator*>(evaluator.get()))
-      mpi->Serve(ValidationItem(d, scenarios));
+      mpi->Serve(ValidationRange(d, scenarios, mpi->lanes()));
     return 0;
   }
   const MpiStopGuard release_servers(evaluator.get());

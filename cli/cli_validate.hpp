@@ -30,6 +30,7 @@ struct ValidateArgs {
   long long first = 0;                   ///< >= 0
   long long samples = 0;                 ///< 1 .. kMaxEnsembleSamples, required
   int threads = 2;                       ///< 1 .. kMaxValidateThreads
+  std::string lanes = "off";             ///< --lanes on|off (AddLanesOption)
   bool allow_overlap = false;
   std::string out_dir = "out/validate";
   bool force = false;  ///< replace a non-empty out_dir (cli/study_dir.hpp)
@@ -38,9 +39,9 @@ struct ValidateArgs {
 /// Loads the sets and the ensemble, checks the ranges and draws every sample (no simulation,
 /// nothing written). scenarios receives the drawn scenarios, one per sample.
 ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* scenarios);
-/// Simulates every (sample, set) pair into d.runs: item k * S + s of one serialised batch
-/// (sample k, set s), so an MPI evaluator (cli/mpi.hpp) spreads them over ranks. Identical
-/// results for every evaluator.
+/// Simulates every (sample, set) pair into d.runs: item s * K + k of one serialised batch
+/// (set s, sample k of K), so an MPI evaluator (cli/mpi.hpp) spreads them over ranks and
+/// consecutive items fill the lanes. Identical results for every evaluator.
 void RunValidationSimulations(ValidationData& d, const std::vector<Scenario>& scenarios,
                               const BatchEvaluator& evaluator);
 /// The same on `threads` threads.

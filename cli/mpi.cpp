@@ -1,5 +1,6 @@
 #include "cli/mpi.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -53,25 +54,37 @@ std::string MpiBatchEvaluator::name() const {
   return "mpi:" + std::to_string(MpiSize()) + "x" + local_->name();
 }
 
+std::size_t MpiBatchEvaluator::ShareBegin(std::size_t n, int rank) const {
+  // Shares are whole lane groups (the last one may be shorter), so lanes stay filled.
+  const std::size_t L = static_cast<std::size_t>(std::max(1, local_->lanes()));
+  const std::size_t units = (n + L - 1) / L, R = static_cast<std::size_t>(MpiSize());
+  return std::min(n, units * static_cast<std::size_t>(rank) / R * L);
+}
+
 std::vector<std::string> MpiBatchEvaluator::RunShare(std::size_t n, const std::string& payload,
-                                                     const SerialItemFn& item,
+                                                     const SerialRangeFn& range,
                                                      std::vector<char>* threw_out) const {
-  const std::size_t R = static_cast<std::size_t>(MpiSize()),
-                    r = static_cast<std::size_t>(MpiRank());
-  const std::size_t begin = n * r / R, end = n * (r + 1) / R;
+  const std::size_t begin = ShareBegin(n, MpiRank()), end = ShareBegin(n, MpiRank() + 1);
   std::vector<std::string> share(end - begin);
   std::vector<char> threw(end - begin, 0);
   local_->Run(end - begin, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      try {
-        share[i] = item(payload, begin + i);
-      } catch (const std::exception& ex) {
-        share[i] = ex.what();
-        threw[i] = 1;
-      } catch (...) {
-        share[i] = "work item threw";
-        threw[i] = 1;
+    std::string error;
+    try {
+      std::vector<std::string> got = range(payload, begin + b, begin + e);
+      if (got.size() == e - b) {
+        std::move(got.begin(), got.end(), share.begin() + static_cast<std::ptrdiff_t>(b));
+        return;
       }
+      error = "a serialised range returned " + std::to_string(got.size()) + " results for " +
+              std::to_string(e - b) + " items";
+    } catch (const std::exception& ex) {
+      error = ex.what();
+    } catch (...) {
+      error = "work item threw";
+    }
+    for (std::size_t i = b; i < e; ++i) {  // every item of a range that threw carries it
+      share[i] = error;
+      threw[i] = 1;
     }
   });
   *threw_out = std::move(threw);
@@ -91,8 +104,8 @@ void SetUpOnEveryRank(const std::string& what, const std::function<void()>& setu
                    " (run it without mpirun to see why)");
 }
 
-std::shared_ptr<const BatchEvaluator> MakeCommandEvaluator(int threads) {
-  std::shared_ptr<const BatchEvaluator> local = MakeBatchEvaluator(threads);
+std::shared_ptr<const BatchEvaluator> MakeCommandEvaluator(int threads, int lanes) {
+  std::shared_ptr<const BatchEvaluator> local = MakeBatchEvaluator(threads, lanes);
   if (MpiSize() <= 1) return local;
   return std::make_shared<MpiBatchEvaluator>(std::move(local));
 }
@@ -135,8 +148,8 @@ bool MpiAllOk(bool ok) {
 }
 
 std::vector<std::string> MpiBatchEvaluator::RunSerialised(std::size_t n, const std::string& payload,
-                                                          const SerialItemFn& item) const {
-  if (MpiSize() <= 1 || MpiRank() != 0) return BatchEvaluator::RunSerialised(n, payload, item);
+                                                          const SerialRangeFn& range) const {
+  if (MpiSize() <= 1 || MpiRank() != 0) return BatchEvaluator::RunSerialised(n, payload, range);
   std::lock_guard<std::mutex> lk(mu_);
   if (stopped_) throw std::runtime_error("MPI servers were already stopped");
   std::int64_t header[3] = {kRun, static_cast<std::int64_t>(n),
@@ -147,7 +160,7 @@ std::vector<std::string> MpiBatchEvaluator::RunSerialised(std::size_t n, const s
     Check(MPI_Bcast(p.data(), static_cast<int>(p.size()), MPI_CHAR, 0, MPI_COMM_WORLD),
           "MPI_Bcast(payload)");
   std::vector<char> threw;
-  std::vector<std::string> out = RunShare(n, payload, item, &threw);
+  std::vector<std::string> out = RunShare(n, payload, range, &threw);
   std::vector<std::string> errors(n);
   for (std::size_t i = 0; i < threw.size(); ++i)
     if (threw[i]) errors[i] = out[i].empty() ? "work item threw" : std::move(out[i]);
@@ -167,7 +180,7 @@ std::vector<std::string> MpiBatchEvaluator::RunSerialised(std::size_t n, const s
         "MPI_Gatherv");
   out.resize(n);
   std::size_t at = 0;
-  for (std::size_t i = n * 1 / static_cast<std::size_t>(R); i < n; ++i) {
+  for (std::size_t i = ShareBegin(n, 1); i < n; ++i) {
     if (at + 1 + sizeof(std::uint64_t) > bytes.size())
       throw std::runtime_error("MPI: truncated results from the server ranks");
     const char status = bytes[at];
@@ -184,7 +197,7 @@ std::vector<std::string> MpiBatchEvaluator::RunSerialised(std::size_t n, const s
   return out;
 }
 
-void MpiBatchEvaluator::Serve(const SerialItemFn& item) const {
+void MpiBatchEvaluator::Serve(const SerialRangeFn& range) const {
   if (MpiSize() <= 1 || MpiRank() == 0) return;
   for (;;) {
     std::int64_t header[3] = {kStop, 0, 0};
@@ -197,7 +210,7 @@ void MpiBatchEvaluator::Serve(const SerialItemFn& item) const {
           MPI_Bcast(payload.data(), static_cast<int>(payload.size()), MPI_CHAR, 0, MPI_COMM_WORLD),
           "MPI_Bcast(payload)");
     std::vector<char> threw;
-    const std::vector<std::string> share = RunShare(n, payload, item, &threw);
+    const std::vector<std::string> share = RunShare(n, payload, range, &threw);
     std::string packed;
     for (std::size_t i = 0; i < share.size(); ++i) PackItem(&packed, threw[i], share[i]);
     int count = static_cast<int>(packed.size());
@@ -234,11 +247,11 @@ MpiSession::~MpiSession() = default;
 bool MpiAllOk(bool ok) { return ok; }
 
 std::vector<std::string> MpiBatchEvaluator::RunSerialised(std::size_t n, const std::string& payload,
-                                                          const SerialItemFn& item) const {
-  return BatchEvaluator::RunSerialised(n, payload, item);
+                                                          const SerialRangeFn& range) const {
+  return BatchEvaluator::RunSerialised(n, payload, range);
 }
 
-void MpiBatchEvaluator::Serve(const SerialItemFn& item) const { (void)item; }
+void MpiBatchEvaluator::Serve(const SerialRangeFn& range) const { (void)range; }
 
 void MpiBatchEvaluator::Stop() const {}
 

@@ -5,7 +5,8 @@
 //
 //   rank 0, per batch (BatchEvaluator::RunSerialised):  MPI_Bcast header {run, n, payload bytes}
 //                                                       MPI_Bcast payload
-//   every rank r of R:  items [n r / R, n (r + 1) / R) (its static share), on its local threads
+//   every rank r of R:  its static share of the items (whole lane groups, ShareBegin), on its
+//                       local threads and lanes
 //   MPI_Gather of each share's byte count, MPI_Gatherv of the bytes to rank 0, which returns
 //   them by item index. A header {stop} ends the servers' loop.
 //
@@ -62,29 +63,34 @@ class MpiBatchEvaluator final : public BatchEvaluator {
  public:
   explicit MpiBatchEvaluator(std::shared_ptr<const BatchEvaluator> local);
   void Run(std::size_t n, const RangeFn& range) const override { local_->Run(n, range); }
+  using BatchEvaluator::RunSerialised;
   std::vector<std::string> RunSerialised(std::size_t n, const std::string& payload,
-                                         const SerialItemFn& item) const override;
+                                         const SerialRangeFn& range) const override;
   int concurrency() const override { return MpiSize() * local_->concurrency(); }
+  int lanes() const override { return local_->lanes(); }
   int processes() const override { return MpiSize(); }
   std::string name() const override;
-  /// Ranks != 0: answers batches with `item` until rank 0 calls Stop().
-  void Serve(const SerialItemFn& item) const;
+  /// Ranks != 0: answers batches with `range` until rank 0 calls Stop().
+  void Serve(const SerialRangeFn& range) const;
   /// Rank 0: ends the servers' loop (once; later calls do nothing).
   void Stop() const;
 
  private:
-  /// This rank's static share [n r / R, n (r + 1) / R) on the local evaluator; threw[i] marks
-  /// an item whose result is an exception message.
+  /// The first item of rank r's static share: the n items cut into groups of lanes(), rank r
+  /// taking groups [G r / R, G (r + 1) / R); ShareBegin(n, R) == n.
+  std::size_t ShareBegin(std::size_t n, int rank) const;
+  /// This rank's share [ShareBegin(n, r), ShareBegin(n, r + 1)) on the local evaluator;
+  /// threw[i] marks an item whose result is an exception message.
   std::vector<std::string> RunShare(std::size_t n, const std::string& payload,
-                                    const SerialItemFn& item, std::vector<char>* threw) const;
+                                    const SerialRangeFn& range, std::vector<char>* threw) const;
   std::shared_ptr<const BatchEvaluator> local_;
   mutable std::mutex mu_;
   mutable bool stopped_ = false;
 };
 
 /// The evaluator of a command: MpiBatchEvaluator over `threads` local threads when running on
-/// several ranks, MakeBatchEvaluator(threads) otherwise.
-std::shared_ptr<const BatchEvaluator> MakeCommandEvaluator(int threads);
+/// several ranks, MakeBatchEvaluator(threads, lanes) otherwise.
+std::shared_ptr<const BatchEvaluator> MakeCommandEvaluator(int threads, int lanes = 1);
 
 /// Rank 0: calls Stop() on destruction, so that the servers end however the command ends
 /// (an exception included). Does nothing for a non-MPI evaluator.

@@ -1,5 +1,7 @@
 #include "objectives/evaluate.hpp"
 
+#include <algorithm>
+
 namespace smctune {
 
 Evaluation Evaluate(const ControllerConfig& c, const Scenario& sc, const SimOptions& opt,
@@ -17,6 +19,58 @@ Evaluation Evaluate(const ControllerConfig& c, const Scenario& sc, const SimOpti
   }
   ev.metrics = acc.Result();
   return ev;
+}
+
+namespace {
+
+// runs[begin, end) share a structure: one SimulateLanes call, or one by one if it refuses them.
+// Returns the number of runs the lane kernel simulated (0 or end - begin).
+long EvaluateGroup(std::span<const LaneRun> runs, std::size_t begin, std::size_t end,
+                   const SimOptions& opt, std::vector<Evaluation>* out) {
+  const std::span<const LaneRun> group = runs.subspan(begin, end - begin);
+  std::vector<MetricAccumulator> acc;
+  acc.reserve(group.size());
+  for (const LaneRun& r : group)
+    acc.emplace_back(r.scenario.sample_time, r.scenario.metrics, r.controller.use_observer);
+  std::vector<SampleSink*> sinks;
+  for (MetricAccumulator& a : acc) sinks.push_back(&a);
+  std::vector<SimResult> sims;
+  try {
+    sims = SimulateLanes(group, opt, sinks, LaneMath::kLibm);
+  } catch (const InputError&) {
+    for (std::size_t i = begin; i < end; ++i)
+      (*out)[i] = Evaluate(runs[i].controller, runs[i].scenario, opt);
+    return 0;
+  }
+  for (std::size_t i = begin; i < end; ++i) {
+    (*out)[i].sim = std::move(sims[i - begin]);
+    (*out)[i].metrics = acc[i - begin].Result();
+  }
+  return static_cast<long>(end - begin);
+}
+
+}  // namespace
+
+std::vector<Evaluation> EvaluateRuns(std::span<const LaneRun> runs, const SimOptions& opt,
+                                     int lanes, long* laned) {
+  std::vector<Evaluation> out(runs.size());
+  long on_lanes = 0;
+  const std::size_t width = static_cast<std::size_t>(std::max(1, lanes));
+  for (std::size_t i = 0; i < runs.size();) {
+    if (width == 1 || !LaneStructureError(runs[i], runs[i], opt).empty()) {
+      out[i] = Evaluate(runs[i].controller, runs[i].scenario, opt);
+      ++i;
+      continue;
+    }
+    std::size_t end = i + 1;
+    while (end < runs.size() && end - i < width &&
+           LaneStructureError(runs[i], runs[end], opt).empty())
+      ++end;
+    on_lanes += EvaluateGroup(runs, i, end, opt, &out);
+    i = end;
+  }
+  if (laned) *laned = on_lanes;
+  return out;
 }
 
 }  // namespace smctune

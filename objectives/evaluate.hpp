@@ -4,8 +4,10 @@
 // parallel and give the same result for the same inputs.
 
 #include <optional>
+#include <span>
 #include <vector>
 
+#include "core/batch_simulator.hpp"
 #include "core/simulator.hpp"
 #include "objectives/metrics.hpp"
 
@@ -21,5 +23,15 @@ struct Evaluation {
 /// Throws InputError for an invalid configuration; numerical failures are in sim.outcome.
 Evaluation Evaluate(const ControllerConfig& c, const Scenario& sc, const SimOptions& opt,
                     bool record = false);
+
+/// Evaluate() of every run (no trajectories): result i belongs to runs[i] and is bit-identical
+/// to Evaluate(runs[i].controller, runs[i].scenario, opt) whatever `lanes` is. lanes <= 1
+/// simulates the runs one by one; lanes > 1 simulates each stretch of up to `lanes`
+/// consecutive runs that share a structure (LaneStructureError) together on the lane kernel
+/// with LaneMath::kLibm, and every other run one by one (a run the kernel does not support, or
+/// a group the kernel refuses, e.g. an invalid run: then Evaluate() gives the same exception).
+/// laned (if given) receives the number of runs the lane kernel simulated.
+std::vector<Evaluation> EvaluateRuns(std::span<const LaneRun> runs, const SimOptions& opt,
+                                     int lanes, long* laned = nullptr);
 
 }  // namespace smctune

@@ -1,5 +1,5 @@
-# CTest driver (only when MPI is found): `mpirun -np N smctune tune|validate ...` writes the same
-# outputs as the run without mpirun, outside gains.json's provenance block (which records the
+# CTest driver (only when MPI is found): `mpirun -np N smctune tune|validate ...` (also with
+# --lanes on) writes the same outputs as the run without mpirun, outside gains.json's provenance block (which records the
 # rank count) and history.csv's wall-time column.
 #   cmake -DEXE=smctune -DMPIEXEC=mpiexec -DSOURCE_DIR=... -DWORK_DIR=... -P mpi_test.cmake
 file(REMOVE_RECURSE ${WORK_DIR})
@@ -39,9 +39,10 @@ set(TUNE tune --scenario ${WORK_DIR}/s41.json --scenario ${WORK_DIR}/s42.json
 run(serial ${EXE} ${TUNE} --out ${WORK_DIR}/tune-serial)
 run(np1 ${MPIRUN} -np 1 ${EXE} ${TUNE} --out ${WORK_DIR}/tune-np1)
 run(np2 ${MPIRUN} -np 2 ${EXE} ${TUNE} --out ${WORK_DIR}/tune-np2)
+run(np2-lanes ${MPIRUN} -np 2 ${EXE} ${TUNE} --lanes on --out ${WORK_DIR}/tune-np2-lanes)
 gains_without_provenance(${WORK_DIR}/tune-serial/gains.json ref)
 history_without_wall_time(${WORK_DIR}/tune-serial/history.csv href)
-foreach(np 1 2)
+foreach(np 1 2 2-lanes)
   gains_without_provenance(${WORK_DIR}/tune-np${np}/gains.json got)
   if(NOT got STREQUAL ref)
     message(FATAL_ERROR "gains.json of mpirun -np ${np} differs from the run without mpirun")
@@ -52,6 +53,7 @@ foreach(np 1 2)
   endif()
   file(READ ${WORK_DIR}/tune-np${np}/gains.json json)
   string(JSON ranks GET "${json}" tuning provenance mpi_ranks)
+  string(REGEX REPLACE "-lanes$" "" np "${np}")
   if(NOT ranks EQUAL np)
     message(FATAL_ERROR "provenance.mpi_ranks = ${ranks}, expected ${np}")
   endif()
@@ -61,8 +63,11 @@ endforeach()
 set(VALIDATE validate --gains ${SOURCE_DIR}/results/gains/rbfdospnftsm-paper-4.1.json
     --ensemble ${ENSEMBLE} --first 1000 --samples 5 --threads 1)
 run(vserial ${EXE} ${VALIDATE} --out ${WORK_DIR}/val-serial)
-foreach(np 2 3)
-  run(vnp${np} ${MPIRUN} -np ${np} ${EXE} ${VALIDATE} --out ${WORK_DIR}/val-np${np})
+run(vnp2-lanes ${MPIRUN} -np 2 ${EXE} ${VALIDATE} --lanes on --out ${WORK_DIR}/val-np2-lanes)
+foreach(np 2 3 2-lanes)
+  if(NOT np STREQUAL "2-lanes")
+    run(vnp${np} ${MPIRUN} -np ${np} ${EXE} ${VALIDATE} --out ${WORK_DIR}/val-np${np})
+  endif()
   foreach(f validation.json samples.csv report.md)
     file(READ ${WORK_DIR}/val-serial/${f} a)
     file(READ ${WORK_DIR}/val-np${np}/${f} b)

@@ -368,6 +368,8 @@ std::vector<Row> FlagRows() {
   rows.push_back(Cmd(tune + "--validity-tol nan", "validity_tol = nan violates"));
   rows.push_back(Cmd(tune + "--validity-tol inf", "validity_tol = inf violates"));
   rows.push_back(Cmd(tune + "--algorithm LN_FOO", "LN_FOO"));
+  rows.push_back(Cmd(tune + "--lanes maybe", "--lanes: maybe not in {on,off}"));
+  rows.push_back(Cmd(tune + "--lanes 8", "--lanes: 8 not in {on,off}"));
   rows.push_back(Cmd(tune + "--algorithm GN_CRS2_LM@0", "GN_CRS2_LM@0"));
   rows.push_back(Cmd(tune + "--objective iae=1,bogus=2", "bogus"));
   rows.push_back(Cmd(tune + "--objective iae=nan", "iae=nan"));
@@ -409,6 +411,7 @@ std::vector<Row> FlagRows() {
   rows.push_back(Cmd(val + "--samples 2 --first -1", "--first = -1 violates --first >= 0"));
   rows.push_back(Cmd(val + "--samples 2 --threads 0", "--threads = 0 violates"));
   rows.push_back(Cmd(val + "--samples 2 --threads 100000", "--threads = 100000 violates"));
+  rows.push_back(Cmd(val + "--samples 2 --lanes yes", "--lanes: yes not in {on,off}"));
   // sample
   const std::string smp = "sample --ensemble {E} --out {OUT} ";
   rows.push_back(Cmd(smp + "--samples 0", "--samples = 0 violates"));

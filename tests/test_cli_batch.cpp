@@ -1,6 +1,6 @@
 // End-to-end: `tune --batch-threads` (the threads that run the (candidate, scenario)
-// simulations of each evaluation and each pagmo generation) changes nothing but provenance;
-// bad values are one-line errors.
+// simulations of each evaluation and each pagmo generation) and `--lanes on` (those
+// simulations on SIMD lanes) change nothing but provenance; bad values are one-line errors.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -9,8 +9,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "cli/mpi.hpp"
+#include "core/batch_simulator.hpp"
 #include "core/math.hpp"
 #include "results/json_io.hpp"
 
@@ -64,12 +66,19 @@ std::string Slurp(const fs::path& p) {
   return ss.str();
 }
 
-TEST_F(CliBatchTest, GainsAndHistoryDoNotDependOnBatchThreads) {
-  for (const char* t : {"1", "2", "3"})
-    ASSERT_EQ(Run(Common() + " --batch-threads " + t + " --out " + (tmp_ / t).string()), 0) << err_;
+TEST_F(CliBatchTest, GainsAndHistoryDoNotDependOnBatchThreadsOrLanes) {
+  // {output folder, batch threads, --lanes}: one by one, then on the lane kernel.
+  const std::vector<std::tuple<std::string, int, std::string>> runs = {
+      {"1", 1, "off"}, {"2", 2, "off"}, {"3", 3, "off"}, {"1L", 1, "on"}, {"2L", 2, "on"}};
+  for (const auto& [dir, t, lanes] : runs)
+    ASSERT_EQ(Run(Common() + " --batch-threads " + std::to_string(t) + " --lanes " + lanes +
+                  " --out " + (tmp_ / dir).string()),
+              0)
+        << err_;
   Json a = ReadJsonFile((tmp_ / "1" / "gains.json").string());
   EXPECT_EQ(a["tuning"]["provenance"]["batch_threads"], 1);
   EXPECT_EQ(a["tuning"]["provenance"]["mpi_ranks"], 1);
+  EXPECT_EQ(a["tuning"]["provenance"]["lanes"], 1);
   a["tuning"].erase("provenance");
   auto strip = [](const fs::path& p) {  // history without its wall-time column (the last)
     std::stringstream in(Slurp(p));
@@ -79,12 +88,14 @@ TEST_F(CliBatchTest, GainsAndHistoryDoNotDependOnBatchThreads) {
   };
   const std::string h1 = strip(tmp_ / "1" / "history.csv");
   EXPECT_GT(std::count(h1.begin(), h1.end(), '\n'), 50);
-  for (const char* t : {"2", "3"}) {
-    Json b = ReadJsonFile((tmp_ / t / "gains.json").string());
-    EXPECT_EQ(b["tuning"]["provenance"]["batch_threads"], std::atoi(t));
+  for (std::size_t i = 1; i < runs.size(); ++i) {
+    const auto& [dir, t, lanes] = runs[i];
+    Json b = ReadJsonFile((tmp_ / dir / "gains.json").string());
+    EXPECT_EQ(b["tuning"]["provenance"]["batch_threads"], t);
+    EXPECT_EQ(b["tuning"]["provenance"]["lanes"], lanes == "on" ? LaneWidth() : 1);
     b["tuning"].erase("provenance");
-    EXPECT_EQ(a.dump(), b.dump()) << t << " batch threads";
-    EXPECT_EQ(h1, strip(tmp_ / t / "history.csv")) << t << " batch threads";
+    EXPECT_EQ(a.dump(), b.dump()) << dir;
+    EXPECT_EQ(h1, strip(tmp_ / dir / "history.csv")) << dir;
   }
 }
 
@@ -116,7 +127,7 @@ TEST(CliMpi, OneRankWithoutALauncher) {
   };
   const std::vector<std::string> got = mpi.RunSerialised(5, "p", item);
   EXPECT_EQ(got, (std::vector<std::string>{"p0", "p1", "p4", "p9", "p16"}));
-  mpi.Serve(item);  // rank 0 serves nothing
+  mpi.Serve(PerItem(item));  // rank 0 serves nothing
   mpi.Stop();
   EXPECT_TRUE(MpiAllOk(true));
   EXPECT_FALSE(MpiAllOk(false));

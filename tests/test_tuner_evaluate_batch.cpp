@@ -1,7 +1,8 @@
 // SimulationTuningProblem::EvaluateBatch against per-candidate Evaluate: bit for bit on a mix
 // of good and failing candidates (invalid coordinates, the a-priori stiffness check, failed
 // simulations, tolerated failures inside an aggregated group), for the serial evaluator and 1,
-// 2 and 3 threads; the run codec; the study store's batch path.
+// 2 and 3 threads, one run at a time and on SIMD lanes; the run codec; the study store's batch
+// path.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include <map>
 #include <random>
 
+#include "core/batch_simulator.hpp"
 #include "core/math.hpp"
 #include "objectives/cost.hpp"
 #include "tuner/batch_evaluator.hpp"
@@ -118,13 +120,19 @@ TEST(TunerEvaluateBatch, BatchEqualsEvaluateBitForBitForAnyEvaluator) {
   EXPECT_GE(kinds["exception"] + kinds["invalid"], 2);
   EXPECT_GE(static_cast<int>(kinds.size()), 5) << "need simulation failures too";
   EXPECT_GE(tolerated, 1) << "a tolerated failure inside the aggregated group";
-  for (int threads : {0, 1, 2, 3}) {
+  // The lane kernel takes these runs (so the lane evaluators below do simulate on lanes).
+  const LaneRun first{serial.setup().space.base(), serial.setup().scenarios[0]};
+  ASSERT_EQ(LaneStructureError(first, first, serial.setup().sim), "");
+  // {threads (0: serial), lanes}: one by one, and lane groups of 3, 4 and the kernel's width.
+  for (auto [threads, lanes] : std::vector<std::pair<int, int>>{
+           {0, 1}, {1, 1}, {2, 1}, {3, 1}, {0, LaneWidth()}, {0, 3}, {2, 4}, {3, LaneWidth()}}) {
     std::shared_ptr<const BatchEvaluator> ev;
     if (threads == 0) {
-      ev = std::make_shared<SerialBatchEvaluator>();
+      ev = std::make_shared<SerialBatchEvaluator>(lanes);
     } else {
       ThreadBatchOptions o;
       o.threads = threads;
+      o.lanes = lanes;
       o.schedule = threads == 2 ? ThreadBatchOptions::Schedule::kStatic
                                 : ThreadBatchOptions::Schedule::kDynamic;
       ev = std::make_shared<ThreadBatchEvaluator>(o);
@@ -135,7 +143,7 @@ TEST(TunerEvaluateBatch, BatchEqualsEvaluateBitForBitForAnyEvaluator) {
     for (std::size_t i = 0; i < xs.size(); ++i)
       ExpectSameEvaluation(
           batch[i], one[i],
-          "point " + std::to_string(i) + ", " + std::to_string(threads) + " thread(s)");
+          "point " + std::to_string(i) + ", " + ev->name());
     // And through the problem's own Evaluate with that evaluator.
     ExpectSameEvaluation(p.Evaluate(xs[1]), one[1], "Evaluate on " + ev->name());
   }
@@ -149,10 +157,11 @@ class ReversingEvaluator final : public BatchEvaluator {
   void Run(std::size_t n, const RangeFn& range) const override {
     for (std::size_t i = n; i-- > 0;) range(i, i + 1);
   }
+  using BatchEvaluator::RunSerialised;
   std::vector<std::string> RunSerialised(std::size_t n, const std::string& payload,
-                                         const SerialItemFn& item) const override {
+                                         const SerialRangeFn& range) const override {
     std::vector<std::string> out(n);
-    for (std::size_t i = n; i-- > 0;) out[i] = item(std::string(payload), i);
+    for (std::size_t i = n; i-- > 0;) out[i] = range(std::string(payload), i, i + 1).at(0);
     ++batches;
     return out;
   }

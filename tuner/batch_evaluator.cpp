@@ -12,6 +12,36 @@
 
 namespace smctune {
 
+namespace {
+
+std::string LanesSuffix(int lanes) { return lanes > 1 ? "+lanes:" + std::to_string(lanes) : ""; }
+
+bool LanesValid(int lanes, std::string* error) {
+  if (lanes < 1 || lanes > kMaxLanesPerRange)
+    return Fail(error, "lanes", lanes,
+                "1 <= lanes <= " + std::to_string(kMaxLanesPerRange));
+  return true;
+}
+
+}  // namespace
+
+BatchEvaluator::SerialRangeFn PerItem(BatchEvaluator::SerialItemFn item) {
+  return [item = std::move(item)](const std::string& payload, std::size_t begin,
+                                  std::size_t end) {
+    std::vector<std::string> out;
+    out.reserve(end - begin);
+    for (std::size_t i = begin; i < end; ++i) out.push_back(item(payload, i));
+    return out;
+  };
+}
+
+SerialBatchEvaluator::SerialBatchEvaluator(int lanes) : lanes_(lanes) {
+  std::string err;
+  if (!LanesValid(lanes, &err)) throw InputError("serial batch evaluator: " + err);
+}
+
+std::string SerialBatchEvaluator::name() const { return "serial" + LanesSuffix(lanes_); }
+
 void SerialBatchEvaluator::Run(std::size_t n, const RangeFn& range) const {
   if (n > 0) range(0, n);
 }
@@ -19,7 +49,7 @@ void SerialBatchEvaluator::Run(std::size_t n, const RangeFn& range) const {
 bool ThreadBatchOptions::IsValid(std::string* error) const {
   if (threads < 1) return Fail(error, "threads", threads, "threads >= 1");
   if (chunk < 1) return Fail(error, "chunk", chunk, "chunk >= 1");
-  return true;
+  return LanesValid(lanes, error);
 }
 
 ThreadBatchEvaluator::ThreadBatchEvaluator(ThreadBatchOptions options) : options_(options) {
@@ -29,15 +59,18 @@ ThreadBatchEvaluator::ThreadBatchEvaluator(ThreadBatchOptions options) : options
 
 std::string ThreadBatchEvaluator::name() const {
   const bool dynamic = options_.schedule == ThreadBatchOptions::Schedule::kDynamic;
-  return "threads:" + std::to_string(options_.threads) + (dynamic ? ":dynamic" : ":static");
+  return "threads:" + std::to_string(options_.threads) + (dynamic ? ":dynamic" : ":static") +
+         LanesSuffix(options_.lanes);
 }
 
 void ThreadBatchEvaluator::Run(std::size_t n, const RangeFn& range) const {
   if (n == 0) return;
   const bool dynamic = options_.schedule == ThreadBatchOptions::Schedule::kDynamic;
-  const std::size_t chunk = dynamic ? static_cast<std::size_t>(options_.chunk)
-                                    : (n + static_cast<std::size_t>(options_.threads) - 1) /
-                                          static_cast<std::size_t>(options_.threads);
+  // Ranges are whole multiples of the lane count, so lock-step callables fill their lanes.
+  const std::size_t L = static_cast<std::size_t>(options_.lanes);
+  const std::size_t T = static_cast<std::size_t>(options_.threads);
+  const std::size_t chunk = dynamic ? static_cast<std::size_t>(options_.chunk) * L
+                                    : ((n + L - 1) / L + T - 1) / T * L;
   const std::size_t ranges = (n + chunk - 1) / chunk;
   const std::size_t workers =
       std::min<std::size_t>(static_cast<std::size_t>(options_.threads), ranges);
@@ -69,12 +102,21 @@ void ThreadBatchEvaluator::Run(std::size_t n, const RangeFn& range) const {
 }
 
 std::vector<std::string> BatchEvaluator::RunSerialised(std::size_t n, const std::string& payload,
-                                                       const SerialItemFn& item) const {
+                                                       const SerialRangeFn& range) const {
   std::vector<std::string> out(n);
   Run(n, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) out[i] = item(payload, i);
+    std::vector<std::string> got = range(payload, begin, end);
+    if (got.size() != end - begin)
+      throw std::logic_error("a serialised range returned " + std::to_string(got.size()) +
+                             " results for " + std::to_string(end - begin) + " items");
+    std::move(got.begin(), got.end(), out.begin() + static_cast<std::ptrdiff_t>(begin));
   });
   return out;
+}
+
+std::vector<std::string> BatchEvaluator::RunSerialised(std::size_t n, const std::string& payload,
+                                                       const SerialItemFn& item) const {
+  return RunSerialised(n, payload, PerItem(item));
 }
 
 namespace {
@@ -123,10 +165,11 @@ void DecodeRun(const std::string& bytes, Outcome* outcome, Metrics* metrics) {
   *metrics = m;
 }
 
-std::unique_ptr<BatchEvaluator> MakeBatchEvaluator(int threads) {
-  if (threads <= 1) return std::make_unique<SerialBatchEvaluator>();
+std::unique_ptr<BatchEvaluator> MakeBatchEvaluator(int threads, int lanes) {
+  if (threads <= 1) return std::make_unique<SerialBatchEvaluator>(lanes);
   ThreadBatchOptions o;
   o.threads = threads;
+  o.lanes = lanes;
   return std::make_unique<ThreadBatchEvaluator>(o);
 }
 

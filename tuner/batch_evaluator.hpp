@@ -18,8 +18,9 @@
 //     the lowest-index range that threw.
 //
 // Adding an implementation:
-//   * SIMD lanes: override lanes() (> 1) and hand out ranges of that width (the last one may
-//     be shorter); a range callable that has a vectorised path evaluates the lanes together.
+//   * SIMD lanes: lanes() > 1 (every evaluator here takes it as an option) and ranges of a
+//     multiple of that width (the last one may be shorter); a range callable with a vectorised
+//     path (SimulationTuningProblem's, through EvaluateRuns) evaluates the lanes together.
 //   * Processes (MPI): every process runs the same program (SPMD). Run()'s callable and slots
 //     cannot cross a process boundary, so a distributed evaluator runs Run() in its own process
 //     only and distributes RunSerialised(): a batch whose shared input is a byte string
@@ -47,30 +48,48 @@ class BatchEvaluator {
   using RangeFn = std::function<void(std::size_t begin, std::size_t end)>;
   /// Item i of a serialised batch: its result as bytes, a pure function of (payload, i).
   using SerialItemFn = std::function<std::string(const std::string& payload, std::size_t i)>;
+  /// Items [begin, end) of a serialised batch at once (a lane-batched callable simulates them
+  /// together): element i - begin is item i's bytes, each a pure function of (payload, i).
+  using SerialRangeFn = std::function<std::vector<std::string>(
+      const std::string& payload, std::size_t begin, std::size_t end)>;
   virtual ~BatchEvaluator() = default;
   /// Runs items 0..n-1 (see the contract above); n == 0 does nothing.
   virtual void Run(std::size_t n, const RangeFn& range) const = 0;
-  /// out[i] = item(payload, i) for i < n, results by index, bit-identical for every evaluator.
+  /// out[i] = item i of `range` for i < n, results by index, bit-identical for every evaluator.
   /// Default: through Run() in this process. A distributed evaluator (cli/mpi.hpp) spreads the
-  /// items over processes, each running the same `item`; an item that throws makes the call
+  /// items over processes, each running the same `range`; a range that throws makes the call
   /// rethrow (lowest index first) after every item ran.
   virtual std::vector<std::string> RunSerialised(std::size_t n, const std::string& payload,
-                                                 const SerialItemFn& item) const;
+                                                 const SerialRangeFn& range) const;
+  /// The same for a callable of one item at a time (PerItem).
+  std::vector<std::string> RunSerialised(std::size_t n, const std::string& payload,
+                                         const SerialItemFn& item) const;
   /// Processes a serialised batch is spread over (MPI ranks); 1 for in-process evaluators.
   virtual int processes() const { return 1; }
   /// Items that may run at the same time (threads x lanes); 1 for the serial evaluator.
   virtual int concurrency() const = 0;
-  /// Preferred range width for a lock-step (SIMD) callable; 1 when items run one by one.
+  /// Items a lock-step (SIMD lane) callable evaluates together: > 1 asks callables that can to
+  /// simulate up to lanes() consecutive items of a range at once (EvaluateRuns); 1 when items
+  /// run one by one. It changes how fast items run, never their results.
   virtual int lanes() const { return 1; }
   virtual std::string name() const = 0;
 };
 
+/// The range callable of one-item-at-a-time `item`.
+BatchEvaluator::SerialRangeFn PerItem(BatchEvaluator::SerialItemFn item);
+
 /// Runs every item on the calling thread, in index order, as the single range [0, n).
 class SerialBatchEvaluator final : public BatchEvaluator {
  public:
+  /// lanes >= 1 (1: items one by one; see BatchEvaluator::lanes()).
+  explicit SerialBatchEvaluator(int lanes = 1);
   void Run(std::size_t n, const RangeFn& range) const override;
   int concurrency() const override { return 1; }
-  std::string name() const override { return "serial"; }
+  int lanes() const override { return lanes_; }
+  std::string name() const override;
+
+ private:
+  int lanes_;
 };
 
 struct ThreadBatchOptions {
@@ -80,7 +99,10 @@ struct ThreadBatchOptions {
   /// counter; best for items of equal cost). kDynamic: threads take ranges of `chunk` items
   /// from a shared counter (best when item costs differ, e.g. failed simulations end early).
   enum class Schedule { kStatic, kDynamic } schedule = Schedule::kDynamic;
-  int chunk = 1;  ///< items per range for kDynamic, >= 1
+  int chunk = 1;  ///< items per range for kDynamic, >= 1 (ranges of chunk x lanes items)
+  /// Items a lock-step callable evaluates together (BatchEvaluator::lanes()), 1 ..
+  /// kMaxLanesPerRange; the ranges are multiples of it.
+  int lanes = 1;
   bool IsValid(std::string* error) const;
 };
 
@@ -93,6 +115,7 @@ class ThreadBatchEvaluator final : public BatchEvaluator {
   explicit ThreadBatchEvaluator(ThreadBatchOptions options);
   void Run(std::size_t n, const RangeFn& range) const override;
   int concurrency() const override { return options_.threads; }
+  int lanes() const override { return options_.lanes; }
   std::string name() const override;
 
  private:
@@ -106,8 +129,12 @@ std::string EncodeRun(Outcome outcome, const Metrics& metrics);
 /// Inverse of EncodeRun; throws std::runtime_error for bytes EncodeRun did not produce.
 void DecodeRun(const std::string& bytes, Outcome* outcome, Metrics* metrics);
 
-/// The serial evaluator for threads == 1, a dynamic thread pool otherwise (threads >= 1).
-std::unique_ptr<BatchEvaluator> MakeBatchEvaluator(int threads);
+/// The largest lanes() an evaluator accepts.
+constexpr int kMaxLanesPerRange = 64;
+
+/// The serial evaluator for threads == 1, a dynamic thread pool otherwise (threads >= 1), with
+/// `lanes` items per lock-step range (1: one by one; LaneWidth() is the lane kernel's width).
+std::unique_ptr<BatchEvaluator> MakeBatchEvaluator(int threads, int lanes = 1);
 
 /// Typed helper: out[i] = problem.Evaluate(xs[i]), run by the evaluator. This is what a
 /// Problem::EvaluateBatch override calls when its work items are whole candidates.

@@ -117,6 +117,7 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
   pv["seed"] = prov.seed;
   pv["threads"] = prov.threads;
   pv["batch_threads"] = prov.batch_threads;
+  pv["lanes"] = prov.lanes;
   pv["mpi_ranks"] = prov.mpi_ranks;
   pv["starts"] = prov.starts;
   pv["budget"] = prov.budget;

@@ -29,6 +29,7 @@ struct TuneProvenance {
   unsigned long long seed = 1;
   int threads = 1;
   int batch_threads = 1;  ///< threads per start for the simulations of an evaluation
+  int lanes = 1;          ///< runs simulated together on SIMD lanes (BatchEvaluator::lanes())
   int mpi_ranks = 1;      ///< processes the work items were spread over (cli/mpi.hpp)
   int starts = 1;
   long budget = 0;

@@ -205,8 +205,10 @@ std::vector<Evaluation> SimulationTuningProblem::RunAll(const ControllerConfig& 
   std::vector<Evaluation> runs(S);
   // Every run is a pure function of (c, scenario): the results do not depend on the evaluator.
   setup_.evaluator->Run(S, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t s = begin; s < end; ++s)
-      runs[s] = smctune::Evaluate(c, setup_.scenarios[s], setup_.sim);
+    std::vector<LaneRun> lr;
+    for (std::size_t s = begin; s < end; ++s) lr.push_back({c, setup_.scenarios[s]});
+    std::vector<Evaluation> got = EvaluateRuns(lr, setup_.sim, setup_.evaluator->lanes());
+    std::move(got.begin(), got.end(), runs.begin() + static_cast<std::ptrdiff_t>(begin));
   });
   return runs;
 }
@@ -321,21 +323,41 @@ ProblemEvaluation ExceptionEvaluation(const char* what) {
 
 }  // namespace
 
-BatchEvaluator::SerialItemFn SimulationTuningProblem::SerialItem() const {
-  return [this](const std::string& payload, std::size_t i) -> std::string {
-    try {
-      const std::size_t S = setup_.scenarios.size(), n = dim();
-      const std::size_t c = i / S, s = i % S;
-      if ((c + 1) * n * sizeof(double) > payload.size())
-        throw std::runtime_error("work item " + std::to_string(i) + " is outside the payload");
-      std::vector<double> u(n);
-      std::memcpy(u.data(), payload.data() + c * n * sizeof(double), n * sizeof(double));
-      const Evaluation ev =
-          smctune::Evaluate(setup_.space.Decode(u), setup_.scenarios[s], setup_.sim);
-      return "R" + EncodeRun(ev.sim.outcome, ev.metrics);
-    } catch (const std::exception& e) {
-      return std::string("E") + e.what();
+BatchEvaluator::SerialRangeFn SimulationTuningProblem::SerialRange() const {
+  return [this](const std::string& payload, std::size_t begin, std::size_t end) {
+    const std::size_t S = setup_.scenarios.size(), n = dim();
+    std::vector<std::string> out(end - begin);
+    // Items that decode go to EvaluateRuns together (lanes); the others carry their message.
+    std::vector<LaneRun> runs;
+    std::vector<std::size_t> slot;
+    for (std::size_t i = begin; i < end; ++i) {
+      try {
+        const std::size_t c = i / S, s = i % S;
+        if ((c + 1) * n * sizeof(double) > payload.size())
+          throw std::runtime_error("work item " + std::to_string(i) + " is outside the payload");
+        std::vector<double> u(n);
+        std::memcpy(u.data(), payload.data() + c * n * sizeof(double), n * sizeof(double));
+        runs.push_back({setup_.space.Decode(u), setup_.scenarios[s]});
+        slot.push_back(i - begin);
+      } catch (const std::exception& e) {
+        out[i - begin] = std::string("E") + e.what();
+      }
     }
+    try {
+      const std::vector<Evaluation> ev = EvaluateRuns(runs, setup_.sim, setup_.evaluator->lanes());
+      for (std::size_t j = 0; j < ev.size(); ++j)
+        out[slot[j]] = "R" + EncodeRun(ev[j].sim.outcome, ev[j].metrics);
+    } catch (const std::exception&) {  // one run threw: give every run its own result
+      for (std::size_t j = 0; j < runs.size(); ++j) {
+        try {
+          const Evaluation ev = smctune::Evaluate(runs[j].controller, runs[j].scenario, setup_.sim);
+          out[slot[j]] = "R" + EncodeRun(ev.sim.outcome, ev.metrics);
+        } catch (const std::exception& e) {
+          out[slot[j]] = std::string("E") + e.what();
+        }
+      }
+    }
+    return out;
   };
 }
 
@@ -363,7 +385,7 @@ std::vector<ProblemEvaluation> SimulationTuningProblem::EvaluateBatch(
   }
   std::vector<std::string> items;
   try {
-    items = setup_.evaluator->RunSerialised(survivors.size() * S, payload, SerialItem());
+    items = setup_.evaluator->RunSerialised(survivors.size() * S, payload, SerialRange());
   } catch (const std::exception& e) {  // the evaluator itself failed (items never throw)
     for (std::size_t k : survivors) out[k] = ExceptionEvaluation(e.what());
     return out;

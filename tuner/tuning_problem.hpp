@@ -65,8 +65,9 @@ struct TuningSetup {
   std::vector<ScenarioGroup> groups;
   /// Where the simulations run: the work items of Evaluate / EvaluateBatch are (candidate c,
   /// scenario s) pairs, index c * S + s, run as one RunSerialised batch (so an MPI evaluator
-  /// can spread them over ranks); EvaluateConfig's S runs use Run(). Null: a thread pool of
-  /// scenario_threads. Results are bit-identical for every evaluator.
+  /// can spread them over ranks); EvaluateConfig's S runs use Run(). Both simulate on SIMD
+  /// lanes when the evaluator's lanes() > 1. Null: a thread pool of scenario_threads. Results
+  /// are bit-identical for every evaluator.
   std::shared_ptr<const BatchEvaluator> evaluator = nullptr;
 };
 
@@ -99,11 +100,12 @@ class SimulationTuningProblem final : public Problem {
   /// order, of the first group that fails names it), as EvaluateConfig does.
   std::vector<ProblemEvaluation> EvaluateBatch(
       const std::vector<std::vector<double>>& us) const override;
-  /// The work item of a batch: payload = the survivors' coordinates (dim() doubles each, IEEE
+  /// The work items of a batch: payload = the survivors' coordinates (dim() doubles each, IEEE
   /// bytes), item i = the run of candidate i / S on scenario i % S, as "R" + EncodeRun(...) or,
-  /// if it threw, "E" + the message. Every process that builds the same problem holds the same
-  /// function (an MPI server rank answers batches with it).
-  BatchEvaluator::SerialItemFn SerialItem() const;
+  /// if it threw, "E" + the message. A range of items is simulated by EvaluateRuns with the
+  /// evaluator's lanes() (bit-identical for any lane count). Every process that builds the same
+  /// problem holds the same function (an MPI server rank answers batches with it).
+  BatchEvaluator::SerialRangeFn SerialRange() const;
   /// Only without aggregated groups: an aggregate (max, cvar, a mean with failures) has no
   /// least-squares form.
   bool has_residuals() const override { return !grouped_; }
