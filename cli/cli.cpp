@@ -14,11 +14,11 @@
 #include "cli/cli_validate.hpp"
 #include "cli/mpi.hpp"
 #include "cli/study_dir.hpp"
-#include "core/batch_simulator.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
 #include "core/parameters.hpp"
 #include "objectives/aggregate.hpp"
+#include "objectives/evaluate.hpp"
 #include "results/json_io.hpp"
 #include "results/paper_table.hpp"
 #include "results/plots.hpp"
@@ -203,7 +203,7 @@ void AddLanesOption(CLI::App* cmd, std::string& lanes) {
       ->capture_default_str();
 }
 
-int LaneCount(const std::string& lanes) { return lanes == "on" ? LaneWidth() : 1; }
+int LaneCount(const std::string& lanes) { return lanes == "on" ? LibmLaneWidth() : 1; }
 
 void AddProblemOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--scenario", t.scenarios,

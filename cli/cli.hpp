@@ -75,7 +75,7 @@ struct TuneArgs {
   /// (TuningSetup::evaluator); 0: the threads left over by the starts,
   /// max(1, threads / min(threads, starts)). Results do not depend on it.
   int batch_threads = 0;
-  std::string lanes = "off";  ///< --lanes on|off (AddLanesOption); results do not depend on it
+  std::string lanes = "on";  ///< --lanes on|off (AddLanesOption); results do not depend on it
   double validity_tol = 0.01;
   double stiffness_margin = 0.5;
   std::string out_dir = "out/tune";
@@ -100,9 +100,9 @@ SimOptions ResolveSimOptions(const RunArgs& a);
 
 /// Registers --force ("replace a non-empty --out whole") on a subcommand that writes --out.
 void AddForceFlag(CLI::App* cmd, bool& force);
-/// Registers --lanes on|off (default off): lane-batched simulation of a command's runs.
+/// Registers --lanes on|off (default on): lane-batched simulation of a command's runs.
 void AddLanesOption(CLI::App* cmd, std::string& lanes);
-/// BatchEvaluator lanes of a --lanes value: the lane kernel's width for "on", 1 for "off".
+/// BatchEvaluator lanes of a --lanes value: LibmLaneWidth() for "on", 1 for "off".
 int LaneCount(const std::string& lanes);
 /// Registers the options of `tune` (shared by the command line and --resume, which re-parses
 /// the command a study recorded).

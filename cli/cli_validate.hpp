@@ -30,7 +30,7 @@ struct ValidateArgs {
   long long first = 0;                   ///< >= 0
   long long samples = 0;                 ///< 1 .. kMaxEnsembleSamples, required
   int threads = 2;                       ///< 1 .. kMaxValidateThreads
-  std::string lanes = "off";             ///< --lanes on|off (AddLanesOption)
+  std::string lanes = "on";              ///< --lanes on|off (AddLanesOption)
   bool allow_overlap = false;
   std::string out_dir = "out/validate";
   bool force = false;  ///< replace a non-empty out_dir (cli/study_dir.hpp)

@@ -452,4 +452,17 @@ std::vector<std::string> LaneIsas() {
   return out;
 }
 
+std::string LaneIsaFor(LaneMath math, std::size_t runs) {
+  static const std::vector<Kernel> all = AvailableKernels();  // widest first
+  if (math == LaneMath::kSimd) return all.front().name;
+  // Per-lane libm calls from AVX-512 code ran slower than from AVX2 code (README "Lane-batched
+  // simulation"): with libm the AVX-512 kernel is left out when a narrower one exists.
+  const Kernel* pick = nullptr;
+  for (const Kernel& k : all) {
+    if (std::string(k.name) == "avx512" && all.size() > 1) continue;
+    if (!pick || static_cast<std::size_t>(k.width) >= runs) pick = &k;  // narrowest that holds them
+  }
+  return pick->name;
+}
+
 }  // namespace smctune

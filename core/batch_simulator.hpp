@@ -72,5 +72,10 @@ std::string LaneIsaName(const std::string& isa = "");
 std::vector<double> LaneExp(std::span<const double> x, const std::string& isa = "");
 /// The kernels this build holds that the running CPU executes, widest (the default) first.
 std::vector<std::string> LaneIsas();
+/// The kernel to simulate a group of `runs` runs with: for kSimd the widest; for kLibm the
+/// narrowest kernel that holds them (the widest if none does), AVX-512 left out when another
+/// kernel exists (its per-lane libm calls measured slower than AVX2's). LaneWidth(
+/// LaneIsaFor(math, SIZE_MAX)) is the largest group worth forming for `math`.
+std::string LaneIsaFor(LaneMath math, std::size_t runs);
 
 }  // namespace smctune

@@ -1,6 +1,7 @@
 #include "objectives/evaluate.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace smctune {
 
@@ -36,7 +37,8 @@ long EvaluateGroup(std::span<const LaneRun> runs, std::size_t begin, std::size_t
   for (MetricAccumulator& a : acc) sinks.push_back(&a);
   std::vector<SimResult> sims;
   try {
-    sims = SimulateLanes(group, opt, sinks, LaneMath::kLibm);
+    sims = SimulateLanes(group, opt, sinks, LaneMath::kLibm,
+                         LaneIsaFor(LaneMath::kLibm, group.size()));
   } catch (const InputError&) {
     for (std::size_t i = begin; i < end; ++i)
       (*out)[i] = Evaluate(runs[i].controller, runs[i].scenario, opt);
@@ -66,11 +68,20 @@ std::vector<Evaluation> EvaluateRuns(std::span<const LaneRun> runs, const SimOpt
     while (end < runs.size() && end - i < width &&
            LaneStructureError(runs[i], runs[end], opt).empty())
       ++end;
+    if (end - i == 1) {  // a lane group of one costs a whole group: the scalar run is cheaper
+      out[i] = Evaluate(runs[i].controller, runs[i].scenario, opt);
+      i = end;
+      continue;
+    }
     on_lanes += EvaluateGroup(runs, i, end, opt, &out);
     i = end;
   }
   if (laned) *laned = on_lanes;
   return out;
+}
+
+int LibmLaneWidth() {
+  return LaneWidth(LaneIsaFor(LaneMath::kLibm, std::numeric_limits<std::size_t>::max()));
 }
 
 }  // namespace smctune

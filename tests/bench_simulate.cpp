@@ -132,10 +132,14 @@ void Register() {
                                      LaneMath::kLibm, std::string())
             ->Unit(benchmark::kMillisecond);
         for (const std::string& isa : LaneIsas())
-          if (isa != LaneIsaName())
+          if (isa != LaneIsaName()) {
             benchmark::RegisterBenchmark((batch + "/" + isa).c_str(), BM_BatchSimulate, pc, sc, f,
                                          LaneMath::kSimd, isa)
                 ->Unit(benchmark::kMillisecond);
+            benchmark::RegisterBenchmark((batch + "/libm/" + isa).c_str(), BM_BatchSimulate, pc,
+                                         sc, f, LaneMath::kLibm, isa)
+                ->Unit(benchmark::kMillisecond);
+          }
       }
     }
     // The expression pendulum (paper-4.1 with the plant from pendulum.json).

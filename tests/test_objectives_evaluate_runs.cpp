@@ -3,9 +3,11 @@
 // message, step counts, every metric and its presence), on a sequence that mixes controller
 // structures (so the lane groups break where the structure changes), runs that fail early,
 // a run the lane kernel does not support (an expression plant) and options it does not
-// support (dopri5: every run one by one). The laned count shows which path ran.
+// support (dopri5: every run one by one). The laned count shows which path ran. LaneIsaFor
+// picks the kernel of each group size.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 
@@ -73,9 +75,10 @@ TEST(EvaluateRuns, BitIdenticalToEvaluateForEveryLaneCount) {
   ASSERT_FALSE(ref[2].sim.ok()) << "the weak run must fail for the test to cover masking";
   ASSERT_TRUE(ref[0].sim.ok() && ref[4].sim.ok() && ref[7].sim.ok());
   ASSERT_FALSE(LaneStructureError(runs[7], runs[7], opt).empty()) << "run 7 is scalar-only";
-  // lanes -> runs on the lane kernel: every run but the expression plant once lanes > 1.
+  // lanes -> runs on the lane kernel. Stretches of 4, 3 and 2 runs around the expression
+  // plant; groups of one run scalar: lanes 2 gives 2+2, 2(+1), 2; lanes 3 gives 3(+1), 3, 2.
   for (const auto& [lanes, want] : std::vector<std::pair<int, long>>{
-           {1, 0}, {2, 9}, {3, 9}, {4, 9}, {8, 9}, {LaneWidth(), 9}, {64, 9}}) {
+           {1, 0}, {2, 8}, {3, 8}, {4, 9}, {8, 9}, {64, 9}}) {
     long laned = -1;
     const std::vector<Evaluation> got = EvaluateRuns(runs, opt, lanes, &laned);
     ASSERT_EQ(got.size(), runs.size());
@@ -84,6 +87,17 @@ TEST(EvaluateRuns, BitIdenticalToEvaluateForEveryLaneCount) {
       ExpectSame(got[i], ref[i], "run " + std::to_string(i) + ", " + std::to_string(lanes) +
                                      " lanes");
   }
+}
+
+TEST(EvaluateRuns, KernelChoicePerGroupSize) {
+  const std::vector<std::string> isas = LaneIsas();
+  EXPECT_EQ(LaneIsaFor(LaneMath::kSimd, 3), isas.front());
+  const bool avx2 = std::find(isas.begin(), isas.end(), "avx2") != isas.end();
+  if (isas.front() == "portable") GTEST_SKIP() << "one portable kernel";
+  EXPECT_EQ(LaneIsaFor(LaneMath::kLibm, 2), "sse2");
+  EXPECT_EQ(LaneIsaFor(LaneMath::kLibm, 3), avx2 ? "avx2" : "sse2");
+  EXPECT_EQ(LaneIsaFor(LaneMath::kLibm, 100), avx2 ? "avx2" : "sse2");
+  EXPECT_EQ(LibmLaneWidth(), avx2 ? 4 : 2);
 }
 
 TEST(EvaluateRuns, UnsupportedOptionsRunOneByOne) {
