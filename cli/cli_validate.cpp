@@ -141,7 +141,8 @@ int RunValidateCommand(const ValidateArgs& a, std::ostream& out, std::ostream& e
   std::optional<ValidationData> prepared;
   SetUpOnEveryRank("the validation", [&] { prepared.emplace(PrepareValidation(a, &scenarios)); });
   ValidationData& d = *prepared;
-  const std::shared_ptr<const BatchEvaluator> evaluator = MakeCommandEvaluator(a.threads, LaneCount(a.lanes));
+  const std::shared_ptr<const BatchEvaluator> evaluator =
+      MakeCommandEvaluator(a.threads, LaneCount(a.lanes));
   if (MpiRank() != 0) {
     if (const auto* mpi = dynamic_cast<const MpiBatchEvaluator*>(evaluator.get()))
       mpi->Serve(ValidationRange(d, scenarios, mpi->lanes()));

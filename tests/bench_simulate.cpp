@@ -136,8 +136,8 @@ void Register() {
             benchmark::RegisterBenchmark((batch + "/" + isa).c_str(), BM_BatchSimulate, pc, sc, f,
                                          LaneMath::kSimd, isa)
                 ->Unit(benchmark::kMillisecond);
-            benchmark::RegisterBenchmark((batch + "/libm/" + isa).c_str(), BM_BatchSimulate, pc,
-                                         sc, f, LaneMath::kLibm, isa)
+            benchmark::RegisterBenchmark((batch + "/libm/" + isa).c_str(), BM_BatchSimulate, pc, sc,
+                                         f, LaneMath::kLibm, isa)
                 ->Unit(benchmark::kMillisecond);
           }
       }

@@ -12,8 +12,8 @@
 #include <tuple>
 
 #include "cli/mpi.hpp"
-#include "objectives/evaluate.hpp"
 #include "core/math.hpp"
+#include "objectives/evaluate.hpp"
 #include "results/json_io.hpp"
 
 #ifndef SMCTUNE_EXE

@@ -77,15 +77,15 @@ TEST(EvaluateRuns, BitIdenticalToEvaluateForEveryLaneCount) {
   ASSERT_FALSE(LaneStructureError(runs[7], runs[7], opt).empty()) << "run 7 is scalar-only";
   // lanes -> runs on the lane kernel. Stretches of 4, 3 and 2 runs around the expression
   // plant; groups of one run scalar: lanes 2 gives 2+2, 2(+1), 2; lanes 3 gives 3(+1), 3, 2.
-  for (const auto& [lanes, want] : std::vector<std::pair<int, long>>{
-           {1, 0}, {2, 8}, {3, 8}, {4, 9}, {8, 9}, {64, 9}}) {
+  for (const auto& [lanes, want] :
+       std::vector<std::pair<int, long>>{{1, 0}, {2, 8}, {3, 8}, {4, 9}, {8, 9}, {64, 9}}) {
     long laned = -1;
     const std::vector<Evaluation> got = EvaluateRuns(runs, opt, lanes, &laned);
     ASSERT_EQ(got.size(), runs.size());
     EXPECT_EQ(laned, want) << lanes << " lanes";
     for (std::size_t i = 0; i < runs.size(); ++i)
-      ExpectSame(got[i], ref[i], "run " + std::to_string(i) + ", " + std::to_string(lanes) +
-                                     " lanes");
+      ExpectSame(got[i], ref[i],
+                 "run " + std::to_string(i) + ", " + std::to_string(lanes) + " lanes");
   }
 }
 

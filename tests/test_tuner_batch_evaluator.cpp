@@ -139,7 +139,8 @@ TEST(BatchEvaluator, SerialisedRangesLandByIndex) {
     for (std::size_t i = b; i < e; ++i) out.push_back(p + std::to_string(i));
     return out;
   };
-  for (const auto& ev : {MakeBatchEvaluator(1), MakeBatchEvaluator(3, 2), MakeBatchEvaluator(1, 4)}) {
+  for (const auto& ev :
+       {MakeBatchEvaluator(1), MakeBatchEvaluator(3, 2), MakeBatchEvaluator(1, 4)}) {
     const std::vector<std::string> got = ev->RunSerialised(7, "x", range);
     EXPECT_EQ(got, (std::vector<std::string>{"x0", "x1", "x2", "x3", "x4", "x5", "x6"}))
         << ev->name();

@@ -141,9 +141,7 @@ TEST(TunerEvaluateBatch, BatchEqualsEvaluateBitForBitForAnyEvaluator) {
     const std::vector<ProblemEvaluation> batch = p.EvaluateBatch(xs);
     ASSERT_EQ(batch.size(), xs.size());
     for (std::size_t i = 0; i < xs.size(); ++i)
-      ExpectSameEvaluation(
-          batch[i], one[i],
-          "point " + std::to_string(i) + ", " + ev->name());
+      ExpectSameEvaluation(batch[i], one[i], "point " + std::to_string(i) + ", " + ev->name());
     // And through the problem's own Evaluate with that evaluator.
     ExpectSameEvaluation(p.Evaluate(xs[1]), one[1], "Evaluate on " + ev->name());
   }

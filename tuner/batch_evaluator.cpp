@@ -18,16 +18,14 @@ std::string LanesSuffix(int lanes) { return lanes > 1 ? "+lanes:" + std::to_stri
 
 bool LanesValid(int lanes, std::string* error) {
   if (lanes < 1 || lanes > kMaxLanesPerRange)
-    return Fail(error, "lanes", lanes,
-                "1 <= lanes <= " + std::to_string(kMaxLanesPerRange));
+    return Fail(error, "lanes", lanes, "1 <= lanes <= " + std::to_string(kMaxLanesPerRange));
   return true;
 }
 
 }  // namespace
 
 BatchEvaluator::SerialRangeFn PerItem(BatchEvaluator::SerialItemFn item) {
-  return [item = std::move(item)](const std::string& payload, std::size_t begin,
-                                  std::size_t end) {
+  return [item = std::move(item)](const std::string& payload, std::size_t begin, std::size_t end) {
     std::vector<std::string> out;
     out.reserve(end - begin);
     for (std::size_t i = begin; i < end; ++i) out.push_back(item(payload, i));
@@ -69,8 +67,8 @@ void ThreadBatchEvaluator::Run(std::size_t n, const RangeFn& range) const {
   // Ranges are whole multiples of the lane count, so lock-step callables fill their lanes.
   const std::size_t L = static_cast<std::size_t>(options_.lanes);
   const std::size_t T = static_cast<std::size_t>(options_.threads);
-  const std::size_t chunk = dynamic ? static_cast<std::size_t>(options_.chunk) * L
-                                    : ((n + L - 1) / L + T - 1) / T * L;
+  const std::size_t chunk =
+      dynamic ? static_cast<std::size_t>(options_.chunk) * L : ((n + L - 1) / L + T - 1) / T * L;
   const std::size_t ranges = (n + chunk - 1) / chunk;
   const std::size_t workers =
       std::min<std::size_t>(static_cast<std::size_t>(options_.threads), ranges);

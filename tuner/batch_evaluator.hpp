@@ -50,8 +50,8 @@ class BatchEvaluator {
   using SerialItemFn = std::function<std::string(const std::string& payload, std::size_t i)>;
   /// Items [begin, end) of a serialised batch at once (a lane-batched callable simulates them
   /// together): element i - begin is item i's bytes, each a pure function of (payload, i).
-  using SerialRangeFn = std::function<std::vector<std::string>(
-      const std::string& payload, std::size_t begin, std::size_t end)>;
+  using SerialRangeFn = std::function<std::vector<std::string>(const std::string& payload,
+                                                               std::size_t begin, std::size_t end)>;
   virtual ~BatchEvaluator() = default;
   /// Runs items 0..n-1 (see the contract above); n == 0 does nothing.
   virtual void Run(std::size_t n, const RangeFn& range) const = 0;

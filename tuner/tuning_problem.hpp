@@ -95,7 +95,7 @@ class SimulationTuningProblem final : public Problem {
   /// Bit-identical to Evaluate on each point (and to EvaluateConfig(Decode(u)).eval):
   /// (1) decodes each candidate and runs the validity and stiffness checks serially (a failing
   /// candidate gets no work items); (2) runs the simulations of the survivors as items
-  /// c * S + s of one evaluator batch (SerialItem); (3) combines each candidate's S runs into
+  /// c * S + s of one evaluator batch (SerialRange); (3) combines each candidate's S runs into
   /// cost, constraints, extras and the failure label (the first failing scenario, in scenario
   /// order, of the first group that fails names it), as EvaluateConfig does.
   std::vector<ProblemEvaluation> EvaluateBatch(
