@@ -5,14 +5,16 @@
 //   {"set", "label", "file",
 //    "tuning": {"annotated", "objective", "objective_assumed", "constraints": [TEXT],
 //               "free": [NAME], "pipeline", "budget", "evaluations", "starts", "seed",
-//               "trained_on", "fragile"}   (missing annotation entries are null),
+//               "trained_on", "fragile", "ensemble_tuned"}   (missing annotation entries are
+//               null; ensemble_tuned: the annotation has tuning.ensemble),
 //    "variants": [{"variant", "title" (the variant as figures name it), "status"
 //    (better|worse|equal|failed|paper_failed), "outcome",
 //                  "message", "t_end", "paper_outcome", "cost", "paper_cost", "cost_rel_pct",
 //                  "objectives": [{"metric", "weight", "value", "paper", "rel_change_pct"}],
 //                  "effort_rel_pct", "tv_u_rel_pct",
 //                  "constraints": [{"constraint", "evaluated", "note", "value", "limit", "g",
-//                                   "satisfied", "g_paper" (the paper's gains' own g)}],
+//                                   "satisfied", "g_paper" (the paper's gains' own g),
+//                                   "scope" (scenario|ensemble|design, ConstraintsJson)}],
 //                  "worse": [{"metric", "value", "paper", "rel_change_pct"}]}],
 //    "counts": {"better", "worse", "equal", "failed", "paper_failed"}}]}
 // The cost is objectives/cost.hpp's CompositeCost on the one variant (the paper's gains cost
@@ -89,21 +91,28 @@ Json TuningJson(const CompareSet& set) {
   j["trained_on"] = on.empty() ? Json(nullptr) : Json(on);
   const Json fr = Get(t, "fragile");
   j["fragile"] = fr.is_boolean() ? fr : Json(nullptr);
+  j["ensemble_tuned"] = Get(t, "ensemble").is_object();
   return j;
 }
 
 // The constraints of a set on one variant, each by cost.hpp's own formula: a run metric
-// against the paper's run, a design metric of the gains at the variant's sample time.
+// against the paper's run, a design metric of the gains at the variant's sample time. A set
+// tuned on an ensemble had its run-metric constraints on the aggregate over the training
+// samples: on one scenario they are a reading of scope "ensemble" (the headline does not count
+// them; validate judges them over held-out samples), otherwise "scenario"; design metrics are
+// scope "design".
 Json ConstraintsJson(const Json& texts, const Metrics& m, const Metrics& p, double T,
-                     const ControllerConfig& set, const ControllerConfig& paper, double ts) {
+                     const ControllerConfig& set, const ControllerConfig& paper, double ts,
+                     bool ensemble_tuned) {
   Json out = Json::array();
   for (const Json& tx : texts) {
     const std::string text = tx.get<std::string>();
     Json c{{"constraint", text},   {"evaluated", false}, {"note", ""},
            {"value", nullptr},     {"limit", nullptr},   {"g", nullptr},
-           {"satisfied", nullptr}, {"g_paper", nullptr}};
+           {"satisfied", nullptr}, {"g_paper", nullptr}, {"scope", nullptr}};
     try {
       const MetricConstraint mc = ParseConstraint(text);
+      c["scope"] = mc.design() ? "design" : ensemble_tuned ? "ensemble" : "scenario";
       if (!mc.design() && (!m.Has(mc.metric) || !p.Has(mc.metric))) {
         c["note"] = "not a metric of these runs";
       } else {
@@ -179,8 +188,9 @@ Json VariantVerdict(const CompareData& d, std::size_t v, std::size_t i, const Js
   j["status"] = status;
   j["effort_rel_pct"] = JNum(Rel(m.effort, p.effort));
   j["tv_u_rel_pct"] = JNum(Rel(m.tv_u, p.tv_u));
-  j["constraints"] = ConstraintsJson(tuning["constraints"], m, p, T, d.sets[i].config,
-                                     d.sets[0].config, var.scenario.sample_time);
+  j["constraints"] =
+      ConstraintsJson(tuning["constraints"], m, p, T, d.sets[i].config, d.sets[0].config,
+                      var.scenario.sample_time, tuning["ensemble_tuned"].get<bool>());
   for (const std::string& name : MetricNames()) {
     if (!m.Has(name) || !p.Has(name)) continue;
     const MetricId id = MetricByName(name).id;

@@ -39,10 +39,10 @@ std::string Headline(const Json& set, const std::string& paper) {
                   part(1, "worse") + ", " + part(3, "FAILED");
   if (!by[2].empty()) h += ", " + part(2, "equal");
   if (!by[4].empty()) h += ", " + part(4, "better where the paper's gains FAILED");
-  std::vector<std::string> violated;
+  std::vector<std::string> violated;  // an ensemble constraint is not judged on one scenario
   for (const Json& v : set["variants"])
     for (const Json& c : v["constraints"])
-      if (c["satisfied"].is_boolean() && !c["satisfied"].get<bool>()) {
+      if (c["satisfied"].is_boolean() && !c["satisfied"].get<bool>() && c["scope"] != "ensemble") {
         violated.push_back(S(v, "title"));
         break;
       }
@@ -77,6 +77,10 @@ std::string ConstraintText(const Json& c) {
   const std::string name = S(c, "constraint");
   if (!c["evaluated"].get<bool>() || !c["g"].is_number()) return name + " " + S(c, "note");
   const double g = c["g"].get<double>();
+  if (c["scope"] == "ensemble")  // tuned over the training samples: a reading, not a verdict
+    return name + " (an ensemble constraint) on this scenario alone: " +
+           (c["satisfied"].get<bool>() ? "within the limit by " + FormatPercent(-100.0 * g, false)
+                                       : FormatPercent(100.0 * g, false) + " past the limit");
   if (c["satisfied"].get<bool>())
     return name + " met (margin " + FormatPercent(-100.0 * g, false) + ")";
   std::string t = name + " VIOLATED (" + FormatPercent(100.0 * g, false) + " past the limit";
@@ -142,7 +146,9 @@ std::string VerdictMarkdown(const Json& c) {
       "metric more than " +
       FormatPercent(c["verdict"]["worse_threshold_pct"].get<double>(), false) +
       " above the paper's (all are better lower). A constraint's margin is its slack in "
-      "percent of its limit. FAILED: the run stopped early; no change is computed against "
+      "percent of its limit; the constraints of a set tuned on an ensemble held over its "
+      "training samples, so on one scenario they are read, not judged (the held-out "
+      "validation judges them). FAILED: the run stopped early; no change is computed against "
       "it.\n\n";
   return md;
 }

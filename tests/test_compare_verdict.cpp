@@ -111,6 +111,36 @@ TEST(CompareVerdict, FirstTwentyLinesSayBetterByHowMuchAtWhatCostAndWhatGotWorse
     }
 }
 
+// A set tuned on an ensemble: its constraints held over the training samples, so on one
+// scenario they are read (scope "ensemble"), never counted as VIOLATED in the headline; the
+// same limit on a nominally tuned set is judged.
+TEST(CompareVerdict, EnsembleConstraintsAreReadNotJudgedOnOneScenario) {
+  Fixture f("ensemble_scope");
+  Json g = ReadJsonFile(f.gains);
+  g["tuning"]["objective"] = "iae=1";
+  g["tuning"]["constraints"] = {"effort@quantile:0.9<=0.5x", "observer_damping>=0.3"};
+  g["tuning"]["ensemble"] = {
+      {"file", "e.json"}, {"train", {{"first", 0}, {"samples", 8}}}, {"aggregate", "geomean"}};
+  WriteText(f.gains, g.dump(2));
+  std::string md;
+  Json j = ComputeComparison(f.args, &md);
+  const Json& v0 = j["verdict"]["sets"][0]["variants"][0];
+  EXPECT_EQ(v0["constraints"][0]["scope"], "ensemble");
+  EXPECT_EQ(v0["constraints"][0]["satisfied"], false);  // half the paper's effort: exceeded
+  EXPECT_EQ(v0["constraints"][1]["scope"], "design");
+  const std::string head = FirstLines(md, 12);
+  EXPECT_THAT(head, Not(HasSubstr("VIOLATED")));
+  EXPECT_THAT(head, HasSubstr("effort@quantile:0.9<=0.5x (an ensemble constraint) on this "
+                              "scenario alone: "));
+  EXPECT_THAT(head, HasSubstr("past the limit"));
+  // Without the ensemble annotation the same constraint is the scenario's and is judged.
+  g["tuning"].erase("ensemble");
+  WriteText(f.gains, g.dump(2));
+  j = ComputeComparison(f.args, &md);
+  EXPECT_EQ(j["verdict"]["sets"][0]["variants"][0]["constraints"][0]["scope"], "scenario");
+  EXPECT_THAT(FirstLines(md, 12), HasSubstr("constraints VIOLATED on 3"));
+}
+
 TEST(CompareVerdict, FormatsHaveThreeOrFourSignificantDigits) {
   EXPECT_EQ(FormatPercent(-0.591082), "-0.591%");
   EXPECT_EQ(FormatPercent(103.41), "+103%");
