@@ -1,7 +1,7 @@
 #pragma once
 // Where independent work items run: one abstraction for "evaluate these N things" so that a
 // back-end (or a problem's EvaluateBatch) can hand a whole population to a serial loop, a
-// thread pool, and later to MPI ranks or SIMD lanes, with identical results.
+// thread pool, MPI ranks (cli/mpi.hpp) and SIMD lanes, with identical results.
 //
 // Contract (every implementation keeps it, every caller relies on it):
 //   * A batch is N items with indices 0..N-1. Item i is a pure function of i and of data the
@@ -10,9 +10,9 @@
 //   * The evaluator decides only WHERE and in which grouping items run, never WHAT they
 //     compute: the results are bit-identical for every implementation and thread count.
 //   * Items are handed out as half-open index ranges [begin, end). A callable may evaluate a
-//     range item by item (serial, threads) or in lock step (a future SIMD-lane evaluator hands
-//     out ranges of lanes() consecutive items). The value of item i must not depend on which
-//     range contains it.
+//     range item by item or in lock step (with lanes() > 1 the ranges start on multiples of
+//     lanes() and hold whole lane groups but the last). The value of item i must not depend on
+//     which range contains it.
 //   * Run() returns when every item has finished. Items should not throw (Problem::Evaluate
 //     never does); if some do, every other item still runs and Run() rethrows the exception of
 //     the lowest-index range that threw.
@@ -24,7 +24,8 @@
 //   * Processes (MPI): every process runs the same program (SPMD). Run()'s callable and slots
 //     cannot cross a process boundary, so a distributed evaluator runs Run() in its own process
 //     only and distributes RunSerialised(): a batch whose shared input is a byte string
-//     (payload) and whose item i is a pure function of (payload, i) returning bytes. Rank 0
+//     (payload) and whose item i is a pure function of (payload, i) returning bytes (computed
+//     a range at a time, SerialRangeFn). Rank 0
 //     sends the payload, every rank computes its static share of items with the same function
 //     (the other ranks hold it from building the same problem from the same command line), and
 //     rank 0 collects the bytes by index (cli/mpi.hpp). EncodeRun / DecodeRun below are the
