@@ -4,8 +4,9 @@
 // BatchSimulate/...: runs of the same controller and scenario (each lane with its own gains,
 // plant, x0 and noise seed, metrics streamed per run) through the lane-batched simulator
 // (core/batch_simulator.hpp, default kernel, xsimd math; /libm: the bit-identical libm math;
-// /<isa>: another kernel). Compare its items_per_second (runs/s) with the scalar case's "runs"
-// counter (runs/s) of the same benchmark run:
+// /<isa>: another kernel; /nometrics, beside Simulate/.../nometrics: no metric sinks, what
+// streaming the metrics costs). Compare its items_per_second (runs/s) with the scalar case's
+// "runs" counter (runs/s) of the same benchmark run:
 //
 //   ./build/tests/smctune_bench
 //       --benchmark_filter='(Batch)?Simulate/(SPNFTSM/paper-4.1|RBFDOSPNFTSM/paper-4.2/atd)'
@@ -31,7 +32,7 @@ namespace {
 using namespace smctune;
 
 void BM_Simulate(benchmark::State& state, PaperController pc, const char* scenario,
-                 ReferenceFilter filter) {
+                 ReferenceFilter filter, bool metrics) {
   ControllerConfig c = PaperPreset(pc);
   c.reference_filter = filter;
   const Scenario sc =
@@ -44,7 +45,7 @@ void BM_Simulate(benchmark::State& state, PaperController pc, const char* scenar
   long steps = 0;
   for (auto _ : state) {
     MetricAccumulator acc(sc.sample_time, sc.metrics, c.use_observer);
-    const SimResult r = Simulate(*plant, c, sc, opt, &acc);
+    const SimResult r = Simulate(*plant, c, sc, opt, metrics ? &acc : nullptr);
     benchmark::DoNotOptimize(acc.Result().ise);
     steps += r.integrator.accepted;
     if (!r.ok()) state.SkipWithError(r.message.c_str());
@@ -59,7 +60,7 @@ void BM_Simulate(benchmark::State& state, PaperController pc, const char* scenar
 constexpr int kBatchRuns = 16;
 
 void BM_BatchSimulate(benchmark::State& state, PaperController pc, const char* scenario,
-                      ReferenceFilter filter, LaneMath math, std::string isa) {
+                      ReferenceFilter filter, LaneMath math, std::string isa, bool metrics) {
   std::vector<LaneRun> runs;
   for (int i = 0; i < kBatchRuns; ++i) {
     LaneRun r{PaperPreset(pc), BuiltinScenario(scenario)};
@@ -81,7 +82,9 @@ void BM_BatchSimulate(benchmark::State& state, PaperController pc, const char* s
       acc.emplace_back(r.scenario.sample_time, r.scenario.metrics, r.controller.use_observer);
       sinks.push_back(&acc.back());
     }
-    const std::vector<SimResult> res = SimulateLanes(runs, opt, sinks, math, isa);
+    const std::vector<SimResult> res = SimulateLanes(
+        runs, opt, metrics ? std::span<SampleSink* const>(sinks) : std::span<SampleSink* const>(),
+        math, isa);
     for (std::size_t i = 0; i < res.size(); ++i) {
       benchmark::DoNotOptimize(acc[i].Result().ise);
       if (!res[i].ok()) state.SkipWithError(res[i].message.c_str());
@@ -117,34 +120,38 @@ void Register() {
               : std::vector<ReferenceFilter>{ReferenceFilter::kFd, ReferenceFilter::kAtd};
       for (ReferenceFilter f : filters) {
         const std::string name = "Simulate/" + ToString(pc) + "/" + sc + "/" + ToString(f);
-        benchmark::RegisterBenchmark(name.c_str(), BM_Simulate, pc, sc, f)
-            ->Unit(benchmark::kMillisecond);
         const std::string batch = "Batch" + name;
-        benchmark::RegisterBenchmark(batch.c_str(), BM_BatchSimulate, pc, sc, f, LaneMath::kSimd,
-                                     std::string())
-            ->Unit(benchmark::kMillisecond);
-        // The two target cases also with libm math and with each other kernel.
+        auto scalar = [&](const std::string& n, bool metrics) {
+          benchmark::RegisterBenchmark(n.c_str(), BM_Simulate, pc, sc, f, metrics)
+              ->Unit(benchmark::kMillisecond);
+        };
+        auto lanes = [&](const std::string& n, LaneMath math, const std::string& isa,
+                         bool metrics) {
+          benchmark::RegisterBenchmark(n.c_str(), BM_BatchSimulate, pc, sc, f, math, isa, metrics)
+              ->Unit(benchmark::kMillisecond);
+        };
+        scalar(name, true);
+        lanes(batch, LaneMath::kSimd, "", true);
+        // The two target cases also with libm math, with each other kernel, and without the
+        // metric sinks (what streaming the metrics costs each side).
         const bool target = (pc == PaperController::kSpnftsm && std::string(sc) == "paper-4.1") ||
                             (pc == PaperController::kRbfdospnftsm &&
                              std::string(sc) == "paper-4.2" && f == ReferenceFilter::kAtd);
         if (!target) continue;
-        benchmark::RegisterBenchmark((batch + "/libm").c_str(), BM_BatchSimulate, pc, sc, f,
-                                     LaneMath::kLibm, std::string())
-            ->Unit(benchmark::kMillisecond);
+        lanes(batch + "/libm", LaneMath::kLibm, "", true);
         for (const std::string& isa : LaneIsas())
           if (isa != LaneIsaName()) {
-            benchmark::RegisterBenchmark((batch + "/" + isa).c_str(), BM_BatchSimulate, pc, sc, f,
-                                         LaneMath::kSimd, isa)
-                ->Unit(benchmark::kMillisecond);
-            benchmark::RegisterBenchmark((batch + "/libm/" + isa).c_str(), BM_BatchSimulate, pc, sc,
-                                         f, LaneMath::kLibm, isa)
-                ->Unit(benchmark::kMillisecond);
+            lanes(batch + "/" + isa, LaneMath::kSimd, isa, true);
+            lanes(batch + "/libm/" + isa, LaneMath::kLibm, isa, true);
           }
+        scalar(name + "/nometrics", false);
+        lanes(batch + "/nometrics", LaneMath::kSimd, "", false);
       }
     }
     // The expression pendulum (paper-4.1 with the plant from pendulum.json).
     const std::string name = "SimulateExpression/" + ToString(pc) + "/paper-4.1/fd";
-    benchmark::RegisterBenchmark(name.c_str(), BM_Simulate, pc, "expression", ReferenceFilter::kFd)
+    benchmark::RegisterBenchmark(name.c_str(), BM_Simulate, pc, "expression", ReferenceFilter::kFd,
+                                 true)
         ->Unit(benchmark::kMillisecond);
   }
 }
