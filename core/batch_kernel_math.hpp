@@ -102,12 +102,15 @@ struct Math {
     return Load(a);
   }
   // FastTanh (core/math.hpp): the Taylor series below 0.02, one exp above.
+  // When every lane takes the same side only that side is computed (the same values).
   B Tanh(const B& x) const {
     const B a = xsimd::abs(x);
+    const M small = a < 0.02;
     const B x2 = x * x;
     const B series = x * (1.0 - x2 * (1.0 / 3.0 - x2 * (2.0 / 15.0 - x2 * (17.0 / 315.0))));
+    if (xsimd::all(small)) return series;
     const B big = xsimd::copysign(1.0 - 2.0 / (Exp(2.0 * a) + 1.0), x);
-    return xsimd::select(a < 0.02, series, big);
+    return xsimd::select(small, series, big);
   }
 };
 
