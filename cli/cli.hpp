@@ -100,6 +100,8 @@ SimOptions ResolveSimOptions(const RunArgs& a);
 
 /// Registers --force ("replace a non-empty --out whole") on a subcommand that writes --out.
 void AddForceFlag(CLI::App* cmd, bool& force);
+/// The non-empty items of a comma-separated list ("a,,b" -> a, b).
+std::vector<std::string> SplitComma(const std::string& s);
 /// Registers --lanes on|off (default on): lane-batched simulation of a command's runs.
 void AddLanesOption(CLI::App* cmd, std::string& lanes);
 /// BatchEvaluator lanes of a --lanes value: LibmLaneWidth() for "on", 1 for "off".

@@ -20,15 +20,6 @@ namespace smctune {
 
 namespace {
 
-std::vector<std::string> Split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 // The set's recorded free parameters (tuning.free_parameters of a tuned set) as --free and
 // --bounds of a tune command; nothing when the set has none (the structure's default set).
 void FreeFromAnnotation(const std::string& file, TuneArgs* t) {
@@ -92,7 +83,7 @@ void AddSensitivityOptions(CLI::App* cmd, SensitivityArgs& a) {
 
 SensitivityOptions MakeSensitivityOptions(const SensitivityArgs& a) {
   SensitivityOptions o;
-  o.objectives = Split(a.objectives);
+  o.objectives = SplitComma(a.objectives);
   o.step = a.step;
   o.morris = !a.no_morris;
   o.morris_options.trajectories = a.morris_trajectories;

@@ -39,15 +39,6 @@ extern "C" void OnStopSignal(int sig) {
   g_interrupted.store(true);
 }
 
-std::vector<std::string> SplitComma(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 double ParseBound(const std::string& text, const std::string& whole) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
@@ -79,6 +70,15 @@ Json EnsembleAnnotation(const TuneArgs& a, const Ensemble& e) {
 }
 
 }  // namespace
+
+std::vector<std::string> SplitComma(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
 
 int TuneArgs::ResolvedBatchThreads() const {
   if (batch_threads < 0 || batch_threads > 256)

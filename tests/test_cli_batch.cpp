@@ -12,13 +12,10 @@
 #include <tuple>
 
 #include "cli/mpi.hpp"
+#include "cli_test_util.hpp"
 #include "core/math.hpp"
 #include "objectives/evaluate.hpp"
 #include "results/json_io.hpp"
-
-#ifndef SMCTUNE_EXE
-#error "SMCTUNE_EXE must name the smctune executable"
-#endif
 
 namespace smctune {
 namespace {
@@ -26,28 +23,21 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class CliBatchTest : public ::testing::Test {
+using cli_test::Slurp;
+
+class CliBatchTest : public cli_test::TempDirTest {
  protected:
+  CliBatchTest() : TempDirTest("smctune_cli_batch_") {}
   void SetUp() override {
-    tmp_ = fs::temp_directory_path() /
-           ("smctune_cli_batch_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
-    std::ofstream(tmp_ / "s41.json") << R"({"name": "short-4.1", "duration": 1.0})";
-    std::ofstream(tmp_ / "s42.json")
-        << R"({"name": "short-4.2", "duration": 1.0, "reference": {"type": "paper-eq58"}})";
+    TempDirTest::SetUp();
+    Write("s41.json", R"({"name": "short-4.1", "duration": 1.0})");
+    Write("s42.json",
+          R"({"name": "short-4.2", "duration": 1.0, "reference": {"type": "paper-eq58"}})");
   }
-  void TearDown() override { fs::remove_all(tmp_); }
   int Run(const std::string& args) {
-    const fs::path e = tmp_ / "stderr.txt";
-    const std::string cmd = std::string(SMCTUNE_EXE) + " " + args + " >/dev/null 2>" + e.string();
-    const int st = std::system(cmd.c_str());
-    std::ifstream in(e);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    err_ = ss.str();
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    const cli_test::CmdResult r = cli_test::Smctune(args, tmp_);
+    err_ = r.err;
+    return r.code;
   }
   std::string Common() const {
     return "tune --scenario " + (tmp_ / "s41.json").string() + " --scenario " +
@@ -55,16 +45,8 @@ class CliBatchTest : public ::testing::Test {
            " --free alpha1,k3,k4,k --algorithm pagmo:cmaes,LN_BOBYQA --budget 60 --seed 3"
            " --starts 1 --threads 1";
   }
-  fs::path tmp_;
   std::string err_;
 };
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 TEST_F(CliBatchTest, GainsAndHistoryDoNotDependOnBatchThreadsOrLanes) {
   // {output folder, batch threads, --lanes}: one by one, then on the lane kernel.

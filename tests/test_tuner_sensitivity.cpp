@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli/cli_sensitivity.hpp"
+#include "cli_test_util.hpp"
 #include "core/math.hpp"
 #include "core/scenario.hpp"
 #include "objectives/sensitivity_math.hpp"
@@ -287,42 +288,24 @@ TEST(SensitivitySimulated, ResultDoesNotDependOnTheThreadCount) {
 // ------------------------------------------------------------------------------------------
 // Command line
 
-struct Cmd {
-  int code = -1;
-  std::string out, err;
-};
+using Cmd = cli_test::CmdResult;
 
 Cmd SmctuneRun(const std::string& args, const fs::path& tmp) {
-  const fs::path o = tmp / "stdout.txt", e = tmp / "stderr.txt";
-  const std::string cmd = std::string(SMCTUNE_EXE) + " " + args + " >" + o.string() + " 2>" +
-                          e.string() + " </dev/null";
-  const int st = std::system(cmd.c_str());
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
+  return cli_test::Smctune(args, tmp);
 }
 
-class SensitivityCli : public ::testing::Test {
+class SensitivityCli : public cli_test::TempDirTest {
  protected:
+  SensitivityCli() : TempDirTest("smctune_sens_") {}
   void SetUp() override {
-    tmp_ = fs::temp_directory_path() /
-           ("smctune_sens_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
-    std::ofstream(tmp_ / "short.json") << R"({"name": "short-4.1", "duration": 0.5})";
+    TempDirTest::SetUp();
+    Write("short.json", R"({"name": "short-4.1", "duration": 0.5})");
   }
-  void TearDown() override { fs::remove_all(tmp_); }
   std::string Base() const {
     return "sensitivity --gains " + std::string(SMCTUNE_SOURCE_DIR) +
            "/results/gains/rbfdospnftsm-paper-4.1.json --scenario " +
            (tmp_ / "short.json").string();
   }
-  fs::path tmp_;
 };
 
 TEST_F(SensitivityCli, BadInputExitsTwoWithOneLineAndCreatesNothing) {
