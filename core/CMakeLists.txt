@@ -8,7 +8,7 @@ smctune_export_library(smctune_core core)
 target_link_libraries(smctune_core PUBLIC Eigen3::Eigen PRIVATE muparser::muparser)
 
 # Lane-batched simulation (batch_simulator.hpp): the kernel is compiled once per instruction set
-# (SSE2 = the x86-64 baseline, AVX2 and AVX-512F where the compiler takes the flags) and chosen at
+# (SSE2 = the x86-64 baseline, AVX2 and AVX-512 F/CD/BW/DQ where the compiler takes the flags) and chosen at
 # run time by CPU detection, so the build runs on any x86-64 machine whatever it was built on.
 # -ffp-contract=off: no multiply-add fusion, so every lane computes the scalar simulator's
 # roundings. xsimd is header-only and used privately by these files (include path only, so the
@@ -30,12 +30,15 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   endif()
   # GCC 12 reports false "(may be) used uninitialized" warnings inside xsimd's AVX-512 code (intrinsics
   # header); silenced for that file only.
-  check_cxx_compiler_flag(-mavx512f SMCTUNE_HAVE_MAVX512)
+  # AVX-512 F, CD, BW and DQ (every AVX-512 CPU since Skylake-SP): without DQ, xsimd converts
+  # int64 to double lane by lane and its log took 2.4x as long (measured on 8-lane batches);
+  # xsimd's DQ architecture builds on CD, whose register alias xsimd declares only with BW.
+  check_cxx_compiler_flag("-mavx512f -mavx512cd -mavx512bw -mavx512dq" SMCTUNE_HAVE_MAVX512)
   if(SMCTUNE_HAVE_MAVX512)
     target_compile_definitions(smctune_core PRIVATE SMCTUNE_LANES_AVX512)
     target_sources(smctune_core PRIVATE batch_kernel_avx512.cpp)
     set_source_files_properties(batch_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
-      "-mavx512f;-ffp-contract=off;-Wno-maybe-uninitialized;-Wno-uninitialized")
+      "-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-ffp-contract=off;-Wno-maybe-uninitialized;-Wno-uninitialized")
   endif()
 else()
   # Other processors: one kernel for xsimd's default architecture of the compiler's flags.

@@ -39,7 +39,8 @@ std::vector<Kernel> AvailableKernels() {
 #if defined(SMCTUNE_LANES_X86)
   __builtin_cpu_init();
 #if defined(SMCTUNE_LANES_AVX512)
-  if (__builtin_cpu_supports("avx512f"))
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq"))
     out.push_back({"avx512", 8, lanes::avx512::RunGroup, lanes::avx512::Exp});
 #endif
 #if defined(SMCTUNE_LANES_AVX2)
