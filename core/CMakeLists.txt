@@ -24,8 +24,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   check_cxx_compiler_flag(-mavx2 SMCTUNE_HAVE_MAVX2)
   if(SMCTUNE_HAVE_MAVX2)
     target_compile_definitions(smctune_core PRIVATE SMCTUNE_LANES_AVX2)
-    target_sources(smctune_core PRIVATE batch_kernel_avx2.cpp)
-    set_source_files_properties(batch_kernel_avx2.cpp PROPERTIES
+    target_sources(smctune_core PRIVATE batch_kernel_avx2.cpp batch_kernel_avx2x2.cpp)
+    set_source_files_properties(batch_kernel_avx2.cpp batch_kernel_avx2x2.cpp PROPERTIES
                                 COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
   endif()
   # GCC 12 reports false "(may be) used uninitialized" warnings inside xsimd's AVX-512 code (intrinsics
@@ -36,8 +36,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   check_cxx_compiler_flag("-mavx512f -mavx512cd -mavx512bw -mavx512dq" SMCTUNE_HAVE_MAVX512)
   if(SMCTUNE_HAVE_MAVX512)
     target_compile_definitions(smctune_core PRIVATE SMCTUNE_LANES_AVX512)
-    target_sources(smctune_core PRIVATE batch_kernel_avx512.cpp)
-    set_source_files_properties(batch_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
+    target_sources(smctune_core PRIVATE batch_kernel_avx512.cpp batch_kernel_avx512x2.cpp)
+    set_source_files_properties(batch_kernel_avx512.cpp batch_kernel_avx512x2.cpp PROPERTIES COMPILE_OPTIONS
       "-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-ffp-contract=off;-Wno-maybe-uninitialized;-Wno-uninitialized")
   endif()
 else()

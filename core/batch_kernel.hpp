@@ -15,7 +15,7 @@
 
 namespace smctune::lanes {
 
-inline constexpr int kMaxLanes = 8;
+inline constexpr int kMaxLanes = 16;
 using LaneArray = double[kMaxLanes];
 
 /// Everything the kernel needs about one group of runs; per-lane values at index lane (entries
@@ -99,7 +99,7 @@ class Host {
 }  // namespace smctune::lanes
 
 // One kernel per instruction set: RunGroup simulates one group; Exp is the kernel's vectorised
-// exp (LaneMath::kSimd) on n values, n a multiple of 8 (for its test).
+// exp (LaneMath::kSimd) on n values, n a multiple of kMaxLanes (for its test).
 #define SMCTUNE_LANE_KERNEL(ns)                                    \
   namespace smctune::lanes::ns {                                   \
   void RunGroup(const GroupSetup& setup, Host& host, bool* alive); \
@@ -108,5 +108,7 @@ class Host {
 SMCTUNE_LANE_KERNEL(sse2)
 SMCTUNE_LANE_KERNEL(avx2)
 SMCTUNE_LANE_KERNEL(avx512)
+SMCTUNE_LANE_KERNEL(avx2x2)
+SMCTUNE_LANE_KERNEL(avx512x2)
 SMCTUNE_LANE_KERNEL(portable)
 #undef SMCTUNE_LANE_KERNEL

@@ -2,4 +2,5 @@
 // core/CMakeLists.txt gives this file its instruction-set flags and -ffp-contract=off.
 #define SMCTUNE_LANE_NS avx512
 #define SMCTUNE_LANE_ARCH xsimd::avx512dq
+#define SMCTUNE_LANE_REGS 1
 #include "core/batch_kernel_impl.hpp"

@@ -107,18 +107,18 @@ class Group {
       if (!Any(alive)) return;
       const M live = Mask(alive);
       const B zero(0.0);
-      u_ = xsimd::select(live, Load(out.u), zero);
-      u_plant_ = xsimd::select(live, Load(u_plant), zero);
-      v_ = xsimd::select(live, Load(in.v), zero);
-      err1_ = xsimd::select(live, Load(in.x1m) - y_[0], zero);
-      err2_ = xsimd::select(live, Load(in.x2m) - y_[1], zero);
-      gs_ = xsimd::select(live, Load(out.g) * Load(out.s), zero);
+      u_ = vx::select(live, Load(out.u), zero);
+      u_plant_ = vx::select(live, Load(u_plant), zero);
+      v_ = vx::select(live, Load(in.v), zero);
+      err1_ = vx::select(live, Load(in.x1m) - y_[0], zero);
+      err2_ = vx::select(live, Load(in.x2m) - y_[1], zero);
+      gs_ = vx::select(live, Load(out.g) * Load(out.s), zero);
       Advance(t, t_next);
-      M bad = !xsimd::isfinite(y_[0]);
-      for (std::size_t i = 1; i < n_; ++i) bad = bad || !xsimd::isfinite(y_[i]);
+      M bad = !vx::isfinite(y_[0]);
+      for (std::size_t i = 1; i < n_; ++i) bad = bad || !vx::isfinite(y_[i]);
       bool nonfinite[kMaxLanes] = {};
-      const M check = bad || xsimd::abs(y_[0]) >= s_.fall_angle || xsimd::abs(y_[1]) > s_.max_rate;
-      const bool any_check = xsimd::any(check);
+      const M check = bad || vx::abs(y_[0]) >= s_.fall_angle || vx::abs(y_[1]) > s_.max_rate;
+      const bool any_check = vx::any(check);
       if (any_check) StoreMask(bad, nonfinite);
       Store(y_[0], x1);
       Store(y_[1], x2);
@@ -136,10 +136,10 @@ class Group {
   // Stopped lanes go back to their initial state, so that they compute on benign values.
   M Mask(const bool* alive) {
     const M live = LoadMask(alive);
-    if (xsimd::all(live)) return live;
-    for (std::size_t i = 0; i < n_; ++i) y_[i] = xsimd::select(live, y_[i], y_init_[i]);
-    v1_ = xsimd::select(live, v1_, B(0.0));
-    v2_ = xsimd::select(live, v2_, B(0.0));
+    if (vx::all(live)) return live;
+    for (std::size_t i = 0; i < n_; ++i) y_[i] = vx::select(live, y_[i], y_init_[i]);
+    v1_ = vx::select(live, v1_, B(0.0));
+    v2_ = vx::select(live, v2_, B(0.0));
     return live;
   }
 
@@ -182,13 +182,13 @@ class Group {
 
 // EvalSurface (core/surface.cpp) with N.
 void Group::Surface(const B& e1, const B& e2, B* s, B* g, B* n) const {
-  const B a2 = xsimd::abs(e2);
+  const B a2 = vx::abs(e2);
   const M pos2 = a2 > 0.0;
-  const B l2 = m_.Log(xsimd::select(pos2, a2, B(1.0)));
+  const B l2 = m_.Log(vx::select(pos2, a2, B(1.0)));
   const B pq = m_.Exp(p_.qp * l2);
-  const B pow_qp = xsimd::select(pos2, pq, B(0.0));
-  const B pow_qp_m1 = xsimd::select(pos2, pq / a2, B(0.0));
-  const B pow_2mqp = xsimd::select(pos2, a2 * a2 / pq, B(0.0));
+  const B pow_qp = vx::select(pos2, pq, B(0.0));
+  const B pow_qp_m1 = vx::select(pos2, pq / a2, B(0.0));
+  const B pow_2mqp = vx::select(pos2, a2 * a2 / pq, B(0.0));
   const B sg2 = Sgn(e2);
   if (s_.surface == SurfaceKind::kNtsm) {
     const B ib = 1.0 / p_.beta;
@@ -197,24 +197,24 @@ void Group::Surface(const B& e1, const B& e2, B* s, B* g, B* n) const {
     *n = p_.beta / p_.qp * sg2 * pow_2mqp;
     return;
   }
-  const B a1 = xsimd::abs(e1);
+  const B a1 = vx::abs(e1);
   const M pos1 = a1 > 0.0;
-  const B pg = m_.Exp(p_.gamma * m_.Log(xsimd::select(pos1, a1, B(1.0))));
-  const B pow_g = xsimd::select(pos1, pg, B(0.0));
+  const B pg = m_.Exp(p_.gamma * m_.Log(vx::select(pos1, a1, B(1.0))));
+  const B pow_g = vx::select(pos1, pg, B(0.0));
   *s = e1 + p_.alpha1 * Sgn(e1) * pow_g + p_.alpha2 * sg2 * pow_qp;
   *g = p_.alpha2 * p_.qp * pow_qp_m1;
-  const B pow_gm1 = xsimd::select(pos1, pg / a1, B(0.0));
+  const B pow_gm1 = vx::select(pos1, pg / a1, B(0.0));
   *n = sg2 * pow_2mqp / (p_.alpha2 * p_.qp) * (1.0 + p_.alpha1 * p_.gamma * pow_gm1);
 }
 
 // ReachingTerm (core/reaching_law.cpp).
 B Group::Reaching(const B& s) const {
   if (s_.reaching == ReachingKind::kExponential) return p_.w * s + p_.rho * Sgn(s);
-  const B a = xsimd::abs(s);
+  const B a = vx::abs(s);
   const M zero = a == 0.0;
-  const B l = m_.Log(xsimd::select(zero, B(1.0), a));
-  const B r = xsimd::copysign(p_.k3 * m_.Exp(p_.c2 * l) + p_.k4 * m_.Exp(p_.c3 * l), s);
-  return xsimd::select(zero, B(0.0), r);
+  const B l = m_.Log(vx::select(zero, B(1.0), a));
+  const B r = vx::copysign(p_.k3 * m_.Exp(p_.c2 * l) + p_.k4 * m_.Exp(p_.c3 * l), s);
+  return vx::select(zero, B(0.0), r);
 }
 
 // Runner::Control (core/simulator.cpp) with the parts' AtInstant calls and ControlLaw.
@@ -248,7 +248,7 @@ void Group::Control(long k, const InstantIn& in, InstantOut* out) {
     const B b_raw = Dot(y_.data(), v_at_);
     floor = !(b_raw >= p_.b_floor);
     f_hat = Dot(y_.data(), w_at_);
-    b_hat = xsimd::select(floor, p_.b_floor, b_raw);
+    b_hat = vx::select(floor, p_.b_floor, b_raw);
   } else {
     if (s_.any_sensed) SinCos(x1, &sn, &cs);
     p_.design.Eval(x2, sn, cs, &f_hat, &b_hat);
@@ -259,8 +259,8 @@ void Group::Control(long k, const InstantIn& in, InstantOut* out) {
   B bracket = f_hat + n + Reaching(s) - xd_ddot;
   if (s_.observer) bracket += p_.k * d_hat;
   B u = -bracket / b_hat;
-  const M sat = xsimd::abs(u) > p_.u_limit;
-  u = xsimd::select(sat, xsimd::copysign(p_.u_limit, u), u);
+  const M sat = vx::abs(u) > p_.u_limit;
+  u = vx::select(sat, vx::copysign(p_.u_limit, u), u);
   Store(y_[0], out->x1);
   Store(y_[1], out->x2);
   Store(xd, out->xd);
@@ -276,7 +276,7 @@ void Group::Control(long k, const InstantIn& in, InstantOut* out) {
   Store(b_hat, out->b_hat);
   StoreMask(floor, out->floor);
   StoreMask(sat, out->saturated);
-  StoreMask(floor || sat || !xsimd::isfinite(u) || xsimd::abs(u) > s_.max_input, out->check);
+  StoreMask(floor || sat || !vx::isfinite(u) || vx::abs(u) > s_.max_input, out->check);
 }
 
 // DisturbanceClock::BeginPeriod (core/sim_parts.hpp); a lane with amplitude 0 has time part +0.
@@ -287,9 +287,9 @@ void Group::BeginPeriod(double t0, double t1) {
   const B sm = s0 * p_.rot_c + c0 * p_.rot_s, cm = c0 * p_.rot_c - s0 * p_.rot_s;
   const M on = p_.amp != 0.0;
   const B zero(0.0);
-  dk_[0] = xsimd::select(on, p_.amp * s0, zero);
-  dk_[1] = xsimd::select(on, p_.amp * sm, zero);
-  dk_[2] = xsimd::select(on, p_.amp * (sm * p_.rot_c + cm * p_.rot_s), zero);
+  dk_[0] = vx::select(on, p_.amp * s0, zero);
+  dk_[1] = vx::select(on, p_.amp * sm, zero);
+  dk_[2] = vx::select(on, p_.amp * (sm * p_.rot_c + cm * p_.rot_s), zero);
 }
 
 // The time part at an RK4 stage (0: t_k, 1 and 2: the midpoint, 3: t_k+1).
@@ -311,8 +311,8 @@ void Group::Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state) {
   dy[1] = f + b * u_plant_ + d_state + time_part;
   B x1s = x1, x2s = x2;
   if (s_.any_sensed) {
-    x1s = xsimd::select(p_.sensed, x1 + err1_, x1);
-    x2s = xsimd::select(p_.sensed, x2 + err2_, x2);
+    x1s = vx::select(p_.sensed, x1 + err1_, x1);
+    x2s = vx::select(p_.sensed, x2 + err2_, x2);
   }
   if (s_.rbf) {
     RbfBasis(x1s, x2s);
@@ -327,7 +327,7 @@ void Group::Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state) {
     if (s_.observer_estimated) {
       mf = Dot(y, w_at_);
       const B dv = Dot(y, v_at_);
-      mb = xsimd::select(dv < p_.b_floor, p_.b_floor, dv);  // std::max(dv, b_floor)
+      mb = vx::select(dv < p_.b_floor, p_.b_floor, dv);  // std::max(dv, b_floor)
     } else {
       B sd = sn, cd = cs;
       if (s_.any_sensed) SinCos(x1s, &sd, &cd);

@@ -29,6 +29,7 @@ using ExpFn = void (*)(const double*, double*, long);
 struct Kernel {
   const char* name;
   int width;
+  int regs;  ///< registers per value (SMCTUNE_LANE_REGS)
   KernelFn fn;
   ExpFn exp;
 };
@@ -40,17 +41,21 @@ std::vector<Kernel> AvailableKernels() {
   __builtin_cpu_init();
 #if defined(SMCTUNE_LANES_AVX512)
   if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd") &&
-      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq"))
-    out.push_back({"avx512", 8, lanes::avx512::RunGroup, lanes::avx512::Exp});
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
+    out.push_back({"avx512x2", 16, 2, lanes::avx512x2::RunGroup, lanes::avx512x2::Exp});
+    out.push_back({"avx512", 8, 1, lanes::avx512::RunGroup, lanes::avx512::Exp});
+  }
 #endif
 #if defined(SMCTUNE_LANES_AVX2)
-  if (__builtin_cpu_supports("avx2"))
-    out.push_back({"avx2", 4, lanes::avx2::RunGroup, lanes::avx2::Exp});
+  if (__builtin_cpu_supports("avx2")) {
+    out.push_back({"avx2x2", 8, 2, lanes::avx2x2::RunGroup, lanes::avx2x2::Exp});
+    out.push_back({"avx2", 4, 1, lanes::avx2::RunGroup, lanes::avx2::Exp});
+  }
 #endif
-  out.push_back({"sse2", 2, lanes::sse2::RunGroup, lanes::sse2::Exp});
+  out.push_back({"sse2", 2, 1, lanes::sse2::RunGroup, lanes::sse2::Exp});
 #else
-  out.push_back(
-      {"portable", SMCTUNE_LANES_PORTABLE_WIDTH, lanes::portable::RunGroup, lanes::portable::Exp});
+  out.push_back({"portable", SMCTUNE_LANES_PORTABLE_WIDTH, 1, lanes::portable::RunGroup,
+                 lanes::portable::Exp});
 #endif
   return out;
 }
@@ -457,10 +462,12 @@ std::string LaneIsaFor(LaneMath math, std::size_t runs) {
   static const std::vector<Kernel> all = AvailableKernels();  // widest first
   if (math == LaneMath::kSimd) return all.front().name;
   // Per-lane libm calls from AVX-512 code ran slower than from AVX2 code (README "Lane-batched
-  // simulation"): with libm the AVX-512 kernel is left out when a narrower one exists.
+  // simulation"): with libm the AVX-512 kernels are left out when a narrower one exists, and so
+  // are the two-register kernels (avx2x2 measured 0.98x to 1.06x avx2 with libm: the libm calls,
+  // not latency, bound them).
   const Kernel* pick = nullptr;
   for (const Kernel& k : all) {
-    if (std::string(k.name) == "avx512" && all.size() > 1) continue;
+    if ((std::string(k.name).starts_with("avx512") || k.regs > 1) && all.size() > 1) continue;
     if (!pick || static_cast<std::size_t>(k.width) >= runs) pick = &k;  // narrowest that holds them
   }
   return pick->name;

@@ -27,9 +27,12 @@
 //                    changes of exp with the RBF model (measured tolerances in
 //                    tests/test_core_batch_simulator.cpp; README "Lane-batched simulation").
 //
-// Instruction set: the lane kernel is compiled for SSE2 (x86-64 baseline), AVX2 and AVX-512F
-// where the compiler accepts the flags, and the widest one the running CPU supports is chosen at
-// run time (LaneIsaName()); on other architectures one portable build of the kernel is used.
+// Instruction set: the lane kernel is compiled for SSE2 (x86-64 baseline), AVX2 and AVX-512
+// (F, CD, BW, DQ) where the compiler accepts the flags, AVX2 and AVX-512 also as two-register
+// kernels (avx2x2, avx512x2: every value in two registers side by side, twice the lanes, so that
+// the closed loop's dependency chains overlap; core/batch_kernel_vec.hpp), and the widest one the
+// running CPU supports is chosen at run time (LaneIsaName()); on other architectures one portable
+// build of the kernel is used.
 // Runs are grouped into SIMD groups of LaneWidth() in the order given; results are by index and
 // independent of the grouping.
 
@@ -64,17 +67,20 @@ std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOpt
                                      std::span<SampleSink* const> sinks = {},
                                      LaneMath math = LaneMath::kSimd, const std::string& isa = "");
 
-/// Runs per SIMD group of a kernel (2 SSE2, 4 AVX2, 8 AVX-512); "" is the default kernel.
+/// Runs per SIMD group of a kernel (2 SSE2, 4 AVX2, 8 AVX2 x2 and AVX-512, 16 AVX-512 x2); "" is
+/// the default kernel.
 int LaneWidth(const std::string& isa = "");
-/// The kernel's name: "avx512", "avx2", "sse2" or "portable" ("" is the default kernel).
+/// The kernel's name: "avx512x2", "avx512", "avx2x2", "avx2", "sse2" or "portable" ("" is the
+/// default kernel).
 std::string LaneIsaName(const std::string& isa = "");
 /// The vectorised exp of LaneMath::kSimd (kernel isa, "" the default), for its accuracy test.
 std::vector<double> LaneExp(std::span<const double> x, const std::string& isa = "");
 /// The kernels this build holds that the running CPU executes, widest (the default) first.
 std::vector<std::string> LaneIsas();
 /// The kernel to simulate a group of `runs` runs with: for kSimd the widest; for kLibm the
-/// narrowest kernel that holds them (the widest if none does), AVX-512 left out when another
-/// kernel exists (its per-lane libm calls measured slower than AVX2's). LaneWidth(
+/// narrowest kernel that holds them (the widest if none does), the AVX-512 and two-register kernels
+/// left out when another kernel exists (their per-lane libm calls measured slower than AVX2's, or
+/// no faster). LaneWidth(
 /// LaneIsaFor(math, SIZE_MAX)) is the largest group worth forming for `math`.
 std::string LaneIsaFor(LaneMath math, std::size_t runs);
 

@@ -141,13 +141,13 @@ Metrics MetricsOf(const LaneRun& r, const TrajectoryRecorder& rec) {
 // |u_k - u_k-1|, chattering) apart, because sliding mode amplifies a 1-ulp difference of exp
 // there most. Measured (largest over the runs of these tests; the kernel's exp and sincos,
 // xsimd's log):
-//   exact model (NTSM, NFTSM, SPNFTSM):  metrics <= 1.5e-15, tv_u <= 5.3e-12
-//   RBFDOSPNFTSM:                        metrics <= 2.2e-12, tv_u <= 2.0e-9
-//   RBFSPNFTSM:                          metrics <= 2.2e-5,  tv_u <= 6.4e-3
+//   exact model (NTSM, NFTSM, SPNFTSM):  metrics <= 5.8e-15, tv_u <= 2.3e-11
+//   RBFDOSPNFTSM:                        metrics <= 6.2e-13, tv_u <= 1.5e-9
+//   RBFSPNFTSM:                          metrics <= 6.2e-6,  tv_u <= 1.5e-3
 // The scalar simulator itself moves as much when glibc's exp and log are perturbed by 1 ulp at
 // random (README, "Lane-batched simulation": RBFSPNFTSM paper-4.1, tv_u 4.8e-6, effort 2.8e-9),
 // so these are the sensitivity of the closed loop, not errors of the lanes; LaneMath::kLibm is
-// the bit-identical mode. Tolerances: the measured value rounded up by about 10x.
+// the bit-identical mode. Tolerances: the measured value rounded up by 4x to 200x.
 // RBFSPNFTSM's are weak on purpose: its perturbed-gain lanes chatter, and chattering is chaotic.
 struct Tolerance {
   double metrics, tv_u;
@@ -193,8 +193,9 @@ Tolerance ExpectMetricsAgree(const std::vector<LaneRun>& runs, const SimOptions&
 }
 
 TEST(BatchSimulator, SpnftsmPaper41BitIdenticalWithLibmMath) {
-  // 11 runs: groups of 8 + 3 (AVX-512), 4+4+3 (AVX2), 2x5+1 (SSE2) - partial groups padded.
-  ExpectBitIdentical(MakeRuns(PaperController::kSpnftsm, "paper-4.1", ReferenceFilter::kFd, 11),
+  // 19 runs: groups of 16 + 3 (AVX-512 x2), 8 + 8 + 3 (AVX-512, AVX2 x2), 4 x 4 + 3 (AVX2),
+  // 2 x 9 + 1 (SSE2) - partial groups padded.
+  ExpectBitIdentical(MakeRuns(PaperController::kSpnftsm, "paper-4.1", ReferenceFilter::kFd, 19),
                      SimOptions{});
 }
 
@@ -300,16 +301,17 @@ TEST(BatchSimulator, NoSinksAndEmptyInput) {
   EXPECT_EQ(LaneIsaName(), LaneIsas().front());
 }
 
-// The kSimd exp against glibc: within 3 ulp (measured: 2) over its whole finite range, +inf above
-// 709.78, +0 far below -745, NaN for NaN (every kernel the CPU runs).
+// The kSimd exp against glibc: within 3 ulp (measured: 2) over its whole finite range (both of
+// its 2^n paths: |x| <= 708 and beyond, subnormal results included), +inf above 709.78, +0 below
+// -745.8, NaN for NaN (every kernel the CPU runs).
 TEST(BatchSimulator, SimdExpWithinThreeUlpOfLibm) {
   std::vector<double> x;
   for (int i = 0; i <= 200000; ++i) x.push_back(-745.0 + i * (709.7 + 745.0) / 200000);
   for (int i = 0; i <= 20000; ++i) x.push_back(-1.0 + i * 1e-4);  // the RBF and tanh range
   x.insert(x.end(),
-           {0.0, -0.0, 1e-300, -1e-300, 709.8, 800.0, -746.0, -1e4,
-            std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-            std::numeric_limits<double>::quiet_NaN()});
+           {0.0, -0.0, 1e-300, -1e-300, 709.8, 800.0, -746.0, -1e4, -745.5, -745.9, -708.2, 708.5,
+            709.78, std::numeric_limits<double>::infinity(),
+            -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()});
   for (const std::string& isa : LaneIsas()) {
     const std::vector<double> got = LaneExp(x, isa);
     double worst = 0.0;

@@ -63,7 +63,9 @@ void ExpectSame(const Evaluation& a, const Evaluation& b, const std::string& whe
   for (const MetricDef& def : kMetricTable) {
     const std::optional<double> x = a.metrics.Value(def.id), y = b.metrics.Value(def.id);
     ASSERT_EQ(x.has_value(), y.has_value()) << where << " " << def.name;
-    if (x) EXPECT_TRUE(Same(*x, *y)) << where << " " << def.name << ": " << *x << " vs " << *y;
+    if (x) {
+      EXPECT_TRUE(Same(*x, *y)) << where << " " << def.name << ": " << *x << " vs " << *y;
+    }
   }
 }
 
