@@ -38,9 +38,9 @@ M LoadMask(const bool* in) {
 // 1.5 * 2^52 shift, r = x - n ln 2 in two parts (|r| <= ln 2 / 2), exp(r) by a degree-11
 // polynomial (Chebyshev fit on [-ln 2 / 2, ln 2 / 2] made with mpmath; 1.6e-17 relative with its
 // coefficients rounded to double, where the Taylor polynomial needs degree 13) by Estrin's
-// scheme. 2^n is one factor while every lane has |x| <= 708 (n within the normal exponents), and
-// two factors otherwise, so that overflow gives +inf and subnormal results round once (to +0
-// below about -745.8). Measured against glibc over [-745, 709.7] in
+// scheme. 2^n: AVX-512's vscalefpd; elsewhere one factor while every lane has |x| <= 708 (n
+// within the normal exponents) and two factors otherwise; so overflow gives +inf and subnormal
+// results round once (to +0 below about -745.8). Measured against glibc over [-745, 709.7] in
 // tests/test_core_batch_simulator.cpp: within 2 ulp (the test allows 3). NaN gives NaN.
 SMCTUNE_LANE_INLINE B ExpPoly(const B& x) {
   constexpr double kLog2e = 1.4426950408889634, kShift = 0x1.8p52;
@@ -48,6 +48,8 @@ SMCTUNE_LANE_INLINE B ExpPoly(const B& x) {
   const B xc = vx::min(vx::max(x, B(-746.0)), B(710.0));
   const B n = (xc * kLog2e + kShift) - kShift;
   const B r = (xc - n * kLn2Hi) - n * kLn2Lo;
+  // Fused multiply-adds where the ISA has them (AVX-512; AVX2 is built without FMA): this exp is
+  // LaneMath::kSimd's alone, which need not round as the scalar simulator does.
   // Estrin's scheme (depth 4 instead of Horner's 11: the chain's latency bounded the kernel).
   constexpr double c[12] = {1.0,
                             1.0,
@@ -62,10 +64,16 @@ SMCTUNE_LANE_INLINE B ExpPoly(const B& x) {
                             2.763265472252779e-07,
                             2.5110049204818658e-08};
   const B r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-  const B q0 = c[0] + c[1] * r, q1 = c[2] + c[3] * r, q2 = c[4] + c[5] * r, q3 = c[6] + c[7] * r,
-          q4 = c[8] + c[9] * r, q5 = c[10] + c[11] * r;
-  const B s0 = q0 + q1 * r2, s1 = q2 + q3 * r2, s2 = q4 + q5 * r2;
-  const B p = (s0 + s1 * r4) + s2 * r8;
+  const auto fma = [](const B& a, const B& b, const B& c) { return vx::fma(a, b, c); };
+  const B q0 = fma(B(c[1]), r, B(c[0])), q1 = fma(B(c[3]), r, B(c[2])),
+          q2 = fma(B(c[5]), r, B(c[4])), q3 = fma(B(c[7]), r, B(c[6])),
+          q4 = fma(B(c[9]), r, B(c[8])), q5 = fma(B(c[11]), r, B(c[10]));
+  const B s0 = fma(q1, r2, q0), s1 = fma(q3, r2, q2), s2 = fma(q5, r2, q4);
+  const B p = fma(s2, r8, fma(s1, r4, s0));
+#if defined(__AVX512F__)
+  // vscalefpd: p 2^n in one rounding, +inf on overflow, subnormal or +0 on underflow.
+  return vx::select(vx::isnan(x), x, vx::Scalef(p, n));
+#else
   const I shift_bits = vx::Bits(B(kShift));
   const auto pow2 = [&](const B& e) {
     const I bits = (vx::Bits(e + kShift) - shift_bits + I(1023)) << 52;
@@ -79,6 +87,7 @@ SMCTUNE_LANE_INLINE B ExpPoly(const B& x) {
     out = p * pow2(n);
   }
   return vx::select(vx::isnan(x), x, out);
+#endif
 }
 
 // exp and log: per-lane libm calls (bit-identical to the scalar simulator) or vectorised.

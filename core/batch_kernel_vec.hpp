@@ -3,7 +3,8 @@
 //
 //   B  kW doubles, one per lane;  M  kW lane masks;  I  kW 64-bit integers (exp's 2^n);
 //   vx::  the functions of them the kernel uses (select, abs, copysign, isfinite, isnan, any,
-//         all, min, max, floor, log, Bits/FromBits).
+//         all, min, max, floor, log, fma (fused where the ISA has it), Bits/FromBits; Scalef, p 2^n
+//         by AVX-512's vscalefpd, in the AVX-512 kernels).
 //
 // SMCTUNE_LANE_REGS 1: one xsimd register (kW = its width), vx:: is xsimd's functions.
 // SMCTUNE_LANE_REGS 2: two registers side by side (kW = twice the width), every operation applied
@@ -43,112 +44,168 @@ B LoadB(const double* p) { return B::load_unaligned(p); }
 void StoreB(const B& b, double* p) { b.store_unaligned(p); }
 namespace vx {
 using xsimd::abs, xsimd::all, xsimd::any, xsimd::copysign, xsimd::floor, xsimd::isfinite;
-using xsimd::isnan, xsimd::log, xsimd::max, xsimd::min, xsimd::select;
-I Bits(const B& x) { return xsimd::bitwise_cast<I>(x); }
-B FromBits(const I& x) { return xsimd::bitwise_cast<B>(x); }
+using xsimd::fma, xsimd::isnan, xsimd::log, xsimd::max, xsimd::min, xsimd::select;
+[[maybe_unused]] I Bits(const B& x) { return xsimd::bitwise_cast<I>(x); }
+[[maybe_unused]] B FromBits(const I& x) { return xsimd::bitwise_cast<B>(x); }
+#if defined(__AVX512F__)
+B Scalef(const B& p, const B& n) { return B(_mm512_scalef_pd(p, n)); }
+#endif
 }  // namespace vx
 
-#elif SMCTUNE_LANE_REGS == 2
+#elif SMCTUNE_LANE_REGS >= 2 && SMCTUNE_LANE_REGS <= 4
 
-constexpr int kW = 2 * kRegW;
+constexpr int kRegs = SMCTUNE_LANE_REGS;
+constexpr int kW = kRegs * kRegW;
+
+// Every operation applies the register operation to each part (the loops are unrolled).
+#define SMCTUNE_LANE_EACH(out, expr)   \
+  for (int i_ = 0; i_ < kRegs; ++i_) { \
+    out.r[i_] = expr;                  \
+  }
 
 struct M {
-  RegM lo, hi;
+  RegM r[kRegs];
   M() = default;
-  explicit M(bool v) : lo(v), hi(v) {}
-  M(const RegM& l, const RegM& h) : lo(l), hi(h) {}
+  explicit M(bool v) { SMCTUNE_LANE_EACH((*this), RegM(v)) }
 };
-SMCTUNE_LANE_INLINE M operator||(const M& x, const M& y) { return {x.lo || y.lo, x.hi || y.hi}; }
-SMCTUNE_LANE_INLINE M operator!(const M& x) { return {!x.lo, !x.hi}; }
+SMCTUNE_LANE_INLINE M operator||(const M& x, const M& y) {
+  M o;
+  SMCTUNE_LANE_EACH(o, x.r[i_] || y.r[i_])
+  return o;
+}
+SMCTUNE_LANE_INLINE M operator!(const M& x) {
+  M o;
+  SMCTUNE_LANE_EACH(o, !x.r[i_])
+  return o;
+}
 
 struct B {
-  RegD lo, hi;
+  RegD r[kRegs];
   B() = default;
-  B(double v) : lo(v), hi(v) {}  // NOLINT: implicit, as xsimd's batch from a scalar
-  B(const RegD& l, const RegD& h) : lo(l), hi(h) {}
-  SMCTUNE_LANE_INLINE B& operator+=(const B& o) {
-    lo += o.lo;
-    hi += o.hi;
-    return *this;
-  }
-  SMCTUNE_LANE_INLINE B& operator-=(const B& o) {
-    lo -= o.lo;
-    hi -= o.hi;
-    return *this;
-  }
-  SMCTUNE_LANE_INLINE B& operator*=(const B& o) {
-    lo *= o.lo;
-    hi *= o.hi;
+  B(double v){SMCTUNE_LANE_EACH((*this), RegD(v))}  // NOLINT: implicit, as xsimd's batch
+  SMCTUNE_LANE_INLINE B&
+  operator+=(const B& o) {
+    SMCTUNE_LANE_EACH((*this), r[i_] + o.r[i_])
     return *this;
   }
 };
-#define SMCTUNE_LANE_PAIR_OP(R, op) \
-  SMCTUNE_LANE_INLINE R operator op(const B& x, const B& y) { return {x.lo op y.lo, x.hi op y.hi}; }
-SMCTUNE_LANE_PAIR_OP(B, +)
-SMCTUNE_LANE_PAIR_OP(B, -)
-SMCTUNE_LANE_PAIR_OP(B, *)
-SMCTUNE_LANE_PAIR_OP(B, /)
-SMCTUNE_LANE_PAIR_OP(M, <)
-SMCTUNE_LANE_PAIR_OP(M, <=)
-SMCTUNE_LANE_PAIR_OP(M, >)
-SMCTUNE_LANE_PAIR_OP(M, >=)
-SMCTUNE_LANE_PAIR_OP(M, ==)
-SMCTUNE_LANE_PAIR_OP(M, !=)
-#undef SMCTUNE_LANE_PAIR_OP
-SMCTUNE_LANE_INLINE B operator-(const B& x) { return {-x.lo, -x.hi}; }
+#define SMCTUNE_LANE_OP(R, op)                                \
+  SMCTUNE_LANE_INLINE R operator op(const B& x, const B& y) { \
+    R o;                                                      \
+    SMCTUNE_LANE_EACH(o, x.r[i_] op y.r[i_])                  \
+    return o;                                                 \
+  }
+SMCTUNE_LANE_OP(B, +)
+SMCTUNE_LANE_OP(B, -)
+SMCTUNE_LANE_OP(B, *)
+SMCTUNE_LANE_OP(B, /)
+SMCTUNE_LANE_OP(M, <)
+SMCTUNE_LANE_OP(M, <=)
+SMCTUNE_LANE_OP(M, >)
+SMCTUNE_LANE_OP(M, >=)
+SMCTUNE_LANE_OP(M, ==)
+SMCTUNE_LANE_OP(M, !=)
+#undef SMCTUNE_LANE_OP
+SMCTUNE_LANE_INLINE B operator-(const B& x) {
+  B o;
+  SMCTUNE_LANE_EACH(o, -x.r[i_])
+  return o;
+}
 
 struct I {
-  RegI lo, hi;
+  RegI r[kRegs];
   I() = default;
-  I(std::int64_t v) : lo(v), hi(v) {}  // NOLINT: implicit, as xsimd's batch from a scalar
-  I(const RegI& l, const RegI& h) : lo(l), hi(h) {}
+  I(std::int64_t v) { SMCTUNE_LANE_EACH((*this), RegI(v)) }  // NOLINT: implicit, as xsimd's
 };
-SMCTUNE_LANE_INLINE I operator+(const I& x, const I& y) { return {x.lo + y.lo, x.hi + y.hi}; }
-SMCTUNE_LANE_INLINE I operator-(const I& x, const I& y) { return {x.lo - y.lo, x.hi - y.hi}; }
-SMCTUNE_LANE_INLINE I operator<<(const I& x, int n) { return {x.lo << n, x.hi << n}; }
+SMCTUNE_LANE_INLINE I operator+(const I& x, const I& y) {
+  I o;
+  SMCTUNE_LANE_EACH(o, x.r[i_] + y.r[i_])
+  return o;
+}
+SMCTUNE_LANE_INLINE I operator-(const I& x, const I& y) {
+  I o;
+  SMCTUNE_LANE_EACH(o, x.r[i_] - y.r[i_])
+  return o;
+}
+SMCTUNE_LANE_INLINE I operator<<(const I& x, int n) {
+  I o;
+  SMCTUNE_LANE_EACH(o, x.r[i_] << n)
+  return o;
+}
 
 SMCTUNE_LANE_INLINE B LoadB(const double* p) {
-  return {RegD::load_unaligned(p), RegD::load_unaligned(p + kRegW)};
+  B o;
+  SMCTUNE_LANE_EACH(o, RegD::load_unaligned(p + i_ * kRegW))
+  return o;
 }
 SMCTUNE_LANE_INLINE void StoreB(const B& b, double* p) {
-  b.lo.store_unaligned(p);
-  b.hi.store_unaligned(p + kRegW);
+  for (int i = 0; i < kRegs; ++i) b.r[i].store_unaligned(p + i * kRegW);
 }
 namespace vx {
-#define SMCTUNE_LANE_PAIR_FN(f) \
-  SMCTUNE_LANE_INLINE B f(const B& x) { return {xsimd::f(x.lo), xsimd::f(x.hi)}; }
-SMCTUNE_LANE_PAIR_FN(abs)
-SMCTUNE_LANE_PAIR_FN(floor)
-SMCTUNE_LANE_PAIR_FN(log)
-#undef SMCTUNE_LANE_PAIR_FN
-SMCTUNE_LANE_INLINE B copysign(const B& x, const B& y) {
-  return {xsimd::copysign(x.lo, y.lo), xsimd::copysign(x.hi, y.hi)};
-}
-SMCTUNE_LANE_INLINE B min(const B& x, const B& y) {
-  return {xsimd::min(x.lo, y.lo), xsimd::min(x.hi, y.hi)};
-}
-SMCTUNE_LANE_INLINE B max(const B& x, const B& y) {
-  return {xsimd::max(x.lo, y.lo), xsimd::max(x.hi, y.hi)};
+#define SMCTUNE_LANE_FN(R, f)               \
+  SMCTUNE_LANE_INLINE R f(const B& x) {     \
+    R o;                                    \
+    SMCTUNE_LANE_EACH(o, xsimd::f(x.r[i_])) \
+    return o;                               \
+  }
+SMCTUNE_LANE_FN(B, abs)
+SMCTUNE_LANE_FN(B, floor)
+SMCTUNE_LANE_FN(B, log)
+SMCTUNE_LANE_FN(M, isfinite)
+SMCTUNE_LANE_FN(M, isnan)
+#undef SMCTUNE_LANE_FN
+#define SMCTUNE_LANE_FN2(f)                          \
+  SMCTUNE_LANE_INLINE B f(const B& x, const B& y) {  \
+    B o;                                             \
+    SMCTUNE_LANE_EACH(o, xsimd::f(x.r[i_], y.r[i_])) \
+    return o;                                        \
+  }
+SMCTUNE_LANE_FN2(copysign)
+SMCTUNE_LANE_FN2(min)
+SMCTUNE_LANE_FN2(max)
+#undef SMCTUNE_LANE_FN2
+SMCTUNE_LANE_INLINE B fma(const B& x, const B& y, const B& z) {
+  B o;
+  SMCTUNE_LANE_EACH(o, xsimd::fma(x.r[i_], y.r[i_], z.r[i_]))
+  return o;
 }
 SMCTUNE_LANE_INLINE B select(const M& m, const B& x, const B& y) {
-  return {xsimd::select(m.lo, x.lo, y.lo), xsimd::select(m.hi, x.hi, y.hi)};
+  B o;
+  SMCTUNE_LANE_EACH(o, xsimd::select(m.r[i_], x.r[i_], y.r[i_]))
+  return o;
 }
-SMCTUNE_LANE_INLINE M isfinite(const B& x) {
-  return {xsimd::isfinite(x.lo), xsimd::isfinite(x.hi)};
+SMCTUNE_LANE_INLINE bool any(const M& m) {
+  bool a = false;
+  for (int i = 0; i < kRegs; ++i) a = a || xsimd::any(m.r[i]);
+  return a;
 }
-SMCTUNE_LANE_INLINE M isnan(const B& x) { return {xsimd::isnan(x.lo), xsimd::isnan(x.hi)}; }
-SMCTUNE_LANE_INLINE bool any(const M& m) { return xsimd::any(m.lo) || xsimd::any(m.hi); }
-SMCTUNE_LANE_INLINE bool all(const M& m) { return xsimd::all(m.lo) && xsimd::all(m.hi); }
-SMCTUNE_LANE_INLINE I Bits(const B& x) {
-  return {xsimd::bitwise_cast<RegI>(x.lo), xsimd::bitwise_cast<RegI>(x.hi)};
+SMCTUNE_LANE_INLINE bool all(const M& m) {
+  bool a = true;
+  for (int i = 0; i < kRegs; ++i) a = a && xsimd::all(m.r[i]);
+  return a;
 }
-SMCTUNE_LANE_INLINE B FromBits(const I& x) {
-  return {xsimd::bitwise_cast<RegD>(x.lo), xsimd::bitwise_cast<RegD>(x.hi)};
+[[maybe_unused]] SMCTUNE_LANE_INLINE I Bits(const B& x) {
+  I o;
+  SMCTUNE_LANE_EACH(o, xsimd::bitwise_cast<RegI>(x.r[i_]))
+  return o;
 }
+[[maybe_unused]] SMCTUNE_LANE_INLINE B FromBits(const I& x) {
+  B o;
+  SMCTUNE_LANE_EACH(o, xsimd::bitwise_cast<RegD>(x.r[i_]))
+  return o;
+}
+#if defined(__AVX512F__)
+SMCTUNE_LANE_INLINE B Scalef(const B& p, const B& n) {
+  B o;
+  SMCTUNE_LANE_EACH(o, RegD(_mm512_scalef_pd(p.r[i_], n.r[i_])))
+  return o;
+}
+#endif
 }  // namespace vx
+#undef SMCTUNE_LANE_EACH
 
 #else
-#error "SMCTUNE_LANE_REGS must be 1 or 2"
+#error "SMCTUNE_LANE_REGS must be 1 to 4"
 #endif
 
 }  // namespace
