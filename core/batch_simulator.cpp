@@ -103,11 +103,11 @@ struct Lane {
 // checks and outcomes, per lane and in the scalar simulator's order (Runner::Run).
 class GroupHost final : public lanes::Host {
  public:
-  GroupHost(std::vector<Lane>& lanes, const SimOptions& opt, bool exact_model, int width,
+  GroupHost(std::vector<Lane>& lanes, const SimOptions& opt, bool kernel_sine, int width,
             bool clock_in_kernel)
       : lanes_(lanes),
         opt_(opt),
-        exact_model_(exact_model),
+        kernel_sine_(kernel_sine),
         width_(width),
         clock_in_kernel_(clock_in_kernel) {}
 
@@ -146,7 +146,10 @@ class GroupHost final : public lanes::Host {
 
   std::vector<Lane>& lanes_;
   const SimOptions& opt_;
-  bool exact_model_;
+  /// Sample.d's state part from the kernel's SinCosSmall sine of x1: as Runner::DisturbanceAt
+  /// with the exact model, and always with LaneMath::kSimd (within 1 ulp of libm's sine, and
+  /// kSimd is not bit-identical anyway; libm's sine per lane cost 3.5% of an RBF run).
+  bool kernel_sine_;
   int width_;
   bool clock_in_kernel_;
   const bool* alive_ = nullptr;
@@ -199,7 +202,7 @@ void GroupHost::Emit(Lane& ln, long k, double t, const lanes::InstantOut& out, i
   s.u_cmd = out.u[i];
   s.s = out.s[i];
   // Runner::DisturbanceAt: the cached SinCosSmall sine with the exact model, libm's otherwise.
-  s.d = (exact_model_ ? dist.StatePartFromSin(out.sin_x1[i]) : dist.StatePart(out.x1[i])) +
+  s.d = (kernel_sine_ ? dist.StatePartFromSin(out.sin_x1[i]) : dist.StatePart(out.x1[i])) +
         (clock_in_kernel_ ? out.d_time[i] : ln.clock.TimePart(t));
   s.d_hat = out.d_hat[i];
   s.f_hat = out.f_hat[i];
@@ -377,7 +380,7 @@ void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOption
   s.width_ = nodes.data() + 2 * m * kMaxLanes;
   bool alive[kMaxLanes] = {};
   for (std::size_t i = 0; i < runs.size(); ++i) alive[i] = true;
-  GroupHost host(lanes, opt, !s.rbf, kern.width, s.clock_in_kernel);
+  GroupHost host(lanes, opt, !s.rbf || !s.libm, kern.width, s.clock_in_kernel);
   host.SetAlive(alive);
   kern.fn(s, host, alive);
   host.Finish();
