@@ -315,7 +315,9 @@ void Group::Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state) {
     x2s = vx::select(p_.sensed, x2 + err2_, x2);
   }
   if (s_.rbf) {
-    RbfBasis(x1s, x2s);
+    // At the instant's own state without a sensor, the adaptation law's basis is the one Control
+    // just computed from the same (x1, x2): h_ is reused (the same values, 1 of 5 bases a step).
+    if (!(at_instant_state && !s_.any_sensed)) RbfBasis(x1s, x2s);
     const B kw = p_.r1 * gs_, kv = p_.r2 * gs_ * u_;
     for (std::size_t j = 0; j < nodes_; ++j) {
       dy[w_at_ + j] = kw * h_[j];

@@ -193,14 +193,14 @@ class RbfModel {
   }
   template <class PP>
   ModelEstimate AtInstant(PP&, const double* y, double x1, double x2) {
-    RbfBasis(p_, x1, x2, h_);
+    Basis(x1, x2);
     const double b_raw = Dot(y + v_);
     const bool floor = !(b_raw >= p_.b_floor);
     return {Dot(y + w_), floor ? p_.b_floor : b_raw, floor};
   }
   template <class PP>
   void Derivative(PP&, const Held& hd, const Stage& st, const double*, double* dy) {
-    RbfBasis(p_, st.x1s, st.x2s, h_);
+    Basis(st.x1s, st.x2s);
     const double kw = p_.r1 * hd.gs, kv = p_.r2 * hd.gs * hd.u;
     for (std::size_t j = 0; j < m_; ++j) {
       dy[w_ + j] = kw * h_[j];
@@ -214,6 +214,14 @@ class RbfModel {
   }
 
  private:
+  // h(x1, x2), kept while the arguments repeat: without a sensor, RK4's first stage evaluates
+  // the basis at the instant's own state, where AtInstant just did (one of five bases a step).
+  void Basis(double x1, double x2) {
+    if (x1 == hx1_ && x2 == hx2_) return;  // NaN never equals: recomputed
+    RbfBasis(p_, x1, x2, h_);
+    hx1_ = x1;
+    hx2_ = x2;
+  }
   double Dot(const double* a) const {
     double s = 0.0;
     for (std::size_t j = 0; j < m_; ++j) s += a[j] * h_[j];
@@ -222,6 +230,7 @@ class RbfModel {
   const RbfParams& p_;
   std::size_t m_, w_, v_;
   std::vector<double> h_;
+  double hx1_ = std::numeric_limits<double>::quiet_NaN(), hx2_ = hx1_;
 };
 
 class NoObserver {
