@@ -135,6 +135,9 @@ class Group {
   }
   // Stopped lanes go back to their initial state, so that they compute on benign values.
   M Mask(const bool* alive) {
+    bool all_alive = true;  // the usual case, without building the mask from the bools
+    for (int i = 0; i < kW; ++i) all_alive = all_alive && alive[i];
+    if (all_alive) return M(true);
     const M live = LoadMask(alive);
     if (vx::all(live)) return live;
     for (std::size_t i = 0; i < n_; ++i) y_[i] = vx::select(live, y_[i], y_init_[i]);
