@@ -1,6 +1,6 @@
 #!/bin/bash
 # Usage: check_lane_kernel_symbols.sh NM OBJECT...
-# The lane kernels (core/batch_kernel_<isa>.cpp, compiled with -mavx2 / -mavx512f) must define no
+# The lane kernels (core/batch_kernel_<isa>.cpp, compiled with -mavx2 / -mavx512f and its extensions) must define no
 # code the linker could share with the baseline build: a weak inline function kept from the
 # AVX-512 object would run on every CPU. Each kernel object may define only smctune::lanes::
 # symbols, the personality reference, and instances whose name carries the kernel's own xsimd
@@ -17,7 +17,7 @@ for o in "$@"; do
     *batch_kernel_*)
       seen=1
       case "$o" in
-        *batch_kernel_avx512*) arch='xsimd::avx512f' ;;
+        *batch_kernel_avx512*) arch='xsimd::avx512' ;; # avx512dq and the archs it builds on
         *batch_kernel_avx2*) arch='xsimd::avx2' ;;
         *batch_kernel_sse2*) arch='xsimd::sse2' ;;
         *) arch='smctune::lanes::' ;;
