@@ -6,11 +6,13 @@
 // (core/batch_simulator.hpp, default kernel, xsimd math; /libm: the bit-identical libm math;
 // /<isa>: another kernel; /nometrics, beside Simulate/.../nometrics: no metric sinks, what
 // streaming the metrics costs). Compare its items_per_second (runs/s) with the scalar case's
-// "runs" counter (runs/s) of the same benchmark run:
+// "runs" counter (runs/s) of the same benchmark run, with the repetitions randomly interleaved
+// so that a slow phase of a shared machine hits both sides:
 //
 //   ./build/tests/smctune_bench
-//       --benchmark_filter='(Batch)?Simulate/(SPNFTSM/paper-4.1|RBFDOSPNFTSM/paper-4.2/atd)'
-//       --benchmark_repetitions=10 --benchmark_report_aggregates_only=true   (one line)
+//       --benchmark_filter='(Batch)?Simulate/(SPNFTSM/paper-4.1/fd|RBFDOSPNFTSM/paper-4.2/atd)$'
+//       --benchmark_repetitions=20 --benchmark_enable_random_interleaving=true
+//       --benchmark_report_aggregates_only=true   (one line)
 //
 // SimulateExpression/...: the same runs on paper-4.1 with the plant read from
 // examples/plants/pendulum.json (muParser expressions, identical results), to compare in one run:
