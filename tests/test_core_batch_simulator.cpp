@@ -163,30 +163,34 @@ Tolerance SimdTolerance(PaperController pc) {
   }
 }
 
-// kSimd on the default kernel: metrics within tol, outcomes and counts exactly. Returns the
-// largest relative differences seen (metrics but tv_u, tv_u).
+// kSimd on every kernel the CPU runs (their exp and log round differently: FMA on AVX-512 only):
+// metrics within tol, outcomes and counts exactly. Returns the largest relative differences
+// seen (metrics but tv_u, tv_u).
 Tolerance ExpectMetricsAgree(const std::vector<LaneRun>& runs, const SimOptions& opt,
                              Tolerance tol) {
-  std::vector<TrajectoryRecorder> srec, lrec;
+  std::vector<TrajectoryRecorder> srec;
   const std::vector<SimResult> ref = Scalar(runs, opt, &srec);
-  const std::vector<SimResult> got = Lanes(runs, opt, LaneMath::kSimd, "", &lrec);
   Tolerance worst{0.0, 0.0};
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const std::string where = "run " + std::to_string(i);
-    EXPECT_EQ(ref[i].outcome, got[i].outcome) << where;
-    EXPECT_EQ(ref[i].control_steps, got[i].control_steps) << where;
-    EXPECT_EQ(ref[i].b_floor_hits, got[i].b_floor_hits) << where;
-    EXPECT_EQ(ref[i].integrator.accepted, got[i].integrator.accepted) << where;
-    const Metrics a = MetricsOf(runs[i], srec[i]), b = MetricsOf(runs[i], lrec[i]);
-    for (const MetricDef& d : kMetricTable) {
-      const std::optional<double> va = a.Value(d.id), vb = b.Value(d.id);
-      EXPECT_EQ(va.has_value(), vb.has_value()) << where << " " << d.name;
-      if (!va || !vb) continue;
-      const double rel = std::abs(*va - *vb) / std::max(std::abs(*va), 1e-300);
-      double& w = d.id == MetricId::kTvU ? worst.tv_u : worst.metrics;
-      w = std::max(w, *va == *vb ? 0.0 : rel);
-      EXPECT_LE(rel, d.id == MetricId::kTvU ? tol.tv_u : tol.metrics)
-          << where << " " << d.name << ": scalar " << *va << " lanes " << *vb;
+  for (const std::string& isa : LaneIsas()) {
+    std::vector<TrajectoryRecorder> lrec;
+    const std::vector<SimResult> got = Lanes(runs, opt, LaneMath::kSimd, isa, &lrec);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const std::string where = isa + " run " + std::to_string(i);
+      EXPECT_EQ(ref[i].outcome, got[i].outcome) << where;
+      EXPECT_EQ(ref[i].control_steps, got[i].control_steps) << where;
+      EXPECT_EQ(ref[i].b_floor_hits, got[i].b_floor_hits) << where;
+      EXPECT_EQ(ref[i].integrator.accepted, got[i].integrator.accepted) << where;
+      const Metrics a = MetricsOf(runs[i], srec[i]), b = MetricsOf(runs[i], lrec[i]);
+      for (const MetricDef& d : kMetricTable) {
+        const std::optional<double> va = a.Value(d.id), vb = b.Value(d.id);
+        EXPECT_EQ(va.has_value(), vb.has_value()) << where << " " << d.name;
+        if (!va || !vb) continue;
+        const double rel = std::abs(*va - *vb) / std::max(std::abs(*va), 1e-300);
+        double& w = d.id == MetricId::kTvU ? worst.tv_u : worst.metrics;
+        w = std::max(w, *va == *vb ? 0.0 : rel);
+        EXPECT_LE(rel, d.id == MetricId::kTvU ? tol.tv_u : tol.metrics)
+            << where << " " << d.name << ": scalar " << *va << " lanes " << *vb;
+      }
     }
   }
   return worst;
