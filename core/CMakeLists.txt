@@ -8,8 +8,9 @@ smctune_export_library(smctune_core core)
 target_link_libraries(smctune_core PUBLIC Eigen3::Eigen PRIVATE muparser::muparser)
 
 # Lane-batched simulation (batch_simulator.hpp): the kernel is compiled once per instruction set
-# (SSE2 = the x86-64 baseline, AVX2 and AVX-512 F/CD/BW/DQ where the compiler takes the flags) and chosen at
-# run time by CPU detection, so the build runs on any x86-64 machine whatever it was built on.
+# (SSE2 = the x86-64 baseline, AVX2 and AVX-512 F/CD/BW/DQ where the compiler takes the flags;
+# AVX2 and AVX-512 also with two registers per value) and chosen at run time by CPU detection,
+# so the build runs on any x86-64 machine whatever it was built on.
 # -ffp-contract=off: no multiply-add fusion, so every lane computes the scalar simulator's
 # roundings. xsimd is header-only and used privately by these files (include path only, so the
 # exported package does not depend on it).

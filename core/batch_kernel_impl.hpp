@@ -139,7 +139,6 @@ class Group {
     for (int i = 0; i < kW; ++i) all_alive = all_alive && alive[i];
     if (all_alive) return M(true);
     const M live = LoadMask(alive);
-    if (vx::all(live)) return live;
     for (std::size_t i = 0; i < n_; ++i) y_[i] = vx::select(live, y_[i], y_init_[i]);
     v1_ = vx::select(live, v1_, B(0.0));
     v2_ = vx::select(live, v2_, B(0.0));

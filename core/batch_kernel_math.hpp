@@ -64,7 +64,7 @@ SMCTUNE_LANE_INLINE B ExpPoly(const B& x) {
                             2.763265472252779e-07,
                             2.5110049204818658e-08};
   const B r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-  const auto fma = [](const B& a, const B& b, const B& c) { return vx::fma(a, b, c); };
+  using vx::fma;
   const B q0 = fma(B(c[1]), r, B(c[0])), q1 = fma(B(c[3]), r, B(c[2])),
           q2 = fma(B(c[5]), r, B(c[4])), q3 = fma(B(c[7]), r, B(c[6])),
           q4 = fma(B(c[9]), r, B(c[8])), q5 = fma(B(c[11]), r, B(c[10]));

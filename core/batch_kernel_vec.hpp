@@ -7,12 +7,12 @@
 //         by AVX-512's vscalefpd, in the AVX-512 kernels).
 //
 // SMCTUNE_LANE_REGS 1: one xsimd register (kW = its width), vx:: is xsimd's functions.
-// SMCTUNE_LANE_REGS 2: two registers side by side (kW = twice the width), every operation applied
-// to each half. Why: the closed loop is one long dependency chain per instant (log -> exp ->
-// division -> ... -> u, then four RK4 stages), so one register's lanes wait on latency; two
-// independent halves fill those waits (a chain of log, exp and division ran 1.8x faster with two
-// AVX-512 registers in flight than with one, measured). The values are the same: each half
-// computes exactly what one register would.
+// SMCTUNE_LANE_REGS 2 (up to 4 compile; 2 is what the build uses): that many registers side by
+// side (kW = twice the width for 2), every operation applied to each register. Why: the closed loop
+// is one long dependency chain per instant (log -> exp -> division -> ... -> u, then four RK4
+// stages), so one register's lanes wait on latency; two independent halves fill those waits (a
+// chain of log, exp and division ran 1.8x faster with two AVX-512 registers in flight than with
+// one, measured). The values are the same: each half computes exactly what one register would.
 
 #include <xsimd/xsimd.hpp>
 
@@ -66,7 +66,7 @@ constexpr int kW = kRegs * kRegW;
 struct M {
   RegM r[kRegs];
   M() = default;
-  explicit M(bool v) { SMCTUNE_LANE_EACH((*this), RegM(v)) }
+  explicit M(bool v) { SMCTUNE_LANE_EACH((*this), RegM(v)); }
 };
 SMCTUNE_LANE_INLINE M operator||(const M& x, const M& y) {
   M o;
@@ -82,10 +82,9 @@ SMCTUNE_LANE_INLINE M operator!(const M& x) {
 struct B {
   RegD r[kRegs];
   B() = default;
-  B(double v){SMCTUNE_LANE_EACH((*this), RegD(v))}  // NOLINT: implicit, as xsimd's batch
-  SMCTUNE_LANE_INLINE B&
-  operator+=(const B& o) {
-    SMCTUNE_LANE_EACH((*this), r[i_] + o.r[i_])
+  B(double v) { SMCTUNE_LANE_EACH((*this), RegD(v)); }  // NOLINT: implicit, as xsimd's batch
+  SMCTUNE_LANE_INLINE B& operator+=(const B& o) {
+    SMCTUNE_LANE_EACH((*this), r[i_] + o.r[i_]);
     return *this;
   }
 };
@@ -115,7 +114,7 @@ SMCTUNE_LANE_INLINE B operator-(const B& x) {
 struct I {
   RegI r[kRegs];
   I() = default;
-  I(std::int64_t v) { SMCTUNE_LANE_EACH((*this), RegI(v)) }  // NOLINT: implicit, as xsimd's
+  I(std::int64_t v) { SMCTUNE_LANE_EACH((*this), RegI(v)); }  // NOLINT: implicit, as xsimd's
 };
 SMCTUNE_LANE_INLINE I operator+(const I& x, const I& y) {
   I o;
