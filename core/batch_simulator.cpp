@@ -76,9 +76,8 @@ const InvertedPendulum::Params* Pendulum(const PlantSpec& spec) {
 
 // One run's scalar parts: what Runner (core/simulator.cpp) keeps per run besides the ODE state.
 struct Lane {
-  Lane(const LaneRun& r, const SimOptions& opt, SampleSink* k)
+  Lane(const LaneRun& r, const SimOptions& opt)
       : run(&r),
-        sink(k),
         noise(r.scenario.noise_seed),
         sensor(r.scenario.sensor),
         actuator(r.scenario.actuator, r.scenario.sample_time),
@@ -86,7 +85,6 @@ struct Lane {
         sensed(r.scenario.sensor.Active()),
         actuated(r.scenario.actuator.delay > 0 || std::isfinite(r.scenario.actuator.rate_limit)) {}
   const LaneRun* run;
-  SampleSink* sink;
   NoiseSource noise;
   Sensor sensor;
   Actuator actuator;
@@ -94,7 +92,6 @@ struct Lane {
   bool sensed;
   bool actuated;  // delay line or rate limit (Actuator::Apply is the identity otherwise)
   SimResult res;
-  Sample smp;
   double v = 0.0;
   Measurement xm;
 };
@@ -104,12 +101,14 @@ struct Lane {
 class GroupHost final : public lanes::Host {
  public:
   GroupHost(std::vector<Lane>& lanes, const SimOptions& opt, bool kernel_sine, int width,
-            bool clock_in_kernel)
+            bool clock_in_kernel, LaneSampleSink* sink, std::size_t first)
       : lanes_(lanes),
         opt_(opt),
         kernel_sine_(kernel_sine),
         width_(width),
-        clock_in_kernel_(clock_in_kernel) {}
+        clock_in_kernel_(clock_in_kernel),
+        sink_(sink),
+        first_(first) {}
 
   void Instant(long, double t, double t_next, const double* x1, const double* x2,
                lanes::InstantIn* in) override;
@@ -142,7 +141,7 @@ class GroupHost final : public lanes::Host {
     st.h_smallest = h_smallest_;
     st.h_largest = h_largest_;
   }
-  void Emit(Lane& ln, long k, double t, const lanes::InstantOut& out, int i, double u_plant);
+  void Emit(long k, double t, const lanes::InstantOut& out, const double* u_plant);
 
   std::vector<Lane>& lanes_;
   const SimOptions& opt_;
@@ -152,7 +151,10 @@ class GroupHost final : public lanes::Host {
   bool kernel_sine_;
   int width_;
   bool clock_in_kernel_;
+  LaneSampleSink* sink_;
+  std::size_t first_;
   const bool* alive_ = nullptr;
+  const lanes::InstantIn* in_ = nullptr;  ///< this instant's, from Instant to AfterControl
   RefSample ref_;
   long advanced_ = 0, control_steps_ = 0;
   double h_smallest_ = std::numeric_limits<double>::infinity(), h_largest_ = 0.0;
@@ -162,6 +164,7 @@ class GroupHost final : public lanes::Host {
 void GroupHost::Instant(long k, double t, double t_next, const double* x1, const double* x2,
                         lanes::InstantIn* in) {
   ref_ = lanes_.front().run->scenario.reference.Eval(t);  // equal across lanes
+  in_ = in;
   in->r_dot = ref_.r_dot;
   in->r_ddot = ref_.r_ddot;
   for (int i = 0; i < width_; ++i) {
@@ -180,36 +183,32 @@ void GroupHost::Instant(long k, double t, double t_next, const double* x1, const
   }
 }
 
-void GroupHost::Emit(Lane& ln, long k, double t, const lanes::InstantOut& out, int i,
-                     double u_plant) {
-  const Disturbance& dist = ln.run->scenario.disturbance;
-  Sample& s = ln.smp;
+// One instant of the group's samples (Runner::Run's Sample per lane) to the sink.
+void GroupHost::Emit(long k, double t, const lanes::InstantOut& out, const double* u_plant) {
+  alignas(64) double d[kMaxLanes];
+  for (int i = 0; i < width_; ++i) {
+    d[i] = 0.0;
+    if (!Live(i)) continue;
+    // Runner::DisturbanceAt: the cached SinCosSmall sine with the exact model, libm's otherwise.
+    const Disturbance& dist = lanes_[i].run->scenario.disturbance;
+    d[i] = (kernel_sine_ ? dist.StatePartFromSin(out.sin_x1[i]) : dist.StatePart(out.x1[i])) +
+           (clock_in_kernel_ ? out.d_time[i] : lanes_[i].clock.TimePart(t));
+  }
+  LaneSamples s;
+  s.first = first_;
+  s.width = width_;
+  s.count = static_cast<int>(lanes_.size());
+  s.live = alive_;
   s.k = k;
   s.t = t;
-  s.x1 = out.x1[i];
-  s.x2 = out.x2[i];
-  s.x1_meas = ln.xm.x1;
-  s.x2_meas = ln.xm.x2;
   s.r = ref_.r;
   s.r_dot = ref_.r_dot;
-  s.v = ln.v;
-  s.xd = out.xd[i];
-  s.xd_dot = out.xd_dot[i];
-  s.xd_ddot = out.xd_ddot[i];
-  s.e1 = out.e1[i];
-  s.e2 = out.e2[i];
-  s.u = u_plant;
-  s.u_cmd = out.u[i];
-  s.s = out.s[i];
-  // Runner::DisturbanceAt: the cached SinCosSmall sine with the exact model, libm's otherwise.
-  s.d = (kernel_sine_ ? dist.StatePartFromSin(out.sin_x1[i]) : dist.StatePart(out.x1[i])) +
-        (clock_in_kernel_ ? out.d_time[i] : ln.clock.TimePart(t));
-  s.d_hat = out.d_hat[i];
-  s.f_hat = out.f_hat[i];
-  s.b_hat = out.b_hat[i];
-  s.b_floor_active = out.floor[i];
-  s.saturated = out.saturated[i];
-  ln.sink->OnSample(s);
+  s.x1 = out.x1, s.x2 = out.x2, s.x1_meas = in_->x1m, s.x2_meas = in_->x2m, s.v = in_->v;
+  s.xd = out.xd, s.xd_dot = out.xd_dot, s.xd_ddot = out.xd_ddot, s.e1 = out.e1, s.e2 = out.e2;
+  s.u = u_plant, s.u_cmd = out.u, s.s = out.s, s.d = d, s.d_hat = out.d_hat;
+  s.f_hat = out.f_hat, s.b_hat = out.b_hat, s.b_floor_active = out.floor;
+  s.saturated = out.saturated;
+  sink_->OnSamples(s);
 }
 
 // Runner::CheckInstant.
@@ -251,7 +250,13 @@ void GroupHost::AfterControl(long k, double t, const lanes::InstantOut& out, dou
     if (!Live(i)) continue;
     Lane& ln = lanes_[i];
     u_plant[i] = ln.actuated ? ln.actuator.Apply(out.u[i]) : out.u[i];  // inactive: identity
-    if (ln.sink) Emit(ln, k, t, out, i, u_plant[i]);
+  }
+  // Every live lane's sample before any check, as Runner emits the instant it then checks (the
+  // lanes are independent, so the order across lanes is not observable).
+  if (sink_) Emit(k, t, out, u_plant);
+  for (int i = 0; i < width_; ++i) {
+    if (!Live(i)) continue;
+    Lane& ln = lanes_[i];
     if (out.check[i] && !CheckInstant(ln, t, out, i)) {
       Snapshot(ln, k + 1);
       alive[i] = false;
@@ -344,7 +349,8 @@ void SetLane(lanes::GroupSetup& s, int i, const LaneRun& r, std::vector<double>&
 
 // One group of at most width runs through the kernel.
 void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOptions& opt,
-              std::span<SampleSink* const> sinks, LaneMath math, std::span<SimResult> out) {
+              LaneSampleSink* sink, std::size_t first_run, LaneMath math,
+              std::span<SimResult> out) {
   const LaneRun& first = runs.front();
   const ControllerConfig& c = first.controller;
   lanes::GroupSetup s;
@@ -370,8 +376,7 @@ void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOption
   for (int i = 0; i < kMaxLanes; ++i) {
     const std::size_t src = i < static_cast<int>(runs.size()) ? i : 0;  // padding: lane 0
     SetLane(s, i, runs[src], nodes);
-    if (src == static_cast<std::size_t>(i))
-      lanes.emplace_back(runs[i], opt, sinks.empty() ? nullptr : sinks[i]);
+    if (src == static_cast<std::size_t>(i)) lanes.emplace_back(runs[i], opt);
   }
   for (int i = 0; i < static_cast<int>(runs.size()); ++i) s.any_sensed |= s.sensed[i];
   const std::size_t m = static_cast<std::size_t>(s.nodes);
@@ -380,14 +385,43 @@ void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOption
   s.width_ = nodes.data() + 2 * m * kMaxLanes;
   bool alive[kMaxLanes] = {};
   for (std::size_t i = 0; i < runs.size(); ++i) alive[i] = true;
-  GroupHost host(lanes, opt, !s.rbf || !s.libm, kern.width, s.clock_in_kernel);
+  GroupHost host(lanes, opt, !s.rbf || !s.libm, kern.width, s.clock_in_kernel, sink, first_run);
   host.SetAlive(alive);
   kern.fn(s, host, alive);
   host.Finish();
   for (std::size_t i = 0; i < runs.size(); ++i) out[i] = std::move(lanes[i].res);
 }
 
+// The per-run sinks as one LaneSampleSink: lane i's Sample to sinks[first + i].
+class PerRunSinks final : public LaneSampleSink {
+ public:
+  explicit PerRunSinks(std::span<SampleSink* const> sinks) : sinks_(sinks) {}
+  void OnSamples(const LaneSamples& s) override {
+    for (int i = 0; i < s.count; ++i)
+      if (SampleSink* k = sinks_[s.first + i]; k && s.live[i]) k->OnSample(s.At(i));
+  }
+
+ private:
+  std::span<SampleSink* const> sinks_;
+};
+
 }  // namespace
+
+static_assert(kMaxLaneWidth == lanes::kMaxLanes, "LaneSamples arrays are the kernel's");
+
+Sample LaneSamples::At(int i) const {
+  Sample o;
+  o.k = k;
+  o.t = t;
+  o.x1 = x1[i], o.x2 = x2[i], o.x1_meas = x1_meas[i], o.x2_meas = x2_meas[i];
+  o.r = r, o.r_dot = r_dot, o.v = v[i];
+  o.xd = xd[i], o.xd_dot = xd_dot[i], o.xd_ddot = xd_ddot[i], o.e1 = e1[i], o.e2 = e2[i];
+  o.u = u[i], o.u_cmd = u_cmd[i], o.s = s[i];
+  o.d = d[i], o.d_hat = d_hat[i], o.f_hat = f_hat[i], o.b_hat = b_hat[i];
+  o.b_floor_active = b_floor_active[i];
+  o.saturated = saturated[i];
+  return o;
+}
 
 std::string LaneStructureError(const LaneRun& first, const LaneRun& r, const SimOptions& opt) {
   if (opt.integrator.kind != IntegratorKind::kRk4)
@@ -421,6 +455,12 @@ std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOpt
   if (!sinks.empty() && sinks.size() != runs.size())
     throw InputError("sinks: " + std::to_string(sinks.size()) + " sinks for " +
                      std::to_string(runs.size()) + " runs; give none or one per run");
+  PerRunSinks per_run(sinks);
+  return SimulateLanes(runs, options, sinks.empty() ? nullptr : &per_run, math, isa);
+}
+
+std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOptions& options,
+                                     LaneSampleSink* sink, LaneMath math, const std::string& isa) {
   std::string err;
   if (!options.IsValid(&err)) throw InputError(err);
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -436,7 +476,7 @@ std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOpt
   const std::size_t w = static_cast<std::size_t>(kern.width);
   for (std::size_t at = 0; at < runs.size(); at += w) {
     const std::size_t n = std::min(w, runs.size() - at);
-    RunGroup(kern, runs.subspan(at, n), options, sinks.empty() ? sinks : sinks.subspan(at, n), math,
+    RunGroup(kern, runs.subspan(at, n), options, sink, at, math,
              std::span<SimResult>(out).subspan(at, n));
   }
   return out;

@@ -36,6 +36,7 @@
 // Runs are grouped into SIMD groups of LaneWidth() in the order given; results are by index and
 // independent of the grouping.
 
+#include <cstddef>
 #include <span>
 #include <string>
 #include <vector>
@@ -57,6 +58,37 @@ struct LaneRun {
 /// options); otherwise one line naming the first field that differs or is not supported.
 std::string LaneStructureError(const LaneRun& first, const LaneRun& r, const SimOptions& opt);
 
+/// Lanes of the widest kernel: the length of every LaneSamples array.
+inline constexpr int kMaxLaneWidth = 16;
+
+/// One control instant of one group of runs, structure of arrays: lane i (0 <= i < count) is
+/// runs[first + i] of the SimulateLanes call, and each array holds kMaxLaneWidth entries, lane i
+/// at index i. Entries of lanes that are not live (stopped, or past count) hold anything,
+/// NaN included.
+struct LaneSamples {
+  std::size_t first = 0;       ///< the group's first run, a multiple of width
+  int width = 0;               ///< the kernel's lanes, equal in every call of one SimulateLanes
+  int count = 0;               ///< runs in this group (<= width)
+  const bool* live = nullptr;  ///< lane i has a sample at this instant (its run has not stopped)
+  long k = 0;
+  double t = 0.0, r = 0.0, r_dot = 0.0;  ///< equal across the lanes
+  const double *x1 = nullptr, *x2 = nullptr, *x1_meas = nullptr, *x2_meas = nullptr;
+  const double *v = nullptr, *xd = nullptr, *xd_dot = nullptr, *xd_ddot = nullptr;
+  const double *e1 = nullptr, *e2 = nullptr, *u = nullptr, *u_cmd = nullptr, *s = nullptr;
+  const double *d = nullptr, *d_hat = nullptr, *f_hat = nullptr, *b_hat = nullptr;
+  const bool *b_floor_active = nullptr, *saturated = nullptr;
+  /// Lane i's Sample (the fields above at index i), as Simulate() gives it to a SampleSink.
+  Sample At(int i) const;
+};
+
+/// Receives every control instant of every group of a SimulateLanes call, groups in order of
+/// first (each group's instants in order, before the next group's).
+class LaneSampleSink {
+ public:
+  virtual ~LaneSampleSink() = default;
+  virtual void OnSamples(const LaneSamples& s) = 0;
+};
+
 /// Simulates every run; result i belongs to runs[i]. sinks (empty, or one per run, entries may be
 /// null) receive each run's samples exactly as Simulate() would give them. isa: "" for the
 /// widest kernel this CPU runs, or one of LaneIsas(). Throws InputError for an invalid run (the
@@ -66,6 +98,12 @@ std::string LaneStructureError(const LaneRun& first, const LaneRun& r, const Sim
 std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOptions& options,
                                      std::span<SampleSink* const> sinks = {},
                                      LaneMath math = LaneMath::kSimd, const std::string& isa = "");
+
+/// The same with every group's samples in one sink (null: none), lane by lane as the per-run
+/// sinks above would receive them (LaneSamples::At).
+std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOptions& options,
+                                     LaneSampleSink* sink, LaneMath math = LaneMath::kSimd,
+                                     const std::string& isa = "");
 
 /// Runs per SIMD group of a kernel (2 SSE2, 4 AVX2, 8 AVX2 x2 and AVX-512, 16 AVX-512 x2); "" is
 /// the default kernel.

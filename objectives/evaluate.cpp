@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "objectives/lane_metrics.hpp"
+
 namespace smctune {
 
 Evaluation Evaluate(const ControllerConfig& c, const Scenario& sc, const SimOptions& opt,
@@ -29,16 +31,11 @@ namespace {
 long EvaluateGroup(std::span<const LaneRun> runs, std::size_t begin, std::size_t end,
                    const SimOptions& opt, std::vector<Evaluation>* out) {
   const std::span<const LaneRun> group = runs.subspan(begin, end - begin);
-  std::vector<MetricAccumulator> acc;
-  acc.reserve(group.size());
-  for (const LaneRun& r : group)
-    acc.emplace_back(r.scenario.sample_time, r.scenario.metrics, r.controller.use_observer);
-  std::vector<SampleSink*> sinks;
-  for (MetricAccumulator& a : acc) sinks.push_back(&a);
+  LaneMetricAccumulator acc(group);
   std::vector<SimResult> sims;
   try {
-    sims = SimulateLanes(group, opt, sinks, LaneMath::kLibm,
-                         LaneIsaFor(LaneMath::kLibm, group.size()));
+    sims =
+        SimulateLanes(group, opt, &acc, LaneMath::kLibm, LaneIsaFor(LaneMath::kLibm, group.size()));
   } catch (const InputError&) {
     for (std::size_t i = begin; i < end; ++i)
       (*out)[i] = Evaluate(runs[i].controller, runs[i].scenario, opt);
@@ -46,7 +43,7 @@ long EvaluateGroup(std::span<const LaneRun> runs, std::size_t begin, std::size_t
   }
   for (std::size_t i = begin; i < end; ++i) {
     (*out)[i].sim = std::move(sims[i - begin]);
-    (*out)[i].metrics = acc[i - begin].Result();
+    (*out)[i].metrics = acc.Result(i - begin);
   }
   return static_cast<long>(end - begin);
 }

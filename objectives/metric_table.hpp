@@ -122,6 +122,22 @@ std::string MetricNameList();
 /// that t0 = k Ts includes the instant k despite the rounding of k * Ts.
 inline bool InMetricWindow(double t, double t0, double ts) { return t >= t0 - 1e-9 * ts; }
 
+/// The MetricStep of a window instant from the sample's fields; first: the window's first
+/// instant (du = 0; u_prev is then ignored). The one formula for every consumer.
+inline MetricStep MakeMetricStep(double t, double ts, double x1, double r, double xd, double u,
+                                 double u_prev, bool first, double d_hat, double d) {
+  MetricStep x;
+  x.t = t;
+  x.ts = ts;
+  x.e = x1 - r;
+  x.e_given = x1 - xd;
+  x.u = u;
+  const double du = u - u_prev;  // unconditional, then a select (objectives/metrics.hpp)
+  x.du = first ? 0.0 : du;
+  x.d_err = d_hat - d;
+  return x;
+}
+
 /// Turns the samples of a run into MetricSteps: skips instants before the window and tracks
 /// u_{k-1} for du. The one place both the accumulator and the residuals read samples.
 class MetricStepper {
@@ -130,13 +146,7 @@ class MetricStepper {
   /// False (x untouched) if s is before the window.
   bool Next(const Sample& s, MetricStep* x) {
     if (!InMetricWindow(s.t, t0_, ts_)) return false;
-    x->t = s.t;
-    x->ts = ts_;
-    x->e = s.x1 - s.r;
-    x->e_given = s.x1 - s.xd;
-    x->u = s.u;
-    x->du = first_ ? 0.0 : s.u - u_prev_;
-    x->d_err = s.d_hat - s.d;
+    *x = MakeMetricStep(s.t, ts_, s.x1, s.r, s.xd, s.u, u_prev_, first_, s.d_hat, s.d);
     first_ = false;
     u_prev_ = s.u;
     return true;

@@ -118,51 +118,38 @@ MetricAccumulator::MetricAccumulator(double sample_time, const MetricWindow& win
                                      bool has_observer)
     : stepper_(sample_time, window.t0), w_(window), has_observer_(has_observer) {}
 
-// The table is constexpr, so each contribution call and fold branch resolves at compile time:
-// the unrolled fold costs what hand-written accumulation would.
-template <std::size_t I>
-void MetricAccumulator::Fold(const MetricStep& x) {
-  constexpr MetricDef d = kMetricTable[I];
-  static_assert(static_cast<std::size_t>(d.id) == I, "kMetricTable is ordered by MetricId");
-  const double c = d.contribution(x);
-  if constexpr (d.fold == MetricFold::kSum) {
-    acc_[I] += c;
-  } else if constexpr (d.fold == MetricFold::kMax) {
-    acc_[I] = std::max(acc_[I], c);
-  } else {
-    if (c > w_.arrival_band) last_outside_t_ = x.t;
-  }
-}
-
 template <std::size_t... I>
 void MetricAccumulator::FoldAll(const MetricStep& x, std::index_sequence<I...>) {
-  (Fold<I>(x), ...);
+  (metric_fold::Fold<I>(true, x, w_.arrival_band, f_.acc[I], f_.last_outside_t), ...);
 }
 
 void MetricAccumulator::OnSample(const Sample& s) {
   MetricStep x;
   if (!stepper_.Next(s, &x)) return;
   FoldAll(x, std::make_index_sequence<kNumMetrics>{});
-  if (samples_ == 0) first_t_ = s.t;
-  ++samples_;
+  if (f_.samples == 0) f_.first_t = s.t;
+  ++f_.samples;
 }
 
 Metrics MetricAccumulator::Result() const {
+  return ResolveMetrics(f_, stepper_.sample_time(), has_observer_);
+}
+
+Metrics ResolveMetrics(const MetricFolds& f, double ts, bool has_observer) {
   Metrics out;
-  out.samples = samples_;
-  const double ts = stepper_.sample_time();
+  out.samples = f.samples;
   for (const MetricDef& d : kMetricTable) {
     const std::size_t i = static_cast<std::size_t>(d.id);
-    if (d.needs_observer && !has_observer_) continue;
+    if (d.needs_observer && !has_observer) continue;
     if (d.fold != MetricFold::kArrival) {
-      out.Set(d.id, acc_[i]);
-    } else if (samples_ > 0) {
-      if (last_outside_t_ < 0.0) {
-        out.Set(d.id, first_t_);  // inside the band from the start of the window
+      out.Set(d.id, f.acc[i]);
+    } else if (f.samples > 0) {
+      if (f.last_outside_t < 0.0) {
+        out.Set(d.id, f.first_t);  // inside the band from the start of the window
       } else {
-        const double t_next = last_outside_t_ + ts;
+        const double t_next = f.last_outside_t + ts;
         // Settled only if a sample after the last excursion exists.
-        if (t_next <= first_t_ + (samples_ - 1) * ts + 1e-9 * ts) out.Set(d.id, t_next);
+        if (t_next <= f.first_t + (f.samples - 1) * ts + 1e-9 * ts) out.Set(d.id, t_next);
       }
     }
   }

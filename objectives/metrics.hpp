@@ -16,7 +16,9 @@
 //
 // On paper-4.1 (x_d = 0, no noise) e1 and the given error coincide.
 
+#include <algorithm>
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +52,43 @@ struct Metrics {
 /// All metric names, in the order reports use (the table's order).
 const std::vector<std::string>& MetricNames();
 
+/// The folds of one run so far: kSum and kMax values by table index, the kArrival state, the
+/// window's first instant and its sample count.
+struct MetricFolds {
+  std::array<double, kNumMetrics> acc{};
+  double last_outside_t = -1.0;  ///< kArrival: latest t_k with c_k > band (-1: none)
+  double first_t = 0.0;
+  long samples = 0;
+};
+
+/// Metrics from the folds of a run (arrival_time resolved; observer_ise only with an observer).
+Metrics ResolveMetrics(const MetricFolds& f, double sample_time, bool has_observer);
+
+namespace metric_fold {
+/// Folds table entry I's contribution at x into acc (kSum, kMax) or last_outside_t (kArrival)
+/// if take, else leaves both: the one fold every accumulator uses, written as selects so that a
+/// loop over lanes vectorises. The table is constexpr, so the contribution call and the fold
+/// branch resolve at compile time.
+template <std::size_t I>
+inline void Fold(bool take, const MetricStep& x, double band, double& acc, double& last_outside_t) {
+  constexpr MetricDef d = kMetricTable[I];
+  static_assert(static_cast<std::size_t>(d.id) == I, "kMetricTable is ordered by MetricId");
+  // Every operation unconditional, then a select: a conditional floating-point operation may
+  // trap, and the vectoriser does not speculate it.
+  const double c = d.contribution(x);
+  if constexpr (d.fold == MetricFold::kSum) {
+    const double sum = acc + c;
+    acc = take ? sum : acc;
+  } else if constexpr (d.fold == MetricFold::kMax) {
+    const double most = std::max(acc, c);
+    acc = take ? most : acc;
+  } else {
+    const bool outside = c > band;
+    last_outside_t = take & outside ? x.t : last_outside_t;
+  }
+}
+}  // namespace metric_fold
+
 /// Streams samples into Metrics: folds every table entry's contribution (kMetricTable).
 class MetricAccumulator final : public SampleSink {
  public:
@@ -59,18 +98,13 @@ class MetricAccumulator final : public SampleSink {
   Metrics Result() const;
 
  private:
-  template <std::size_t I>
-  void Fold(const MetricStep& x);
   template <std::size_t... I>
   void FoldAll(const MetricStep& x, std::index_sequence<I...>);
 
   MetricStepper stepper_;
   MetricWindow w_;
   bool has_observer_;
-  std::array<double, kNumMetrics> acc_{};  // kSum / kMax folds, by table index
-  double last_outside_t_ = -1.0;           // kArrival: latest t_k with c_k > band
-  double first_t_ = 0.0;
-  long samples_ = 0;
+  MetricFolds f_;
 };
 
 }  // namespace smctune

@@ -26,6 +26,7 @@
 
 #include "core/batch_simulator.hpp"
 #include "core/simulator.hpp"
+#include "objectives/lane_metrics.hpp"
 #include "objectives/metrics.hpp"
 #include "results/json_io.hpp"
 
@@ -77,18 +78,11 @@ void BM_BatchSimulate(benchmark::State& state, PaperController pc, const char* s
   }
   const SimOptions opt;
   for (auto _ : state) {
-    std::vector<MetricAccumulator> acc;
-    acc.reserve(runs.size());
-    std::vector<SampleSink*> sinks;
-    for (const LaneRun& r : runs) {
-      acc.emplace_back(r.scenario.sample_time, r.scenario.metrics, r.controller.use_observer);
-      sinks.push_back(&acc.back());
-    }
-    const std::vector<SimResult> res = SimulateLanes(
-        runs, opt, metrics ? std::span<SampleSink* const>(sinks) : std::span<SampleSink* const>(),
-        math, isa);
+    LaneMetricAccumulator acc(runs);  // as EvaluateRuns streams a lane group's metrics
+    const std::vector<SimResult> res =
+        SimulateLanes(runs, opt, metrics ? &acc : nullptr, math, isa);
     for (std::size_t i = 0; i < res.size(); ++i) {
-      benchmark::DoNotOptimize(acc[i].Result().ise);
+      benchmark::DoNotOptimize(acc.Result(i).ise);
       if (!res[i].ok()) state.SkipWithError(res[i].message.c_str());
     }
   }

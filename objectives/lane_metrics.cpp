@@ -1,0 +1,106 @@
+#include "objectives/lane_metrics.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace smctune {
+
+namespace {
+
+// One instant's inputs, copied out of the LaneSamples arrays so that the fold loop reads
+// memory that nothing it writes can alias; lanes past the group's count are zeros, not taken.
+struct Instant {
+  double t, r;
+  double take[kMaxLaneWidth];  // 1: live (a double: bool lanes kept GCC 12 from vectorising)
+  double x1[kMaxLaneWidth], xd[kMaxLaneWidth], u[kMaxLaneWidth];
+  double d_hat[kMaxLaneWidth], d[kMaxLaneWidth];
+};
+
+using Block = LaneMetricAccumulator::Block;
+
+template <std::size_t... I>
+inline void FoldLane(bool take, const MetricStep& x, Block* __restrict b, int j,
+                     std::index_sequence<I...>) {
+  (metric_fold::Fold<I>(take, x, b->band[j], b->acc[I][j], b->last_outside_t[j]), ...);
+}
+
+// MetricAccumulator::OnSample for every lane of the block, as selects (a lane that does not
+// take the instant keeps its state). Built for AVX-512, AVX2 and the baseline where the
+// compiler supports function multiversioning; every clone computes the same IEEE operations
+// (no contraction: -ffp-contract=off for this file).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx512f", "avx2", "default")))
+#endif
+void FoldInstant(Block* __restrict b, const Instant* __restrict in) {
+  for (int j = 0; j < kMaxLaneWidth; ++j) {
+    const bool take = (in->take[j] != 0.0) & InMetricWindow(in->t, b->t0[j], b->ts[j]);
+    const bool first = b->samples[j] == 0.0;
+    const MetricStep x = MakeMetricStep(in->t, b->ts[j], in->x1[j], in->r, in->xd[j], in->u[j],
+                                        b->u_prev[j], first, in->d_hat[j], in->d[j]);
+    FoldLane(take, x, b, j, std::make_index_sequence<kNumMetrics>{});
+    b->first_t[j] = take & first ? in->t : b->first_t[j];
+    b->u_prev[j] = take ? in->u[j] : b->u_prev[j];
+    const double count = b->samples[j] + 1.0;
+    b->samples[j] = take ? count : b->samples[j];
+  }
+}
+
+}  // namespace
+
+LaneMetricAccumulator::LaneMetricAccumulator(std::span<const LaneRun> runs) {
+  for (const LaneRun& r : runs) {
+    ts_.push_back(r.scenario.sample_time);
+    t0_.push_back(r.scenario.metrics.t0);
+    band_.push_back(r.scenario.metrics.arrival_band);
+    observer_.push_back(r.controller.use_observer);
+  }
+}
+
+void LaneMetricAccumulator::OnSamples(const LaneSamples& s) {
+  if (width_ == 0) {
+    if (s.width < 1 || s.width > kMaxLaneWidth)
+      throw std::logic_error("LaneMetricAccumulator: lane width " + std::to_string(s.width));
+    width_ = s.width;
+    const std::size_t w = static_cast<std::size_t>(width_);
+    blocks_.assign((size() + w - 1) / w, Block{});
+    for (std::size_t i = 0; i < size(); ++i) {
+      Block& b = blocks_[i / w];
+      const std::size_t j = i % w;
+      b.ts[j] = ts_[i], b.t0[j] = t0_[i], b.band[j] = band_[i];
+      b.last_outside_t[j] = MetricFolds{}.last_outside_t;
+    }
+  }
+  if (s.width != width_ || s.first % static_cast<std::size_t>(width_) != 0 || s.count < 0 ||
+      s.count > width_ || s.first + static_cast<std::size_t>(s.count) > size())
+    throw std::logic_error("LaneMetricAccumulator: samples of runs [" + std::to_string(s.first) +
+                           ", +" + std::to_string(s.count) + ") in groups of " +
+                           std::to_string(s.width) + " do not fit its " + std::to_string(size()) +
+                           " runs in groups of " + std::to_string(width_));
+  Instant in;
+  in.t = s.t;
+  in.r = s.r;
+  const std::size_t n = static_cast<std::size_t>(s.count);
+  for (std::size_t j = 0; j < n; ++j) in.take[j] = s.live[j] ? 1.0 : 0.0;
+  std::copy_n(s.x1, n, in.x1), std::copy_n(s.xd, n, in.xd), std::copy_n(s.u, n, in.u);
+  std::copy_n(s.d_hat, n, in.d_hat), std::copy_n(s.d, n, in.d);
+  for (std::size_t j = n; j < kMaxLaneWidth; ++j)
+    in.take[j] = in.x1[j] = in.xd[j] = in.u[j] = in.d_hat[j] = in.d[j] = 0.0;
+  FoldInstant(&blocks_[s.first / static_cast<std::size_t>(width_)], &in);
+}
+
+Metrics LaneMetricAccumulator::Result(std::size_t i) const {
+  MetricFolds f;
+  if (width_ > 0) {
+    const Block& b = blocks_[i / static_cast<std::size_t>(width_)];
+    const std::size_t j = i % static_cast<std::size_t>(width_);
+    for (std::size_t m = 0; m < kNumMetrics; ++m) f.acc[m] = b.acc[m][j];
+    f.last_outside_t = b.last_outside_t[j];
+    f.first_t = b.first_t[j];
+    f.samples = static_cast<long>(b.samples[j]);
+  }
+  return ResolveMetrics(f, ts_.at(i), observer_.at(i));
+}
+
+}  // namespace smctune
