@@ -92,8 +92,6 @@ struct Lane {
   bool sensed;
   bool actuated;  // delay line or rate limit (Actuator::Apply is the identity otherwise)
   SimResult res;
-  double v = 0.0;
-  Measurement xm;
 };
 
 // The host side of one group: reference, noise, sensor, actuator, disturbance clock, samples,
@@ -108,7 +106,14 @@ class GroupHost final : public lanes::Host {
         width_(width),
         clock_in_kernel_(clock_in_kernel),
         sink_(sink),
-        first_(first) {}
+        first_(first) {
+    plain_in_ = clock_in_kernel;
+    for (const Lane& ln : lanes) {
+      plain_in_ = plain_in_ && !ln.sensed && !(ln.run->scenario.noise_eta > 0.0);
+      any_actuated_ = any_actuated_ || ln.actuated;
+    }
+    for (std::size_t i = 0; i < lanes.size(); ++i) dist_[i] = lanes[i].run->scenario.disturbance;
+  }
 
   void Instant(long, double t, double t_next, const double* x1, const double* x2,
                lanes::InstantIn* in) override;
@@ -155,6 +160,11 @@ class GroupHost final : public lanes::Host {
   std::size_t first_;
   const bool* alive_ = nullptr;
   const lanes::InstantIn* in_ = nullptr;  ///< this instant's, from Instant to AfterControl
+  /// Every lane without sensor and reference noise, and the clock in the kernel: Instant is
+  /// copies, one loop over the lanes.
+  bool plain_in_ = true;
+  bool any_actuated_ = false;    ///< some lane has a delay line or a rate limit
+  Disturbance dist_[kMaxLanes];  ///< lane i's (a copy: the d loop reads no Lane)
   RefSample ref_;
   long advanced_ = 0, control_steps_ = 0;
   double h_smallest_ = std::numeric_limits<double>::infinity(), h_largest_ = 0.0;
@@ -168,31 +178,43 @@ void GroupHost::Instant(long k, double t, double t_next, const double* x1, const
   in->r_dot = ref_.r_dot;
   in->r_ddot = ref_.r_ddot;
   for (int i = 0; i < width_; ++i) {
-    in->v[i] = 0.0;
     in->x1m[i] = x1[i];
     in->x2m[i] = x2[i];
+  }
+  if (plain_in_) {                  // the branches below, resolved for every lane at once
+    const double v = ref_.r + 0.0;  // as below: -0 becomes +0
+    for (int i = 0; i < width_; ++i) in->v[i] = Live(i) ? v : 0.0;
+    return;
+  }
+  for (int i = 0; i < width_; ++i) {
+    in->v[i] = 0.0;
     if (!Live(i)) continue;
     Lane& ln = lanes_[i];
     const Scenario& sc = ln.run->scenario;
     if (!clock_in_kernel_) ln.clock.BeginPeriod(t, t_next);
-    ln.v = ref_.r + (sc.noise_eta > 0.0 ? sc.noise_eta * ln.noise.Next() : 0.0);
-    ln.xm = ln.sensed ? ln.sensor.Measure(k, x1[i], x2[i]) : Measurement{x1[i], x2[i]};
-    in->v[i] = ln.v;
-    in->x1m[i] = ln.xm.x1;
-    in->x2m[i] = ln.xm.x2;
+    in->v[i] = ref_.r + (sc.noise_eta > 0.0 ? sc.noise_eta * ln.noise.Next() : 0.0);
+    if (ln.sensed) {
+      const Measurement xm = ln.sensor.Measure(k, x1[i], x2[i]);
+      in->x1m[i] = xm.x1;
+      in->x2m[i] = xm.x2;
+    }
   }
 }
 
 // One instant of the group's samples (Runner::Run's Sample per lane) to the sink.
 void GroupHost::Emit(long k, double t, const lanes::InstantOut& out, const double* u_plant) {
-  alignas(64) double d[kMaxLanes];
-  for (int i = 0; i < width_; ++i) {
-    d[i] = 0.0;
-    if (!Live(i)) continue;
-    // Runner::DisturbanceAt: the cached SinCosSmall sine with the exact model, libm's otherwise.
-    const Disturbance& dist = lanes_[i].run->scenario.disturbance;
-    d[i] = (kernel_sine_ ? dist.StatePartFromSin(out.sin_x1[i]) : dist.StatePart(out.x1[i])) +
-           (clock_in_kernel_ ? out.d_time[i] : lanes_[i].clock.TimePart(t));
+  // Runner::DisturbanceAt: the cached SinCosSmall sine with the exact model, libm's otherwise.
+  // Every lane the kernel computed (stopped lanes hold finite or not values nobody reads).
+  alignas(64) double d[kMaxLanes] = {};
+  const int n = static_cast<int>(lanes_.size());
+  if (kernel_sine_ && clock_in_kernel_) {
+    for (int i = 0; i < n; ++i) d[i] = dist_[i].StatePartFromSin(out.sin_x1[i]) + out.d_time[i];
+  } else {
+    for (int i = 0; i < n; ++i)
+      if (Live(i))
+        d[i] = (kernel_sine_ ? dist_[i].StatePartFromSin(out.sin_x1[i])
+                             : dist_[i].StatePart(out.x1[i])) +
+               (clock_in_kernel_ ? out.d_time[i] : lanes_[i].clock.TimePart(t));
   }
   LaneSamples s;
   s.first = first_;
@@ -245,12 +267,10 @@ bool GroupHost::CheckInstant(Lane& ln, double t, const lanes::InstantOut& out, i
 void GroupHost::AfterControl(long k, double t, const lanes::InstantOut& out, double* u_plant,
                              bool* alive) {
   control_steps_ = k + 1;
-  for (int i = 0; i < width_; ++i) {
-    u_plant[i] = 0.0;
-    if (!Live(i)) continue;
-    Lane& ln = lanes_[i];
-    u_plant[i] = ln.actuated ? ln.actuator.Apply(out.u[i]) : out.u[i];  // inactive: identity
-  }
+  for (int i = 0; i < width_; ++i) u_plant[i] = Live(i) ? out.u[i] : 0.0;
+  if (any_actuated_)
+    for (int i = 0; i < width_; ++i)
+      if (Live(i) && lanes_[i].actuated) u_plant[i] = lanes_[i].actuator.Apply(out.u[i]);
   // Every live lane's sample before any check, as Runner emits the instant it then checks (the
   // lanes are independent, so the order across lanes is not observable).
   if (sink_) Emit(k, t, out, u_plant);
