@@ -1,6 +1,5 @@
 #include "objectives/lane_metrics.hpp"
 
-#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -10,7 +9,8 @@ namespace smctune {
 namespace {
 
 // One instant's inputs, copied out of the LaneSamples arrays so that the fold loop reads
-// memory that nothing it writes can alias; lanes past the group's count are zeros, not taken.
+// memory that nothing it writes can alias; lanes from the group's count to the kernel's width
+// are zeros, not taken (and those past the width are not read).
 struct Instant {
   double t, r;
   double take[kMaxLaneWidth];  // 1: live (a double: bool lanes kept GCC 12 from vectorising)
@@ -33,8 +33,8 @@ inline void FoldLane(bool take, const MetricStep& x, Block* __restrict b, int j,
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
-void FoldInstant(Block* __restrict b, const Instant* __restrict in) {
-  for (int j = 0; j < kMaxLaneWidth; ++j) {
+void FoldInstant(Block* __restrict b, const Instant* __restrict in, int width) {
+  for (int j = 0; j < width; ++j) {
     const bool take = (in->take[j] != 0.0) & InMetricWindow(in->t, b->t0[j], b->ts[j]);
     const bool first = b->samples[j] == 0.0;
     const MetricStep x = MakeMetricStep(in->t, b->ts[j], in->x1[j], in->r, in->xd[j], in->u[j],
@@ -81,13 +81,15 @@ void LaneMetricAccumulator::OnSamples(const LaneSamples& s) {
   Instant in;
   in.t = s.t;
   in.r = s.r;
-  const std::size_t n = static_cast<std::size_t>(s.count);
-  for (std::size_t j = 0; j < n; ++j) in.take[j] = s.live[j] ? 1.0 : 0.0;
-  std::copy_n(s.x1, n, in.x1), std::copy_n(s.xd, n, in.xd), std::copy_n(s.u, n, in.u);
-  std::copy_n(s.d_hat, n, in.d_hat), std::copy_n(s.d, n, in.d);
-  for (std::size_t j = n; j < kMaxLaneWidth; ++j)
-    in.take[j] = in.x1[j] = in.xd[j] = in.u[j] = in.d_hat[j] = in.d[j] = 0.0;
-  FoldInstant(&blocks_[s.first / static_cast<std::size_t>(width_)], &in);
+  // One loop, not memcpy calls (GCC turns copy loops into them, which cost more than the
+  // fold for the 2- and 4-lane kernels of the tuner's libm lanes).
+  for (int j = 0; j < width_; ++j) {
+    const bool run = j < s.count;
+    in.take[j] = run && s.live[j] ? 1.0 : 0.0;
+    in.x1[j] = run ? s.x1[j] : 0.0, in.xd[j] = run ? s.xd[j] : 0.0, in.u[j] = run ? s.u[j] : 0.0;
+    in.d_hat[j] = run ? s.d_hat[j] : 0.0, in.d[j] = run ? s.d[j] : 0.0;
+  }
+  FoldInstant(&blocks_[s.first / static_cast<std::size_t>(width_)], &in, width_);
 }
 
 Metrics LaneMetricAccumulator::Result(std::size_t i) const {
