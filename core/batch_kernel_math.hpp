@@ -45,11 +45,13 @@ M LoadMask(const bool* in) {
 SMCTUNE_LANE_INLINE B ExpPoly(const B& x) {
   constexpr double kLog2e = 1.4426950408889634, kShift = 0x1.8p52;
   constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
-  const B xc = vx::min(vx::max(x, B(-746.0)), B(710.0));
-  const B n = (xc * kLog2e + kShift) - kShift;
-  const B r = (xc - n * kLn2Hi) - n * kLn2Lo;
   // Fused multiply-adds where the ISA has them (AVX-512; AVX2 is built without FMA): this exp is
-  // LaneMath::kSimd's alone, which need not round as the scalar simulator does.
+  // LaneMath::kSimd's alone, which need not round as the scalar simulator does. n ln2Hi is
+  // exact (kLn2Hi has 32 significant bits), so the first step of r is the same either way.
+  using vx::fma;
+  const B xc = vx::min(vx::max(x, B(-746.0)), B(710.0));
+  const B n = fma(xc, B(kLog2e), B(kShift)) - kShift;
+  const B r = fma(n, B(-kLn2Lo), fma(n, B(-kLn2Hi), xc));
   // Estrin's scheme (depth 4 instead of Horner's 11: the chain's latency bounded the kernel).
   constexpr double c[12] = {1.0,
                             1.0,
@@ -64,7 +66,6 @@ SMCTUNE_LANE_INLINE B ExpPoly(const B& x) {
                             2.763265472252779e-07,
                             2.5110049204818658e-08};
   const B r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-  using vx::fma;
   const B q0 = fma(B(c[1]), r, B(c[0])), q1 = fma(B(c[3]), r, B(c[2])),
           q2 = fma(B(c[5]), r, B(c[4])), q3 = fma(B(c[7]), r, B(c[6])),
           q4 = fma(B(c[9]), r, B(c[8])), q5 = fma(B(c[11]), r, B(c[10]));

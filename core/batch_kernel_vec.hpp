@@ -3,7 +3,7 @@
 //
 //   B  kW doubles, one per lane;  M  kW lane masks;  I  kW 64-bit integers (exp's 2^n);
 //   vx::  the functions of them the kernel uses (select, abs, copysign, isfinite, isnan, any,
-//         all, min, max, floor, log, fma (fused where the ISA has it), Bits/FromBits; Scalef, p 2^n
+//         all, min, max, floor, log, fma (fused on AVX-512), Bits/FromBits; Scalef, p 2^n
 //         by AVX-512's vscalefpd, in the AVX-512 kernels).
 //
 // SMCTUNE_LANE_REGS 1: one xsimd register (kW = its width), vx:: is xsimd's functions.
@@ -44,7 +44,14 @@ B LoadB(const double* p) { return B::load_unaligned(p); }
 void StoreB(const B& b, double* p) { b.store_unaligned(p); }
 namespace vx {
 using xsimd::abs, xsimd::all, xsimd::any, xsimd::copysign, xsimd::floor, xsimd::isfinite;
-using xsimd::fma, xsimd::isnan, xsimd::log, xsimd::max, xsimd::min, xsimd::select;
+using xsimd::isnan, xsimd::log, xsimd::max, xsimd::min, xsimd::select;
+#if defined(__AVX512F__)
+// Fused: xsimd 8.1 has no AVX-512 fma (its generic one is x * y + z, two roundings with
+// -ffp-contract=off).
+B fma(const B& x, const B& y, const B& z) { return B(_mm512_fmadd_pd(x, y, z)); }
+#else
+using xsimd::fma;  // AVX2 is built without FMA, SSE2 has none: x * y + z
+#endif
 [[maybe_unused]] I Bits(const B& x) { return xsimd::bitwise_cast<I>(x); }
 [[maybe_unused]] B FromBits(const I& x) { return xsimd::bitwise_cast<B>(x); }
 #if defined(__AVX512F__)
@@ -165,7 +172,11 @@ SMCTUNE_LANE_FN2(max)
 #undef SMCTUNE_LANE_FN2
 SMCTUNE_LANE_INLINE B fma(const B& x, const B& y, const B& z) {
   B o;
+#if defined(__AVX512F__)  // fused (xsimd 8.1 has no AVX-512 fma), as with one register
+  SMCTUNE_LANE_EACH(o, RegD(_mm512_fmadd_pd(x.r[i_], y.r[i_], z.r[i_])))
+#else
   SMCTUNE_LANE_EACH(o, xsimd::fma(x.r[i_], y.r[i_], z.r[i_]))
+#endif
   return o;
 }
 SMCTUNE_LANE_INLINE B select(const M& m, const B& x, const B& y) {

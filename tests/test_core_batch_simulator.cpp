@@ -142,7 +142,9 @@ Metrics MetricsOf(const LaneRun& r, const TrajectoryRecorder& rec) {
 // there most. Measured (largest over the runs of these tests; the kernel's exp and sincos,
 // xsimd's log):
 //   exact model (NTSM, NFTSM, SPNFTSM):  metrics <= 5.8e-15, tv_u <= 2.3e-11
-//   RBFDOSPNFTSM:                        metrics <= 6.2e-13, tv_u <= 1.5e-9
+//   RBFDOSPNFTSM:                        metrics <= 1.3e-12, tv_u <= 3.5e-9 (with the fused
+//                                        multiply-adds of the AVX-512 exp; 6.2e-13 and 1.5e-9
+//                                        without)
 //   RBFSPNFTSM:                          metrics <= 6.2e-6,  tv_u <= 1.5e-3
 // The scalar simulator itself moves as much when glibc's exp and log are perturbed by 1 ulp at
 // random (README, "Lane-batched simulation": RBFSPNFTSM paper-4.1, tv_u 4.8e-6, effort 2.8e-9),
@@ -155,7 +157,7 @@ struct Tolerance {
 Tolerance SimdTolerance(PaperController pc) {
   switch (pc) {
     case PaperController::kRbfdospnftsm:
-      return {1e-11, 1e-8};
+      return {1e-11, 2e-8};
     case PaperController::kRbfspnftsm:
       return {1e-3, 1e-1};
     default:
