@@ -2,7 +2,8 @@
 // scenario, metrics streamed (no trajectory stored). items_per_second = RK4 steps per second.
 // Accumulate: the streaming metrics alone, per sample.
 // BatchSimulate/...: runs of the same controller and scenario (each lane with its own gains,
-// plant, x0 and noise seed, metrics streamed per run) through the lane-batched simulator
+// plant, x0 and noise seed, every run's metrics streamed into one LaneMetricAccumulator, as
+// EvaluateRuns does) through the lane-batched simulator
 // (core/batch_simulator.hpp, default kernel, xsimd math; /libm: the bit-identical libm math;
 // /<isa>: another kernel; /nometrics, beside Simulate/.../nometrics: no metric sinks, what
 // streaming the metrics costs). Compare its items_per_second (runs/s) with the scalar case's
