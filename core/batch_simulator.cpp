@@ -112,7 +112,6 @@ class GroupHost final : public lanes::Host {
       plain_in_ = plain_in_ && !ln.sensed && !(ln.run->scenario.noise_eta > 0.0);
       any_actuated_ = any_actuated_ || ln.actuated;
     }
-    for (std::size_t i = 0; i < lanes.size(); ++i) dist_[i] = lanes[i].run->scenario.disturbance;
   }
 
   void Instant(long, double t, double t_next, const double* x1, const double* x2,
@@ -163,8 +162,7 @@ class GroupHost final : public lanes::Host {
   /// Every lane without sensor and reference noise, and the clock in the kernel: Instant is
   /// copies, one loop over the lanes.
   bool plain_in_ = true;
-  bool any_actuated_ = false;    ///< some lane has a delay line or a rate limit
-  Disturbance dist_[kMaxLanes];  ///< lane i's (a copy: the d loop reads no Lane)
+  bool any_actuated_ = false;  ///< some lane has a delay line or a rate limit
   RefSample ref_;
   long advanced_ = 0, control_steps_ = 0;
   double h_smallest_ = std::numeric_limits<double>::infinity(), h_largest_ = 0.0;
@@ -204,17 +202,12 @@ void GroupHost::Instant(long k, double t, double t_next, const double* x1, const
 // One instant of the group's samples (Runner::Run's Sample per lane) to the sink.
 void GroupHost::Emit(long k, double t, const lanes::InstantOut& out, const double* u_plant) {
   // Runner::DisturbanceAt: the cached SinCosSmall sine with the exact model, libm's otherwise.
-  // Every lane the kernel computed (stopped lanes hold finite or not values nobody reads).
   alignas(64) double d[kMaxLanes] = {};
-  const int n = static_cast<int>(lanes_.size());
-  if (kernel_sine_ && clock_in_kernel_) {
-    for (int i = 0; i < n; ++i) d[i] = dist_[i].StatePartFromSin(out.sin_x1[i]) + out.d_time[i];
-  } else {
-    for (int i = 0; i < n; ++i)
-      if (Live(i))
-        d[i] = (kernel_sine_ ? dist_[i].StatePartFromSin(out.sin_x1[i])
-                             : dist_[i].StatePart(out.x1[i])) +
-               (clock_in_kernel_ ? out.d_time[i] : lanes_[i].clock.TimePart(t));
+  for (int i = 0; i < width_; ++i) {
+    if (!Live(i)) continue;
+    const Disturbance& dist = lanes_[i].run->scenario.disturbance;
+    d[i] = (kernel_sine_ ? dist.StatePartFromSin(out.sin_x1[i]) : dist.StatePart(out.x1[i])) +
+           (clock_in_kernel_ ? out.d_time[i] : lanes_[i].clock.TimePart(t));
   }
   LaneSamples s;
   s.first = first_;

@@ -52,8 +52,7 @@ void FoldInstant(Block* __restrict b, const Instant* __restrict in, int width) {
 LaneMetricAccumulator::LaneMetricAccumulator(std::span<const LaneRun> runs) {
   for (const LaneRun& r : runs) {
     ts_.push_back(r.scenario.sample_time);
-    t0_.push_back(r.scenario.metrics.t0);
-    band_.push_back(r.scenario.metrics.arrival_band);
+    windows_.push_back(r.scenario.metrics);
     observer_.push_back(r.controller.use_observer);
   }
 }
@@ -68,7 +67,7 @@ void LaneMetricAccumulator::OnSamples(const LaneSamples& s) {
     for (std::size_t i = 0; i < size(); ++i) {
       Block& b = blocks_[i / w];
       const std::size_t j = i % w;
-      b.ts[j] = ts_[i], b.t0[j] = t0_[i], b.band[j] = band_[i];
+      b.ts[j] = ts_[i], b.t0[j] = windows_[i].t0, b.band[j] = windows_[i].arrival_band;
       b.last_outside_t[j] = MetricFolds{}.last_outside_t;
     }
   }

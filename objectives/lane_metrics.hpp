@@ -37,7 +37,8 @@ class LaneMetricAccumulator final : public LaneSampleSink {
   };
 
  private:
-  std::vector<double> ts_, t0_, band_;
+  std::vector<double> ts_;
+  std::vector<MetricWindow> windows_;
   std::vector<bool> observer_;
   int width_ = 0;              // the kernel's lanes, from the first OnSamples
   std::vector<Block> blocks_;  // run i: blocks_[i / width_], lane i % width_
