@@ -20,9 +20,10 @@
 // units for rad and N.
 //
 // Everything that reaches a gnuplot script from outside (titles, legend entries, file names)
-// goes through one quoting function that escapes '"' and '\' and turns every control
-// character (bytes 0x00-0x1f and 0x7f) into visible text ("\n", "\x01"), so no input can end a
-// string or a command line of the script (GnuplotQuote).
+// goes through one quoting function, GnuplotQuote. It emits a single-quoted gnuplot string,
+// inside which gnuplot expands nothing (no backquoted command, no macro), doubles ' and turns
+// every control character (bytes 0x00-0x1f and 0x7f) into visible text ("\n", "\x01"), so no
+// input can end a string or a command line of the script, nor run a command.
 
 #include <cmath>
 #include <iosfwd>
@@ -93,7 +94,7 @@ std::string PlotDataText(const std::vector<Sample>& samples);
 /// Indices of the samples PlotDataText keeps.
 std::vector<std::size_t> PlotDataRows(const std::vector<Sample>& samples);
 
-/// A gnuplot double-quoted string holding s literally (see the top of this file).
+/// A gnuplot single-quoted string holding s literally (see the top of this file).
 std::string GnuplotQuote(const std::string& s);
 
 struct PlotCurve {

@@ -91,16 +91,17 @@ std::string PlotDataText(const std::vector<Sample>& samples) {
 }
 
 std::string GnuplotQuote(const std::string& s) {
-  std::string q = "\"";
+  // A single-quoted gnuplot string: gnuplot expands backquotes (a shell command) inside
+  // double-quoted strings, but nothing inside single-quoted ones, where only '' stands for '.
+  std::string q = "'";
   char buf[8];
   for (char ch : s) {
     const auto u = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') {
-      q += '\\';
-      q += ch;
+    if (ch == '\'') {
+      q += "''";
     } else if (u < 0x20 || u == 0x7f) {
-      // Shown as text: an escaped backslash, then n, t, r or xHH.
-      q += "\\\\";
+      // Shown as text (a backslash is literal here): \n, \t, \r or \xHH.
+      q += '\\';
       if (ch == '\n') {
         q += 'n';
       } else if (ch == '\t') {
@@ -115,7 +116,7 @@ std::string GnuplotQuote(const std::string& s) {
       q += ch;
     }
   }
-  return q + "\"";
+  return q + "'";
 }
 
 }  // namespace smctune

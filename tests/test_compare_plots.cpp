@@ -103,9 +103,9 @@ TEST(ComparePlots, WithoutGnuplotWritesDataAndScripts) {
   const std::string gp = Slurp(dir / "fig.gp");
   EXPECT_THAT(gp, HasSubstr("set terminal pngcairo size 1000,600"));
   EXPECT_THAT(gp, HasSubstr("set terminal svg"));
-  EXPECT_THAT(gp, HasSubstr("set output \"fig.png\""));
-  EXPECT_THAT(gp, HasSubstr("\"run.dat\" using 1:2 with lines"));
-  EXPECT_THAT(gp, HasSubstr("set ylabel \"x_1 (rad)\""));
+  EXPECT_THAT(gp, HasSubstr("set output 'fig.png'"));
+  EXPECT_THAT(gp, HasSubstr("'run.dat' using 1:2 with lines"));
+  EXPECT_THAT(gp, HasSubstr("set ylabel 'x_1 (rad)'"));
   fs::remove_all(dir);
 }
 
@@ -185,8 +185,8 @@ TEST(ComparePlots, FiguresThatShowTheDifference) {
   // Zoom: 1.5 x the latest arrival, within [0.1, 1] s and the 0.5 s duration.
   EXPECT_THAT(tr, HasSubstr("set xrange [0:"));
   const std::string diff = Slurp(p / "short41_diff.gp");
-  EXPECT_THAT(diff, HasSubstr("\"short41__set1-minus-paper.dat\" using 1:2"));
-  EXPECT_THAT(diff, HasSubstr("\"short41__set1-minus-paper.dat\" using 1:3"));
+  EXPECT_THAT(diff, HasSubstr("'short41__set1-minus-paper.dat' using 1:2"));
+  EXPECT_THAT(diff, HasSubstr("'short41__set1-minus-paper.dat' using 1:3"));
   // Margins: the y range is padded, so a peak is not drawn on the frame.
   EXPECT_THAT(Slurp(p / "short41_u.gp"),
               HasSubstr("set offsets graph 0, graph 0, graph 0.06, graph 0.06"));
@@ -203,8 +203,10 @@ TEST(ComparePlots, FiguresThatShowTheDifference) {
 }
 
 TEST(ComparePlots, ControlCharactersNeverReachAScriptRaw) {
-  EXPECT_EQ(GnuplotQuote("a\"b\\c"), "\"a\\\"b\\\\c\"");
-  EXPECT_EQ(GnuplotQuote("x\ny\tz\x01\x7f"), "\"x\\\\ny\\\\tz\\\\x01\\\\x7f\"");
+  // Single-quoted: backslashes and double quotes are literal, a single quote is doubled.
+  EXPECT_EQ(GnuplotQuote("a\"b\\c'd"), "'a\"b\\c''d'");
+  EXPECT_EQ(GnuplotQuote("x\ny\tz\x01\x7f"), "'x\\ny\\tz\\x01\\x7f'");
+  EXPECT_EQ(GnuplotQuote("`touch p` $(touch q) @m"), "'`touch p` $(touch q) @m'");
   const fs::path dir = MakeTempDir("inject");
   const std::string pwned = (dir / "pwned").string();
   PlotFigure fig;
@@ -239,10 +241,32 @@ TEST(ComparePlots, AGainsFileNameWithANewlineIsEscapedEverywhere) {
   const fs::path plots = fs::path(f.args.out_dir) / "plots";
   EXPECT_FALSE(fs::exists(plots / "pwned")) << "a file name was executed by gnuplot";
   EXPECT_THAT(Slurp(plots / "short41_u.gp"),
-              HasSubstr("set1 (x\\\\nsystem \\\"touch pwned\\\"\\\\n\\\\x01.json)"));
+              HasSubstr("set1 (x\\nsystem \"touch pwned\"\\n\\x01.json)"));
   const std::string md = Slurp(fs::path(f.args.out_dir) / "report.md");
   EXPECT_THAT(md, HasSubstr("set1 (x\\nsystem \"touch pwned\"\\n\\x01.json)"));
   EXPECT_EQ(Lines(md)[0], "# Tuned gains vs the paper's gains");
+}
+
+TEST(ComparePlots, BackquotesAndDollarsInAFileNameRunNothing) {
+  if (!GnuplotOnPath()) GTEST_SKIP() << "gnuplot not on PATH";
+  Fixture f("backquote");
+  // gnuplot runs inside the plots directory; gnuplot 5.4 runs a backquoted command inside a
+  // double-quoted string, and '' ends nothing in a single-quoted one.
+  const fs::path odd = f.dir / "g`touch PWNED1`$(touch PWNED2)'x'`touch PWNED3`.json";
+  fs::copy_file(f.gains, odd);
+  f.args.gains_files = {odd.string()};
+  f.args.scenarios = {f.s41};
+  std::ostringstream out, err;
+  ASSERT_EQ(RunCompareCommand(f.args, out, err), 0) << err.str();
+  const fs::path plots = fs::path(f.args.out_dir) / "plots";
+  for (const char* p : {"PWNED1", "PWNED2", "PWNED3"}) {
+    EXPECT_FALSE(fs::exists(plots / p)) << p << ": a file name was executed by gnuplot";
+    EXPECT_FALSE(fs::exists(f.dir / p)) << p;
+    EXPECT_FALSE(fs::exists(fs::current_path() / p)) << p;
+  }
+  EXPECT_TRUE(fs::exists(plots / "short41_u.png"));
+  EXPECT_THAT(Slurp(plots / "short41_u.gp"),
+              HasSubstr("set1 (g`touch PWNED1`$(touch PWNED2)''x''`touch PWNED3`.json)"));
 }
 
 TEST(ComparePaperFigures, WritesFigures3To15) {
