@@ -380,12 +380,12 @@ TEST(ResultsValidation, PlotDataFilesHaveTheirRows) {
   EXPECT_TRUE(Rows(DataFile(p, "box_effort_outliers.dat")).empty());
   // Scripts: log axes where the figure says so, the y = x line, the Tukey boxes.
   EXPECT_THAT(p.scripts[0].second, HasSubstr("set logscale x\n"));
-  EXPECT_THAT(p.scripts[0].second, HasSubstr("\"cdf_set1.dat\" using 1:2 with steps"));
+  EXPECT_THAT(p.scripts[0].second, HasSubstr("'cdf_set1.dat' using 1:2 with steps"));
   EXPECT_THAT(p.scripts[1].second, HasSubstr("set logscale xy\n"));
   EXPECT_THAT(p.scripts[1].second, HasSubstr("x with lines dt 2"));
   // Influence: x0.0 (rho +1) ties noise.seed (rho -1) and comes first: column 5 (after the 4
   // fixed columns) against the ratio, column 4.
-  EXPECT_THAT(p.scripts[2].second, HasSubstr("\"paired_set1.dat\" using 5:4 with points"));
+  EXPECT_THAT(p.scripts[2].second, HasSubstr("'paired_set1.dat' using 5:4 with points"));
   EXPECT_THAT(p.scripts[3].second, HasSubstr("using 1:6:5:9:8 with candlesticks whiskerbars"));
   EXPECT_THAT(p.scripts[3].second, HasSubstr("unset logscale y\n"));  // tv_u is 0 here
   EXPECT_THAT(p.scripts[3].second, HasSubstr("set logscale y\n"));    // effort > 0
