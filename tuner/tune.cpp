@@ -323,6 +323,9 @@ TuneResult RunTune(const SimulationTuningProblem& problem, const TuneOptions& op
     res.start_feasible = s0.start_cost.has_value();
     res.improved_on_start =
         !res.start_feasible || outs[best_start].summary.best_cost < *s0.start_cost;
+    // Nothing better than the start: the start itself, not its image through the parameter
+    // space (whose log-scale round trip need not give the same bits, nor the same cost).
+    if (!res.improved_on_start) res.best = base;
   } else {
     res.best = base;
   }
