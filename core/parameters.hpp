@@ -15,7 +15,8 @@
 // Every rule is stated here once; messages read "<path> = <value> violates <rule>", the rule
 // written with the entry's name ("gains.c2 = 1.2 violates 0 < c2 < 1").
 //
-// Adding a gain: add the field to its struct, add one row to the table in parameters.cpp,
+// Adding a gain: add the field to its struct, add one row to the table (core/parameter_table.hpp),
+// write its formula in the law (core/law_parts.hpp, reading it as g[GainIndex("name")]) and
 // regenerate docs/parameters.md (`smctune params --markdown > docs/parameters.md`).
 
 #include <limits>
@@ -46,11 +47,11 @@ struct Domain {
   bool Contains(double v) const;
   /// "0 < c2 < 1", "alpha1 > 0", "r1 >= 0"; "" when the domain is the whole real line.
   std::string Rule(std::string_view name) const;
-  static Domain Positive() { return {0.0, false}; }
-  static Domain NonNegative() { return {0.0, true}; }
-  static Domain Open(double lo, double hi) { return {lo, false, hi, false}; }
-  static Domain Above(double lo) { return {lo, false}; }
-  static Domain Real() { return {}; }
+  static constexpr Domain Positive() { return {0.0, false}; }
+  static constexpr Domain NonNegative() { return {0.0, true}; }
+  static constexpr Domain Open(double lo, double hi) { return {lo, false, hi, false}; }
+  static constexpr Domain Above(double lo) { return {lo, false}; }
+  static constexpr Domain Real() { return {}; }
 };
 
 /// Which structures use a parameter; an unset field means "any".
@@ -61,28 +62,28 @@ struct UsedBy {
   bool observer = false;  ///< true: only with the observer
   std::optional<ReferenceFilter> reference_filter;
 
-  static UsedBy Any() { return {}; }
-  static UsedBy Surface(SurfaceKind k) {
+  static constexpr UsedBy Any() { return {}; }
+  static constexpr UsedBy Surface(SurfaceKind k) {
     UsedBy u;
     u.surface = k;
     return u;
   }
-  static UsedBy Reaching(ReachingKind k) {
+  static constexpr UsedBy Reaching(ReachingKind k) {
     UsedBy u;
     u.reaching = k;
     return u;
   }
-  static UsedBy Observer() {
+  static constexpr UsedBy Observer() {
     UsedBy u;
     u.observer = true;
     return u;
   }
-  static UsedBy Model(ModelKind m) {
+  static constexpr UsedBy Model(ModelKind m) {
     UsedBy u;
     u.model = m;
     return u;
   }
-  static UsedBy Filter(ReferenceFilter f) {
+  static constexpr UsedBy Filter(ReferenceFilter f) {
     UsedBy u;
     u.reference_filter = f;
     return u;
@@ -102,11 +103,11 @@ struct TuningDefaults {
 struct Accessor {
   double& (*ref)(ControllerConfig&) = nullptr;
   const double& (*cref)(const ControllerConfig&) = nullptr;
-  Accessor() = default;
+  constexpr Accessor() = default;
   /// F: a stateless generic lambda `[](auto& c) -> auto& { return c.x; }` (default-constructible
   /// in C++20); instantiated here for both constnesses, which GCC and clang both accept.
   template <class F>
-  Accessor(F)  // NOLINT: implicit by design (table rows)
+  constexpr Accessor(F)  // NOLINT: implicit by design (table rows)
       : ref([](ControllerConfig& c) -> double& { return F{}(c); }),
         cref([](const ControllerConfig& c) -> const double& { return F{}(c); }) {}
 };
