@@ -203,7 +203,7 @@ void AddLanesOption(CLI::App* cmd, std::string& lanes) {
       ->capture_default_str();
 }
 
-int LaneCount(const std::string& lanes) { return lanes == "on" ? LibmLaneWidth() : 1; }
+int LaneCount(const std::string& lanes) { return lanes == "on" ? LaneWidth() : 1; }
 
 void AddProblemOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--scenario", t.scenarios,

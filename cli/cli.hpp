@@ -104,7 +104,7 @@ void AddForceFlag(CLI::App* cmd, bool& force);
 std::vector<std::string> SplitComma(const std::string& s);
 /// Registers --lanes on|off (default on): lane-batched simulation of a command's runs.
 void AddLanesOption(CLI::App* cmd, std::string& lanes);
-/// BatchEvaluator lanes of a --lanes value: LibmLaneWidth() for "on", 1 for "off".
+/// BatchEvaluator lanes of a --lanes value: LaneWidth() for "on", 1 for "off".
 int LaneCount(const std::string& lanes);
 /// Registers the options of `tune` (shared by the command line and --resume, which re-parses
 /// the command a study recorded).

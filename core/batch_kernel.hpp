@@ -31,7 +31,6 @@ struct GroupSetup {
   bool observer_estimated = false;  ///< observer model kEstimated with the RBF model
   ReferenceFilter filter = ReferenceFilter::kFd;
   bool any_sensed = false;
-  bool libm = false;  ///< per-lane libm exp/log/sin/cos (bit-identical) instead of xsimd's
   /// RK4 with one substep: the disturbance's time part comes from one sin/cos per period and a
   /// rotation (sim::DisturbanceClock), computed in the kernel; otherwise Host::TimeParts.
   bool clock_in_kernel = false;
@@ -98,12 +97,12 @@ class Host {
 
 }  // namespace smctune::lanes
 
-// One kernel per instruction set: RunGroup simulates one group; Exp is the kernel's vectorised
-// exp (LaneMath::kSimd) on n values, n a multiple of kMaxLanes (for its test).
-#define SMCTUNE_LANE_KERNEL(ns)                                    \
-  namespace smctune::lanes::ns {                                   \
-  void RunGroup(const GroupSetup& setup, Host& host, bool* alive); \
-  void Exp(const double* x, double* out, long n);                  \
+// One kernel per instruction set: RunGroup simulates one group; MathValues computes the law's
+// math function fn (smctune::LaneMathFn) of n values, n a multiple of kMaxLanes (for its test).
+#define SMCTUNE_LANE_KERNEL(ns)                                           \
+  namespace smctune::lanes::ns {                                          \
+  void RunGroup(const GroupSetup& setup, Host& host, bool* alive);        \
+  void MathValues(int fn, const double* x, double* out, long n);          \
   }
 SMCTUNE_LANE_KERNEL(sse2)
 SMCTUNE_LANE_KERNEL(avx2)

@@ -4,14 +4,11 @@
 //
 // Every lane computes the scalar simulator's operations in the same order (core/simulator.cpp,
 // core/sim_parts.hpp, core/plant.hpp, core/surface.cpp, core/reaching_law.cpp, core/rbf.cpp,
-// core/observer.hpp, core/differentiator.cpp, core/math.hpp: SinCosSmall and FastTanh). The
+// core/observer.hpp, core/differentiator.cpp) with the law's math (core/law_math.hpp). The
 // TUs are compiled with -ffp-contract=off so no multiply-add is fused. Where the scalar code
 // branches, both sides are computed and selected lane-wise. tests/test_core_batch_simulator.cpp
-// checks bit-identity with LaneMath::kLibm, so a change to one of those formulas that is not
-// made here too fails that test.
-//
-// Reason for the length of RunGroup's class: the closed loop is one unit (state, instant, right-
-// hand side, RK4), each function below 80 lines.
+// checks bit-identity on every kernel, so a change to one of those formulas that is not made
+// here too fails that test.
 
 #include <xsimd/xsimd.hpp>
 
@@ -70,7 +67,7 @@ struct Params {
 class Group {
  public:
   Group(const GroupSetup& s, Host& host)
-      : s_(s), host_(host), p_(s), m_{s.libm}, nodes_(static_cast<std::size_t>(s.nodes)) {
+      : s_(s), host_(host), p_(s), nodes_(static_cast<std::size_t>(s.nodes)) {
     w_at_ = 2;
     v_at_ = 2 + nodes_;
     obs_at_ = 2 + (s.rbf ? 2 * nodes_ : 0);
@@ -104,31 +101,31 @@ class Group {
       Control(k, in, &out);
       alignas(64) double u_plant[kMaxLanes] = {};
       host_.AfterControl(k, t, out, u_plant, alive);
-      if (!Any(alive)) return;
+      if (!AnyAlive(alive)) return;
       const M live = Mask(alive);
       const B zero(0.0);
-      u_ = vx::select(live, Load(out.u), zero);
-      u_plant_ = vx::select(live, Load(u_plant), zero);
-      v_ = vx::select(live, Load(in.v), zero);
-      err1_ = vx::select(live, Load(in.x1m) - y_[0], zero);
-      err2_ = vx::select(live, Load(in.x2m) - y_[1], zero);
-      gs_ = vx::select(live, Load(out.g) * Load(out.s), zero);
+      u_ = Select(live, Load(out.u), zero);
+      u_plant_ = Select(live, Load(u_plant), zero);
+      v_ = Select(live, Load(in.v), zero);
+      err1_ = Select(live, Load(in.x1m) - y_[0], zero);
+      err2_ = Select(live, Load(in.x2m) - y_[1], zero);
+      gs_ = Select(live, Load(out.g) * Load(out.s), zero);
       Advance(t, t_next);
-      M bad = !vx::isfinite(y_[0]);
-      for (std::size_t i = 1; i < n_; ++i) bad = bad || !vx::isfinite(y_[i]);
+      M bad = !IsFinite(y_[0]);
+      for (std::size_t i = 1; i < n_; ++i) bad = bad || !IsFinite(y_[i]);
       bool nonfinite[kMaxLanes] = {};
-      const M check = bad || vx::abs(y_[0]) >= s_.fall_angle || vx::abs(y_[1]) > s_.max_rate;
-      const bool any_check = vx::any(check);
+      const M check = bad || Abs(y_[0]) >= s_.fall_angle || Abs(y_[1]) > s_.max_rate;
+      const bool any_check = Any(check);
       if (any_check) StoreMask(bad, nonfinite);
       Store(y_[0], x1);
       Store(y_[1], x2);
       host_.AfterAdvance(k, t, t_next, x1, x2, nonfinite, any_check, alive);
-      if (!Any(alive)) return;
+      if (!AnyAlive(alive)) return;
     }
   }
 
  private:
-  static bool Any(const bool* alive) {
+  static bool AnyAlive(const bool* alive) {
     for (int i = 0; i < kW; ++i)
       if (alive[i]) return true;
     return false;
@@ -139,9 +136,9 @@ class Group {
     for (int i = 0; i < kW; ++i) all_alive = all_alive && alive[i];
     if (all_alive) return M(true);
     const M live = LoadMask(alive);
-    for (std::size_t i = 0; i < n_; ++i) y_[i] = vx::select(live, y_[i], y_init_[i]);
-    v1_ = vx::select(live, v1_, B(0.0));
-    v2_ = vx::select(live, v2_, B(0.0));
+    for (std::size_t i = 0; i < n_; ++i) y_[i] = Select(live, y_[i], y_init_[i]);
+    v1_ = Select(live, v1_, B(0.0));
+    v2_ = Select(live, v2_, B(0.0));
     return live;
   }
 
@@ -149,9 +146,7 @@ class Group {
     for (std::size_t j = 0; j < nodes_; ++j) {
       const B d1 = x1 - p_.cx1[j];
       const B d2 = x2 - p_.cx2[j];
-      // kSimd multiplies by the reciprocal (1 ulp, like its exp); kLibm divides as rbf.cpp.
-      const B q = -(d1 * d1 + d2 * d2);
-      h_[j] = m_.Exp(m_.libm ? q / p_.two_w2[j] : q * p_.inv_two_w2[j]);
+      h_[j] = law::Exp(-(d1 * d1 + d2 * d2) * p_.inv_two_w2[j]);
     }
   }
   B Dot(const B* y, std::size_t at) const {
@@ -171,7 +166,6 @@ class Group {
   const GroupSetup& s_;
   Host& host_;
   Params p_;
-  Math m_;
   std::size_t nodes_, w_at_ = 0, v_at_ = 0, obs_at_ = 0, filt_at_ = 0, n_ = 0;
   std::vector<B> y_, y_init_, k1_, k2_, k3_, k4_, yt_, h_;
   B v1_ = B(0.0), v2_ = B(0.0);  // fd filter: v_{k-1}, v_{k-2}
@@ -184,14 +178,14 @@ class Group {
 
 // EvalSurface (core/surface.cpp) with N.
 void Group::Surface(const B& e1, const B& e2, B* s, B* g, B* n) const {
-  const B a2 = vx::abs(e2);
+  const B a2 = Abs(e2);
   const M pos2 = a2 > 0.0;
-  const B l2 = m_.Log(vx::select(pos2, a2, B(1.0)));
-  const B pq = m_.Exp(p_.qp * l2);
-  const B pow_qp = vx::select(pos2, pq, B(0.0));
-  const B pow_qp_m1 = vx::select(pos2, pq / a2, B(0.0));
-  const B pow_2mqp = vx::select(pos2, a2 * a2 / pq, B(0.0));
-  const B sg2 = Sgn(e2);
+  const B l2 = law::Log(Select(pos2, a2, B(1.0)));
+  const B pq = law::Exp(p_.qp * l2);
+  const B pow_qp = Select(pos2, pq, B(0.0));
+  const B pow_qp_m1 = Select(pos2, pq / a2, B(0.0));
+  const B pow_2mqp = Select(pos2, a2 * a2 / pq, B(0.0));
+  const B sg2 = law::Sgn(e2);
   if (s_.surface == SurfaceKind::kNtsm) {
     const B ib = 1.0 / p_.beta;
     *s = e1 + ib * sg2 * pow_qp;
@@ -199,24 +193,24 @@ void Group::Surface(const B& e1, const B& e2, B* s, B* g, B* n) const {
     *n = p_.beta / p_.qp * sg2 * pow_2mqp;
     return;
   }
-  const B a1 = vx::abs(e1);
+  const B a1 = Abs(e1);
   const M pos1 = a1 > 0.0;
-  const B pg = m_.Exp(p_.gamma * m_.Log(vx::select(pos1, a1, B(1.0))));
-  const B pow_g = vx::select(pos1, pg, B(0.0));
-  *s = e1 + p_.alpha1 * Sgn(e1) * pow_g + p_.alpha2 * sg2 * pow_qp;
+  const B pg = law::Exp(p_.gamma * law::Log(Select(pos1, a1, B(1.0))));
+  const B pow_g = Select(pos1, pg, B(0.0));
+  *s = e1 + p_.alpha1 * law::Sgn(e1) * pow_g + p_.alpha2 * sg2 * pow_qp;
   *g = p_.alpha2 * p_.qp * pow_qp_m1;
-  const B pow_gm1 = vx::select(pos1, pg / a1, B(0.0));
+  const B pow_gm1 = Select(pos1, pg / a1, B(0.0));
   *n = sg2 * pow_2mqp / (p_.alpha2 * p_.qp) * (1.0 + p_.alpha1 * p_.gamma * pow_gm1);
 }
 
 // ReachingTerm (core/reaching_law.cpp).
 B Group::Reaching(const B& s) const {
-  if (s_.reaching == ReachingKind::kExponential) return p_.w * s + p_.rho * Sgn(s);
-  const B a = vx::abs(s);
+  if (s_.reaching == ReachingKind::kExponential) return p_.w * s + p_.rho * law::Sgn(s);
+  const B a = Abs(s);
   const M zero = a == 0.0;
-  const B l = m_.Log(vx::select(zero, B(1.0), a));
-  const B r = vx::copysign(p_.k3 * m_.Exp(p_.c2 * l) + p_.k4 * m_.Exp(p_.c3 * l), s);
-  return vx::select(zero, B(0.0), r);
+  const B l = law::Log(Select(zero, B(1.0), a));
+  const B r = CopySign(p_.k3 * law::Exp(p_.c2 * l) + p_.k4 * law::Exp(p_.c3 * l), s);
+  return Select(zero, B(0.0), r);
 }
 
 // Runner::Control (core/simulator.cpp) with the parts' AtInstant calls and ControlLaw.
@@ -239,7 +233,7 @@ void Group::Control(long k, const InstantIn& in, InstantOut* out) {
   const B x1 = Load(in.x1m), x2 = Load(in.x2m);
   const B e1 = x1 - xd, e2 = x2 - xd_dot;
   B sn, cs;
-  SinCos(y_[0], &sn, &cs);
+  law::SinCosSmall(y_[0], &sn, &cs);
   sin0_ = sn;  // RK4's first stage starts from this state (Rhs reuses it)
   cos0_ = cs;
   Store(sn, out->sin_x1);
@@ -250,9 +244,9 @@ void Group::Control(long k, const InstantIn& in, InstantOut* out) {
     const B b_raw = Dot(y_.data(), v_at_);
     floor = !(b_raw >= p_.b_floor);
     f_hat = Dot(y_.data(), w_at_);
-    b_hat = vx::select(floor, p_.b_floor, b_raw);
+    b_hat = Select(floor, p_.b_floor, b_raw);
   } else {
-    if (s_.any_sensed) SinCos(x1, &sn, &cs);
+    if (s_.any_sensed) law::SinCosSmall(x1, &sn, &cs);
     p_.design.Eval(x2, sn, cs, &f_hat, &b_hat);
   }
   const B d_hat = s_.observer ? y_[obs_at_ + 1] : B(0.0);
@@ -261,8 +255,8 @@ void Group::Control(long k, const InstantIn& in, InstantOut* out) {
   B bracket = f_hat + n + Reaching(s) - xd_ddot;
   if (s_.observer) bracket += p_.k * d_hat;
   B u = -bracket / b_hat;
-  const M sat = vx::abs(u) > p_.u_limit;
-  u = vx::select(sat, vx::copysign(p_.u_limit, u), u);
+  const M sat = Abs(u) > p_.u_limit;
+  u = Select(sat, CopySign(p_.u_limit, u), u);
   Store(y_[0], out->x1);
   Store(y_[1], out->x2);
   Store(xd, out->xd);
@@ -278,20 +272,20 @@ void Group::Control(long k, const InstantIn& in, InstantOut* out) {
   Store(b_hat, out->b_hat);
   StoreMask(floor, out->floor);
   StoreMask(sat, out->saturated);
-  StoreMask(floor || sat || !vx::isfinite(u) || vx::abs(u) > s_.max_input, out->check);
+  StoreMask(floor || sat || !IsFinite(u) || Abs(u) > s_.max_input, out->check);
 }
 
 // DisturbanceClock::BeginPeriod (core/sim_parts.hpp); a lane with amplitude 0 has time part +0.
 void Group::BeginPeriod(double t0, double t1) {
   (void)t1;
   B s0, c0;
-  m_.SinCosAny(p_.omega * t0, &s0, &c0);
+  law::SinCosAny(p_.omega * t0, &s0, &c0);
   const B sm = s0 * p_.rot_c + c0 * p_.rot_s, cm = c0 * p_.rot_c - s0 * p_.rot_s;
   const M on = p_.amp != 0.0;
   const B zero(0.0);
-  dk_[0] = vx::select(on, p_.amp * s0, zero);
-  dk_[1] = vx::select(on, p_.amp * sm, zero);
-  dk_[2] = vx::select(on, p_.amp * (sm * p_.rot_c + cm * p_.rot_s), zero);
+  dk_[0] = Select(on, p_.amp * s0, zero);
+  dk_[1] = Select(on, p_.amp * sm, zero);
+  dk_[2] = Select(on, p_.amp * (sm * p_.rot_c + cm * p_.rot_s), zero);
 }
 
 // The time part at an RK4 stage (0: t_k, 1 and 2: the midpoint, 3: t_k+1).
@@ -306,15 +300,15 @@ B Group::TimePart(double t, int stage) {
 void Group::Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state) {
   const B x1 = y[0], x2 = y[1];
   B sn = sin0_, cs = cos0_, f, b;
-  if (!at_instant_state) SinCos(x1, &sn, &cs);
+  if (!at_instant_state) law::SinCosSmall(x1, &sn, &cs);
   p_.plant.Eval(x2, sn, cs, &f, &b);
   const B d_state = p_.dist_gain * sn + p_.dist_offset;
   dy[0] = x2;
   dy[1] = f + b * u_plant_ + d_state + time_part;
   B x1s = x1, x2s = x2;
   if (s_.any_sensed) {
-    x1s = vx::select(p_.sensed, x1 + err1_, x1);
-    x2s = vx::select(p_.sensed, x2 + err2_, x2);
+    x1s = Select(p_.sensed, x1 + err1_, x1);
+    x2s = Select(p_.sensed, x2 + err2_, x2);
   }
   if (s_.rbf) {
     // At the instant's own state without a sensor, the adaptation law's basis is the one Control
@@ -331,26 +325,26 @@ void Group::Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state) {
     if (s_.observer_estimated) {
       mf = Dot(y, w_at_);
       const B dv = Dot(y, v_at_);
-      mb = vx::select(dv < p_.b_floor, p_.b_floor, dv);  // std::max(dv, b_floor)
+      mb = Select(dv < p_.b_floor, p_.b_floor, dv);  // std::max(dv, b_floor)
     } else {
       B sd = sn, cd = cs;
-      if (s_.any_sensed) SinCos(x1s, &sd, &cd);
+      if (s_.any_sensed) law::SinCosSmall(x1s, &sd, &cd);
       p_.design.Eval(x2s, sd, cd, &mf, &mb);
     }
     const std::size_t o = obs_at_;
     dy[o] = mf + mb * u_ + y[o + 1];
-    dy[o + 1] =
-        -p_.oR * p_.oR *
-        (p_.oa1 * m_.Tanh(p_.ob1 * (y[o] - x2s)) +
-         p_.oa2 * m_.Tanh(m_.libm ? p_.ob2 * y[o + 1] / p_.oR : p_.ob2 * y[o + 1] * p_.inv_oR));
+    dy[o + 1] = -p_.oR * p_.oR *
+                (p_.oa1 * law::Tanh(p_.ob1 * (y[o] - x2s)) +
+                 p_.oa2 * law::Tanh(p_.ob2 * y[o + 1] * p_.inv_oR));
   }
   if (s_.filter == ReferenceFilter::kAtd) {
     const B* z = y + filt_at_;
     B* dz = dy + filt_at_;
     const B hb = p_.hb, ir = p_.dir, r2 = p_.dr2;
     const B sum =
-        0.5 * (p_.da0 * m_.Tanh(hb * (z[0] - z[4])) + p_.da1 * m_.Tanh(hb * z[1] * ir) +
-               p_.da2 * m_.Tanh(hb * z[2] * ir * ir) + p_.da3 * m_.Tanh(hb * z[3] * ir * ir * ir));
+        0.5 *
+        (p_.da0 * law::Tanh(hb * (z[0] - z[4])) + p_.da1 * law::Tanh(hb * z[1] * ir) +
+         p_.da2 * law::Tanh(hb * z[2] * ir * ir) + p_.da3 * law::Tanh(hb * z[3] * ir * ir * ir));
     dz[0] = z[1];
     dz[1] = z[2];
     dz[2] = z[3];
@@ -387,8 +381,32 @@ void RunGroup(const GroupSetup& setup, Host& host, bool* alive) {
   g.Run(alive);
 }
 
-void Exp(const double* x, double* out, long n) {
-  for (long i = 0; i + kW <= n; i += kW) Store(ExpPoly(Load(x + i)), out + i);
+void MathValues(int fn, const double* x, double* out, long n) {
+  for (long i = 0; i + kW <= n; i += kW) {
+    const B v = Load(x + i);
+    B r, s, c;
+    switch (fn) {  // smctune::LaneMathFn's order
+      case 0:
+        r = law::Exp(v);
+        break;
+      case 1:
+        r = law::Log(v);
+        break;
+      case 2:
+        r = law::Tanh(v);
+        break;
+      case 3:
+      case 4:
+        law::SinCosSmall(v, &s, &c);
+        r = fn == 3 ? s : c;
+        break;
+      default:
+        law::SinCosAny(v, &s, &c);
+        r = fn == 5 ? s : c;
+        break;
+    }
+    Store(r, out + i);
+  }
 }
 
 }  // namespace smctune::lanes::SMCTUNE_LANE_NS

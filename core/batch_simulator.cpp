@@ -24,14 +24,14 @@ namespace {
 
 using lanes::kMaxLanes;
 using KernelFn = void (*)(const lanes::GroupSetup&, lanes::Host&, bool*);
-using ExpFn = void (*)(const double*, double*, long);
+using MathFn = void (*)(int, const double*, double*, long);
 
 struct Kernel {
   const char* name;
   int width;
   int regs;  ///< registers per value (SMCTUNE_LANE_REGS)
   KernelFn fn;
-  ExpFn exp;
+  MathFn math;
 };
 
 // The kernels this build holds, widest first, and whether the running CPU can execute them.
@@ -42,20 +42,20 @@ std::vector<Kernel> AvailableKernels() {
 #if defined(SMCTUNE_LANES_AVX512)
   if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd") &&
       __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
-    out.push_back({"avx512x2", 16, 2, lanes::avx512x2::RunGroup, lanes::avx512x2::Exp});
-    out.push_back({"avx512", 8, 1, lanes::avx512::RunGroup, lanes::avx512::Exp});
+    out.push_back({"avx512x2", 16, 2, lanes::avx512x2::RunGroup, lanes::avx512x2::MathValues});
+    out.push_back({"avx512", 8, 1, lanes::avx512::RunGroup, lanes::avx512::MathValues});
   }
 #endif
 #if defined(SMCTUNE_LANES_AVX2)
   if (__builtin_cpu_supports("avx2")) {
-    out.push_back({"avx2x2", 8, 2, lanes::avx2x2::RunGroup, lanes::avx2x2::Exp});
-    out.push_back({"avx2", 4, 1, lanes::avx2::RunGroup, lanes::avx2::Exp});
+    out.push_back({"avx2x2", 8, 2, lanes::avx2x2::RunGroup, lanes::avx2x2::MathValues});
+    out.push_back({"avx2", 4, 1, lanes::avx2::RunGroup, lanes::avx2::MathValues});
   }
 #endif
-  out.push_back({"sse2", 2, 1, lanes::sse2::RunGroup, lanes::sse2::Exp});
+  out.push_back({"sse2", 2, 1, lanes::sse2::RunGroup, lanes::sse2::MathValues});
 #else
   out.push_back({"portable", SMCTUNE_LANES_PORTABLE_WIDTH, 1, lanes::portable::RunGroup,
-                 lanes::portable::Exp});
+                 lanes::portable::MathValues});
 #endif
   return out;
 }
@@ -98,11 +98,10 @@ struct Lane {
 // checks and outcomes, per lane and in the scalar simulator's order (Runner::Run).
 class GroupHost final : public lanes::Host {
  public:
-  GroupHost(std::vector<Lane>& lanes, const SimOptions& opt, bool kernel_sine, int width,
-            bool clock_in_kernel, LaneSampleSink* sink, std::size_t first)
+  GroupHost(std::vector<Lane>& lanes, const SimOptions& opt, int width, bool clock_in_kernel,
+            LaneSampleSink* sink, std::size_t first)
       : lanes_(lanes),
         opt_(opt),
-        kernel_sine_(kernel_sine),
         width_(width),
         clock_in_kernel_(clock_in_kernel),
         sink_(sink),
@@ -149,10 +148,6 @@ class GroupHost final : public lanes::Host {
 
   std::vector<Lane>& lanes_;
   const SimOptions& opt_;
-  /// Sample.d's state part from the kernel's SinCosSmall sine of x1: as Runner::DisturbanceAt
-  /// with the exact model, and always with LaneMath::kSimd (within 1 ulp of libm's sine, and
-  /// kSimd is not bit-identical anyway; libm's sine per lane cost 3.5% of an RBF run).
-  bool kernel_sine_;
   int width_;
   bool clock_in_kernel_;
   LaneSampleSink* sink_;
@@ -201,12 +196,12 @@ void GroupHost::Instant(long k, double t, double t_next, const double* x1, const
 
 // One instant of the group's samples (Runner::Run's Sample per lane) to the sink.
 void GroupHost::Emit(long k, double t, const lanes::InstantOut& out, const double* u_plant) {
-  // Runner::DisturbanceAt: the cached SinCosSmall sine with the exact model, libm's otherwise.
+  // Runner::DisturbanceAt, with the kernel's sine of the true x1 (the law's, as Disturbance's).
   alignas(64) double d[kMaxLanes] = {};
   for (int i = 0; i < width_; ++i) {
     if (!Live(i)) continue;
     const Disturbance& dist = lanes_[i].run->scenario.disturbance;
-    d[i] = (kernel_sine_ ? dist.StatePartFromSin(out.sin_x1[i]) : dist.StatePart(out.x1[i])) +
+    d[i] = dist.StatePartFromSin(out.sin_x1[i]) +
            (clock_in_kernel_ ? out.d_time[i] : lanes_[i].clock.TimePart(t));
   }
   LaneSamples s;
@@ -362,8 +357,7 @@ void SetLane(lanes::GroupSetup& s, int i, const LaneRun& r, std::vector<double>&
 
 // One group of at most width runs through the kernel.
 void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOptions& opt,
-              LaneSampleSink* sink, std::size_t first_run, LaneMath math,
-              std::span<SimResult> out) {
+              LaneSampleSink* sink, std::size_t first_run, std::span<SimResult> out) {
   const LaneRun& first = runs.front();
   const ControllerConfig& c = first.controller;
   lanes::GroupSetup s;
@@ -375,7 +369,6 @@ void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOption
   s.observer = c.use_observer;
   s.observer_estimated = s.rbf && c.observer.model == ObserverModel::kEstimated;
   s.filter = c.reference_filter;
-  s.libm = math == LaneMath::kLibm;
   s.steps = first.scenario.Steps();
   s.ts = first.scenario.sample_time;
   s.substeps = opt.integrator.substeps;
@@ -398,7 +391,7 @@ void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOption
   s.width_ = nodes.data() + 2 * m * kMaxLanes;
   bool alive[kMaxLanes] = {};
   for (std::size_t i = 0; i < runs.size(); ++i) alive[i] = true;
-  GroupHost host(lanes, opt, !s.rbf || !s.libm, kern.width, s.clock_in_kernel, sink, first_run);
+  GroupHost host(lanes, opt, kern.width, s.clock_in_kernel, sink, first_run);
   host.SetAlive(alive);
   kern.fn(s, host, alive);
   host.Finish();
@@ -463,17 +456,16 @@ std::string LaneStructureError(const LaneRun& first, const LaneRun& r, const Sim
 }
 
 std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOptions& options,
-                                     std::span<SampleSink* const> sinks, LaneMath math,
-                                     const std::string& isa) {
+                                     std::span<SampleSink* const> sinks, const std::string& isa) {
   if (!sinks.empty() && sinks.size() != runs.size())
     throw InputError("sinks: " + std::to_string(sinks.size()) + " sinks for " +
                      std::to_string(runs.size()) + " runs; give none or one per run");
   PerRunSinks per_run(sinks);
-  return SimulateLanes(runs, options, sinks.empty() ? nullptr : &per_run, math, isa);
+  return SimulateLanes(runs, options, sinks.empty() ? nullptr : &per_run, isa);
 }
 
 std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOptions& options,
-                                     LaneSampleSink* sink, LaneMath math, const std::string& isa) {
+                                     LaneSampleSink* sink, const std::string& isa) {
   std::string err;
   if (!options.IsValid(&err)) throw InputError(err);
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -489,7 +481,7 @@ std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOpt
   const std::size_t w = static_cast<std::size_t>(kern.width);
   for (std::size_t at = 0; at < runs.size(); at += w) {
     const std::size_t n = std::min(w, runs.size() - at);
-    RunGroup(kern, runs.subspan(at, n), options, sink, at, math,
+    RunGroup(kern, runs.subspan(at, n), options, sink, at,
              std::span<SimResult>(out).subspan(at, n));
   }
   return out;
@@ -498,12 +490,13 @@ std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOpt
 int LaneWidth(const std::string& isa) { return ChooseKernel(isa).width; }
 std::string LaneIsaName(const std::string& isa) { return ChooseKernel(isa).name; }
 
-std::vector<double> LaneExp(std::span<const double> x, const std::string& isa) {
+std::vector<double> LaneMathValues(LaneMathFn fn, std::span<const double> x,
+                                   const std::string& isa) {
   const Kernel& k = ChooseKernel(isa);
   std::vector<double> in(x.begin(), x.end()), out;
   in.resize((in.size() + kMaxLanes - 1) / kMaxLanes * kMaxLanes, 0.0);
   out.resize(in.size());
-  k.exp(in.data(), out.data(), static_cast<long>(in.size()));
+  k.math(static_cast<int>(fn), in.data(), out.data(), static_cast<long>(in.size()));
   out.resize(x.size());
   return out;
 }
@@ -514,18 +507,11 @@ std::vector<std::string> LaneIsas() {
   return out;
 }
 
-std::string LaneIsaFor(LaneMath math, std::size_t runs) {
+std::string LaneIsaFor(std::size_t runs) {
   static const std::vector<Kernel> all = AvailableKernels();  // widest first
-  if (math == LaneMath::kSimd) return all.front().name;
-  // Per-lane libm calls from AVX-512 code ran slower than from AVX2 code (README "Lane-batched
-  // simulation"): with libm the AVX-512 kernels are left out when a narrower one exists, and so
-  // are the two-register kernels (avx2x2 measured 0.98x to 1.06x avx2 with libm: the libm calls,
-  // not latency, bound them).
-  const Kernel* pick = nullptr;
-  for (const Kernel& k : all) {
-    if ((std::string(k.name).starts_with("avx512") || k.regs > 1) && all.size() > 1) continue;
-    if (!pick || static_cast<std::size_t>(k.width) >= runs) pick = &k;  // narrowest that holds them
-  }
+  const Kernel* pick = &all.front();
+  for (const Kernel& k : all)
+    if (static_cast<std::size_t>(k.width) >= runs) pick = &k;
   return pick->name;
 }
 

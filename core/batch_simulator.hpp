@@ -12,20 +12,13 @@
 // reference, sample_time, duration, the built-in pendulum as plant and design model, and
 // SimOptions (RK4 only, no Jacobian probe).
 //
-// Each lane computes exactly the scalar simulator's operations in the same order (no FMA
-// contraction in the lane code), masked where the scalar code branches: sign, |x|^p at x = 0,
-// the b_hat floor, saturation, sin/cos range reduction, tanh's small-argument series. A lane
-// that stops early (any Outcome but kOk) is masked out from that instant on; its SimResult and
-// sample stream are those of the scalar run. Two ways to compute exp and log:
-//
-//   LaneMath::kLibm  per-lane calls of the C library's exp and log: every lane is bit-identical
-//                    to Simulate() (tested: every sample and every SimResult field);
-//   LaneMath::kSimd  vectorised exp (the kernel's own, within 2 ulp of glibc's, measured) and
-//                    xsimd's log and sincos: outcomes and step counts equal Simulate()'s; metrics
-//                    agree to 1e-12 relative for the exact-model controllers (tv_u, the
-//                    chattering sum, to 1e-9) and to the closed loop's own sensitivity to 1-ulp
-//                    changes of exp with the RBF model (measured tolerances in
-//                    tests/test_core_batch_simulator.cpp; README "Lane-batched simulation").
+// Each lane computes exactly the scalar simulator's operations in the same order, with the one
+// math library of the law (core/law_math.hpp) and no fused multiply-add at any width, masked
+// where the scalar code branches: sign, |x|^p at x = 0, the b_hat floor, saturation, sin/cos
+// range reduction, tanh's series. So every lane is bit-identical to Simulate() on every kernel
+// (tested: every sample and every SimResult field). A lane that stops early (any Outcome but
+// kOk) is masked out from that instant on; its SimResult and sample stream are those of the
+// scalar run.
 //
 // Instruction set: the lane kernel is compiled for SSE2 (x86-64 baseline), AVX2 and AVX-512
 // (F, CD, BW, DQ) where the compiler accepts the flags, AVX2 and AVX-512 also as two-register
@@ -46,8 +39,6 @@
 #include "core/simulator.hpp"
 
 namespace smctune {
-
-enum class LaneMath { kLibm, kSimd };
 
 struct LaneRun {
   ControllerConfig controller;
@@ -97,13 +88,12 @@ class LaneSampleSink {
 /// failures are typed outcomes per run.
 std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOptions& options,
                                      std::span<SampleSink* const> sinks = {},
-                                     LaneMath math = LaneMath::kSimd, const std::string& isa = "");
+                                     const std::string& isa = "");
 
 /// The same with every group's samples in one sink (null: none), lane by lane as the per-run
 /// sinks above would receive them (LaneSamples::At).
 std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOptions& options,
-                                     LaneSampleSink* sink, LaneMath math = LaneMath::kSimd,
-                                     const std::string& isa = "");
+                                     LaneSampleSink* sink, const std::string& isa = "");
 
 /// Runs per SIMD group of a kernel (2 SSE2, 4 AVX2, 8 AVX2 x2 and AVX-512, 16 AVX-512 x2); "" is
 /// the default kernel.
@@ -111,15 +101,16 @@ int LaneWidth(const std::string& isa = "");
 /// The kernel's name: "avx512x2", "avx512", "avx2x2", "avx2", "sse2" or "portable" ("" is the
 /// default kernel).
 std::string LaneIsaName(const std::string& isa = "");
-/// The vectorised exp of LaneMath::kSimd (kernel isa, "" the default), for its accuracy test.
-std::vector<double> LaneExp(std::span<const double> x, const std::string& isa = "");
+/// The law's math functions as a kernel computes them, for the test that every kernel gives the
+/// scalar instantiation's bits.
+enum class LaneMathFn { kExp, kLog, kTanh, kSin, kCos, kSinAny, kCosAny };
+/// fn of every x on kernel isa ("" the default).
+std::vector<double> LaneMathValues(LaneMathFn fn, std::span<const double> x,
+                                   const std::string& isa = "");
 /// The kernels this build holds that the running CPU executes, widest (the default) first.
 std::vector<std::string> LaneIsas();
-/// The kernel to simulate a group of `runs` runs with: for kSimd the widest; for kLibm the
-/// narrowest kernel that holds them (the widest if none does), the AVX-512 and two-register kernels
-/// left out when another kernel exists (their per-lane libm calls measured slower than AVX2's, or
-/// no faster). LaneWidth(
-/// LaneIsaFor(math, SIZE_MAX)) is the largest group worth forming for `math`.
-std::string LaneIsaFor(LaneMath math, std::size_t runs);
+/// The kernel for a group of `runs` runs: the narrowest that holds them, the widest if none does
+/// (every kernel gives the same bits; a wider one only wastes lanes).
+std::string LaneIsaFor(std::size_t runs);
 
 }  // namespace smctune

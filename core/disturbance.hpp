@@ -10,6 +10,8 @@
 #include <numbers>
 #include <string>
 
+#include "core/law_math.hpp"
+
 namespace smctune {
 
 struct Disturbance {
@@ -19,15 +21,20 @@ struct Disturbance {
   double offset = 0.0;              ///< constant part, rad/s^2
 
   double operator()(double t, double x1) const { return StatePart(x1) + TimePart(t); }
-  /// state_gain sin(x1) + offset
+  /// state_gain sin(x1) + offset (the law's sine, core/law_math.hpp)
   double StatePart(double x1) const {
-    return state_gain != 0.0 ? state_gain * std::sin(x1) + offset : offset;
+    double s, c;
+    law::SinCosSmall(x1, &s, &c);
+    return StatePartFromSin(s);
   }
   /// StatePart() given sin x1.
   double StatePartFromSin(double sin_x1) const { return state_gain * sin_x1 + offset; }
-  /// amplitude sin(omega t)
+  /// amplitude sin(omega t) (the law's sine, core/law_math.hpp)
   double TimePart(double t) const {
-    return amplitude != 0.0 ? amplitude * std::sin(omega * t) : 0.0;
+    if (amplitude == 0.0) return 0.0;
+    double s, c;
+    law::SinCosAny(omega * t, &s, &c);
+    return amplitude * s;
   }
   bool IsValid(std::string* error) const;
   /// No disturbance at all.

@@ -47,7 +47,8 @@ ObserverModel ObserverModelFromString(const std::string& s);
 
 }  // namespace smctune
 
-#include "core/math.hpp"
+#include "core/law_math.hpp"
 inline double smctune::ObserverDhatDot(const ObserverParams& p, double x2_err, double d_hat) {
-  return -p.R * p.R * (p.a1 * FastTanh(p.b1 * x2_err) + p.a2 * FastTanh(p.b2 * d_hat / p.R));
+  return -p.R * p.R *
+         (p.a1 * law::Tanh(p.b1 * x2_err) + p.a2 * law::Tanh(p.b2 * d_hat * (1.0 / p.R)));
 }

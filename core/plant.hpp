@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "core/law_math.hpp"
 #include "core/math.hpp"
 
 namespace smctune {
@@ -68,7 +69,7 @@ class InvertedPendulum final : public Plant {
   /// Inline so that the simulator's devirtualised path can fuse sin/cos with the disturbance.
   PlantTerms Eval(double x1, double x2) const override {
     double sn, cs;
-    SinCosSmall(x1, &sn, &cs);
+    law::SinCosSmall(x1, &sn, &cs);
     return EvalWithSin(x1, x2, sn, cs);
   }
   /// Eval() given sin x1 and cos x1 (the simulator shares sin x1 with the disturbance).

@@ -26,7 +26,7 @@ thread_local SinCosMemo t_sincos;
 inline const SinCosMemo& SinCosOf(double x) {
   SinCosMemo& m = t_sincos;
   if (x != m.x) {  // bitwise-equal doubles give equal results; NaN never matches
-    SinCosSmall(x, &m.s, &m.c);
+    law::SinCosSmall(x, &m.s, &m.c);
     m.x = x;
   }
   return m;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/law_math.hpp"
 #include "core/math.hpp"
 #include "core/parameters.hpp"
 
@@ -43,7 +44,7 @@ void RbfBasis(const RbfParams& p, double x1, double x2, std::span<double> h) {
   for (std::size_t j = 0; j < m; ++j) {
     const double d1 = x1 - p.centres[j][0];
     const double d2 = x2 - p.centres[j][1];
-    h[j] = std::exp(-(d1 * d1 + d2 * d2) / (2.0 * p.widths[j] * p.widths[j]));
+    h[j] = law::Exp(-(d1 * d1 + d2 * d2) * (1.0 / (2.0 * p.widths[j] * p.widths[j])));
   }
 }
 

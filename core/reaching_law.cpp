@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/law_math.hpp"
 #include "core/math.hpp"
 #include "core/parameters.hpp"
 
@@ -17,8 +18,8 @@ double ReachingTerm(const ReachingLawParams& p, double s) {
   if (p.kind == ReachingKind::kExponential) return p.w * s + p.rho * Sgn(s);
   const double a = std::abs(s);
   if (a == 0.0) return 0.0;
-  const double l = std::log(a);  // one logarithm for both powers
-  return std::copysign(p.k3 * std::exp(p.c2 * l) + p.k4 * std::exp(p.c3 * l), s);
+  const double l = law::Log(a);  // one logarithm for both powers
+  return std::copysign(p.k3 * law::Exp(p.c2 * l) + p.k4 * law::Exp(p.c3 * l), s);
 }
 
 }  // namespace smctune

@@ -93,7 +93,7 @@ class PlantPair {
   void SinCos(double x1) {
     if (x1 != x1_cached_) {
       x1_cached_ = x1;
-      SinCosSmall(x1, &sin_x1_, &cos_x1_);
+      law::SinCosSmall(x1, &sin_x1_, &cos_x1_);
     }
   }
   PlantTerms Eval(const P& p, double x1, double x2) {
@@ -139,8 +139,8 @@ class DisturbanceClock {
 
 inline void DisturbanceClock::BeginPeriod(double t0, double t1) {
   if (!rotate_) return;
-  const double a = dist_.omega * t0;
-  const double s0 = std::sin(a), c0 = std::cos(a);
+  double s0, c0;
+  law::SinCosAny(dist_.omega * t0, &s0, &c0);
   const double sm = s0 * rot_c_ + c0 * rot_s_, cm = c0 * rot_c_ - s0 * rot_s_;
   tk_[0] = t0;
   tk_[1] = t0 + 0.5 * (t1 - t0);  // the integrator's own expression for the midpoint

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/law_math.hpp"
 #include "core/math.hpp"
 #include "core/parameters.hpp"
 
@@ -19,8 +20,8 @@ SurfaceEval EvalSurface(const SurfaceParams& p, double e1, double e2, bool with_
   // |e2|^{q/p} and |e2|^{2-q/p} share one logarithm.
   double pow_qp = 0.0, pow_qp_m1 = 0.0, pow_2mqp = 0.0;
   if (a2 > 0.0) {
-    const double l = std::log(a2);
-    pow_qp = std::exp(p.q_over_p * l);
+    const double l = law::Log(a2);
+    pow_qp = law::Exp(p.q_over_p * l);
     pow_qp_m1 = pow_qp / a2;
     if (with_n) pow_2mqp = a2 * a2 / pow_qp;  // |e2|^{2-q/p} without another exp
   }
@@ -33,7 +34,7 @@ SurfaceEval EvalSurface(const SurfaceParams& p, double e1, double e2, bool with_
     return out;
   }
   const double a1 = std::abs(e1);
-  const double pow_g = a1 > 0.0 ? std::exp(p.gamma * std::log(a1)) : 0.0;
+  const double pow_g = a1 > 0.0 ? law::Exp(p.gamma * law::Log(a1)) : 0.0;
   out.s = e1 + p.alpha1 * Sgn(e1) * pow_g + p.alpha2 * sg2 * pow_qp;
   out.g = p.alpha2 * p.q_over_p * pow_qp_m1;
   if (with_n) {

@@ -34,8 +34,7 @@ long EvaluateGroup(std::span<const LaneRun> runs, std::size_t begin, std::size_t
   LaneMetricAccumulator acc(group);
   std::vector<SimResult> sims;
   try {
-    sims =
-        SimulateLanes(group, opt, &acc, LaneMath::kLibm, LaneIsaFor(LaneMath::kLibm, group.size()));
+    sims = SimulateLanes(group, opt, &acc, LaneIsaFor(group.size()));
   } catch (const InputError&) {
     for (std::size_t i = begin; i < end; ++i)
       (*out)[i] = Evaluate(runs[i].controller, runs[i].scenario, opt);
@@ -75,10 +74,6 @@ std::vector<Evaluation> EvaluateRuns(std::span<const LaneRun> runs, const SimOpt
   }
   if (laned) *laned = on_lanes;
   return out;
-}
-
-int LibmLaneWidth() {
-  return LaneWidth(LaneIsaFor(LaneMath::kLibm, std::numeric_limits<std::size_t>::max()));
 }
 
 }  // namespace smctune

@@ -27,15 +27,12 @@ Evaluation Evaluate(const ControllerConfig& c, const Scenario& sc, const SimOpti
 /// Evaluate() of every run (no trajectories): result i belongs to runs[i] and is bit-identical
 /// to Evaluate(runs[i].controller, runs[i].scenario, opt) whatever `lanes` is. lanes <= 1
 /// simulates the runs one by one; lanes > 1 simulates each stretch of 2 to `lanes`
-/// consecutive runs that share a structure (LaneStructureError) together with LaneMath::kLibm
-/// on the kernel LaneIsaFor(kLibm, stretch) picks, and every other run one by one (a stretch
-/// of one, a run the kernel does not support, or a group the kernel refuses, e.g. an invalid
-/// run: then Evaluate() gives the same exception). LibmLaneWidth() is the useful `lanes`.
-/// laned (if given) receives the number of runs the lane kernel simulated.
+/// consecutive runs that share a structure (LaneStructureError) together on the kernel
+/// LaneIsaFor(stretch) picks, and every other run one by one (a stretch of one, a run the
+/// kernel does not support, or a group the kernel refuses, e.g. an invalid run: then
+/// Evaluate() gives the same exception). LaneWidth() is the useful `lanes`. laned (if given)
+/// receives the number of runs the lane kernel simulated.
 std::vector<Evaluation> EvaluateRuns(std::span<const LaneRun> runs, const SimOptions& opt,
                                      int lanes, long* laned = nullptr);
-
-/// The widest lane group EvaluateRuns forms a kernel for (4 with AVX2, 2 with SSE2 only).
-int LibmLaneWidth();
 
 }  // namespace smctune

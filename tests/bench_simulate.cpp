@@ -64,7 +64,7 @@ void BM_Simulate(benchmark::State& state, PaperController pc, const char* scenar
 constexpr int kBatchRuns = 16;
 
 void BM_BatchSimulate(benchmark::State& state, PaperController pc, const char* scenario,
-                      ReferenceFilter filter, LaneMath math, std::string isa, bool metrics) {
+                      ReferenceFilter filter, std::string isa, bool metrics) {
   std::vector<LaneRun> runs;
   for (int i = 0; i < kBatchRuns; ++i) {
     LaneRun r{PaperPreset(pc), BuiltinScenario(scenario)};
@@ -80,8 +80,7 @@ void BM_BatchSimulate(benchmark::State& state, PaperController pc, const char* s
   const SimOptions opt;
   for (auto _ : state) {
     LaneMetricAccumulator acc(runs);  // as EvaluateRuns streams a lane group's metrics
-    const std::vector<SimResult> res =
-        SimulateLanes(runs, opt, metrics ? &acc : nullptr, math, isa);
+    const std::vector<SimResult> res = SimulateLanes(runs, opt, metrics ? &acc : nullptr, isa);
     for (std::size_t i = 0; i < res.size(); ++i) {
       benchmark::DoNotOptimize(acc.Result(i).ise);
       if (!res[i].ok()) state.SkipWithError(res[i].message.c_str());
@@ -122,27 +121,22 @@ void Register() {
           benchmark::RegisterBenchmark(n.c_str(), BM_Simulate, pc, sc, f, metrics)
               ->Unit(benchmark::kMillisecond);
         };
-        auto lanes = [&](const std::string& n, LaneMath math, const std::string& isa,
-                         bool metrics) {
-          benchmark::RegisterBenchmark(n.c_str(), BM_BatchSimulate, pc, sc, f, math, isa, metrics)
+        auto lanes = [&](const std::string& n, const std::string& isa, bool metrics) {
+          benchmark::RegisterBenchmark(n.c_str(), BM_BatchSimulate, pc, sc, f, isa, metrics)
               ->Unit(benchmark::kMillisecond);
         };
         scalar(name, true);
-        lanes(batch, LaneMath::kSimd, "", true);
-        // The two target cases also with libm math, with each other kernel, and without the
-        // metric sinks (what streaming the metrics costs each side).
+        lanes(batch, "", true);
+        // The two target cases also on each other kernel, and without the metric sinks (what
+        // streaming the metrics costs each side).
         const bool target = (pc == PaperController::kSpnftsm && std::string(sc) == "paper-4.1") ||
                             (pc == PaperController::kRbfdospnftsm &&
                              std::string(sc) == "paper-4.2" && f == ReferenceFilter::kAtd);
         if (!target) continue;
-        lanes(batch + "/libm", LaneMath::kLibm, "", true);
         for (const std::string& isa : LaneIsas())
-          if (isa != LaneIsaName()) {
-            lanes(batch + "/" + isa, LaneMath::kSimd, isa, true);
-            lanes(batch + "/libm/" + isa, LaneMath::kLibm, isa, true);
-          }
+          if (isa != LaneIsaName()) lanes(batch + "/" + isa, isa, true);
         scalar(name + "/nometrics", false);
-        lanes(batch + "/nometrics", LaneMath::kSimd, "", false);
+        lanes(batch + "/nometrics", "", false);
       }
     }
     // The expression pendulum (paper-4.1 with the plant from pendulum.json).

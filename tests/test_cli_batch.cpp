@@ -74,7 +74,7 @@ TEST_F(CliBatchTest, GainsAndHistoryDoNotDependOnBatchThreadsOrLanes) {
     const auto& [dir, t, lanes] = runs[i];
     Json b = ReadJsonFile((tmp_ / dir / "gains.json").string());
     EXPECT_EQ(b["tuning"]["provenance"]["batch_threads"], t);
-    EXPECT_EQ(b["tuning"]["provenance"]["lanes"], lanes == "on" ? LibmLaneWidth() : 1);
+    EXPECT_EQ(b["tuning"]["provenance"]["lanes"], lanes == "on" ? LaneWidth() : 1);
     b["tuning"].erase("provenance");
     EXPECT_EQ(a.dump(), b.dump()) << dir;
     EXPECT_EQ(h1, strip(tmp_ / dir / "history.csv")) << dir;

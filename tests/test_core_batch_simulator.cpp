@@ -1,10 +1,9 @@
-// Lane-batched simulation (core/batch_simulator.hpp) against the scalar simulator: with
-// LaneMath::kLibm every sample and every SimResult field is bit-identical for every kernel the CPU
-// runs; with LaneMath::kSimd (vectorised exp and log, within 2 ulp of glibc's) outcomes and step
-// counts agree exactly and metrics to the measured tolerances of SimdTolerance (1e-12 for the
-// exact-model controllers but tv_u). The runs of one call differ
-// in gains, plant and design parameters, x0, disturbance, noise seed, actuator and sensor, and
-// include lanes that fail early (masked out from then on).
+// Lane-batched simulation (core/batch_simulator.hpp) against the scalar simulator: every sample
+// and every SimResult field is bit-identical on every kernel the CPU runs, for every paper
+// preset, every structure kind of the enum tables, and runs that differ in every gain of the
+// parameter table, plant and design parameters, x0, disturbance, noise seed, actuator and
+// sensor, including lanes that fail early (masked out from then on). The law's math functions
+// give the scalar instantiation's bits on every kernel.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,27 +13,38 @@
 #include <tuple>
 
 #include "core/batch_simulator.hpp"
+#include "core/law_math.hpp"
 #include "core/math.hpp"
+#include "core/parameters.hpp"
 #include "objectives/metrics.hpp"
 
 namespace smctune {
 namespace {
 
-// W runs of one structure: each lane perturbs gains, plant, x0, disturbance and noise seed.
-std::vector<LaneRun> MakeRuns(PaperController pc, const std::string& scenario,
+// Run i's value of a gain: v scaled by 1 + 0.013 i (alternating sign of the change per gain),
+// or v itself where that leaves the gain's domain.
+double Perturbed(const ParameterInfo& p, double v, int i, std::size_t row) {
+  const double f = 1.0 + (row % 2 ? 0.013 : -0.011) * i;
+  return CheckDomain(p, v * f, nullptr) ? v * f : v;
+}
+
+// n runs of one structure: run i perturbs every gain of the parameter table, the RBF widths,
+// the plant, x0, the disturbance and the noise seed; every third run has the nominal design
+// model.
+std::vector<LaneRun> MakeRuns(const ControllerConfig& base, const std::string& scenario,
                               ReferenceFilter filter, int n) {
   std::vector<LaneRun> runs;
   for (int i = 0; i < n; ++i) {
-    LaneRun r{PaperPreset(pc), BuiltinScenario(scenario)};
-    r.controller.reference_filter = filter;
-    const double f = 1.0 + 0.07 * i;
-    r.controller.reaching.k3 *= f;
-    r.controller.reaching.k4 /= f;
-    r.controller.surface.alpha1 *= 1.0 + 0.03 * i;
-    r.controller.observer.R *= 1.0 - 0.02 * i;
-    r.controller.rbf.r1 *= f;
-    r.controller.rbf.widths[2] *= f;
-    r.controller.differentiator.R *= 1.0 + 0.01 * i;
+    LaneRun r{base, BuiltinScenario(scenario)};
+    ControllerConfig& c = r.controller;
+    c.reference_filter = filter;
+    const std::span<const ParameterInfo> table = GainParameters();
+    for (std::size_t row = 0; row < table.size(); ++row)
+      table[row].Set(c, Perturbed(table[row], table[row].Get(base), i, row));
+    if (!(c.surface.gamma > c.surface.q_over_p)) c.surface.gamma = base.surface.gamma;
+    for (double& w : c.rbf.widths) w *= 1.0 + 0.02 * i;
+    std::string err;
+    EXPECT_TRUE(c.IsValid(&err)) << err;
     auto& p = std::get<InvertedPendulum::Params>(r.scenario.plant);
     p.mp *= 1.0 + 0.05 * i;
     p.l *= 1.0 - 0.03 * i;
@@ -48,6 +58,10 @@ std::vector<LaneRun> MakeRuns(PaperController pc, const std::string& scenario,
   }
   return runs;
 }
+std::vector<LaneRun> MakeRuns(PaperController pc, const std::string& scenario,
+                              ReferenceFilter filter, int n) {
+  return MakeRuns(PaperPreset(pc), scenario, filter, n);
+}
 
 std::vector<SimResult> Scalar(const std::vector<LaneRun>& runs, const SimOptions& opt,
                               std::vector<TrajectoryRecorder>* rec) {
@@ -58,12 +72,12 @@ std::vector<SimResult> Scalar(const std::vector<LaneRun>& runs, const SimOptions
   return out;
 }
 
-std::vector<SimResult> Lanes(const std::vector<LaneRun>& runs, const SimOptions& opt, LaneMath math,
+std::vector<SimResult> Lanes(const std::vector<LaneRun>& runs, const SimOptions& opt,
                              const std::string& isa, std::vector<TrajectoryRecorder>* rec) {
   rec->assign(runs.size(), {});
   std::vector<SampleSink*> sinks;
   for (auto& r : *rec) sinks.push_back(&r);
-  return SimulateLanes(runs, opt, sinks, math, isa);
+  return SimulateLanes(runs, opt, sinks, isa);
 }
 
 // Bitwise equality (NaN equals NaN, -0 differs from +0).
@@ -112,13 +126,13 @@ void ExpectSameResult(const SimResult& a, const SimResult& b, const std::string&
   EXPECT_TRUE(Same(a.integrator.h_largest, b.integrator.h_largest)) << where;
 }
 
-// Every kernel the CPU runs, kLibm: bit-identical samples and results.
+// Every kernel the CPU runs: bit-identical samples and results.
 void ExpectBitIdentical(const std::vector<LaneRun>& runs, const SimOptions& opt) {
   std::vector<TrajectoryRecorder> srec;
   const std::vector<SimResult> ref = Scalar(runs, opt, &srec);
   for (const std::string& isa : LaneIsas()) {
     std::vector<TrajectoryRecorder> lrec;
-    const std::vector<SimResult> got = Lanes(runs, opt, LaneMath::kLibm, isa, &lrec);
+    const std::vector<SimResult> got = Lanes(runs, opt, isa, &lrec);
     ASSERT_EQ(got.size(), runs.size());
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const std::string where = isa + " run " + std::to_string(i);
@@ -131,105 +145,65 @@ void ExpectBitIdentical(const std::vector<LaneRun>& runs, const SimOptions& opt)
   }
 }
 
-Metrics MetricsOf(const LaneRun& r, const TrajectoryRecorder& rec) {
-  MetricAccumulator acc(r.scenario.sample_time, r.scenario.metrics, r.controller.use_observer);
-  for (const Sample& s : rec.samples) acc.OnSample(s);
-  return acc.Result();
-}
-
-// Relative tolerances of kSimd against the scalar simulator, per structure: tv_u (the sum of
-// |u_k - u_k-1|, chattering) apart, because sliding mode amplifies a 1-ulp difference of exp
-// there most. Measured (largest over the runs of these tests; the kernel's exp and sincos,
-// xsimd's log):
-//   exact model (NTSM, NFTSM, SPNFTSM):  metrics <= 5.8e-15, tv_u <= 2.3e-11
-//   RBFDOSPNFTSM:                        metrics <= 1.3e-12, tv_u <= 3.5e-9 (with the fused
-//                                        multiply-adds of the AVX-512 exp; 6.2e-13 and 1.5e-9
-//                                        without)
-//   RBFSPNFTSM:                          metrics <= 6.2e-6,  tv_u <= 1.5e-3
-// The scalar simulator itself moves as much when glibc's exp and log are perturbed by 1 ulp at
-// random (README, "Lane-batched simulation": RBFSPNFTSM paper-4.1, tv_u 4.8e-6, effort 2.8e-9),
-// so these are the sensitivity of the closed loop, not errors of the lanes; LaneMath::kLibm is
-// the bit-identical mode. Tolerances: the measured value rounded up by 4x to 200x.
-// RBFSPNFTSM's are weak on purpose: its perturbed-gain lanes chatter, and chattering is chaotic.
-struct Tolerance {
-  double metrics, tv_u;
-};
-Tolerance SimdTolerance(PaperController pc) {
-  switch (pc) {
-    case PaperController::kRbfdospnftsm:
-      return {1e-11, 2e-8};
-    case PaperController::kRbfspnftsm:
-      return {1e-3, 1e-1};
-    default:
-      return {1e-12, 1e-10};
-  }
-}
-
-// kSimd on every kernel the CPU runs (their exp and log round differently: FMA on AVX-512 only):
-// metrics within tol, outcomes and counts exactly. Returns the largest relative differences
-// seen (metrics but tv_u, tv_u).
-Tolerance ExpectMetricsAgree(const std::vector<LaneRun>& runs, const SimOptions& opt,
-                             Tolerance tol) {
-  std::vector<TrajectoryRecorder> srec;
-  const std::vector<SimResult> ref = Scalar(runs, opt, &srec);
-  Tolerance worst{0.0, 0.0};
-  for (const std::string& isa : LaneIsas()) {
-    std::vector<TrajectoryRecorder> lrec;
-    const std::vector<SimResult> got = Lanes(runs, opt, LaneMath::kSimd, isa, &lrec);
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const std::string where = isa + " run " + std::to_string(i);
-      EXPECT_EQ(ref[i].outcome, got[i].outcome) << where;
-      EXPECT_EQ(ref[i].control_steps, got[i].control_steps) << where;
-      EXPECT_EQ(ref[i].b_floor_hits, got[i].b_floor_hits) << where;
-      EXPECT_EQ(ref[i].integrator.accepted, got[i].integrator.accepted) << where;
-      const Metrics a = MetricsOf(runs[i], srec[i]), b = MetricsOf(runs[i], lrec[i]);
-      for (const MetricDef& d : kMetricTable) {
-        const std::optional<double> va = a.Value(d.id), vb = b.Value(d.id);
-        EXPECT_EQ(va.has_value(), vb.has_value()) << where << " " << d.name;
-        if (!va || !vb) continue;
-        const double rel = std::abs(*va - *vb) / std::max(std::abs(*va), 1e-300);
-        double& w = d.id == MetricId::kTvU ? worst.tv_u : worst.metrics;
-        w = std::max(w, *va == *vb ? 0.0 : rel);
-        EXPECT_LE(rel, d.id == MetricId::kTvU ? tol.tv_u : tol.metrics)
-            << where << " " << d.name << ": scalar " << *va << " lanes " << *vb;
-      }
-    }
-  }
-  return worst;
-}
-
-TEST(BatchSimulator, SpnftsmPaper41BitIdenticalWithLibmMath) {
+TEST(BatchSimulator, SpnftsmPaper41BitIdentical) {
   // 19 runs: groups of 16 + 3 (AVX-512 x2), 8 + 8 + 3 (AVX-512, AVX2 x2), 4 x 4 + 3 (AVX2),
   // 2 x 9 + 1 (SSE2) - partial groups padded.
   ExpectBitIdentical(MakeRuns(PaperController::kSpnftsm, "paper-4.1", ReferenceFilter::kFd, 19),
                      SimOptions{});
 }
 
-TEST(BatchSimulator, RbfdospnftsmAtdPaper42BitIdenticalWithLibmMath) {
+TEST(BatchSimulator, RbfdospnftsmAtdPaper42BitIdentical) {
   ExpectBitIdentical(
       MakeRuns(PaperController::kRbfdospnftsm, "paper-4.2", ReferenceFilter::kAtd, 9),
       SimOptions{});
 }
 
+// Every structure the tables name: each paper preset with each reference filter, and every
+// surface kind x reaching-law kind x model kind x observer (off, design, estimated) on top of
+// SPNFTSM's gains; two RK4 substeps (the disturbance clock's uncached path), sensors and
+// actuators on some lanes.
 TEST(BatchSimulator, EveryPartCombinationBitIdentical) {
-  // Surfaces, reaching laws, models, observer models and filters beyond the two benchmark cases;
-  // two RK4 substeps (the disturbance clock's uncached path), sensors and actuators on some lanes.
   SimOptions opt;
   opt.integrator.substeps = 2;
-  for (PaperController pc : AllPaperControllers())
-    for (ReferenceFilter f :
-         {ReferenceFilter::kNone, ReferenceFilter::kFd, ReferenceFilter::kAtd}) {
-      std::vector<LaneRun> runs = MakeRuns(pc, "paper-4.2", f, 5);
-      runs[1].scenario.sensor.noise = {SensorNoiseKind::kUniform, 1e-4, 1e-3, 3};
-      runs[2].scenario.sensor.resolution = 1e-4;
-      runs[3].scenario.actuator.u_limit = 20.0;
-      runs[3].scenario.actuator.delay = 1;
-      runs[4].scenario.actuator.rate_limit = 2000.0;
-      if (pc == PaperController::kRbfdospnftsm)
-        for (auto& r : runs) r.controller.observer.model = ObserverModel::kEstimated;
-      SCOPED_TRACE(ToString(pc) + "/" + ToString(f));
-      ExpectBitIdentical(runs, opt);
+  auto check = [&](const ControllerConfig& c, ReferenceFilter f, const std::string& what) {
+    std::vector<LaneRun> runs = MakeRuns(c, "paper-4.2", f, 5);
+    for (LaneRun& r : runs) r.scenario.duration = 3.0;  // 87 structures: the first 3 s of each
+    runs[1].scenario.sensor.noise = {SensorNoiseKind::kUniform, 1e-4, 1e-3, 3};
+    runs[2].scenario.sensor.resolution = 1e-4;
+    runs[3].scenario.actuator.u_limit = 20.0;
+    runs[3].scenario.actuator.delay = 1;
+    runs[4].scenario.actuator.rate_limit = 2000.0;
+    SCOPED_TRACE(what + "/" + ToString(f));
+    ExpectBitIdentical(runs, opt);
+  };
+  int cases = 0;
+  for (const auto& f : kReferenceFilterNames) {
+    for (PaperController pc : AllPaperControllers()) {
+      check(PaperPreset(pc), f.value, ToString(pc));
+      ++cases;
     }
+    for (const auto& sk : kSurfaceKindNames)
+      for (const auto& rk : kReachingKindNames)
+        for (const auto& mk : kModelKindNames)
+          for (int obs = 0; obs < 3; ++obs) {
+            ControllerConfig c = PaperPreset(PaperController::kSpnftsm);
+            c.surface.kind = sk.value;
+            c.reaching.kind = rk.value;
+            c.model = mk.value;
+            c.use_observer = obs > 0;
+            c.observer.model = obs == 2 ? ObserverModel::kEstimated : ObserverModel::kDesign;
+            check(c, f.value,
+                  std::string(sk.name) + "/" + std::string(rk.name) + "/" + std::string(mk.name) +
+                      "/obs" + std::to_string(obs));
+            ++cases;
+          }
+  }
+  EXPECT_EQ(cases,
+            static_cast<int>(std::size(kReferenceFilterNames)) *
+                (static_cast<int>(AllPaperControllers().size()) +
+                 static_cast<int>(std::size(kSurfaceKindNames) * std::size(kReachingKindNames) *
+                                  std::size(kModelKindNames)) *
+                     3));
 }
 
 // Lanes that stop early: one falls over, one diverges through max_input, one saturates with
@@ -261,9 +235,6 @@ TEST(BatchSimulator, EarlyFailuresMaskedOutAndEqualToScalar) {
     ASSERT_FALSE(ref[3].ok()) << ToString(pc);
     ASSERT_TRUE(ref[0].ok()) << ref[0].message;
     ExpectBitIdentical(runs, opt);
-    const Tolerance w = ExpectMetricsAgree(runs, opt, SimdTolerance(pc));
-    RecordProperty(ToString(pc),
-                   FormatNumber("%.2g", w.metrics) + " " + FormatNumber("%.2g", w.tv_u));
   }
   opt.fail_on_saturation = true;
   const std::vector<LaneRun> runs =
@@ -272,33 +243,10 @@ TEST(BatchSimulator, EarlyFailuresMaskedOutAndEqualToScalar) {
   ExpectBitIdentical(runs, opt);
 }
 
-TEST(BatchSimulator, SimdMathMetricsAgreeOnTheBenchmarkCases) {
-  const Tolerance w1 =
-      ExpectMetricsAgree(MakeRuns(PaperController::kSpnftsm, "paper-4.1", ReferenceFilter::kFd, 8),
-                         SimOptions{}, SimdTolerance(PaperController::kSpnftsm));
-  const Tolerance w2 = ExpectMetricsAgree(
-      MakeRuns(PaperController::kRbfdospnftsm, "paper-4.2", ReferenceFilter::kAtd, 8), SimOptions{},
-      SimdTolerance(PaperController::kRbfdospnftsm));
-  RecordProperty("spnftsm", FormatNumber("%.2g", w1.metrics) + " " + FormatNumber("%.2g", w1.tv_u));
-  RecordProperty("rbfdospnftsm",
-                 FormatNumber("%.2g", w2.metrics) + " " + FormatNumber("%.2g", w2.tv_u));
-}
-
-TEST(BatchSimulator, SimdMathEveryControllerAgrees) {
-  for (PaperController pc : AllPaperControllers())
-    for (const char* sc : {"paper-4.1", "paper-4.2"}) {
-      SCOPED_TRACE(ToString(pc) + "/" + sc);
-      const Tolerance w = ExpectMetricsAgree(MakeRuns(pc, sc, ReferenceFilter::kFd, 4),
-                                             SimOptions{}, SimdTolerance(pc));
-      RecordProperty(ToString(pc) + "/" + sc,
-                     FormatNumber("%.2g", w.metrics) + " " + FormatNumber("%.2g", w.tv_u));
-    }
-}
-
 TEST(BatchSimulator, NoSinksAndEmptyInput) {
   const std::vector<LaneRun> runs =
       MakeRuns(PaperController::kSpnftsm, "paper-4.1", ReferenceFilter::kFd, 3);
-  const std::vector<SimResult> a = SimulateLanes(runs, SimOptions{}, {}, LaneMath::kLibm);
+  const std::vector<SimResult> a = SimulateLanes(runs, SimOptions{});
   std::vector<TrajectoryRecorder> rec;
   const std::vector<SimResult> b = Scalar(runs, SimOptions{}, &rec);
   for (std::size_t i = 0; i < runs.size(); ++i) ExpectSameResult(b[i], a[i], std::to_string(i));
@@ -307,36 +255,74 @@ TEST(BatchSimulator, NoSinksAndEmptyInput) {
   EXPECT_EQ(LaneIsaName(), LaneIsas().front());
 }
 
-// The kSimd exp against glibc: within 3 ulp (measured: 2) over its whole finite range (both of
-// its 2^n paths: |x| <= 708 and beyond, subnormal results included), +inf above 709.78, +0 below
-// -745.8, NaN for NaN (every kernel the CPU runs).
-TEST(BatchSimulator, SimdExpWithinThreeUlpOfLibm) {
+// The law's math functions on every kernel give the scalar instantiation's bits, over each
+// function's range and at its special values (their accuracy: tests/test_core_law_math.cpp).
+TEST(BatchSimulator, LawMathBitIdenticalOnEveryKernel) {
   std::vector<double> x;
-  for (int i = 0; i <= 200000; ++i) x.push_back(-745.0 + i * (709.7 + 745.0) / 200000);
-  for (int i = 0; i <= 20000; ++i) x.push_back(-1.0 + i * 1e-4);  // the RBF and tanh range
-  x.insert(x.end(),
-           {0.0, -0.0, 1e-300, -1e-300, 709.8, 800.0, -746.0, -1e4, -745.5, -745.9, -708.2, 708.5,
-            709.78, std::numeric_limits<double>::infinity(),
-            -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()});
-  for (const std::string& isa : LaneIsas()) {
-    const std::vector<double> got = LaneExp(x, isa);
-    double worst = 0.0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      const double want = std::exp(x[i]);
-      if (std::isnan(want)) {
-        EXPECT_TRUE(std::isnan(got[i])) << isa;
-        continue;
-      }
-      if (!std::isfinite(want) || want == 0.0) {
-        EXPECT_EQ(got[i], want) << isa << " x = " << x[i];
-        continue;
-      }
-      const double ulp = std::nextafter(want, INFINITY) - want;
-      worst = std::max(worst, std::abs(got[i] - want) / ulp);
+  for (int i = 0; i <= 100000; ++i) x.push_back(-745.0 + i * (709.7 + 745.0) / 100000);
+  for (int i = 0; i <= 20000; ++i) x.push_back(-1.6 + i * 1.6e-4);  // angles, RBF and tanh
+  for (int i = 0; i <= 20000; ++i) x.push_back(std::ldexp(1.0, -1074 + i * 2098 / 20000));
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  x.insert(x.end(), {0.0,
+                     -0.0,
+                     1e-300,
+                     -1e-300,
+                     4e-320,
+                     709.8,
+                     800.0,
+                     -746.0,
+                     -1e4,
+                     -745.5,
+                     -745.9,
+                     -708.2,
+                     708.5,
+                     709.78,
+                     1.5707963267948966,
+                     0.7853981633974483,
+                     0.55,
+                     0.02,
+                     2e6,
+                     -3e7,
+                     kInf,
+                     -kInf,
+                     std::numeric_limits<double>::quiet_NaN()});
+  const std::pair<LaneMathFn, std::function<double(double)>> fns[] = {
+      {LaneMathFn::kExp, [](double v) { return law::Exp(v); }},
+      {LaneMathFn::kLog, [](double v) { return law::Log(v); }},
+      {LaneMathFn::kTanh, [](double v) { return law::Tanh(v); }},
+      {LaneMathFn::kSin,
+       [](double v) {
+         double s, c;
+         law::SinCosSmall(v, &s, &c);
+         return s;
+       }},
+      {LaneMathFn::kCos,
+       [](double v) {
+         double s, c;
+         law::SinCosSmall(v, &s, &c);
+         return c;
+       }},
+      {LaneMathFn::kSinAny,
+       [](double v) {
+         double s, c;
+         law::SinCosAny(v, &s, &c);
+         return s;
+       }},
+      {LaneMathFn::kCosAny, [](double v) {
+         double s, c;
+         law::SinCosAny(v, &s, &c);
+         return c;
+       }}};
+  for (const std::string& isa : LaneIsas())
+    for (const auto& [fn, scalar] : fns) {
+      const std::vector<double> got = LaneMathValues(fn, x, isa);
+      long differ = 0;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (!Same(got[i], scalar(x[i])) && differ++ < 3)
+          ADD_FAILURE() << isa << " fn " << static_cast<int>(fn) << " x = " << x[i] << ": lanes "
+                        << got[i] << " scalar " << scalar(x[i]);
+      EXPECT_EQ(differ, 0) << isa << " fn " << static_cast<int>(fn);
     }
-    EXPECT_LE(worst, 3.0) << isa;
-    RecordProperty("worst_ulp_" + isa, std::to_string(worst));
-  }
 }
 
 std::string ErrorOf(const std::function<void()>& f) {
@@ -381,7 +367,7 @@ TEST(BatchSimulator, BadInputNamesTheField) {
   EXPECT_EQ(ErrorOf([&] { SimulateLanes(runs, SimOptions{}, two); }),
             "sinks: 2 sinks for 3 runs; give none or one per run");
   EXPECT_NE(ErrorOf([&] {
-              SimulateLanes(runs, SimOptions{}, {}, LaneMath::kSimd, "neon");
+              SimulateLanes(runs, SimOptions{}, {}, "neon");
             }).find("lane instruction set \"neon\""),
             std::string::npos);
 }

@@ -93,13 +93,17 @@ TEST(EvaluateRuns, BitIdenticalToEvaluateForEveryLaneCount) {
 
 TEST(EvaluateRuns, KernelChoicePerGroupSize) {
   const std::vector<std::string> isas = LaneIsas();
-  EXPECT_EQ(LaneIsaFor(LaneMath::kSimd, 3), isas.front());
-  const bool avx2 = std::find(isas.begin(), isas.end(), "avx2") != isas.end();
-  if (isas.front() == "portable") GTEST_SKIP() << "one portable kernel";
-  EXPECT_EQ(LaneIsaFor(LaneMath::kLibm, 2), "sse2");
-  EXPECT_EQ(LaneIsaFor(LaneMath::kLibm, 3), avx2 ? "avx2" : "sse2");
-  EXPECT_EQ(LaneIsaFor(LaneMath::kLibm, 100), avx2 ? "avx2" : "sse2");
-  EXPECT_EQ(LibmLaneWidth(), avx2 ? 4 : 2);
+  EXPECT_EQ(LaneIsaFor(1000), isas.front());  // none holds them: the widest
+  for (std::size_t runs = 1; runs <= 20; ++runs) {
+    // The narrowest kernel that holds the runs.
+    const std::string got = LaneIsaFor(runs);
+    std::string want = isas.front();
+    for (const std::string& isa : isas)
+      if (static_cast<std::size_t>(LaneWidth(isa)) >= runs) want = isa;
+    EXPECT_EQ(got, want) << runs;
+    if (static_cast<std::size_t>(LaneWidth(isas.front())) >= runs)
+      EXPECT_GE(static_cast<std::size_t>(LaneWidth(got)), runs);
+  }
 }
 
 TEST(EvaluateRuns, UnsupportedOptionsRunOneByOne) {

@@ -56,15 +56,15 @@ void ExpectSameMetrics(const Metrics& a, const Metrics& b, const std::string& wh
 }
 
 // Returns how many runs stopped early (so that a caller can require some).
-int ExpectSameAsPerRun(const std::vector<LaneRun>& runs, LaneMath math, const std::string& isa) {
+int ExpectSameAsPerRun(const std::vector<LaneRun>& runs, const std::string& isa) {
   std::vector<MetricAccumulator> per;
   for (const LaneRun& r : runs)
     per.emplace_back(r.scenario.sample_time, r.scenario.metrics, r.controller.use_observer);
   std::vector<SampleSink*> sinks;
   for (MetricAccumulator& a : per) sinks.push_back(&a);
-  const std::vector<SimResult> ref = SimulateLanes(runs, Options(), sinks, math, isa);
+  const std::vector<SimResult> ref = SimulateLanes(runs, Options(), sinks, isa);
   LaneMetricAccumulator lane(runs);
-  const std::vector<SimResult> got = SimulateLanes(runs, Options(), &lane, math, isa);
+  const std::vector<SimResult> got = SimulateLanes(runs, Options(), &lane, isa);
   EXPECT_EQ(lane.size(), runs.size());
   int stopped = 0;
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -80,17 +80,16 @@ TEST(LaneMetricAccumulator, EqualsPerRunAccumulatorsOnEveryKernel) {
   const std::vector<LaneRun> runs =
       Runs(PaperController::kSpnftsm, "paper-4.1", ReferenceFilter::kFd, 19);
   for (const std::string& isa : LaneIsas()) {
-    const int stopped = ExpectSameAsPerRun(runs, LaneMath::kSimd, isa);
+    const int stopped = ExpectSameAsPerRun(runs, isa);
     EXPECT_GE(stopped, 5) << isa << ": no run stopped early, the masking is not exercised";
     EXPECT_LT(stopped, 19) << isa;
   }
 }
 
-TEST(LaneMetricAccumulator, EqualsPerRunAccumulatorsWithObserverAndLibm) {
+TEST(LaneMetricAccumulator, EqualsPerRunAccumulatorsWithObserver) {
   const std::vector<LaneRun> runs =
       Runs(PaperController::kRbfdospnftsm, "paper-4.2", ReferenceFilter::kAtd, 7);
-  for (const std::string& isa : LaneIsas()) ExpectSameAsPerRun(runs, LaneMath::kLibm, isa);
-  ExpectSameAsPerRun(runs, LaneMath::kSimd, "");
+  for (const std::string& isa : LaneIsas()) ExpectSameAsPerRun(runs, isa);
 }
 
 TEST(LaneMetricAccumulator, WithoutSamplesEqualsAnEmptyAccumulator) {
