@@ -12,6 +12,8 @@
 // xsimd types, whose template names carry the architecture.
 
 #include "core/controller.hpp"
+#include "core/law_parts.hpp"
+#include "core/parameter_table.hpp"
 
 namespace smctune::lanes {
 
@@ -21,15 +23,8 @@ using LaneArray = double[kMaxLanes];
 /// Everything the kernel needs about one group of runs; per-lane values at index lane (entries
 /// past the group's live lanes repeat lane 0's values and are masked out).
 struct GroupSetup {
-  int width = 0;  ///< lanes of the kernel (its batch size)
-  // Structure (equal across lanes).
-  SurfaceKind surface = SurfaceKind::kNftsm;
-  ReachingKind reaching = ReachingKind::kSecondPower;
-  bool rbf = false;
-  int nodes = 0;
-  bool observer = false;
-  bool observer_estimated = false;  ///< observer model kEstimated with the RBF model
-  ReferenceFilter filter = ReferenceFilter::kFd;
+  int lanes = 0;             ///< lanes of the kernel (its batch size)
+  law::Structure structure;  ///< equal across lanes
   bool any_sensed = false;
   /// RK4 with one substep: the disturbance's time part comes from one sin/cos per period and a
   /// rotation (sim::DisturbanceClock), computed in the kernel; otherwise Host::TimeParts.
@@ -45,15 +40,11 @@ struct GroupSetup {
   LaneArray dg{}, dmp{}, dl{}, dinv_m{};  // design pendulum
   LaneArray dist_gain{}, dist_offset{};
   LaneArray amp{}, omega{}, rot_c{}, rot_s{};  ///< disturbance time part and its rotation
-  LaneArray alpha1{}, alpha2{}, gamma{}, qp{}, beta{};
-  LaneArray w{}, rho{}, k3{}, k4{}, c2{}, c3{};
-  LaneArray k{}, u_limit{};
-  LaneArray w0{}, v0{}, r1{}, r2{}, b_floor{};
-  const double* cx1 = nullptr;  ///< RBF centre j, lane i at [j * kMaxLanes + i]
+  LaneArray u_limit{};
+  LaneArray gains[kNumGains]{};  ///< every gain of the parameter table, by row
+  const double* cx1 = nullptr;   ///< RBF centre j, lane i at [j * kMaxLanes + i]
   const double* cx2 = nullptr;
-  const double* width_ = nullptr;
-  LaneArray oR{}, oa1{}, oa2{}, ob1{}, ob2{};
-  LaneArray dR{}, da0{}, da1{}, da2{}, da3{}, db{};
+  const double* rbf_width = nullptr;
 };
 
 /// What the host gives at control instant k.
@@ -99,10 +90,10 @@ class Host {
 
 // One kernel per instruction set: RunGroup simulates one group; MathValues computes the law's
 // math function fn (smctune::LaneMathFn) of n values, n a multiple of kMaxLanes (for its test).
-#define SMCTUNE_LANE_KERNEL(ns)                                           \
-  namespace smctune::lanes::ns {                                          \
-  void RunGroup(const GroupSetup& setup, Host& host, bool* alive);        \
-  void MathValues(int fn, const double* x, double* out, long n);          \
+#define SMCTUNE_LANE_KERNEL(ns)                                    \
+  namespace smctune::lanes::ns {                                   \
+  void RunGroup(const GroupSetup& setup, Host& host, bool* alive); \
+  void MathValues(int fn, const double* x, double* out, long n);   \
   }
 SMCTUNE_LANE_KERNEL(sse2)
 SMCTUNE_LANE_KERNEL(avx2)

@@ -25,16 +25,14 @@
 namespace smctune::lanes::SMCTUNE_LANE_NS {
 namespace {
 
+// The run-constant inputs of the law, per lane (core/law_parts.hpp): gains by table row, the
+// constants derived from them, the RBF nodes, the plant, the design model and the disturbance.
 struct Params {
   Pendulum plant, design;
-  B dist_gain, dist_offset, amp, omega, rot_c, rot_s;
-  B alpha1, alpha2, gamma, qp, beta, w, rho, k3, k4, c2, c3, k, u_limit;
-  std::vector<B> cx1, cx2, width;     // RBF node j: centre and width
-  std::vector<B> two_w2, inv_two_w2;  // 2 g_j^2 (as rbf.cpp computes it) and its reciprocal
-  B w0, v0, r1, r2, b_floor;
-  B oR, oa1, oa2, ob1, ob2;
-  B dR, da0, da1, da2, da3, db;
-  B hb, dir, dr2, inv_oR;
+  B dist_gain, dist_offset, amp, omega, rot_c, rot_s, u_limit;
+  B g[kNumGains];
+  law::Derived<B> derived;
+  std::vector<B> cx1, cx2, inv_two_w2;  // RBF node j: centre and 1 / (2 g_j^2)
   M sensed;
 
   explicit Params(const GroupSetup& s) {
@@ -43,23 +41,14 @@ struct Params {
     dist_gain = Load(s.dist_gain);
     dist_offset = Load(s.dist_offset);
     amp = Load(s.amp), omega = Load(s.omega), rot_c = Load(s.rot_c), rot_s = Load(s.rot_s);
-    alpha1 = Load(s.alpha1), alpha2 = Load(s.alpha2), gamma = Load(s.gamma), qp = Load(s.qp);
-    beta = Load(s.beta), w = Load(s.w), rho = Load(s.rho), k3 = Load(s.k3), k4 = Load(s.k4);
-    c2 = Load(s.c2), c3 = Load(s.c3), k = Load(s.k), u_limit = Load(s.u_limit);
-    for (int j = 0; j < s.nodes; ++j) {
+    u_limit = Load(s.u_limit);
+    for (std::size_t row = 0; row < kNumGains; ++row) g[row] = Load(s.gains[row]);
+    derived = law::Derive(static_cast<const B*>(g));
+    for (int j = 0; j < s.structure.nodes; ++j) {
       cx1.push_back(Load(s.cx1 + j * kMaxLanes));
       cx2.push_back(Load(s.cx2 + j * kMaxLanes));
-      width.push_back(Load(s.width_ + j * kMaxLanes));
-      two_w2.push_back(2.0 * width.back() * width.back());
-      inv_two_w2.push_back(1.0 / two_w2.back());
+      inv_two_w2.push_back(law::RbfInvTwoWidth2(Load(s.rbf_width + j * kMaxLanes)));
     }
-    w0 = Load(s.w0), v0 = Load(s.v0), r1 = Load(s.r1), r2 = Load(s.r2), b_floor = Load(s.b_floor);
-    oR = Load(s.oR), oa1 = Load(s.oa1), oa2 = Load(s.oa2), ob1 = Load(s.ob1), ob2 = Load(s.ob2);
-    dR = Load(s.dR), da0 = Load(s.da0), da1 = Load(s.da1), da2 = Load(s.da2), da3 = Load(s.da3);
-    db = Load(s.db);
-    // Loop invariants of the differentiator and the observer, the same roundings as computed
-    // at every stage (DifferentiatorDerivative: hb, 1/R, R^2).
-    hb = 0.5 * db, dir = 1.0 / dR, dr2 = dR * dR, inv_oR = 1.0 / oR;
     sensed = LoadMask(s.sensed);
   }
 };
@@ -67,23 +56,25 @@ struct Params {
 class Group {
  public:
   Group(const GroupSetup& s, Host& host)
-      : s_(s), host_(host), p_(s), nodes_(static_cast<std::size_t>(s.nodes)) {
+      : s_(s), st_(s.structure), host_(host), p_(s), nodes_(s.structure.nodes) {
+    const std::size_t m = static_cast<std::size_t>(nodes_);
+    const bool rbf = st_.model == ModelKind::kRbf;
     w_at_ = 2;
-    v_at_ = 2 + nodes_;
-    obs_at_ = 2 + (s.rbf ? 2 * nodes_ : 0);
-    filt_at_ = obs_at_ + (s.observer ? 2 : 0);
-    n_ = filt_at_ + (s.filter == ReferenceFilter::kAtd ? 5 : 0);
+    v_at_ = 2 + m;
+    obs_at_ = 2 + (rbf ? 2 * m : 0);
+    filt_at_ = obs_at_ + (st_.observer ? 2 : 0);
+    n_ = filt_at_ + (st_.filter == ReferenceFilter::kAtd ? 5 : 0);
     y_.assign(n_, B(0.0));
     y_[0] = Load(s.x0_1);
     y_[1] = Load(s.x0_2);
-    for (std::size_t j = 0; j < (s.rbf ? nodes_ : 0); ++j) {
-      y_[w_at_ + j] = p_.w0;
-      y_[v_at_ + j] = p_.v0;
+    for (std::size_t j = 0; j < (rbf ? m : 0); ++j) {
+      y_[w_at_ + j] = p_.g[GainIndex("w0")];
+      y_[v_at_ + j] = p_.g[GainIndex("v0")];
     }
-    if (s.observer) y_[obs_at_] = y_[1];  // x2_hat(0) = x2(0), d_hat(0) = 0
+    if (st_.observer) y_[obs_at_] = y_[1];  // x2_hat(0) = x2(0), d_hat(0) = 0
     y_init_ = y_;
     for (auto* v : {&k1_, &k2_, &k3_, &k4_, &yt_}) v->assign(n_, B(0.0));
-    h_.assign(nodes_, B(0.0));
+    h_.assign(m, B(0.0));
   }
 
   void Run(bool* alive) {
@@ -142,134 +133,86 @@ class Group {
     return live;
   }
 
-  void RbfBasis(const B& x1, const B& x2) {
-    for (std::size_t j = 0; j < nodes_; ++j) {
-      const B d1 = x1 - p_.cx1[j];
-      const B d2 = x2 - p_.cx2[j];
-      h_[j] = law::Exp(-(d1 * d1 + d2 * d2) * p_.inv_two_w2[j]);
-    }
+  void Basis(const B& x1, const B& x2) {
+    law::RbfBasis(nodes_, p_.cx1.data(), p_.cx2.data(), p_.inv_two_w2.data(), x1, x2, h_.data());
   }
-  B Dot(const B* y, std::size_t at) const {
-    B s(0.0);
-    for (std::size_t j = 0; j < nodes_; ++j) s += y[at + j] * h_[j];
-    return s;
-  }
-
   void Control(long k, const InstantIn& in, InstantOut* out);
-  void Surface(const B& e1, const B& e2, B* s, B* g, B* n) const;
-  B Reaching(const B& s) const;
   void BeginPeriod(double t0, double t1);
   B TimePart(double t, int stage);
-  void Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state = false);
+  void Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state);
   void Advance(double t0, double t1);
 
   const GroupSetup& s_;
+  const law::Structure& st_;
   Host& host_;
   Params p_;
-  std::size_t nodes_, w_at_ = 0, v_at_ = 0, obs_at_ = 0, filt_at_ = 0, n_ = 0;
+  int nodes_;
+  std::size_t w_at_ = 0, v_at_ = 0, obs_at_ = 0, filt_at_ = 0, n_ = 0;
   std::vector<B> y_, y_init_, k1_, k2_, k3_, k4_, yt_, h_;
-  B v1_ = B(0.0), v2_ = B(0.0);  // fd filter: v_{k-1}, v_{k-2}
-  B dk_[3] = {B(0.0), B(0.0), B(0.0)};
-  B sin0_ = B(0.0),
-    cos0_ = B(1.0);  // sin/cos of y_[0] at the instant  // time part at t_k, the midpoint and t_k+1
-  B u_ = B(0.0), u_plant_ = B(0.0), v_ = B(0.0), gs_ = B(0.0), err1_ = B(0.0),
-    err2_ = B(0.0);  // held over the period
+  B v1_ = B(0.0), v2_ = B(0.0);         // fd filter: v_{k-1}, v_{k-2}
+  B dk_[3] = {B(0.0), B(0.0), B(0.0)};  // time part at t_k, the midpoint and t_k+1
+  B sin0_ = B(0.0), cos0_ = B(1.0);     // sin/cos of y_[0] at the instant
+  B u_ = B(0.0), u_plant_ = B(0.0), v_ = B(0.0), gs_ = B(0.0);  // held over the period
+  B err1_ = B(0.0), err2_ = B(0.0);                             // sensor error of the instant, held
 };
 
-// EvalSurface (core/surface.cpp) with N.
-void Group::Surface(const B& e1, const B& e2, B* s, B* g, B* n) const {
-  const B a2 = Abs(e2);
-  const M pos2 = a2 > 0.0;
-  const B l2 = law::Log(Select(pos2, a2, B(1.0)));
-  const B pq = law::Exp(p_.qp * l2);
-  const B pow_qp = Select(pos2, pq, B(0.0));
-  const B pow_qp_m1 = Select(pos2, pq / a2, B(0.0));
-  const B pow_2mqp = Select(pos2, a2 * a2 / pq, B(0.0));
-  const B sg2 = law::Sgn(e2);
-  if (s_.surface == SurfaceKind::kNtsm) {
-    const B ib = 1.0 / p_.beta;
-    *s = e1 + ib * sg2 * pow_qp;
-    *g = ib * p_.qp * pow_qp_m1;
-    *n = p_.beta / p_.qp * sg2 * pow_2mqp;
-    return;
-  }
-  const B a1 = Abs(e1);
-  const M pos1 = a1 > 0.0;
-  const B pg = law::Exp(p_.gamma * law::Log(Select(pos1, a1, B(1.0))));
-  const B pow_g = Select(pos1, pg, B(0.0));
-  *s = e1 + p_.alpha1 * law::Sgn(e1) * pow_g + p_.alpha2 * sg2 * pow_qp;
-  *g = p_.alpha2 * p_.qp * pow_qp_m1;
-  const B pow_gm1 = Select(pos1, pg / a1, B(0.0));
-  *n = sg2 * pow_2mqp / (p_.alpha2 * p_.qp) * (1.0 + p_.alpha1 * p_.gamma * pow_gm1);
-}
-
-// ReachingTerm (core/reaching_law.cpp).
-B Group::Reaching(const B& s) const {
-  if (s_.reaching == ReachingKind::kExponential) return p_.w * s + p_.rho * law::Sgn(s);
-  const B a = Abs(s);
-  const M zero = a == 0.0;
-  const B l = law::Log(Select(zero, B(1.0), a));
-  const B r = CopySign(p_.k3 * law::Exp(p_.c2 * l) + p_.k4 * law::Exp(p_.c3 * l), s);
-  return Select(zero, B(0.0), r);
-}
-
-// Runner::Control (core/simulator.cpp) with the parts' AtInstant calls and ControlLaw.
+// Runner::Control (core/simulator.cpp): the reference filter's triple, the model's estimate,
+// the law (law::Control) and the known saturation.
 void Group::Control(long k, const InstantIn& in, InstantOut* out) {
   const B v = Load(in.v);
   B xd = v, xd_dot(0.0), xd_ddot(0.0);
-  if (s_.filter == ReferenceFilter::kNone) {
-    xd_dot = B(in.r_dot);
-    xd_ddot = B(in.r_ddot);
-  } else if (s_.filter == ReferenceFilter::kFd) {
-    if (k >= 1) xd_dot = (v - v1_) / s_.ts;
-    if (k >= 2) xd_ddot = (v - 2.0 * v1_ + v2_) / (s_.ts * s_.ts);
-    v2_ = v1_;
-    v1_ = v;
-  } else {
-    xd = y_[filt_at_ + 1];
-    xd_dot = y_[filt_at_ + 2];
-    xd_ddot = y_[filt_at_ + 3];
+  switch (st_.filter) {
+    case ReferenceFilter::kNone:
+      xd_dot = B(in.r_dot);
+      xd_ddot = B(in.r_ddot);
+      break;
+    case ReferenceFilter::kFd:
+      law::FdDerivatives(k, v, v1_, v2_, s_.ts, &xd_dot, &xd_ddot);
+      v2_ = v1_;
+      v1_ = v;
+      break;
+    case ReferenceFilter::kAtd:
+      xd = y_[filt_at_ + 1];
+      xd_dot = y_[filt_at_ + 2];
+      xd_ddot = y_[filt_at_ + 3];
+      break;
   }
   const B x1 = Load(in.x1m), x2 = Load(in.x2m);
-  const B e1 = x1 - xd, e2 = x2 - xd_dot;
   B sn, cs;
   law::SinCosSmall(y_[0], &sn, &cs);
   sin0_ = sn;  // RK4's first stage starts from this state (Rhs reuses it)
   cos0_ = cs;
   Store(sn, out->sin_x1);
-  B f_hat, b_hat;
+  law::ControlIn<B> ci{x1 - xd, x2 - xd_dot, xd_ddot, B(0.0), B(0.0), B(0.0)};
   M floor(false);
-  if (s_.rbf) {
-    RbfBasis(x1, x2);
-    const B b_raw = Dot(y_.data(), v_at_);
-    floor = !(b_raw >= p_.b_floor);
-    f_hat = Dot(y_.data(), w_at_);
-    b_hat = Select(floor, p_.b_floor, b_raw);
-  } else {
-    if (s_.any_sensed) law::SinCosSmall(x1, &sn, &cs);
-    p_.design.Eval(x2, sn, cs, &f_hat, &b_hat);
+  switch (st_.model) {
+    case ModelKind::kRbf:
+      Basis(x1, x2);
+      law::RbfEstimate(nodes_, p_.g, y_.data() + w_at_, y_.data() + v_at_, h_.data(), &ci.f_hat,
+                       &ci.b_hat, &floor);
+      break;
+    case ModelKind::kExact:
+      if (s_.any_sensed) law::SinCosSmall(x1, &sn, &cs);
+      p_.design.Eval(x2, sn, cs, &ci.f_hat, &ci.b_hat);
+      break;
   }
-  const B d_hat = s_.observer ? y_[obs_at_ + 1] : B(0.0);
-  B s, g, n;
-  Surface(e1, e2, &s, &g, &n);
-  B bracket = f_hat + n + Reaching(s) - xd_ddot;
-  if (s_.observer) bracket += p_.k * d_hat;
-  B u = -bracket / b_hat;
-  const M sat = Abs(u) > p_.u_limit;
-  u = Select(sat, CopySign(p_.u_limit, u), u);
+  if (st_.observer) ci.d_hat = y_[obs_at_ + 1];
+  const law::ControlOut<B> co = law::Control(st_, p_.g, ci);
+  M sat;
+  const B u = law::Saturate(co.u, p_.u_limit, &sat);
   Store(y_[0], out->x1);
   Store(y_[1], out->x2);
   Store(xd, out->xd);
   Store(xd_dot, out->xd_dot);
   Store(xd_ddot, out->xd_ddot);
-  Store(e1, out->e1);
-  Store(e2, out->e2);
+  Store(ci.e1, out->e1);
+  Store(ci.e2, out->e2);
   Store(u, out->u);
-  Store(s, out->s);
-  Store(g, out->g);
-  Store(d_hat, out->d_hat);
-  Store(f_hat, out->f_hat);
-  Store(b_hat, out->b_hat);
+  Store(co.s, out->s);
+  Store(co.g, out->g);
+  Store(ci.d_hat, out->d_hat);
+  Store(ci.f_hat, out->f_hat);
+  Store(ci.b_hat, out->b_hat);
   StoreMask(floor, out->floor);
   StoreMask(sat, out->saturated);
   StoreMask(floor || sat || !IsFinite(u) || Abs(u) > s_.max_input, out->check);
@@ -296,7 +239,7 @@ B Group::TimePart(double t, int stage) {
   return Load(tp);
 }
 
-// ClosedLoop::operator() (core/simulator.cpp) with the parts' Derivative calls.
+// ClosedLoop::operator() (core/simulator.cpp): the plant, then each part's law::*Derivative.
 void Group::Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state) {
   const B x1 = y[0], x2 = y[1];
   B sn = sin0_, cs = cos0_, f, b;
@@ -310,67 +253,40 @@ void Group::Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state) {
     x1s = Select(p_.sensed, x1 + err1_, x1);
     x2s = Select(p_.sensed, x2 + err2_, x2);
   }
-  if (s_.rbf) {
+  if (st_.model == ModelKind::kRbf) {
     // At the instant's own state without a sensor, the adaptation law's basis is the one Control
     // just computed from the same (x1, x2): h_ is reused (the same values, 1 of 5 bases a step).
-    if (!(at_instant_state && !s_.any_sensed)) RbfBasis(x1s, x2s);
-    const B kw = p_.r1 * gs_, kv = p_.r2 * gs_ * u_;
-    for (std::size_t j = 0; j < nodes_; ++j) {
-      dy[w_at_ + j] = kw * h_[j];
-      dy[v_at_ + j] = kv * h_[j];
-    }
+    if (!(at_instant_state && !s_.any_sensed)) Basis(x1s, x2s);
+    law::RbfAdapt(nodes_, p_.g, gs_, u_, h_.data(), dy + w_at_, dy + v_at_);
   }
-  if (s_.observer) {
+  if (st_.observer) {
     B mf, mb;
-    if (s_.observer_estimated) {
-      mf = Dot(y, w_at_);
-      const B dv = Dot(y, v_at_);
-      mb = Select(dv < p_.b_floor, p_.b_floor, dv);  // std::max(dv, b_floor)
+    if (st_.model == ModelKind::kRbf && st_.observer_model == ObserverModel::kEstimated) {
+      law::RbfStageEstimate(nodes_, p_.g, y + w_at_, y + v_at_, h_.data(), &mf, &mb);
     } else {
       B sd = sn, cd = cs;
       if (s_.any_sensed) law::SinCosSmall(x1s, &sd, &cd);
       p_.design.Eval(x2s, sd, cd, &mf, &mb);
     }
     const std::size_t o = obs_at_;
-    dy[o] = mf + mb * u_ + y[o + 1];
-    dy[o + 1] = -p_.oR * p_.oR *
-                (p_.oa1 * law::Tanh(p_.ob1 * (y[o] - x2s)) +
-                 p_.oa2 * law::Tanh(p_.ob2 * y[o + 1] * p_.inv_oR));
+    law::ObserverDerivative(p_.g, p_.derived, y[o], y[o + 1], x2s, mf, mb, u_, &dy[o], &dy[o + 1]);
   }
-  if (s_.filter == ReferenceFilter::kAtd) {
-    const B* z = y + filt_at_;
-    B* dz = dy + filt_at_;
-    const B hb = p_.hb, ir = p_.dir, r2 = p_.dr2;
-    const B sum =
-        0.5 *
-        (p_.da0 * law::Tanh(hb * (z[0] - z[4])) + p_.da1 * law::Tanh(hb * z[1] * ir) +
-         p_.da2 * law::Tanh(hb * z[2] * ir * ir) + p_.da3 * law::Tanh(hb * z[3] * ir * ir * ir));
-    dz[0] = z[1];
-    dz[1] = z[2];
-    dz[2] = z[3];
-    dz[3] = -r2 * r2 * sum;
-    dz[4] = v_;
-  }
+  if (st_.filter == ReferenceFilter::kAtd)
+    law::AtdDerivative(p_.g, p_.derived, y + filt_at_, v_, dy + filt_at_);
 }
 
-// Integrator::Advance / Rk4Step (core/integrator.hpp).
+// Integrator::Advance (core/integrator.hpp): law::Rk4Step per substep.
 void Group::Advance(double t0, double t1) {
   const double h = (t1 - t0) / s_.substeps;
-  const std::size_t n = n_;
   for (int i = 0; i < s_.substeps; ++i) {
     const double t = t0 + i * h;
     const double t_end = i + 1 == s_.substeps ? t1 : t0 + (i + 1) * h;
-    B *y = y_.data(), *yt = yt_.data();
-    B *k1 = k1_.data(), *k2 = k2_.data(), *k3 = k3_.data(), *k4 = k4_.data();
-    Rhs(TimePart(t, 0), y, k1, i == 0);
-    for (std::size_t j = 0; j < n; ++j) yt[j] = y[j] + 0.5 * h * k1[j];
-    Rhs(TimePart(t + 0.5 * h, 1), yt, k2);
-    for (std::size_t j = 0; j < n; ++j) yt[j] = y[j] + 0.5 * h * k2[j];
-    Rhs(TimePart(t + 0.5 * h, 2), yt, k3);
-    for (std::size_t j = 0; j < n; ++j) yt[j] = y[j] + h * k3[j];
-    Rhs(TimePart(t_end, 3), yt, k4);
-    const double h6 = h / 6.0;
-    for (std::size_t j = 0; j < n; ++j) y[j] += h6 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
+    law::Rk4Step(
+        [&](int stage, const B* y, B* dy) {
+          const double ts = stage == 0 ? t : stage == 3 ? t_end : t + 0.5 * h;
+          Rhs(TimePart(ts, stage), y, dy, stage == 0 && i == 0);
+        },
+        n_, h, y_.data(), k1_.data(), k2_.data(), k3_.data(), k4_.data(), yt_.data());
   }
 }
 

@@ -1,6 +1,7 @@
 // Lane-wise helpers of the lane kernel (core/batch_kernel_impl.hpp, which includes this file once
 // per instruction set with SMCTUNE_LANE_NS and SMCTUNE_LANE_ARCH defined; no include guard):
-// loads and stores, and the pendulum's f and b. The math is the law's (core/law_math.hpp).
+// loads and stores, and the pendulum's parameters. The math and the laws are core/law_math.hpp's
+// and core/law_parts.hpp's.
 
 #include <xsimd/xsimd.hpp>
 
@@ -10,7 +11,7 @@
 #include <limits>
 
 #include "core/batch_kernel.hpp"
-#include "core/law_math.hpp"
+#include "core/law_parts.hpp"
 
 #include "core/batch_kernel_vec.hpp"
 
@@ -22,13 +23,11 @@ static_assert(kW <= kMaxLanes);
 B Load(const double* p) { return LoadB(p); }
 void Store(const B& b, double* p) { StoreB(b, p); }
 
-// InvertedPendulum::EvalWithSin.
+// The built-in pendulum's parameters per lane (law::PendulumTerms).
 struct Pendulum {
   B g, mp, l, inv_m;
   void Eval(const B& x2, const B& s, const B& c, B* f, B* b) const {
-    const B inv_den = 1.0 / (l * (4.0 / 3.0 - mp * c * c * inv_m));
-    *f = (g * s - mp * l * x2 * x2 * c * s * inv_m) * inv_den;
-    *b = c * inv_m * inv_den;
+    law::PendulumTerms(g, mp, l, inv_m, x2, s, c, f, b);
   }
 };
 

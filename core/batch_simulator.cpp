@@ -10,8 +10,10 @@
 #include <variant>
 
 #include "core/batch_kernel.hpp"
+#include "core/law_parts.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
+#include "core/parameter_table.hpp"
 #include "core/sim_parts.hpp"
 
 namespace smctune {
@@ -128,11 +130,6 @@ class GroupHost final : public lanes::Host {
 
  private:
   bool Live(int i) const { return i < static_cast<int>(lanes_.size()) && alive_[i]; }
-  static void Stop(Lane& ln, Outcome o, double t, const std::string& why) {
-    ln.res.outcome = o;
-    ln.res.t_end = t;
-    ln.res.message = why + " at t = " + FormatValue(t) + " s";
-  }
   bool CheckInstant(Lane& ln, double t, const lanes::InstantOut& out, int i) const;
   // What every live lane shares: periods advanced, the smallest and largest RK4 step so far,
   // the last period's end. A lane takes them when it stops or at the end (Snapshot).
@@ -221,35 +218,9 @@ void GroupHost::Emit(long k, double t, const lanes::InstantOut& out, const doubl
   sink_->OnSamples(s);
 }
 
-// Runner::CheckInstant.
 bool GroupHost::CheckInstant(Lane& ln, double t, const lanes::InstantOut& out, int i) const {
-  const ControllerConfig& c = ln.run->controller;
-  const double u = out.u[i];
-  if (out.floor[i]) {
-    ++ln.res.b_floor_hits;
-    if (opt_.fail_on_b_floor) {
-      Stop(ln, Outcome::kBHatFloor, t, "b_hat fell below its floor " + FormatValue(c.rbf.b_floor));
-      return false;
-    }
-  }
-  if (out.saturated[i]) {
-    ++ln.res.saturated_steps;
-    if (opt_.fail_on_saturation) {
-      Stop(ln, Outcome::kSaturated, t,
-           "|u| exceeded scenario.actuator.u_limit " +
-               FormatValue(ln.run->scenario.actuator.u_limit));
-      return false;
-    }
-  }
-  if (!std::isfinite(u)) {
-    Stop(ln, Outcome::kNonFinite, t, "control input became non-finite");
-    return false;
-  }
-  if (std::abs(u) > opt_.max_input) {
-    Stop(ln, Outcome::kDiverged, t, "|u| = " + FormatValue(std::abs(u)) + " exceeded max_input");
-    return false;
-  }
-  return true;
+  return sim::CheckInstant(out.floor[i], out.saturated[i], out.u[i], ln.run->controller.rbf.b_floor,
+                           ln.run->scenario.actuator.u_limit, opt_, t, &ln.res);
 }
 
 void GroupHost::AfterControl(long k, double t, const lanes::InstantOut& out, double* u_plant,
@@ -284,17 +255,7 @@ void GroupHost::AfterAdvance(long k, double t, double t_next, const double* x1, 
   for (int i = 0; i < width_; ++i) {
     if (!Live(i)) continue;
     Lane& ln = lanes_[i];
-    if (nonfinite[i]) {
-      Stop(ln, Outcome::kNonFinite, t_next, "state became non-finite");
-    } else if (std::abs(x1[i]) >= opt_.fall_angle) {
-      Stop(ln, Outcome::kFellOver, t_next,
-           "|x1| = " + FormatValue(std::abs(x1[i])) + " rad >= fall angle");
-    } else if (std::abs(x2[i]) > opt_.max_rate) {
-      Stop(ln, Outcome::kDiverged, t_next,
-           "|x2| = " + FormatValue(std::abs(x2[i])) + " rad/s exceeded max_rate");
-    } else {
-      continue;
-    }
+    if (sim::CheckPeriodEnd(!nonfinite[i], x1[i], x2[i], nullptr, opt_, t_next, &ln.res)) continue;
     Snapshot(ln, k + 1);
     alive[i] = false;
   }
@@ -332,27 +293,15 @@ void SetLane(lanes::GroupSetup& s, int i, const LaneRun& r, std::vector<double>&
   s.omega[i] = d.omega;
   s.rot_c[i] = std::cos(0.5 * d.omega * sc.sample_time);
   s.rot_s[i] = std::sin(0.5 * d.omega * sc.sample_time);
-  const SurfaceParams& sp = c.surface;
-  s.alpha1[i] = sp.alpha1, s.alpha2[i] = sp.alpha2, s.gamma[i] = sp.gamma;
-  s.qp[i] = sp.q_over_p, s.beta[i] = sp.beta;
-  const ReachingLawParams& rp = c.reaching;
-  s.w[i] = rp.w, s.rho[i] = rp.rho, s.k3[i] = rp.k3, s.k4[i] = rp.k4, s.c2[i] = rp.c2;
-  s.c3[i] = rp.c3;
-  s.k[i] = c.k;
   s.u_limit[i] = sc.actuator.u_limit;
+  for (std::size_t row = 0; row < kNumGains; ++row) s.gains[row][i] = kParameterTable[row].Get(c);
   const RbfParams& rb = c.rbf;
-  s.w0[i] = rb.w0, s.v0[i] = rb.v0, s.r1[i] = rb.r1, s.r2[i] = rb.r2, s.b_floor[i] = rb.b_floor;
-  const std::size_t m = static_cast<std::size_t>(s.nodes);
+  const std::size_t m = static_cast<std::size_t>(s.structure.nodes);
   for (std::size_t j = 0; j < m; ++j) {
     nodes[(0 * m + j) * kMaxLanes + i] = rb.centres[j][0];
     nodes[(1 * m + j) * kMaxLanes + i] = rb.centres[j][1];
     nodes[(2 * m + j) * kMaxLanes + i] = rb.widths[j];
   }
-  const ObserverParams& op = c.observer;
-  s.oR[i] = op.R, s.oa1[i] = op.a1, s.oa2[i] = op.a2, s.ob1[i] = op.b1, s.ob2[i] = op.b2;
-  const DifferentiatorParams& dp = c.differentiator;
-  s.dR[i] = dp.R, s.da0[i] = dp.a0, s.da1[i] = dp.a1, s.da2[i] = dp.a2, s.da3[i] = dp.a3;
-  s.db[i] = dp.b;
 }
 
 // One group of at most width runs through the kernel.
@@ -361,14 +310,8 @@ void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOption
   const LaneRun& first = runs.front();
   const ControllerConfig& c = first.controller;
   lanes::GroupSetup s;
-  s.width = kern.width;
-  s.surface = c.surface.kind;
-  s.reaching = c.reaching.kind;
-  s.rbf = c.model == ModelKind::kRbf;
-  s.nodes = s.rbf ? static_cast<int>(c.rbf.nodes()) : 0;
-  s.observer = c.use_observer;
-  s.observer_estimated = s.rbf && c.observer.model == ObserverModel::kEstimated;
-  s.filter = c.reference_filter;
+  s.lanes = kern.width;
+  s.structure = law::StructureOf(c);
   s.steps = first.scenario.Steps();
   s.ts = first.scenario.sample_time;
   s.substeps = opt.integrator.substeps;
@@ -376,7 +319,8 @@ void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOption
   s.fall_angle = opt.fall_angle;
   s.max_rate = opt.max_rate;
   s.clock_in_kernel = s.substeps == 1;  // RK4 (LaneStructureError), as DisturbanceClock rotates
-  std::vector<double> nodes(3 * static_cast<std::size_t>(s.nodes) * kMaxLanes, 0.0);
+  const std::size_t m = static_cast<std::size_t>(s.structure.nodes);
+  std::vector<double> nodes(3 * m * kMaxLanes, 0.0);
   std::vector<Lane> lanes;
   lanes.reserve(runs.size());
   for (int i = 0; i < kMaxLanes; ++i) {
@@ -385,10 +329,9 @@ void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOption
     if (src == static_cast<std::size_t>(i)) lanes.emplace_back(runs[i], opt);
   }
   for (int i = 0; i < static_cast<int>(runs.size()); ++i) s.any_sensed |= s.sensed[i];
-  const std::size_t m = static_cast<std::size_t>(s.nodes);
   s.cx1 = nodes.data();
   s.cx2 = nodes.data() + m * kMaxLanes;
-  s.width_ = nodes.data() + 2 * m * kMaxLanes;
+  s.rbf_width = nodes.data() + 2 * m * kMaxLanes;
   bool alive[kMaxLanes] = {};
   for (std::size_t i = 0; i < runs.size(); ++i) alive[i] = true;
   GroupHost host(lanes, opt, kern.width, s.clock_in_kernel, sink, first_run);

@@ -1,7 +1,8 @@
 #include "core/controller.hpp"
 
+#include "core/law_parts.hpp"
 #include "core/math.hpp"
-#include "core/parameters.hpp"
+#include "core/parameter_table.hpp"
 
 namespace smctune {
 
@@ -12,10 +13,23 @@ bool ControllerConfig::IsValid(std::string* error) const {
 }
 
 ControlOutput ControlLaw(const ControllerConfig& c, const ControlInputs& in) {
-  const SurfaceEval se = EvalSurface(c.surface, in.e1, in.e2, /*with_n=*/true);
-  double bracket = in.f_hat + se.n + ReachingTerm(c.reaching, se.s) - in.xd_ddot;
-  if (c.use_observer) bracket += c.k * in.d_hat;
-  return {-bracket / in.b_hat, se.s, se.g};
+  const GainArray g = GainsOf(c);
+  const law::ControlOut<double> out =
+      law::Control(law::StructureOf(c), g.data(),
+                   law::ControlIn<double>{in.e1, in.e2, in.xd_ddot, in.f_hat, in.b_hat, in.d_hat});
+  return {out.u, out.s, out.g};
+}
+
+law::Structure law::StructureOf(const ControllerConfig& c) {
+  Structure s;
+  s.surface = c.surface.kind;
+  s.reaching = c.reaching.kind;
+  s.model = c.model;
+  s.observer = c.use_observer;
+  s.observer_model = c.observer.model;
+  s.filter = c.reference_filter;
+  s.nodes = c.model == ModelKind::kRbf ? static_cast<int>(c.rbf.nodes()) : 0;
+  return s;
 }
 
 ControllerConfig PaperPreset(PaperController which) {

@@ -3,8 +3,9 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "core/law_math.hpp"
+#include "core/law_parts.hpp"
 #include "core/math.hpp"
+#include "core/parameter_table.hpp"
 #include "core/parameters.hpp"
 
 namespace smctune {
@@ -33,18 +34,11 @@ std::vector<std::complex<double>> DifferentiatorParams::LinearPoles() const {
 
 void DifferentiatorDerivative(const DifferentiatorParams& p, const double* z, double v,
                               double* dz) {
-  // sigma(z; a) = (a/2) tanh(b z / 2): core/law_math.hpp.
-  const double hb = 0.5 * p.b;
-  const double ir = 1.0 / p.R;
-  const double r2 = p.R * p.R;
-  const double sum =
-      0.5 * (p.a0 * law::Tanh(hb * (z[0] - z[4])) + p.a1 * law::Tanh(hb * z[1] * ir) +
-             p.a2 * law::Tanh(hb * z[2] * ir * ir) + p.a3 * law::Tanh(hb * z[3] * ir * ir * ir));
-  dz[0] = z[1];
-  dz[1] = z[2];
-  dz[2] = z[3];
-  dz[3] = -r2 * r2 * sum;
-  dz[4] = v;
+  ControllerConfig c;
+  c.reference_filter = ReferenceFilter::kAtd;
+  c.differentiator = p;
+  const GainArray g = GainsOf(c);
+  law::AtdDerivative(g.data(), law::Derive(g.data()), z, v, dz);
 }
 
 }  // namespace smctune

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "core/enum_names.hpp"
+#include "core/law_parts.hpp"
 
 namespace smctune {
 
@@ -84,16 +85,11 @@ class Integrator {
     double* k3 = k_[2].data();
     double* k4 = k_[3].data();
     double* yt = tmp_.data();
-    const std::size_t n = n_;
-    f(t, y, k1);
-    for (std::size_t i = 0; i < n; ++i) yt[i] = y[i] + 0.5 * h * k1[i];
-    f(t + 0.5 * h, yt, k2);
-    for (std::size_t i = 0; i < n; ++i) yt[i] = y[i] + 0.5 * h * k2[i];
-    f(t + 0.5 * h, yt, k3);
-    for (std::size_t i = 0; i < n; ++i) yt[i] = y[i] + h * k3[i];
-    f(t_end, yt, k4);
-    const double h6 = h / 6.0;
-    for (std::size_t i = 0; i < n; ++i) y[i] += h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    law::Rk4Step(
+        [&](int stage, const double* ys, double* dy) {
+          f(stage == 0 ? t : stage == 3 ? t_end : t + 0.5 * h, ys, dy);
+        },
+        n_, h, y, k1, k2, k3, k4, yt);
     stats_.accepted += 1;
     stats_.rhs_evals += 4;
     stats_.h_smallest = std::min(stats_.h_smallest, h);

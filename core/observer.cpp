@@ -1,7 +1,8 @@
 #include "core/observer.hpp"
 
+#include "core/law_parts.hpp"
 #include "core/math.hpp"
-#include "core/parameters.hpp"
+#include "core/parameter_table.hpp"
 
 namespace smctune {
 
@@ -10,6 +11,17 @@ bool ObserverParams::IsValid(std::string* error) const {
   c.use_observer = true;
   c.observer = *this;
   return ValidateParameters(c, error, Part::kObserver);  // rules: core/parameters.cpp
+}
+
+double ObserverDhatDot(const ObserverParams& p, double x2_err, double d_hat) {
+  ControllerConfig c;
+  c.use_observer = true;
+  c.observer = p;
+  const GainArray g = GainsOf(c);
+  double dx2_hat, dd_hat;
+  law::ObserverDerivative(g.data(), law::Derive(g.data()), x2_err, d_hat, 0.0, 0.0, 0.0, 0.0,
+                          &dx2_hat, &dd_hat);
+  return dd_hat;
 }
 
 std::vector<std::complex<double>> ObserverParams::LinearPoles() const {

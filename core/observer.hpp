@@ -39,16 +39,10 @@ struct ObserverParams {
 };
 
 /// d_hat' given the observer error x2_hat - x2 and d_hat.
-inline double ObserverDhatDot(const ObserverParams& p, double x2_err, double d_hat);
+double ObserverDhatDot(const ObserverParams& p, double x2_err, double d_hat);
 
 /// "design" or "estimated" ("true" is read as "design"); throws InputError naming
 /// observer.model and the valid names otherwise.
 ObserverModel ObserverModelFromString(const std::string& s);
 
 }  // namespace smctune
-
-#include "core/law_math.hpp"
-inline double smctune::ObserverDhatDot(const ObserverParams& p, double x2_err, double d_hat) {
-  return -p.R * p.R *
-         (p.a1 * law::Tanh(p.b1 * x2_err) + p.a2 * law::Tanh(p.b2 * d_hat * (1.0 / p.R)));
-}

@@ -4,6 +4,7 @@
 // table row and its formula (core/law_parts.hpp), and the lane kernels take every gain through
 // one loop over the rows.
 
+#include <array>
 #include <cstddef>
 #include <string_view>
 
@@ -131,5 +132,9 @@ consteval std::size_t GainIndex(std::string_view name) {
     if (kParameterTable[i].name == name) return i;
   throw "GainIndex: no parameter of this name";  // not a constant expression: a compile error
 }
+
+/// Every gain of c, by its row: what the control law reads (core/law_parts.hpp).
+using GainArray = std::array<double, kNumGains>;
+GainArray GainsOf(const ControllerConfig& c);
 
 }  // namespace smctune

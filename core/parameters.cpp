@@ -49,6 +49,12 @@ std::string ParameterInfo::RuleText() const {
 
 std::span<const ParameterInfo> GainParameters() { return kParameterTable; }
 
+GainArray GainsOf(const ControllerConfig& c) {
+  GainArray g;
+  for (std::size_t i = 0; i < kNumGains; ++i) g[i] = kParameterTable[i].Get(c);
+  return g;
+}
+
 const ParameterInfo* FindParameter(std::string_view name_or_path) {
   for (const ParameterInfo& p : kParameterTable)
     if (p.name == name_or_path || p.path == name_or_path) return &p;

@@ -13,7 +13,7 @@
 #include <memory>
 #include <string>
 
-#include "core/law_math.hpp"
+#include "core/law_parts.hpp"
 #include "core/math.hpp"
 
 namespace smctune {
@@ -74,8 +74,9 @@ class InvertedPendulum final : public Plant {
   }
   /// Eval() given sin x1 and cos x1 (the simulator shares sin x1 with the disturbance).
   PlantTerms EvalWithSin(double, double x2, double s, double c) const {
-    const double inv_den = 1.0 / (p_.l * (4.0 / 3.0 - p_.mp * c * c * inv_m_));
-    return {(p_.g * s - p_.mp * p_.l * x2 * x2 * c * s * inv_m_) * inv_den, c * inv_m_ * inv_den};
+    PlantTerms t;
+    law::PendulumTerms(p_.g, p_.mp, p_.l, inv_m_, x2, s, c, &t.f, &t.b);
+    return t;
   }
   std::string type() const override { return "inverted_pendulum"; }
   const Params& params() const { return p_; }

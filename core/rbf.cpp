@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/law_math.hpp"
+#include "core/law_parts.hpp"
 #include "core/math.hpp"
 #include "core/parameters.hpp"
 
@@ -40,12 +40,13 @@ bool RbfParams::IsValid(std::string* error) const {
 }
 
 void RbfBasis(const RbfParams& p, double x1, double x2, std::span<double> h) {
-  const std::size_t m = p.centres.size();
-  for (std::size_t j = 0; j < m; ++j) {
-    const double d1 = x1 - p.centres[j][0];
-    const double d2 = x2 - p.centres[j][1];
-    h[j] = law::Exp(-(d1 * d1 + d2 * d2) * (1.0 / (2.0 * p.widths[j] * p.widths[j])));
+  std::vector<double> cx1, cx2, inv;
+  for (std::size_t j = 0; j < p.nodes(); ++j) {
+    cx1.push_back(p.centres[j][0]);
+    cx2.push_back(p.centres[j][1]);
+    inv.push_back(law::RbfInvTwoWidth2(p.widths[j]));
   }
+  law::RbfBasis(static_cast<int>(p.nodes()), cx1.data(), cx2.data(), inv.data(), x1, x2, h.data());
 }
 
 }  // namespace smctune

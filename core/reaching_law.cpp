@@ -2,9 +2,8 @@
 
 #include <cmath>
 
-#include "core/law_math.hpp"
-#include "core/math.hpp"
-#include "core/parameters.hpp"
+#include "core/law_parts.hpp"
+#include "core/parameter_table.hpp"
 
 namespace smctune {
 
@@ -15,11 +14,10 @@ bool ReachingLawParams::IsValid(std::string* error) const {
 }
 
 double ReachingTerm(const ReachingLawParams& p, double s) {
-  if (p.kind == ReachingKind::kExponential) return p.w * s + p.rho * Sgn(s);
-  const double a = std::abs(s);
-  if (a == 0.0) return 0.0;
-  const double l = law::Log(a);  // one logarithm for both powers
-  return std::copysign(p.k3 * law::Exp(p.c2 * l) + p.k4 * law::Exp(p.c3 * l), s);
+  ControllerConfig c;
+  c.reaching = p;
+  const GainArray g = GainsOf(c);
+  return law::Reaching(p.kind, g.data(), s);
 }
 
 }  // namespace smctune

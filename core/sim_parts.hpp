@@ -15,10 +15,11 @@
 //   void Derivative(..., const double* y, double* dy)
 //                                                writes its block of dy at one integrator stage
 //
-// Model parts (f_hat, b_hat):   ExactModel (the design plant), RbfModel (rbf.hpp).
-// Observer parts (d_hat):       NoObserver, TanhObserver (observer.hpp).
-// Reference-filter parts:       SampledFilter (none | fd, no ODE state), AtdFilter
-//                               (differentiator.hpp).
+// Model parts (f_hat, b_hat):   ExactModel (the design plant), RbfModel.
+// Observer parts (d_hat):       NoObserver, TanhObserver.
+// Reference-filter parts:       SampledFilter (none | fd, no ODE state), AtdFilter.
+// Their laws are core/law_parts.hpp's (the lane kernel instantiates the same), read from one
+// LawData per run.
 //
 // What a controller-side part sees at an integrator stage is a Stage: the true state (for the
 // plant) and the state as the controller sees it (the true state plus the sensor error of the
@@ -36,8 +37,11 @@
 #include "core/controller.hpp"
 #include "core/disturbance.hpp"
 #include "core/integrator.hpp"
+#include "core/law_parts.hpp"
+#include "core/parameter_table.hpp"
 #include "core/plant.hpp"
 #include "core/reference.hpp"
+#include "core/simulator.hpp"
 
 namespace smctune::sim {
 
@@ -156,6 +160,30 @@ double JacobianRadius(const std::function<void(double, const double*, double*)>&
                       const std::vector<double>& y);
 bool AllFinite(const std::vector<double>& y);
 
+/// Stops a run: res's outcome, t_end = t and the message "why at t = T s".
+void Stop(SimResult* res, Outcome o, double t, const std::string& why);
+/// The checks of a control instant (the scalar simulator's and the lane host's): counts the
+/// b_hat-floor hits and saturated steps in *res, and stops the run (false) on a floor or a
+/// saturation that SimOptions makes fatal, a non-finite u or |u| > max_input.
+bool CheckInstant(bool floor_active, bool saturated, double u, double b_floor, double u_limit,
+                  const SimOptions& opt, double t, SimResult* res);
+/// The checks at the end of a period (t_next): the state finite, the plant's region (region
+/// null: the built-in pendulum, |x1| < fall_angle; otherwise region->IsInValidRegion) and
+/// |x2| <= max_rate; false stops the run.
+bool CheckPeriodEnd(bool finite, double x1, double x2, const Plant* region, const SimOptions& opt,
+                    double t_next, SimResult* res);
+
+/// The law's inputs that are fixed for a run: the structure, every gain by its table row, the
+/// constants derived from them, and the RBF nodes (core/law_parts.hpp).
+struct LawData {
+  explicit LawData(const ControllerConfig& c);
+  law::Structure structure;
+  GainArray gains;
+  law::Derived<double> derived;
+  std::vector<double> cx1, cx2, inv_two_w2;  ///< RBF node j: centre and 1 / (2 g_j^2)
+  const double* g() const { return gains.data(); }
+};
+
 /// What a model part gives the control law at an instant.
 struct ModelEstimate {
   double f_hat = 0.0, b_hat = 1.0;
@@ -181,36 +209,38 @@ class ExactModel {
   }
 };
 
-/// f_hat = W^T h(x), b_hat = max(V^T h(x), b_floor) with the adaptive laws of rbf.hpp.
+/// f_hat = W^T h(x), b_hat = max(V^T h(x), b_floor) with the adaptive laws (law::Rbf*).
 class RbfModel {
  public:
-  RbfModel(const RbfParams& p, std::size_t offset)
-      : p_(p), m_(p.nodes()), w_(offset), v_(offset + p.nodes()), h_(p.nodes()) {}
-  std::size_t Size() const { return 2 * m_; }
+  RbfModel(const LawData& law, std::size_t offset)
+      : law_(law),
+        m_(law.structure.nodes),
+        w_(offset),
+        v_(offset + static_cast<std::size_t>(m_)),
+        h_(static_cast<std::size_t>(m_)) {}
+  std::size_t Size() const { return 2 * static_cast<std::size_t>(m_); }
   void Init(double* y) const {
-    std::fill(y + w_, y + w_ + m_, p_.w0);
-    std::fill(y + v_, y + v_ + m_, p_.v0);
+    std::fill(y + w_, y + v_, law_.gains[GainIndex("w0")]);
+    std::fill(y + v_, y + v_ + (v_ - w_), law_.gains[GainIndex("v0")]);
   }
   template <class PP>
   ModelEstimate AtInstant(PP&, const double* y, double x1, double x2) {
     Basis(x1, x2);
-    const double b_raw = Dot(y + v_);
-    const bool floor = !(b_raw >= p_.b_floor);
-    return {Dot(y + w_), floor ? p_.b_floor : b_raw, floor};
+    ModelEstimate e;
+    law::RbfEstimate(m_, law_.g(), y + w_, y + v_, h_.data(), &e.f_hat, &e.b_hat, &e.floor_active);
+    return e;
   }
   template <class PP>
   void Derivative(PP&, const Held& hd, const Stage& st, const double*, double* dy) {
     Basis(st.x1s, st.x2s);
-    const double kw = p_.r1 * hd.gs, kv = p_.r2 * hd.gs * hd.u;
-    for (std::size_t j = 0; j < m_; ++j) {
-      dy[w_ + j] = kw * h_[j];
-      dy[v_ + j] = kv * h_[j];
-    }
+    law::RbfAdapt(m_, law_.g(), hd.gs, hd.u, h_.data(), dy + w_, dy + v_);
   }
   /// Valid after Derivative() at the same stage (uses its h(x)).
   template <class PP>
   PlantTerms StageEstimate(PP&, const Stage&, const double* y) {
-    return {Dot(y + w_), std::max(Dot(y + v_), p_.b_floor)};
+    PlantTerms t;
+    law::RbfStageEstimate(m_, law_.g(), y + w_, y + v_, h_.data(), &t.f, &t.b);
+    return t;
   }
 
  private:
@@ -218,17 +248,13 @@ class RbfModel {
   // the basis at the instant's own state, where AtInstant just did (one of five bases a step).
   void Basis(double x1, double x2) {
     if (x1 == hx1_ && x2 == hx2_) return;  // NaN never equals: recomputed
-    RbfBasis(p_, x1, x2, h_);
+    law::RbfBasis(m_, law_.cx1.data(), law_.cx2.data(), law_.inv_two_w2.data(), x1, x2, h_.data());
     hx1_ = x1;
     hx2_ = x2;
   }
-  double Dot(const double* a) const {
-    double s = 0.0;
-    for (std::size_t j = 0; j < m_; ++j) s += a[j] * h_[j];
-    return s;
-  }
-  const RbfParams& p_;
-  std::size_t m_, w_, v_;
+  const LawData& law_;
+  int m_;
+  std::size_t w_, v_;
   std::vector<double> h_;
   double hx1_ = std::numeric_limits<double>::quiet_NaN(), hx2_ = hx1_;
 };
@@ -242,12 +268,13 @@ class NoObserver {
   void Derivative(PP&, M&, const Held&, const Stage&, const double*, double*) {}
 };
 
-/// The tanh observer of observer.hpp; x2_hat(0) = x2(0), d_hat(0) = 0 (docs/spec.md, section
-/// "Simulation"). Its model is the design plant (kTrue) or the model part's estimate (kEstimated).
+/// The tanh observer (law::ObserverDerivative); x2_hat(0) = x2(0), d_hat(0) = 0 (docs/spec.md,
+/// section "Simulation"). Its model is the design plant (kDesign) or the model part's estimate
+/// (kEstimated).
 class TanhObserver {
  public:
-  TanhObserver(const ObserverParams& p, std::size_t offset, double x2_0)
-      : p_(p), o_(offset), x2_0_(x2_0) {}
+  TanhObserver(const LawData& law, std::size_t offset, double x2_0)
+      : law_(law), o_(offset), x2_0_(x2_0) {}
   std::size_t Size() const { return 2; }
   void Init(double* y) const {
     y[o_] = x2_0_;
@@ -257,14 +284,15 @@ class TanhObserver {
   template <class PP, class M>
   void Derivative(PP& plants, M& model, const Held& hd, const Stage& st, const double* y,
                   double* dy) {
-    const PlantTerms m = p_.model == ObserverModel::kEstimated ? model.StageEstimate(plants, st, y)
-                                                               : plants.DesignAt(st);
-    dy[o_] = m.f + m.b * hd.u + y[o_ + 1];
-    dy[o_ + 1] = ObserverDhatDot(p_, y[o_] - st.x2s, y[o_ + 1]);
+    const PlantTerms m = law_.structure.observer_model == ObserverModel::kEstimated
+                             ? model.StageEstimate(plants, st, y)
+                             : plants.DesignAt(st);
+    law::ObserverDerivative(law_.g(), law_.derived, y[o_], y[o_ + 1], st.x2s, m.f, m.b, hd.u,
+                            &dy[o_], &dy[o_ + 1]);
   }
 
  private:
-  const ObserverParams& p_;
+  const LawData& law_;
   std::size_t o_;
   double x2_0_;
 };
@@ -275,7 +303,7 @@ struct RefTriple {
 };
 
 /// Reference filters without ODE state: kNone (analytic derivatives) and kFd (backward
-/// differences of the samples).
+/// differences of the samples, law::FdDerivatives).
 class SampledFilter {
  public:
   SampledFilter(ReferenceFilter kind, double ts) : fd_(kind == ReferenceFilter::kFd), ts_(ts) {}
@@ -287,8 +315,7 @@ class SampledFilter {
       out.xd_dot = ref.r_dot;
       out.xd_ddot = ref.r_ddot;
     } else {
-      if (k >= 1) out.xd_dot = (v - v1_) / ts_;
-      if (k >= 2) out.xd_ddot = (v - 2.0 * v1_ + v2_) / (ts_ * ts_);
+      law::FdDerivatives(k, v, v1_, v2_, ts_, &out.xd_dot, &out.xd_ddot);
     }
     v2_ = v1_;
     v1_ = v;
@@ -302,21 +329,21 @@ class SampledFilter {
   double v1_ = 0.0, v2_ = 0.0;  // v_{k-1}, v_{k-2}
 };
 
-/// The augmented tracking differentiator (differentiator.hpp); its states start at zero.
+/// The augmented tracking differentiator (law::AtdDerivative); its states start at zero.
 class AtdFilter {
  public:
-  AtdFilter(const DifferentiatorParams& p, std::size_t offset) : p_(p), o_(offset) {}
+  AtdFilter(const LawData& law, std::size_t offset) : law_(law), o_(offset) {}
   std::size_t Size() const { return 5; }
   void Init(double* y) const { std::fill(y + o_, y + o_ + 5, 0.0); }
   RefTriple AtInstant(long, const RefSample&, double, const double* y) const {
     return {y[o_ + 1], y[o_ + 2], y[o_ + 3]};
   }
   void Derivative(const Held& hd, const double* y, double* dy) const {
-    DifferentiatorDerivative(p_, y + o_, hd.v, dy + o_);
+    law::AtdDerivative(law_.g(), law_.derived, y + o_, hd.v, dy + o_);
   }
 
  private:
-  const DifferentiatorParams& p_;
+  const LawData& law_;
   std::size_t o_;
 };
 

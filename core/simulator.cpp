@@ -88,25 +88,26 @@ struct ClosedLoop {
   }
 };
 
-// Part construction: each part takes its block start.
+// Part construction: each part takes the run's law data and its block start.
 template <class M>
-M MakeModel(const ControllerConfig& c, std::size_t off) {
+M MakeModel(const sim::LawData& law, std::size_t off) {
   if constexpr (std::is_same_v<M, sim::RbfModel>)
-    return M(c.rbf, off);
+    return M(law, off);
   else
     return M{};
 }
 template <class O>
-O MakeObserver(const ControllerConfig& c, const Scenario& sc, std::size_t off) {
+O MakeObserver(const sim::LawData& law, const Scenario& sc, std::size_t off) {
   if constexpr (std::is_same_v<O, sim::TanhObserver>)
-    return O(c.observer, off, sc.x0[1]);
+    return O(law, off, sc.x0[1]);
   else
     return O{};
 }
 template <class F>
-F MakeFilter(const ControllerConfig& c, const Scenario& sc, std::size_t off) {
+F MakeFilter(const sim::LawData& law, const ControllerConfig& c, const Scenario& sc,
+             std::size_t off) {
   if constexpr (std::is_same_v<F, sim::AtdFilter>)
-    return F(c.differentiator, off);
+    return F(law, off);
   else
     return F(c.reference_filter, sc.sample_time);
 }
@@ -134,7 +135,8 @@ class Runner {
       : c_(c),
         sc_(sc),
         opt_(opt),
-        rhs_(MakeLoop(plant, design, c, sc, opt)),
+        law_(c),
+        rhs_(MakeLoop(plant, design, law_, c, sc, opt)),
         y_(2 + rhs_.model.Size() + rhs_.obs.Size() + rhs_.filter.Size(), 0.0),
         integ_(opt.integrator, y_.size()),
         noise_(sc.noise_seed),
@@ -177,12 +179,12 @@ class Runner {
   std::size_t StateSize() const { return y_.size(); }
 
  private:
-  static Loop MakeLoop(const P& plant, const P& design, const ControllerConfig& c,
-                       const Scenario& sc, const SimOptions& opt) {
-    Model model = MakeModel<Model>(c, 2);
+  static Loop MakeLoop(const P& plant, const P& design, const sim::LawData& law,
+                       const ControllerConfig& c, const Scenario& sc, const SimOptions& opt) {
+    Model model = MakeModel<Model>(law, 2);
     const std::size_t obs_at = 2 + model.Size();
-    Obs obs = MakeObserver<Obs>(c, sc, obs_at);
-    Filter filter = MakeFilter<Filter>(c, sc, obs_at + obs.Size());
+    Obs obs = MakeObserver<Obs>(law, sc, obs_at);
+    Filter filter = MakeFilter<Filter>(law, c, sc, obs_at + obs.Size());
     return Loop{PlantPair<P>(plant, design),
                 sc.disturbance,
                 sim::DisturbanceClock(sc.disturbance, sc.sample_time, opt.integrator),
@@ -206,10 +208,11 @@ class Runner {
     it.in.b_hat = est.b_hat;
     it.floor_active = est.floor_active;
     it.in.d_hat = rhs_.obs.DHat(y_.data());
-    it.co = ControlLaw(c_, it.in);
-    const double u_limit = sc_.actuator.u_limit;
-    it.saturated = std::abs(it.co.u) > u_limit;
-    if (it.saturated) it.co.u = std::copysign(u_limit, it.co.u);
+    const law::ControlOut<double> co =
+        law::Control(law_.structure, law_.g(),
+                     law::ControlIn<double>{it.in.e1, it.in.e2, it.in.xd_ddot, it.in.f_hat,
+                                            it.in.b_hat, it.in.d_hat});
+    it.co = {law::Saturate(co.u, sc_.actuator.u_limit, &it.saturated), co.s, co.g};
   }
 
   // The true disturbance at t_k (with the exact model on the built-in plant, sin x1 is already
@@ -248,39 +251,11 @@ class Runner {
     sink->OnSample(smp_);
   }
 
-  void Stop(Outcome o, double t, const std::string& why) {
-    res_.outcome = o;
-    res_.t_end = t;
-    res_.message = why + " at t = " + FormatValue(t) + " s";
-  }
+  void Stop(Outcome o, double t, const std::string& why) { sim::Stop(&res_, o, t, why); }
 
-  // Checks at the instant; false stops the run.
   bool CheckInstant(double t, const Instant& it) {
-    if (it.floor_active) {
-      ++res_.b_floor_hits;
-      if (opt_.fail_on_b_floor) {
-        Stop(Outcome::kBHatFloor, t, "b_hat fell below its floor " + FormatValue(c_.rbf.b_floor));
-        return false;
-      }
-    }
-    if (it.saturated) {
-      ++res_.saturated_steps;
-      if (opt_.fail_on_saturation) {
-        Stop(Outcome::kSaturated, t,
-             "|u| exceeded scenario.actuator.u_limit " + FormatValue(sc_.actuator.u_limit));
-        return false;
-      }
-    }
-    if (!std::isfinite(it.co.u)) {
-      Stop(Outcome::kNonFinite, t, "control input became non-finite");
-      return false;
-    }
-    if (std::abs(it.co.u) > opt_.max_input) {
-      Stop(Outcome::kDiverged, t,
-           "|u| = " + FormatValue(std::abs(it.co.u)) + " exceeded max_input");
-      return false;
-    }
-    return true;
+    return sim::CheckInstant(it.floor_active, it.saturated, it.co.u, c_.rbf.b_floor,
+                             sc_.actuator.u_limit, opt_, t, &res_);
   }
 
   void Probe(double t) {
@@ -302,33 +277,15 @@ class Runner {
                                               : "dopri5 exceeded max_steps in one period");
       return false;
     }
-    if (!sim::AllFinite(y_)) {
-      Stop(Outcome::kNonFinite, t_next, "state became non-finite");
-      return false;
-    }
-    if constexpr (std::is_same_v<P, InvertedPendulum>) {
-      if (std::abs(y_[0]) >= opt_.fall_angle) {
-        Stop(Outcome::kFellOver, t_next,
-             "|x1| = " + FormatValue(std::abs(y_[0])) + " rad >= fall angle");
-        return false;
-      }
-    } else if (const P& plant = rhs_.plants.true_plant(); !plant.IsInValidRegion(y_[0], y_[1])) {
-      Stop(Outcome::kLeftValidRegion, t_next,
-           "x = [" + FormatValue(y_[0]) + ", " + FormatValue(y_[1]) +
-               "] left the plant's valid region " + plant.ValidRegionText());
-      return false;
-    }
-    if (std::abs(y_[1]) > opt_.max_rate) {
-      Stop(Outcome::kDiverged, t_next,
-           "|x2| = " + FormatValue(std::abs(y_[1])) + " rad/s exceeded max_rate");
-      return false;
-    }
-    return true;
+    const Plant* region = nullptr;  // the built-in pendulum: its fall angle
+    if constexpr (!std::is_same_v<P, InvertedPendulum>) region = &rhs_.plants.true_plant();
+    return sim::CheckPeriodEnd(sim::AllFinite(y_), y_[0], y_[1], region, opt_, t_next, &res_);
   }
 
   const ControllerConfig& c_;
   const Scenario& sc_;
   const SimOptions& opt_;
+  sim::LawData law_;  // before rhs_, whose parts refer to it
   Loop rhs_;
   std::vector<double> y_;
   Integrator integ_;
@@ -374,9 +331,10 @@ SimResult RunParts(const P& plant, const P& design, const ControllerConfig& c, c
 
 std::size_t AugmentedStateSize(const ControllerConfig& c) {
   std::size_t n = 2;
-  if (c.model == ModelKind::kRbf) n += MakeModel<sim::RbfModel>(c, 2).Size();
-  if (c.use_observer) n += sim::TanhObserver(c.observer, 0, 0.0).Size();
-  if (c.reference_filter == ReferenceFilter::kAtd) n += sim::AtdFilter(c.differentiator, 0).Size();
+  const sim::LawData law(c);
+  if (c.model == ModelKind::kRbf) n += sim::RbfModel(law, 2).Size();
+  if (c.use_observer) n += sim::TanhObserver(law, 0, 0.0).Size();
+  if (c.reference_filter == ReferenceFilter::kAtd) n += sim::AtdFilter(law, 0).Size();
   return n;
 }
 
