@@ -446,6 +446,8 @@ std::string LaneStructureError(const LaneRun& first, const LaneRun& r, const Sim
     return "scenario.plant: lane-batched runs need the built-in inverted_pendulum as plant and "
            "design model";
   const ControllerConfig &ca = first.controller, &cb = r.controller;
+  if (cb.realisation != Realisation::kContinuous)
+    return "realisation: lane-batched runs simulate the continuous realisation only";
   if (ca.surface.kind != cb.surface.kind) return "surface: the kind differs from runs[0]";
   if (ca.reaching.kind != cb.reaching.kind) return "reaching_law: the kind differs from runs[0]";
   if (ca.model != cb.model) return "structure.model differs from runs[0]";

@@ -40,6 +40,15 @@ inline constexpr EnumName<ReferenceFilter> kReferenceFilterNames[] = {
     {ReferenceFilter::kNone, "none"}, {ReferenceFilter::kFd, "fd"}, {ReferenceFilter::kAtd, "atd"}};
 constexpr EnumTable<ReferenceFilter> EnumNames(ReferenceFilter) { return kReferenceFilterNames; }
 
+/// How the controller's internal states (RBF weights, observer, differentiator) advance between
+/// control instants (core/discrete_realisation.hpp, docs/export.md): kContinuous integrates them
+/// with the plant, seeing the state at every integrator stage; kDiscrete advances them from the
+/// sampled data only, by one explicit RK4 step of Ts per period (what `smctune export` writes).
+enum class Realisation { kContinuous, kDiscrete };
+inline constexpr EnumName<Realisation> kRealisationNames[] = {
+    {Realisation::kContinuous, "continuous"}, {Realisation::kDiscrete, "discrete"}};
+constexpr EnumTable<Realisation> EnumNames(Realisation) { return kRealisationNames; }
+
 struct ControllerConfig {
   std::string name = "custom";  ///< preset name, or "custom"
   SurfaceParams surface;
@@ -50,7 +59,8 @@ struct ControllerConfig {
   ObserverParams observer;  ///< used when use_observer
   double k = 0.291;         ///< feed-forward gain on d_hat, > 0 (Table 2; observer only)
   ReferenceFilter reference_filter = ReferenceFilter::kFd;
-  DifferentiatorParams differentiator;  ///< used when reference_filter == kAtd
+  DifferentiatorParams differentiator;                 ///< used when reference_filter == kAtd
+  Realisation realisation = Realisation::kContinuous;  ///< JSON "realisation"
 
   /// Structural constraints (docs/spec.md section 13) of every part in use. Names the field on
   /// failure.
@@ -91,6 +101,11 @@ inline PaperController PaperControllerFromString(const std::string& name) {
 }
 /// The five paper controllers in Table 3 order (the order of kPaperControllerNames).
 const std::vector<PaperController>& AllPaperControllers();
+
+/// FromString for the field realisation.
+inline Realisation RealisationFromString(const std::string& s) {
+  return FromString<Realisation>(s, "realisation");
+}
 
 /// FromString for the field reference_filter (results/json_io.cpp calls it by this name).
 inline ReferenceFilter ReferenceFilterFromString(const std::string& s) {

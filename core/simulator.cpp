@@ -5,6 +5,7 @@
 #include <functional>
 #include <type_traits>
 
+#include "core/discrete_realisation.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
 #include "core/sim_parts.hpp"
@@ -64,6 +65,9 @@ struct ClosedLoop {
   // parts see x + err at every stage.
   bool sensed = false;
   double err1 = 0.0, err2 = 0.0;
+  // Discrete realisation (core/discrete_realisation.hpp): the controller block is held here and
+  // advanced once per period from the sampled data.
+  bool discrete = false;
 
   // flatten: the whole stage (plant, sin/cos, parts) is one straight-line body; noinline keeps
   // the RK4 loop small. Measured: without these GCC 12 leaves SinCosSmall as a call and the
@@ -80,6 +84,8 @@ struct ClosedLoop {
       d_state = dist.StatePart(st.x1);
     dy[0] = st.x2;
     dy[1] = st.pt.f + st.pt.b * hold.u_plant + d_state + clock.TimePart(t);
+    if (discrete)
+      return sim::HoldControllerBlock(dy, 2 + model.Size() + obs.Size() + filter.Size());
     st.x1s = sensed ? st.x1 + err1 : st.x1;
     st.x2s = sensed ? st.x2 + err2 : st.x2;
     model.Derivative(plants, hold, st, y, dy);
@@ -141,6 +147,7 @@ class Runner {
         sensor_(sc.sensor),
         actuator_(sc.actuator, sc.sample_time) {
     rhs_.sensed = sc.sensor.Active();
+    rhs_.discrete = c.realisation == Realisation::kDiscrete;
     y_[0] = sc.x0[0];
     y_[1] = sc.x0[1];
     rhs_.model.Init(y_.data());
@@ -167,6 +174,7 @@ class Runner {
       rhs_.err2 = in.xm.x2 - y_[1];
       rhs_.hold.gs = in.co.g * in.co.s;
       if (opt_.jacobian_probe_every > 0 && k % opt_.jacobian_probe_every == 0) Probe(t);
+      if (rhs_.discrete) sim::AdvanceControllerDiscrete(rhs_, in.xm, sc_.sample_time, y_, disc_);
       if (!Advance(t, t_next)) break;
       res_.t_end = t_next;
     }
@@ -338,6 +346,7 @@ class Runner {
   SimResult res_;
   Instant it_;
   Sample smp_;
+  sim::DiscreteScratch disc_;
 };
 
 // Composition: the parts are compile-time choices (8 combinations per plant type), so every

@@ -23,10 +23,13 @@ double RelDev(double ref, double x) {
 StiffnessReport CheckStiffness(const ControllerConfig& c, double sample_time,
                                const IntegratorOptions& integ, double margin) {
   StiffnessReport r;
-  r.step = sample_time / integ.substeps;
+  // The discrete realisation advances the observer and the differentiator by one RK4 step of Ts
+  // whatever the plant's integrator (core/discrete_realisation.hpp): the check is on that step.
+  const bool discrete = c.realisation == Realisation::kDiscrete;
+  r.step = discrete ? sample_time : sample_time / integ.substeps;
   r.margin = margin;
   r.limit = margin * kRk4RealStabilityLimit;
-  r.applies = integ.kind == IntegratorKind::kRk4;
+  r.applies = discrete || integ.kind == IntegratorKind::kRk4;
   if (c.use_observer) r.observer_lambda_h = MaxAbs(c.observer.LinearPoles()) * r.step;
   if (c.reference_filter == ReferenceFilter::kAtd)
     r.differentiator_lambda_h = MaxAbs(c.differentiator.LinearPoles()) * r.step;

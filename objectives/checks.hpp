@@ -6,7 +6,9 @@
 //  - Stiffness, a priori: the linearised observer and differentiator poles lambda (docs/spec.md
 //    sections 7-8) must satisfy |lambda h| <= margin * 2.785
 //    for the RK4 step h = Ts / substeps (2.785 = RK4's real-axis stability limit; margin in
-//    (0, 1], default 0.5). Closed form, checked for every candidate before simulating.
+//    (0, 1], default 0.5); h = Ts for the discrete realisation, whose controller takes one RK4
+//    step per period with any plant integrator. Closed form, checked for every candidate
+//    before simulating.
 //  - Stiffness, a posteriori: the spectral radius of the closed-loop Jacobian of the augmented
 //    ODE along the run (central differences every `probe_every` control instants), reported as
 //    rho * h.
@@ -32,7 +34,7 @@ struct StiffnessReport {
   double observer_lambda_h = 0.0;        ///< max |lambda h| of the observer (0: none)
   double differentiator_lambda_h = 0.0;  ///< max |lambda h| of the differentiator (0: none)
   double limit = 0.0;                    ///< margin * 2.785
-  bool applies = true;                   ///< false for dopri5 (adaptive step)
+  bool applies = true;  ///< false for dopri5 (adaptive step), unless the realisation is discrete
   bool pass = true;
 };
 StiffnessReport CheckStiffness(const ControllerConfig& c, double sample_time,

@@ -36,8 +36,9 @@ ModelKind ModelKindFromString(const std::string& s, const std::string& path) {
 
 // ---- blocks ----------------------------------------------------------------------------------
 
-const std::vector<std::string> kGainSetKeys = {
-    "controller", "structure", "reference_filter", "gains", "observer", "rbf", "differentiator"};
+const std::vector<std::string> kGainSetKeys = {"controller",  "structure",     "reference_filter",
+                                               "realisation", "gains",         "observer",
+                                               "rbf",         "differentiator"};
 const std::vector<std::string> kStructureKeys = {"surface", "reaching_law", "model", "observer"};
 
 /// A block of the gain set: the table entries whose path starts with its name, plus keys that
@@ -144,6 +145,9 @@ Json GainSetToJson(const ControllerConfig& c) {
                     {"model", ToString(c.model)},
                     {"observer", c.use_observer}};
   j["reference_filter"] = ToString(c.reference_filter);
+  // Written only when it is not the default, so that every continuous set keeps its JSON (and
+  // its GainSetHash); absent reads as continuous.
+  if (c.realisation != Realisation::kContinuous) j["realisation"] = ToString(c.realisation);
   for (const Block& b : Blocks()) {
     if (!BlockInapplicability(b, c).empty()) continue;
     Json o = Json::object();
@@ -199,6 +203,8 @@ ControllerConfig GainSetFromJson(const Json& j) {
   }
   if (auto it = j.find("reference_filter"); it != j.end())
     c.reference_filter = ReferenceFilterFromString(GetString(*it, "reference_filter"));
+  if (auto it = j.find("realisation"); it != j.end())
+    c.realisation = RealisationFromString(GetString(*it, "realisation"));
 
   // 3. Blocks, each only where the structure uses it.
   for (const Block& b : Blocks())
