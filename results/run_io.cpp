@@ -1,7 +1,9 @@
 #include "results/run_io.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 #include <sstream>
 
 #include "core/math.hpp"
@@ -98,16 +100,21 @@ const std::vector<std::string>& RunSummaryKeys() {
 }
 
 std::string TrajectoryCsv(const std::vector<Sample>& samples) {
-  std::string out = "t,x1,x2,r,v,xd,xd_dot,xd_ddot,e1,e2,u,s,d,d_hat,f_hat,b_hat\n";
-  out.reserve(out.size() + samples.size() * 200);
-  char buf[512];
+  std::string out =
+      "t,x1,x2,r,v,xd,xd_dot,xd_ddot,e1,e2,u,s,d,d_hat,f_hat,b_hat,x1_meas,x2_meas,u_cmd\n";
+  out.reserve(out.size() + samples.size() * 360);
+  char buf[32];
   for (const Sample& s : samples) {
-    std::snprintf(buf, sizeof buf,
-                  "%.6f,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,"
-                  "%.10e,%.10e,%.10e\n",
-                  s.t, s.x1, s.x2, s.r, s.v, s.xd, s.xd_dot, s.xd_ddot, s.e1, s.e2, s.u, s.s, s.d,
-                  s.d_hat, s.f_hat, s.b_hat);
-    out += buf;
+    // Shortest round-trip form (std::to_chars): a replay reads back the doubles the controller
+    // saw and computed (results/c_export.hpp).
+    const double row[] = {s.t,       s.x1,    s.x2,      s.r,       s.v,    s.xd, s.xd_dot,
+                          s.xd_ddot, s.e1,    s.e2,      s.u,       s.s,    s.d,  s.d_hat,
+                          s.f_hat,   s.b_hat, s.x1_meas, s.x2_meas, s.u_cmd};
+    for (std::size_t i = 0; i < std::size(row); ++i) {
+      const auto r = std::to_chars(buf, buf + sizeof buf, row[i]);
+      out.append(buf, r.ptr);
+      out += i + 1 < std::size(row) ? ',' : '\n';
+    }
   }
   return out;
 }

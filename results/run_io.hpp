@@ -35,7 +35,9 @@ Json RunSummaryJson(const ControllerConfig& c, const Scenario& sc, const SimOpti
 const std::vector<std::string>& RunSummaryKeys();
 
 /// CSV with a header row: t, x1, x2, r, v, xd, xd_dot, xd_ddot, e1, e2, u, s, d, d_hat, f_hat,
-/// b_hat (SI units: s, rad, rad/s, rad/s^2, input unit).
+/// b_hat, x1_meas, x2_meas, u_cmd (SI units: s, rad, rad/s, rad/s^2, input unit), every value
+/// in its shortest round-trip form: x1_meas, x2_meas and v are the controller's inputs, u_cmd its
+/// command and u the applied input, so the file replays (`smctune export`, replay.c).
 std::string TrajectoryCsv(const std::vector<Sample>& samples);
 
 /// Keys a gain-set file may carry besides the gain set itself (written by `tune`); they are

@@ -113,7 +113,8 @@ TEST_F(CliTest, SimulateWritesASummaryThatReplays) {
   std::ifstream csv(a / "trajectory.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header, "t,x1,x2,r,v,xd,xd_dot,xd_ddot,e1,e2,u,s,d,d_hat,f_hat,b_hat");
+  EXPECT_EQ(header,
+            "t,x1,x2,r,v,xd,xd_dot,xd_ddot,e1,e2,u,s,d,d_hat,f_hat,b_hat,x1_meas,x2_meas,u_cmd");
   long rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
   EXPECT_EQ(rows, 8000);
