@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/cli_compare.hpp"
+#include "cli/cli_export.hpp"
 #include "cli/cli_pareto.hpp"
 #include "cli/cli_sample.hpp"
 #include "cli/cli_sensitivity.hpp"
@@ -35,6 +36,7 @@ ControllerConfig ResolveController(const RunArgs& a) {
       a.gains_file ? LoadGainSetFile(*a.gains_file)
                    : PaperPreset(PaperControllerFromString(a.controller.value_or("RBFDOSPNFTSM")));
   if (a.reference_filter) c.reference_filter = ReferenceFilterFromString(*a.reference_filter);
+  if (a.realisation) c.realisation = FromString<Realisation>(*a.realisation, "--realisation");
   if (!a.set.empty()) {
     Json j = GainSetToJson(c);
     for (const std::string& s : a.set) ApplyGainSetOverride(j, s);
@@ -104,6 +106,8 @@ void AddRunOptions(CLI::App* sub, RunArgs& a) {
   sub->add_option("--set", a.set, "override a gain-set value, e.g. --set gains.k3=80 (repeatable)")
       ->allow_extra_args(false);
   sub->add_option("--reference-filter", a.reference_filter, "none | fd | atd");
+  sub->add_option("--realisation", a.realisation,
+                  "continuous | discrete: how the controller's states advance (docs/export.md)");
   sub->add_option("--sample-time", a.sample_time, "controller sample period Ts, s");
   sub->add_option("--duration", a.duration, "simulated time T, s");
   sub->add_option("--integrator", a.integrator, "rk4 | dopri5")->capture_default_str();
@@ -344,6 +348,9 @@ int SmctuneMain(int argc, char** argv) {
   AddForceFlag(cmp_cmd, cmp.force);
   cmp_cmd->add_flag("--sensitivity", cmp.sensitivity,
                     "also the local sensitivities of each set on the first variant");
+  cmp_cmd->add_flag(
+      "--realisation", cmp.realisation,
+      "also every set in the other realisation (continuous | discrete), side by side");
 
   SampleArgs smp;
   CLI::App* smp_cmd = app.add_subcommand(
@@ -379,6 +386,8 @@ int SmctuneMain(int argc, char** argv) {
 
   ParetoArgs pareto;
   CLI::App* pareto_cmd = AddParetoCommand(app, pareto);
+  ExportArgs export_args;
+  CLI::App* export_cmd = AddExportCommand(app, export_args);
 
   bool params_markdown = false;
   CLI::App* params_cmd = app.add_subcommand(
@@ -439,6 +448,8 @@ int SmctuneMain(int argc, char** argv) {
       return RunSensitivityCommand(sens, std::cout, std::cerr);
     } else if (*pareto_cmd) {
       return RunParetoCommand(pareto, std::cout, std::cerr);
+    } else if (*export_cmd) {
+      return RunExportCommand(export_args, std::cout);
     } else if (*params_cmd) {
       PrintParameters(params_markdown, std::cout);
     } else if (*paper_cmd) {

@@ -26,6 +26,8 @@ struct RunArgs {
   std::optional<std::string> gains_file;
   std::vector<std::string> set;  ///< dotted-path assignments into the gain set
   std::optional<std::string> reference_filter;
+  std::optional<std::string>
+      realisation;  ///< continuous | discrete (core/discrete_realisation.hpp)
   std::optional<double> sample_time;
   std::optional<double> duration;
   std::string integrator = "rk4";
@@ -90,7 +92,8 @@ struct TuneArgs {
   }
 };
 
-/// The gain set a run uses: preset or file, then --reference-filter, then --set. Validated.
+/// The gain set a run uses: preset or file, then --reference-filter and --realisation, then
+/// --set. Validated.
 ControllerConfig ResolveController(const RunArgs& a);
 /// Scenario with --sample-time / --duration applied. Validated.
 Scenario ResolveScenario(const std::string& name_or_path, const RunArgs& a);
