@@ -59,6 +59,23 @@ CompareData PrepareCompare(const CompareArgs& a) {
   paper.label = "paper (" + paper.config.name + ")";
   d.sets.push_back(std::move(paper));
   for (CompareSet& s : given) d.sets.push_back(std::move(s));
+  if (a.realisation) {
+    std::vector<CompareSet> both;
+    for (CompareSet& s : d.sets) {
+      CompareSet twin;
+      twin.config = s.config;
+      twin.config.realisation = s.config.realisation == Realisation::kContinuous
+                                    ? Realisation::kDiscrete
+                                    : Realisation::kContinuous;
+      const std::string other = ToString(twin.config.realisation);
+      twin.id = s.id + "-" + other;
+      twin.label = s.label + " as " + other;
+      twin.file = s.file;
+      both.push_back(std::move(s));
+      both.push_back(std::move(twin));
+    }
+    d.sets = std::move(both);
+  }
 
   const std::vector<std::string>& specs =
       a.scenarios.empty() ? DefaultCompareVariants() : a.scenarios;

@@ -2,7 +2,7 @@
 // `smctune compare`: tuned gain sets against the paper's gains on scenario variants.
 //
 //   smctune compare --gains A.json [--gains B.json ...] [--scenario NAME[:FILTER] ...] [--out DIR]
-//                   [--validation VDIR]
+//                   [--validation VDIR] [--realisation]
 //
 // Every set (and the paper's Table 2 preset of the first set's controller) is re-simulated on
 // each variant (RK4, one step per control period, trajectories recorded); the checks are
@@ -31,6 +31,9 @@ struct CompareArgs {
   /// Also the local sensitivities of every set on the first variant (~4 x free parameters
   /// evaluations per set; cli/cli_sensitivity.hpp), in comparison.json and report.md.
   bool sensitivity = false;
+  /// Also every set (the paper's too) in the other realisation (continuous <-> discrete), each
+  /// twin right after its set: the two realisations side by side (docs/export.md).
+  bool realisation = false;
 };
 
 inline constexpr double kCompareStiffnessMargin = 0.5;

@@ -258,7 +258,8 @@ Json ComparisonJson(const CompareData& d, const PlotOutput& plots) {
                     {"label", s.label},
                     {"file", s.file.empty() ? Json(nullptr) : Json(s.file)},
                     {"controller", s.config.name},
-                    {"reference_filter", ToString(s.config.reference_filter)}});
+                    {"reference_filter", ToString(s.config.reference_filter)},
+                    {"realisation", ToString(s.config.realisation)}});
   j["sets"] = sets;
 
   Json variants = Json::array();

@@ -320,10 +320,10 @@ std::string CompareReportMarkdown(const Json& c) {
   if (c.contains("validation")) md += CompareValidationMarkdown(c["validation"]);
 
   md += "## Gain sets\n\n";
-  md += Row({"id", "label", "file", "controller", "own reference filter"}) + Rule(5);
+  md += Row({"id", "label", "file", "controller", "own reference filter", "realisation"}) + Rule(6);
   for (const Json& s : sets)
     md += Row({Str(s, "id"), Str(s, "label"), s["file"].is_null() ? "(Table 2)" : Str(s, "file"),
-               Str(s, "controller"), Str(s, "reference_filter")});
+               Str(s, "controller"), Str(s, "reference_filter"), Str(s, "realisation")});
   md += "\n";
 
   for (const Json& v : c["variants"]) md += VariantMarkdown(v, ids);
