@@ -18,6 +18,21 @@ const std::vector<PaperTable3Entry>& PaperTable3() {
   return t;
 }
 
+namespace {
+// The row of c on sc given its continuous run: the same set simulated in the discrete realisation.
+RealisationRow BothRealisations(ControllerConfig c, const Scenario& sc, const SimOptions& o,
+                                const Evaluation& continuous) {
+  RealisationRow row{
+      c.name, sc.name, c.reference_filter, continuous.sim.outcome, Outcome::kOk, continuous.metrics,
+      {}};
+  c.realisation = Realisation::kDiscrete;
+  const Evaluation d = Evaluate(c, sc, o);
+  row.discrete_outcome = d.sim.outcome;
+  row.discrete = d.metrics;
+  return row;
+}
+}  // namespace
+
 PaperReport RunPaperReport(const SimOptions& options) {
   PaperReport rep;
   rep.options = options;
@@ -30,6 +45,7 @@ PaperReport RunPaperReport(const SimOptions& options) {
     const Evaluation half = Evaluate(c, s41_half, options);
     rep.table3.push_back({e.controller, ev.sim.outcome, ev.metrics.ise, ev.metrics.iae, e.ise,
                           e.iae, half.metrics.ise, half.metrics.iae});
+    rep.realisations.push_back(BothRealisations(c, s41, options, ev));
   }
   const Scenario s42 = BuiltinScenario("paper-4.2");
   for (ReferenceFilter f : {ReferenceFilter::kNone, ReferenceFilter::kFd, ReferenceFilter::kAtd}) {
@@ -37,6 +53,7 @@ PaperReport RunPaperReport(const SimOptions& options) {
     c.reference_filter = f;
     const Evaluation ev = Evaluate(c, s42, options);
     rep.tracking.push_back({f, ev.sim.outcome, ev.metrics});
+    rep.realisations.push_back(BothRealisations(c, s42, options, ev));
   }
   return rep;
 }
@@ -55,6 +72,30 @@ std::string FilterLabel(ReferenceFilter f) {
       return "atd (tracking differentiator)";
   }
   return "?";
+}
+}  // namespace
+
+namespace {
+std::string RealisationMarkdown(const PaperReport& r) {
+  std::string md =
+      "\n## Continuous and discrete realisation (Table 2 gains)\n\n"
+      "The continuous realisation integrates the controller's states with the plant; the "
+      "discrete one advances them once per period from the sampled data (what `smctune export` "
+      "writes in C; docs/export.md). Each metric in both, and the discrete one's change.\n\n"
+      "| controller | scenario | filter | ISE cont. | ISE disc. | diff | IAE cont. | IAE disc. | "
+      "diff | tv_u cont. | tv_u disc. | diff | outcomes |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const RealisationRow& w : r.realisations) {
+    const Metrics &c = w.continuous, &d = w.discrete;
+    md += "| " + w.controller + " | " + w.scenario + " | " + ToString(w.filter) + " | " +
+          FormatNumber("%.6e", c.ise) + " | " + FormatNumber("%.6e", d.ise) + " | " +
+          FormatNumber("%+.2e", Rel(d.ise, c.ise)) + " | " + FormatNumber("%.6e", c.iae) + " | " +
+          FormatNumber("%.6e", d.iae) + " | " + FormatNumber("%+.2e", Rel(d.iae, c.iae)) + " | " +
+          FormatNumber("%.6g", c.tv_u) + " | " + FormatNumber("%.6g", d.tv_u) + " | " +
+          FormatNumber("%+.2e", Rel(d.tv_u, c.tv_u)) + " | " + ToString(w.continuous_outcome) +
+          ", " + ToString(w.discrete_outcome) + " |\n";
+  }
+  return md;
 }
 }  // namespace
 
@@ -91,6 +132,7 @@ std::string PaperReportMarkdown(const PaperReport& r) {
   md +=
       "\n\"vs clean\" is against eq. 58 without noise (what the user wants tracked); \"vs given\" "
       "is against the reference the controller used (the filter output for atd).\n";
+  md += RealisationMarkdown(r);
   return md;
 }
 
@@ -125,6 +167,17 @@ Json PaperReportJson(const PaperReport& r) {
     tr.push_back(o);
   }
   j["tracking"] = tr;
+  Json re = Json::array();
+  for (const RealisationRow& w : r.realisations)
+    re.push_back(
+        {{"controller", w.controller},
+         {"scenario", w.scenario},
+         {"reference_filter", ToString(w.filter)},
+         {"continuous",
+          {{"outcome", ToString(w.continuous_outcome)}, {"metrics", MetricsToJson(w.continuous)}}},
+         {"discrete",
+          {{"outcome", ToString(w.discrete_outcome)}, {"metrics", MetricsToJson(w.discrete)}}}});
+  j["realisations"] = re;
   return j;
 }
 

@@ -33,14 +33,24 @@ struct TrackingRow {
   Metrics metrics;
 };
 
+/// One paper case in both realisations (core/discrete_realisation.hpp).
+struct RealisationRow {
+  std::string controller, scenario;
+  ReferenceFilter filter = ReferenceFilter::kFd;
+  Outcome continuous_outcome = Outcome::kOk, discrete_outcome = Outcome::kOk;
+  Metrics continuous, discrete;
+};
+
 struct PaperReport {
   std::vector<Table3Row> table3;
   std::vector<TrackingRow> tracking;  ///< RBFDOSPNFTSM on paper-4.2
+  /// Table 3's controllers on paper-4.1, then RBFDOSPNFTSM on paper-4.2 with each filter.
+  std::vector<RealisationRow> realisations;
   SimOptions options;
 };
 
 /// Runs every Table 3 controller on paper-4.1 (and at Ts/2), and RBFDOSPNFTSM on paper-4.2 with
-/// each reference filter.
+/// each reference filter; each of these runs again in the discrete realisation.
 PaperReport RunPaperReport(const SimOptions& options);
 
 std::string PaperReportMarkdown(const PaperReport& r);
