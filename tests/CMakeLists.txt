@@ -58,3 +58,12 @@ if(SMCTUNE_HAVE_MPI AND TARGET smctune)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.cmake)
   set_tests_properties(MpiOutputsMatchSerial PROPERTIES TIMEOUT 600)
 endif()
+
+# `smctune export` of every committed gain set: host (gcc, clang) and Cortex-M4F builds, replay
+# to 1e-12, sizes and stack depth, and the emulated Cortex-M4 where qemu-system-arm is found.
+if(TARGET smctune)
+  add_test(NAME ExportCommittedGainSets
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_test.sh $<TARGET_FILE:smctune>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/export-test)
+  set_tests_properties(ExportCommittedGainSets PROPERTIES TIMEOUT 600)
+endif()
