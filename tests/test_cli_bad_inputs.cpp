@@ -305,6 +305,13 @@ std::vector<Row> FlagRows() {
   rows.push_back(Cmd("sample --ensemble {E} --samples 2", "--out is required"));
   rows.push_back(Cmd("sample --samples 2 --out {OUT}", "--ensemble is required"));
   rows.push_back(Cmd("simulate --out {OUT} --gains", "--gains"));
+  rows.push_back(Cmd("export --gains {G}", "--out is required"));
+  rows.push_back(Cmd("export --out {OUT}", "--gains is required"));
+  rows.push_back(Cmd("export --gains {G} --out {OUT} --prefix 9x", "--prefix \"9x\" is not a C"));
+  rows.push_back(
+      Cmd("export --gains {G} --out {OUT} --real half", "--real = \"half\" is not one of"));
+  rows.push_back(Cmd("simulate --out {OUT} --realisation sampled",
+                     "--realisation = \"sampled\" is not one of: continuous, discrete"));
   // Seeds: negative, fractional, not a number, too large.
   for (const char* seed : {"-1", "1.5", "abc", "1e3", "18446744073709551616", "0x10", "+3", ""})
     rows.push_back(Cmd(std::string("tune --seed '") + seed + "' --budget 5 --out {OUT}",
