@@ -4,6 +4,7 @@
 #include "results/c_export.hpp"
 
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <variant>
@@ -32,20 +33,18 @@ namespace {
 using c_export::Dialect;
 using c_export::Subst;
 
-std::string LiteralDouble(double v) {
+// Shortest round-trip text (std::to_chars) of the value in the real type: 0.1, not
+// 0.10000000000000001; a C floating literal (".0" added to an integer).
+template <class T>
+std::string ShortestLiteral(T v) {
   char buf[48];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  std::string s = buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, r.ptr);
   if (s.find_first_of(".en") == std::string::npos) s += ".0";
   return s;
 }
-std::string LiteralFloat(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(v)));
-  std::string s = buf;
-  if (s.find_first_of(".en") == std::string::npos) s += ".0";
-  return s + "f";
-}
+std::string LiteralDouble(double v) { return ShortestLiteral(v); }
+std::string LiteralFloat(double v) { return ShortestLiteral(static_cast<float>(v)) + "f"; }
 
 // Offsets of the controller's ODE states in NAME_state.z (the simulator's block order).
 struct Layout {

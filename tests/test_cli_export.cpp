@@ -33,7 +33,7 @@ TEST_F(CliExport, WritesTheFourFilesWithThePrefixAndNotesTheRealisation) {
   EXPECT_FALSE(fs::exists(tmp_ / "c.partial"));
   EXPECT_THAT(r.out, HasSubstr("tuned on the continuous realisation"));
   const std::string h = cli_test::Slurp(tmp_ / "c" / "pend.h");
-  EXPECT_THAT(h, HasSubstr("#define pend_SAMPLE_TIME 0.00100000005f"));
+  EXPECT_THAT(h, HasSubstr("#define pend_SAMPLE_TIME 0.001f"));
   EXPECT_THAT(h, HasSubstr("float pend_step(pend_state *s, float x1, float x2, float r);"));
   EXPECT_THAT(h, HasSubstr("gain_set_fnv1a64"));
   const std::string c = cli_test::Slurp(tmp_ / "c" / "pend.c");
