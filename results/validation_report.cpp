@@ -161,11 +161,14 @@ std::string ValidationReportMarkdown(const Json& v) {
       "p90, each over its own successful samples.\n";
 
   md += "\n" + InfluenceMarkdown(v) + PlotsMarkdown(Get(v, "plots"));
-  md += "## Outcomes\n\n| set | controller | samples | ok | failures |\n|---|---|---|---|---|\n";
+  md +=
+      "## Outcomes\n\n| set | controller | realisation | samples | ok | failures |\n"
+      "|---|---|---|---|---|---|\n";
   for (const Json& s : v["sets"])
     md += "| " + s["label"].get<std::string>() + " | " + s["controller"].get<std::string>() +
-          " | " + std::to_string(s["samples"].get<long>()) + " | " +
-          std::to_string(s["ok"].get<long>()) + " | " + Failures(s["failures"]) + " |\n";
+          " | " + s.value("realisation", std::string("continuous")) + " | " +
+          std::to_string(s["samples"].get<long>()) + " | " + std::to_string(s["ok"].get<long>()) +
+          " | " + Failures(s["failures"]) + " |\n";
 
   for (const Json& s : v["sets"]) {
     md += "\n## " + s["label"].get<std::string>() + "\n\n";
