@@ -4,6 +4,8 @@ file(GLOB SMCTUNE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tes
 add_executable(smctune_tests ${SMCTUNE_TEST_SOURCES})
 target_link_libraries(smctune_tests PRIVATE smctune::core smctune::objectives smctune::results
                                             GTest::gtest GTest::gmock GTest::gtest_main)
+# dlopen: tests/test_results_c_export.cpp loads the exported C controller into a test harness.
+target_link_libraries(smctune_tests PRIVATE ${CMAKE_DL_LIBS})
 # Tests that read committed files (docs/parameters.md, results/gains/, examples/plants/) find them
 # through this definition.
 target_compile_definitions(smctune_tests PRIVATE SMCTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -55,4 +57,13 @@ if(SMCTUNE_HAVE_MPI AND TARGET smctune)
             -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/mpi-test
             -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.cmake)
   set_tests_properties(MpiOutputsMatchSerial PROPERTIES TIMEOUT 600)
+endif()
+
+# `smctune export` of every committed gain set: host (gcc, clang) and Cortex-M4F builds, replay
+# to 1e-12, sizes and stack depth, and the emulated Cortex-M4 where qemu-system-arm is found.
+if(TARGET smctune)
+  add_test(NAME ExportCommittedGainSets
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_test.sh $<TARGET_FILE:smctune>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/export-test)
+  set_tests_properties(ExportCommittedGainSets PROPERTIES TIMEOUT 600)
 endif()
