@@ -29,6 +29,10 @@
 #include <cstring>
 #include <limits>
 
+// Every function of the law is inlined where it is called: left as calls (GCC does so for some
+// lane instantiations), they cost more than their operations.
+#define SMCTUNE_LAW_INLINE [[gnu::always_inline]] inline
+
 namespace smctune::law {
 
 namespace {
@@ -62,14 +66,14 @@ namespace {
 
 /// sgn(v) in {-1, 0, +1} (NaN gives 0).
 template <class V>
-V Sgn(const V& v) {
+SMCTUNE_LAW_INLINE V Sgn(const V& v) {
   return Select(v > 0.0, V(1.0), Select(v < 0.0, V(-1.0), V(0.0)));
 }
 
 namespace detail {
 // 2^e for integral e in [-1022, 1023] given as a double, through the exponent bits.
 template <class V>
-V Pow2(const V& e) {
+SMCTUNE_LAW_INLINE V Pow2(const V& e) {
   using W = decltype(Bits(e));
   constexpr double kShift = 0x1.8p52;  // e + kShift holds e in its low mantissa bits
   return FromBits((Bits(e + kShift) - Bits(V(kShift)) + W(1023)) << 52);
@@ -79,7 +83,7 @@ V Pow2(const V& e) {
 // its coefficients rounded to double), evaluated as 1 + (r + r^2 q(r)) so that the one rounding
 // near 1 is the last operation; q by Estrin's scheme (depth 4, where Horner's is 9).
 template <class V>
-V ExpReduced(const V& r) {
+SMCTUNE_LAW_INLINE V ExpReduced(const V& r) {
   constexpr double c[12] = {1.0,
                             1.0,
                             0.5000000000000019,
@@ -101,7 +105,7 @@ V ExpReduced(const V& r) {
 
 // n = round(x / ln 2) and r = x - n ln 2 in two parts (n ln2Hi is exact: 32 significant bits).
 template <class V>
-void ReduceLn2(const V& x, V* n, V* r) {
+SMCTUNE_LAW_INLINE void ReduceLn2(const V& x, V* n, V* r) {
   constexpr double kLog2e = 1.4426950408889634, kShift = 0x1.8p52;
   constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
   *n = (x * kLog2e + kShift) - kShift;
@@ -114,7 +118,7 @@ void ReduceLn2(const V& x, V* n, V* r) {
 /// (n within the normal exponents) and two factors otherwise, so overflow gives +inf and a
 /// subnormal result rounds once (to +0 below about -745.1). NaN gives NaN.
 template <class V>
-V Exp(const V& x) {
+SMCTUNE_LAW_INLINE V Exp(const V& x) {
   const V xc = Min(Max(x, V(-746.0)), V(710.0));
   V n, r;
   detail::ReduceLn2(xc, &n, &r);
@@ -135,7 +139,7 @@ V Exp(const V& x) {
 /// f - s (f - R(s^2)) or f - (f^2/2 - s (f^2/2 + R)), then + k ln 2 in two parts. Subnormal x
 /// is scaled by 2^54 first. log 0 = -inf, log of a negative number or NaN is NaN, log inf = inf.
 template <class V>
-V Log(const V& x) {
+SMCTUNE_LAW_INLINE V Log(const V& x) {
   using W = decltype(Bits(x));
   constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
   constexpr double Lg1 = 6.666666666666735130e-01, Lg2 = 3.999999999940941908e-01,
@@ -178,7 +182,7 @@ V Log(const V& x) {
 /// relative with its coefficients rounded to double); above: sgn(x) (1 - 2 / (e^{2|x|} + 1)).
 /// NaN gives NaN.
 template <class V>
-V Tanh(const V& x) {
+SMCTUNE_LAW_INLINE V Tanh(const V& x) {
   const V x2 = x * x;
   const V series =
       x * (1.0 - x2 * (1.0 / 3.0 - x2 * (2.0 / 15.0 - x2 * (17.0 / 315.0 - x2 * (62.0 / 2835.0)))));
@@ -201,7 +205,7 @@ V Tanh(const V& x) {
 namespace detail {
 // fdlibm's __sin and __cos kernels on [-pi/4, pi/4] (error < 1 ulp); y is the tail of x.
 template <class V>
-V KernelSin(const V& x, const V& y, bool tail) {
+SMCTUNE_LAW_INLINE V KernelSin(const V& x, const V& y, bool tail) {
   constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
                    S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
                    S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
@@ -212,7 +216,7 @@ V KernelSin(const V& x, const V& y, bool tail) {
   return x - ((z * (0.5 * y - v * r) - y) - v * S1);
 }
 template <class V>
-V KernelCos(const V& x, const V& y) {
+SMCTUNE_LAW_INLINE V KernelCos(const V& x, const V& y) {
   constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
                    C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                    C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
@@ -228,7 +232,7 @@ V KernelCos(const V& x, const V& y) {
 /// two-part pi/2 up to pi/2 (the subtraction is exact by Sterbenz's lemma), libm beyond (the
 /// simulator stops at pi/2). Within 1 ulp of glibc.
 template <class V>
-void SinCosSmall(const V& x, V* s, V* c) {
+SMCTUNE_LAW_INLINE void SinCosSmall(const V& x, V* s, V* c) {
   constexpr double kPio4 = 7.85398163397448278999e-01;
   constexpr double kPio2Hi = 1.57079632679489655800e+00;  // fl(pi/2)
   constexpr double kPio2Lo = 6.12323399573676603587e-17;  // pi/2 - kPio2Hi
@@ -260,7 +264,7 @@ void SinCosSmall(const V& x, V* s, V* c) {
 /// remainder, the quadrant from n mod 4; |x| >= 2^19 pi or not finite: libm. Within 1 ulp of
 /// glibc over |x| < 2^19 pi.
 template <class V>
-void SinCosAny(const V& x, V* s, V* c) {
+SMCTUNE_LAW_INLINE void SinCosAny(const V& x, V* s, V* c) {
   constexpr double kInvPio2 = 6.36619772367581382433e-01, kShift = 0x1.8p52;
   constexpr double kPio2_1 = 1.57079632673412561417e+00, kPio2_2 = 6.07710050630396597660e-11,
                    kPio2_2t = 2.02226624879595063154e-21;

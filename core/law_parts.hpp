@@ -47,7 +47,7 @@ struct Derived {
   V atd_r2;          ///< differentiator.R^2
 };
 template <class V>
-Derived<V> Derive(const V* g) {
+SMCTUNE_LAW_INLINE Derived<V> Derive(const V* g) {
   const V& obs_r = g[GainIndex("observer.R")];
   const V& atd_r = g[GainIndex("differentiator.R")];
   return {1.0 / obs_r, 0.5 * g[GainIndex("differentiator.b")], 1.0 / atd_r, atd_r * atd_r};
@@ -64,7 +64,7 @@ struct SurfaceOut {
   V s, g, n;
 };
 template <class V>
-SurfaceOut<V> Surface(SurfaceKind kind, const V* g, const V& e1, const V& e2) {
+SMCTUNE_LAW_INLINE SurfaceOut<V> Surface(SurfaceKind kind, const V* g, const V& e1, const V& e2) {
   const V& qp = g[GainIndex("q_over_p")];
   const V a2 = Abs(e2);
   const auto pos2 = a2 > 0.0;
@@ -98,7 +98,7 @@ SurfaceOut<V> Surface(SurfaceKind kind, const V* g, const V& e1, const V& e2) {
 /// The reaching term R(s) (docs/spec.md section 4): exponential w s + rho sgn(s); second power
 /// k3 sig^{c2}(s) + k4 sig^{c3}(s) (one logarithm for both powers; 0 at s = 0).
 template <class V>
-V Reaching(ReachingKind kind, const V* g, const V& s) {
+SMCTUNE_LAW_INLINE V Reaching(ReachingKind kind, const V* g, const V& s) {
   switch (kind) {
     case ReachingKind::kExponential:
       return g[GainIndex("w")] * s + g[GainIndex("rho")] * Sgn(s);
@@ -131,7 +131,7 @@ struct ControlOut {
 /// u = -(f_hat + N + R(s) - x_d'' + k d_hat) / b_hat (docs/spec.md section 5; k d_hat with the
 /// observer only).
 template <class V>
-ControlOut<V> Control(const Structure& st, const V* g, const ControlIn<V>& in) {
+SMCTUNE_LAW_INLINE ControlOut<V> Control(const Structure& st, const V* g, const ControlIn<V>& in) {
   const SurfaceOut<V> se = Surface(st.surface, g, in.e1, in.e2);
   V bracket = in.f_hat + se.n + Reaching(st.reaching, g, se.s) - in.xd_ddot;
   if (st.observer) bracket = bracket + g[GainIndex("k")] * in.d_hat;
@@ -140,7 +140,7 @@ ControlOut<V> Control(const Structure& st, const V* g, const ControlIn<V>& in) {
 
 /// |u| <= u_limit (the known saturation the controller applies to its own command).
 template <class V, class Mask>
-V Saturate(const V& u, const V& u_limit, Mask* saturated) {
+SMCTUNE_LAW_INLINE V Saturate(const V& u, const V& u_limit, Mask* saturated) {
   *saturated = Abs(u) > u_limit;
   return Select(*saturated, CopySign(u_limit, u), u);
 }
@@ -148,20 +148,21 @@ V Saturate(const V& u, const V& u_limit, Mask* saturated) {
 /// The fd reference filter: backward differences of the reference samples v_k, v_{k-1},
 /// v_{k-2} (zero before two samples exist).
 template <class V>
-void FdDerivatives(long k, const V& v, const V& v1, const V& v2, double ts, V* xd_dot, V* xd_ddot) {
+SMCTUNE_LAW_INLINE void FdDerivatives(long k, const V& v, const V& v1, const V& v2, double ts,
+                                      V* xd_dot, V* xd_ddot) {
   *xd_dot = k >= 1 ? (v - v1) / ts : V(0.0);
   *xd_ddot = k >= 2 ? (v - 2.0 * v1 + v2) / (ts * ts) : V(0.0);
 }
 
 /// 1 / (2 g_j^2) of an RBF width g_j.
 template <class V>
-V RbfInvTwoWidth2(const V& width) {
+SMCTUNE_LAW_INLINE V RbfInvTwoWidth2(const V& width) {
   return 1.0 / (2.0 * width * width);
 }
 /// h_j(x) = exp(-|x - c_j|^2 / (2 g_j^2)) for the m nodes (docs/spec.md section 6).
 template <class V>
-void RbfBasis(int m, const V* cx1, const V* cx2, const V* inv_two_w2, const V& x1, const V& x2,
-              V* h) {
+SMCTUNE_LAW_INLINE void RbfBasis(int m, const V* cx1, const V* cx2, const V* inv_two_w2,
+                                 const V& x1, const V& x2, V* h) {
   for (int j = 0; j < m; ++j) {
     const V d1 = x1 - cx1[j];
     const V d2 = x2 - cx2[j];
@@ -170,15 +171,15 @@ void RbfBasis(int m, const V* cx1, const V* cx2, const V* inv_two_w2, const V& x
 }
 /// a^T h over m nodes.
 template <class V>
-V RbfDot(int m, const V* a, const V* h) {
+SMCTUNE_LAW_INLINE V RbfDot(int m, const V* a, const V* h) {
   V s(0.0);
   for (int j = 0; j < m; ++j) s = s + a[j] * h[j];
   return s;
 }
 /// f_hat = W^T h, b_hat = V^T h floored at rbf.b_floor (floor: the floor was applied).
 template <class V, class Mask>
-void RbfEstimate(int m, const V* g, const V* w, const V* v, const V* h, V* f_hat, V* b_hat,
-                 Mask* floor) {
+SMCTUNE_LAW_INLINE void RbfEstimate(int m, const V* g, const V* w, const V* v, const V* h, V* f_hat,
+                                    V* b_hat, Mask* floor) {
   const V& b_floor = g[GainIndex("b_floor")];
   const V b_raw = RbfDot(m, v, h);
   *floor = !(b_raw >= b_floor);
@@ -187,7 +188,8 @@ void RbfEstimate(int m, const V* g, const V* w, const V* v, const V* h, V* f_hat
 }
 /// The model's f and b inside the period (the observer's estimated model): b at least b_floor.
 template <class V>
-void RbfStageEstimate(int m, const V* g, const V* w, const V* v, const V* h, V* f, V* b) {
+SMCTUNE_LAW_INLINE void RbfStageEstimate(int m, const V* g, const V* w, const V* v, const V* h,
+                                         V* f, V* b) {
   const V& b_floor = g[GainIndex("b_floor")];
   *f = RbfDot(m, w, h);
   const V dv = RbfDot(m, v, h);
@@ -195,7 +197,8 @@ void RbfStageEstimate(int m, const V* g, const V* w, const V* v, const V* h, V* 
 }
 /// The adaptive laws W' = r1 G s h, V' = r2 G s u h with G s and u held over the period.
 template <class V>
-void RbfAdapt(int m, const V* g, const V& gs, const V& u, const V* h, V* dw, V* dv) {
+SMCTUNE_LAW_INLINE void RbfAdapt(int m, const V* g, const V& gs, const V& u, const V* h, V* dw,
+                                 V* dv) {
   const V kw = g[GainIndex("r1")] * gs, kv = g[GainIndex("r2")] * gs * u;
   for (int j = 0; j < m; ++j) {
     dw[j] = kw * h[j];
@@ -207,8 +210,9 @@ void RbfAdapt(int m, const V* g, const V& gs, const V& u, const V* h, V* dw, V* 
 /// d_hat' = -R^2 (a1 tanh(b1 (x2_hat - x2)) + a2 tanh(b2 d_hat / R)), with the model's f, b
 /// and the controller's x2.
 template <class V>
-void ObserverDerivative(const V* g, const Derived<V>& d, const V& x2_hat, const V& d_hat,
-                        const V& x2, const V& f, const V& b, const V& u, V* dx2_hat, V* dd_hat) {
+SMCTUNE_LAW_INLINE void ObserverDerivative(const V* g, const Derived<V>& d, const V& x2_hat,
+                                           const V& d_hat, const V& x2, const V& f, const V& b,
+                                           const V& u, V* dx2_hat, V* dd_hat) {
   const V& r = g[GainIndex("observer.R")];
   *dx2_hat = f + b * u + d_hat;
   *dd_hat =
@@ -221,7 +225,8 @@ void ObserverDerivative(const V* g, const Derived<V>& d, const V& x2_hat, const 
 /// z0..z2' = z1..z3, z3' = -R^4 sum_i sigma(z_i / R^i; a_i) with sigma(z; a) = (a/2) tanh(b z/2)
 /// and z0 taken against the integral I, I' = v.
 template <class V>
-void AtdDerivative(const V* g, const Derived<V>& d, const V* z, const V& v, V* dz) {
+SMCTUNE_LAW_INLINE void AtdDerivative(const V* g, const Derived<V>& d, const V* z, const V& v,
+                                      V* dz) {
   const V& hb = d.atd_half_b;
   const V& ir = d.atd_inv_r;
   const V sum = 0.5 * (g[GainIndex("differentiator.a0")] * Tanh(hb * (z[0] - z[4])) +
@@ -238,8 +243,8 @@ void AtdDerivative(const V* g, const Derived<V>& d, const V* z, const V& v, V* d
 /// The inverted pendulum's f and b (docs/spec.md section 1) given sin x1 = s, cos x1 = c and
 /// inv_m = 1 / (mc + mp).
 template <class V>
-void PendulumTerms(const V& grav, const V& mp, const V& l, const V& inv_m, const V& x2, const V& s,
-                   const V& c, V* f, V* b) {
+SMCTUNE_LAW_INLINE void PendulumTerms(const V& grav, const V& mp, const V& l, const V& inv_m,
+                                      const V& x2, const V& s, const V& c, V* f, V* b) {
   const V inv_den = 1.0 / (l * (4.0 / 3.0 - mp * c * c * inv_m));
   *f = (grav * s - mp * l * x2 * x2 * c * s * inv_m) * inv_den;
   *b = c * inv_m * inv_den;
@@ -248,7 +253,8 @@ void PendulumTerms(const V& grav, const V& mp, const V& l, const V& inv_m, const
 /// One classical RK4 step of length h on the n values y, with the caller's stage buffers:
 /// rhs(stage, y, dy) evaluates the right-hand side at stage 0 (t), 1 and 2 (t + h/2), 3 (t + h).
 template <class V, class Rhs>
-void Rk4Step(Rhs&& rhs, std::size_t n, double h, V* y, V* k1, V* k2, V* k3, V* k4, V* yt) {
+SMCTUNE_LAW_INLINE void Rk4Step(Rhs&& rhs, std::size_t n, double h, V* y, V* k1, V* k2, V* k3,
+                                V* k4, V* yt) {
   rhs(0, static_cast<const V*>(y), k1);
   for (std::size_t i = 0; i < n; ++i) yt[i] = y[i] + 0.5 * h * k1[i];
   rhs(1, static_cast<const V*>(yt), k2);

@@ -23,9 +23,22 @@
 //
 //   ./build/tests/smctune_bench --benchmark_filter=Simulate --benchmark_repetitions=10
 //       --benchmark_report_aggregates_only=true   (one command line)
+//
+// The core-speed pair: HandLoop/SPNFTSM/paper-4.1 is the closed loop written out by hand, the
+// way one would without the simulator (the law's functions called in one loop, sin(omega t) at
+// every stage, no parts, sinks or checks); beside Simulate/SPNFTSM/paper-4.1/fd/nometrics it
+// shows what the simulator's composition costs. It computes the same run (the benchmark stops
+// with an error if its final state differs from Simulate's by more than 1e-12):
+//
+//   ./build/tests/smctune_bench
+//       --benchmark_filter='(HandLoop/SPNFTSM/paper-4.1|Simulate/SPNFTSM/paper-4.1/fd/nometrics)$'
+//       --benchmark_repetitions=20 --benchmark_enable_random_interleaving=true
+//       --benchmark_report_aggregates_only=true   (one line)
 #include <benchmark/benchmark.h>
 
 #include "core/batch_simulator.hpp"
+#include "core/law_parts.hpp"
+#include "core/parameter_table.hpp"
 #include "core/simulator.hpp"
 #include "objectives/lane_metrics.hpp"
 #include "objectives/metrics.hpp"
@@ -58,6 +71,68 @@ void BM_Simulate(benchmark::State& state, PaperController pc, const char* scenar
   state.counters["runs"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
+
+// The SPNFTSM closed loop of paper-4.1 by hand (see the top of this file); returns x1(T).
+double HandLoop(const ControllerConfig& c, const Scenario& sc) {
+  const GainArray g = GainsOf(c);
+  const law::Structure st = law::StructureOf(c);
+  const auto& pp = std::get<InvertedPendulum::Params>(sc.plant);
+  const double inv_m = 1.0 / (pp.mc + pp.mp);
+  const Disturbance& d = sc.disturbance;
+  const double ts = sc.sample_time;
+  double y[2] = {sc.x0[0], sc.x0[1]}, k1[2], k2[2], k3[2], k4[2], yt[2];
+  double v1 = 0.0, v2 = 0.0;
+  for (long k = 0; k < sc.Steps(); ++k) {
+    const double t = static_cast<double>(k) * ts, t_next = static_cast<double>(k + 1) * ts;
+    const double v = sc.reference.Eval(t).r + 0.0;
+    double xd_dot, xd_ddot, s, cs, f, b;
+    law::FdDerivatives(k, v, v1, v2, ts, &xd_dot, &xd_ddot);
+    v2 = v1;
+    v1 = v;
+    law::SinCosSmall(y[0], &s, &cs);
+    law::PendulumTerms(pp.g, pp.mp, pp.l, inv_m, y[1], s, cs, &f, &b);
+    const law::ControlOut<double> co = law::Control(
+        st, g.data(), law::ControlIn<double>{y[0] - v, y[1] - xd_dot, xd_ddot, f, b, 0.0});
+    bool sat;
+    const double u = law::Saturate(co.u, sc.actuator.u_limit, &sat);
+    const double h = t_next - t;
+    law::Rk4Step(
+        [&](int stage, const double* ys, double* dy) {
+          const double tt = stage == 0 ? t : stage == 3 ? t_next : t + 0.5 * h;
+          double sn, cn, ff, bb, sw, cw;
+          law::SinCosSmall(ys[0], &sn, &cn);
+          law::PendulumTerms(pp.g, pp.mp, pp.l, inv_m, ys[1], sn, cn, &ff, &bb);
+          law::SinCosAny(d.omega * tt, &sw, &cw);
+          dy[0] = ys[1];
+          dy[1] = ff + bb * u + (d.state_gain * sn + d.offset) + d.amplitude * sw;
+        },
+        2, h, y, k1, k2, k3, k4, yt);
+  }
+  return y[0];
+}
+
+void BM_HandLoop(benchmark::State& state) {
+  const ControllerConfig c = PaperPreset(PaperController::kSpnftsm);
+  const Scenario sc = BuiltinScenario("paper-4.1");
+  TrajectoryRecorder rec;
+  Simulate(c, sc, SimOptions{}, &rec);
+  double x1_end = 0.0;
+  for (auto _ : state) {
+    x1_end = HandLoop(c, sc);
+    benchmark::DoNotOptimize(x1_end);
+  }
+  // Simulate's last sample is x(T - Ts); one more step of the hand loop's own would be x(T):
+  // compare the run's end through a second, one-step-shorter hand loop instead.
+  Scenario shorter = sc;
+  shorter.duration = sc.duration - sc.sample_time;
+  const double want = rec.samples.back().x1, got = HandLoop(c, shorter);
+  if (std::abs(got - want) > 1e-12 * std::max(1.0, std::abs(want)))
+    state.SkipWithError("the hand-written loop does not compute Simulate's run");
+  state.SetItemsProcessed(state.iterations() * sc.Steps());
+  state.counters["runs"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_HandLoop)->Name("HandLoop/SPNFTSM/paper-4.1")->Unit(benchmark::kMillisecond);
 
 // kBatchRuns runs per iteration (a multiple of every kernel's width), lane i with k3, alpha1,
 // the pendulum mass and x0 scaled by 1 + 0.01 i and its own noise seed.
