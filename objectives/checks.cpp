@@ -51,18 +51,25 @@ ValidityReport CheckIntegratorValidity(const ControllerConfig& c,
   tight.integrator.kind = IntegratorKind::kDopri5;
   tight.integrator.rtol = kValidityDopri5Rtol;
   tight.integrator.atol = kValidityDopri5Atol;
-  for (const Scenario& sc : scenarios) {
-    const Evaluation ref = Evaluate(c, sc, base);
+  // The base and the finer RK4 runs of every scenario on the lanes (the same results as one by
+  // one); dopri5 runs one by one, only as far as the report needs.
+  std::vector<LaneRun> runs;
+  for (const Scenario& sc : scenarios) runs.push_back({c, sc});
+  const std::vector<Evaluation> refs = EvaluateRuns(runs, base, LaneWidth());
+  std::vector<Evaluation> fines;
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const Scenario& sc = scenarios[i];
+    const Evaluation& ref = refs[i];
     if (!ref.sim.ok()) {
       rep.pass = false;
       rep.failure = sc.name + ": reference run " + ToString(ref.sim.outcome);
       return rep;
     }
-    for (const auto& [label, opt] :
-         {std::pair<std::string, SimOptions>{"rk4 x" + std::to_string(finer.integrator.substeps),
-                                             finer},
-          {"dopri5 rtol " + FormatValue(kValidityDopri5Rtol), tight}}) {
-      const Evaluation ev = Evaluate(c, sc, opt);
+    if (fines.empty()) fines = EvaluateRuns(runs, finer, LaneWidth());
+    for (int which = 0; which < 2; ++which) {
+      const std::string label = which == 0 ? "rk4 x" + std::to_string(finer.integrator.substeps)
+                                           : "dopri5 rtol " + FormatValue(kValidityDopri5Rtol);
+      const Evaluation ev = which == 0 ? fines[i] : Evaluate(c, sc, tight);
       if (!ev.sim.ok()) {
         rep.pass = false;
         rep.failure = sc.name + " with " + label + ": " + ToString(ev.sim.outcome) + " (" +
@@ -110,11 +117,18 @@ std::vector<SensitivityEntry> SampleRateSensitivity(const ControllerConfig& c,
                                                     const SimOptions& base,
                                                     const std::vector<std::string>& metrics) {
   std::vector<SensitivityEntry> out;
+  std::vector<LaneRun> runs, halves;  // on the lanes: the same results as one by one
   for (const Scenario& sc : scenarios) {
-    Scenario half = sc;
-    half.sample_time = sc.sample_time / 2.0;
-    const Evaluation a = Evaluate(c, sc, base);
-    const Evaluation b = Evaluate(c, half, base);
+    runs.push_back({c, sc});
+    halves.push_back({c, sc});
+    halves.back().scenario.sample_time = sc.sample_time / 2.0;
+  }
+  const std::vector<Evaluation> as = EvaluateRuns(runs, base, LaneWidth());
+  const std::vector<Evaluation> bs = EvaluateRuns(halves, base, LaneWidth());
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const Scenario& sc = scenarios[i];
+    const Evaluation& a = as[i];
+    const Evaluation& b = bs[i];
     for (const std::string& m : metrics) {
       if (!a.metrics.Has(m)) continue;
       SensitivityEntry e{sc.name, m, a.metrics.Get(m, sc.duration), 0.0, 0.0};
