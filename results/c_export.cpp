@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <variant>
 
+#include "core/law_parts.hpp"
 #include "core/parameters.hpp"
 #include "results/c_export_text.hpp"
 #include "results/c_expression.hpp"
@@ -211,17 +212,21 @@ std::string Generator::Constants() const {
            std::string(p.unit) + "): " + std::string(p.meaning) + " */\n";
   }
   if (l_.rbf) {
-    std::string c1, c2, g;
+    std::string c1, c2, g, ig;
     for (std::size_t j = 0; j < l_.m; ++j) {
       const std::string sep = j ? ", " : "";
       c1 += sep + L(c_.rbf.centres[j][0]);
       c2 += sep + L(c_.rbf.centres[j][1]);
       g += sep + L(c_.rbf.widths[j]);
+      ig += sep + L(law::RbfInvTwoWidth2(c_.rbf.widths[j]));
     }
     const std::string m = std::to_string(l_.m);
     out += "static const @R rbf_c1[" + m + "] = {" + c1 + "}; /* rbf.centres[j][0] */\n";
     out += "static const @R rbf_c2[" + m + "] = {" + c2 + "}; /* rbf.centres[j][1] */\n";
-    out += "static const @R rbf_g[" + m + "] = {" + g + "}; /* rbf.widths */\n";
+    // The basis reads 1 / (2 g_j^2), computed once by the law's own function.
+    out += "/* 1 / (2 g_j^2) of the widths rbf.widths g_j = {" + g +
+           "} (core/law_parts.hpp RbfInvTwoWidth2) */\n";
+    out += "static const @R rbf_inv_two_g2[" + m + "] = {" + ig + "};\n";
   }
   if (l_.observer)
     out += "static const @R observer_x2_hat_0 = " + L(sc_.x0[1]) +
@@ -261,12 +266,12 @@ std::string Generator::DesignFunction() const {
 
 std::string Generator::RbfFunctions() const {
   const std::string m = std::to_string(l_.m);
-  return "/* RBF basis h_j(x) = exp(-|x - c_j|^2 / (2 g_j^2)) and W^T h (docs/spec.md section 6). "
-         "*/\n"
+  return "/* RBF basis h_j(x) = exp(-|x - c_j|^2 / (2 g_j^2)) and a^T h (docs/spec.md section 6;\n"
+         " * core/law_parts.hpp RbfBasis, RbfDot). */\n"
          "static void smc_basis(@R x1, @R x2, @R *h) {\n  int j;\n  for (j = 0; j < " +
          m +
          "; ++j) {\n    const @R d1 = x1 - rbf_c1[j];\n    const @R d2 = x2 - rbf_c2[j];\n"
-         "    h[j] = exp@f(-(d1 * d1 + d2 * d2) / ((@R)2 * rbf_g[j] * rbf_g[j]));\n  }\n}\n"
+         "    h[j] = smc_exp(-(d1 * d1 + d2 * d2) * rbf_inv_two_g2[j]);\n  }\n}\n"
          "static @R smc_dot(const @R *a, const @R *h) {\n  @R s = 0;\n  int j;\n"
          "  for (j = 0; j < " +
          m + "; ++j) s += a[j] * h[j];\n  return s;\n}\n";
@@ -278,7 +283,8 @@ std::string Generator::Derivative() const {
       "typedef struct {\n  @R x1, x2, u, v, gs, f, b;\n";
   if (l_.rbf) out += "  @R h[" + std::to_string(l_.m) + "];\n";
   out +=
-      "} smc_held;\n\n/* z' with every input held (core/sim_parts.hpp Derivative). */\n"
+      "} smc_held;\n\n/* z' with every input held (core/discrete_realisation.hpp "
+      "HeldControllerDerivative). */\n"
       "static void smc_derivative(const smc_held *hd, const @R *z, @R *dz) {\n"
       "  (void)z; /* W and V alone do not read the state */\n";
   if (l_.rbf)
@@ -298,15 +304,19 @@ std::string Generator::Derivative() const {
                               ", hd->h);\n    const @R mb = smc_max2(smc_dot(z + " + Idx(l_.v, 0) +
                               ", hd->h), rbf_b_floor);\n"
                         : "  {\n    const @R mf = hd->f, mb = hd->b;\n";
+    // core/law_parts.hpp ObserverDerivative, with Derive's 1 / R.
     out +=
-        "    dz[" + o0 + "] = mf + mb * hd->u + z[" + o1 + "];\n    dz[" + o1 +
+        "    const @R inv_r = (@R)1 / observer_R;\n"
+        "    dz[" +
+        o0 + "] = mf + mb * hd->u + z[" + o1 + "];\n    dz[" + o1 +
         "] = -observer_R * observer_R *\n             (observer_a1 * smc_tanh(observer_b1 * (z[" +
         o0 + "] - hd->x2)) +\n              observer_a2 * smc_tanh(observer_b2 * z[" + o1 +
-        "] / observer_R));\n  }\n";
+        "] * inv_r));\n  }\n";
   }
   if (l_.atd_on) {
     auto z = [&](int i) { return "z[" + Idx(l_.atd, i) + "]"; };
     auto dz = [&](int i) { return "dz[" + Idx(l_.atd, i) + "]"; };
+    // core/law_parts.hpp AtdDerivative, with Derive's b / 2, 1 / R and R^2.
     out +=
         "  {\n    const @R hb = (@R)0.5 * differentiator_b;\n"
         "    const @R ir = (@R)1 / differentiator_R;\n"
@@ -322,7 +332,7 @@ std::string Generator::Derivative() const {
   }
   out += "}\n\n";
   out +=
-      R"(/* One classical RK4 step of length Ts with the inputs held (core/discrete_realisation.hpp). */
+      R"(/* One classical RK4 step of length Ts with the inputs held (core/law_parts.hpp Rk4Step). */
 static void smc_advance(@R *z, const smc_held *hd) {
   @R k1[@P_STATES], k2[@P_STATES], k3[@P_STATES], k4[@P_STATES], zt[@P_STATES];
   int i;
@@ -411,6 +421,7 @@ std::string Generator::Source() const {
     src += c_export::MinMaxHelper(true);
   if (f_.helpers.count("smc_min2") || b_.helpers.count("smc_min2"))
     src += c_export::MinMaxHelper(false);
+  src += c_export::BitsHelper(d_) + c_export::ExpHelper(d_) + c_export::LogHelper(d_);
   if (l_.observer || l_.atd_on) src += c_export::TanhHelper(d_);
   const bool pendulum =
       needs_design_ && std::holds_alternative<InvertedPendulum::Params>(sc_.DesignModelSpec());

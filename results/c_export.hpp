@@ -11,11 +11,11 @@
 //
 // NAME_step(s, x1, x2, r) is one period: it computes u_k from the measurement (x1, x2), the
 // reference sample r and the state, advances the state by the RK4 step with every input held,
-// and returns u_k (the command after the known input limit). It performs the simulator's
-// operations in the simulator's order, with the simulator's own tanh and sin/cos kernels
-// (core/math.hpp) in double, so the replay of a discrete-realisation run reproduces its u to
-// the last bits (tests/test_results_c_export.cpp). With float, <math.h>'s float functions
-// replace them and every constant and operation is single precision.
+// and returns u_k (the command after the known input limit). In double it performs the law's
+// operations (core/law_parts.hpp) in their order, with the law's own exp, log, tanh and sin/cos
+// (core/law_math.hpp), so the replay of a discrete-realisation run reproduces its u to the last
+// bits (tests/test_results_c_export.cpp). With float, <math.h>'s float functions replace them
+// and every constant and operation is single precision.
 //
 // The rate limit and the delay are the actuator's in smctune's model (core/actuator.hpp): the
 // controller does not know them and its observer and adaptation use its own command u_k, so

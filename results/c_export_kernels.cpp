@@ -1,6 +1,7 @@
-// Fixed text of the exported C controller (results/c_export.hpp): the math helpers, the
-// surface, the reaching law and the replay program. Each C function restates the C++ it
-// mirrors operation for operation; the replay test fails when the two drift apart.
+// Fixed text of the exported C controller (results/c_export.hpp): the small helpers, the
+// surface, the reaching law, the replay program and the README (the math is in
+// c_export_math.cpp). Each C function restates the law function it names (core/law_parts.hpp)
+// operation for operation; the replay tests fail when the two drift apart.
 #include "results/c_export_text.hpp"
 
 namespace smctune::c_export {
@@ -25,94 +26,15 @@ std::string MinMaxHelper(bool max) {
              : "static @R smc_min2(@R a, @R b) { return (b < a) ? b : a; }\n";
 }
 
-// core/math.hpp FastTanh and SinCosSmall (fdlibm / musl kernels); float uses <math.h>.
-std::string TanhHelper(const Dialect& d) {
-  if (d.is_float) return "static float smc_tanh(float x) { return tanhf(x); }\n";
-  return R"(/* tanh through one exp (core/math.hpp FastTanh): the Taylor series below 0.02. */
-static double smc_tanh(double x) {
-  const double a = fabs(x);
-  if (a < 0.02) {
-    const double x2 = x * x;
-    return x * (1.0 - x2 * (1.0 / 3.0 - x2 * (2.0 / 15.0 - x2 * (17.0 / 315.0))));
-  }
-  return copysign(1.0 - 2.0 / (exp(2.0 * a) + 1.0), x);
-}
-)";
-}
-
-std::string SinCosHelper(const Dialect& d, bool sin, bool cos) {
-  if (d.is_float) {
-    std::string out;
-    if (sin) out += "static float smc_sin(float x) { return sinf(x); }\n";
-    if (cos) out += "static float smc_cos(float x) { return cosf(x); }\n";
-    return out;
-  }
-  std::string out =
-      R"(/* sin and cos for |x| < pi/2 with the fdlibm / musl kernels (core/math.hpp SinCosSmall). */
-static double smc_ksin(double x, double y, int tail) {
-  const double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
-               S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
-               S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
-  const double z = x * x, w = z * z;
-  const double r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-  const double v = z * x;
-  if (!tail) return x + v * (S1 + z * r);
-  return x - ((z * (0.5 * y - v * r) - y) - v * S1);
-}
-static double smc_kcos(double x, double y) {
-  const double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
-               C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
-               C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-  const double z = x * x, w = z * z;
-  const double r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
-  const double hz = 0.5 * z;
-  const double ww = 1.0 - hz;
-  return ww + (((1.0 - ww) - hz) + (z * r - x * y));
-}
-static void smc_sincos(double x, double *s, double *c) {
-  const double pio4 = 7.85398163397448278999e-01;
-  const double pio2_hi = 1.57079632679489655800e+00, pio2_lo = 6.12323399573676603587e-17;
-  const double a = fabs(x);
-  double hi, r, y;
-  if (a < 0x1p-26) {
-    *s = x;
-    *c = 1.0;
-    return;
-  }
-  if (a <= pio4) {
-    *s = smc_ksin(x, 0.0, 0);
-    *c = smc_kcos(x, 0.0);
-    return;
-  }
-  if (!(a < pio2_hi)) {
-    *s = sin(x);
-    *c = cos(x);
-    return;
-  }
-  hi = pio2_hi - a;
-  r = hi + pio2_lo;
-  y = (hi - r) + pio2_lo;
-  *s = copysign(smc_kcos(r, y), x);
-  *c = smc_ksin(r, y, 1);
-}
-)";
-  if (sin)
-    out += "static double smc_sin(double x) { double s, c; smc_sincos(x, &s, &c); return s; }\n";
-  if (cos)
-    out += "static double smc_cos(double x) { double s, c; smc_sincos(x, &s, &c); return c; }\n";
-  return out;
-}
-
-// core/surface.cpp EvalSurface with with_n = true.
+// core/law_parts.hpp Surface.
 std::string SurfaceFunction(bool ntsm) {
   std::string out =
-      R"(/* Sliding surface s, G = ds/de2 and N (docs/spec.md section 3; core/surface.cpp). */
+      R"(/* Sliding surface s, G = ds/de2 and N (docs/spec.md section 3; core/law_parts.hpp Surface). */
 static void smc_surface(@R e1, @R e2, @R *s, @R *g, @R *n) {
   const @R a2 = fabs@f(e2);
   @R pow_qp = 0, pow_qp_m1 = 0, pow_2mqp = 0, sg2;
   if (a2 > 0) {
-    const @R l = log@f(a2);
-    pow_qp = exp@f(gains_q_over_p * l);
+    pow_qp = smc_exp(gains_q_over_p * smc_log(a2));
     pow_qp_m1 = pow_qp / a2;
     pow_2mqp = a2 * a2 / pow_qp;
   }
@@ -129,7 +51,7 @@ static void smc_surface(@R e1, @R e2, @R *s, @R *g, @R *n) {
 )";
   return out + R"(  {
     const @R a1 = fabs@f(e1);
-    const @R pow_g = a1 > 0 ? exp@f(gains_gamma * log@f(a1)) : 0;
+    const @R pow_g = a1 > 0 ? smc_exp(gains_gamma * smc_log(a1)) : 0;
     const @R pow_gm1 = a1 > 0 ? pow_g / a1 : 0;
     *s = e1 + gains_alpha1 * smc_sign(e1) * pow_g + gains_alpha2 * sg2 * pow_qp;
     *g = gains_alpha2 * gains_q_over_p * pow_qp_m1;
@@ -140,7 +62,7 @@ static void smc_surface(@R e1, @R e2, @R *s, @R *g, @R *n) {
 )";
 }
 
-// core/reaching_law.cpp ReachingTerm.
+// core/law_parts.hpp Reaching.
 std::string ReachingFunction(bool exponential) {
   if (exponential)
     return R"(/* Exponential reaching term w s + rho sgn(s) (docs/spec.md section 4). */
@@ -151,8 +73,8 @@ static @R smc_reaching(@R s) {
   const @R a = fabs@f(s);
   @R l;
   if (a == 0) return 0;
-  l = log@f(a);
-  return copysign@f(gains_k3 * exp@f(gains_c2 * l) + gains_k4 * exp@f(gains_c3 * l), s);
+  l = smc_log(a);
+  return copysign@f(gains_k3 * smc_exp(gains_c2 * l) + gains_k4 * smc_exp(gains_c3 * l), s);
 }
 )";
 }

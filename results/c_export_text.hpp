@@ -16,7 +16,13 @@ struct Dialect {
 std::string Subst(std::string text, const Dialect& d);
 std::string SignHelper();
 std::string MinMaxHelper(bool max);
-std::string TanhHelper(const Dialect& d);
+// The math (c_export_math.cpp): core/law_math.hpp's kernels in double, <math.h>'s in float.
+/// smc_to_bits, smc_from_bits (double only: "" for float); smc_exp and smc_log call them.
+std::string BitsHelper(const Dialect& d);
+std::string ExpHelper(const Dialect& d);   ///< smc_exp (and its smc_pow2, smc_exp_reduced)
+std::string LogHelper(const Dialect& d);   ///< smc_log
+std::string TanhHelper(const Dialect& d);  ///< smc_tanh (calls smc_exp)
+/// smc_sincos, and smc_sin, smc_cos where asked (float: only those, through sinf, cosf).
 std::string SinCosHelper(const Dialect& d, bool sin, bool cos);
 std::string SurfaceFunction(bool ntsm);
 std::string ReachingFunction(bool exponential);
