@@ -412,8 +412,8 @@ std::string Generator::Step() const {
 std::string Generator::Source() const {
   std::string src = "/* @P.c: the discrete-time sliding-mode controller " + c_.name +
                     " (docs/export.md); see @P.h.\n" + Provenance() +
-                    " * No heap, no I/O, no globals; only <math.h>.\n */\n"
-                    "#include <math.h>\n\n#include \"@P.h\"\n\n";
+                    " * No heap, no I/O, no globals; only <math.h>.\n */\n" +
+                    c_export::NoContraction() + "#include <math.h>\n\n#include \"@P.h\"\n\n";
   src += Constants();
   // Helpers, each only where the law calls it (-Wunused-function under -Werror).
   src += c_export::SignHelper();  // the surface's sgn(e2), and sign() in expressions

@@ -17,6 +17,16 @@ std::string Subst(std::string text, const Dialect& d) {
   return text;
 }
 
+// The law rounds every product and sum (core/law_math.hpp: no multiply-add is fused at any
+// width); a contracted a * b + c rounds once, so -std=gnu99 (GCC's -ffp-contract=fast) or
+// clang's default would give other bits on a target with FMA. clang's -ffp-contract=fast
+// overrides the pragma (docs/export.md says so).
+std::string NoContraction() {
+  return "/* The law rounds every product and sum: no multiply-add is fused. */\n"
+         "#if defined(__clang__)\n#pragma STDC FP_CONTRACT OFF\n"
+         "#elif defined(__GNUC__)\n#pragma GCC optimize(\"fp-contract=off\")\n#endif\n";
+}
+
 std::string SignHelper() {
   return "static @R smc_sign(@R v) { return (@R)((v > 0) - (v < 0)); }\n";
 }
@@ -208,8 +218,10 @@ cc -std=c99 -O2 replay.c @P.c -lm -o replay && ./replay run/trajectory.csv
 ```
 
 In double precision the code performs the simulator's operations in its order, with its own
-tanh and sin/cos kernels: the replay reproduces `u_cmd` to about 1e-15 relative (smctune's test
-suite requires 1e-12). A float export (`--real float`) uses the `<math.h>` float functions.
+exp, log, tanh and sin/cos: on an IEEE-754 host the replay reproduces `u_cmd` to the last bit
+(smctune's test suite requires 1e-12). Its pragmas keep gcc and clang from fusing a multiply
+and an add; do not build it with `-ffast-math` or clang's `-ffp-contract=fast`, which round
+differently. A float export (`--real float`) uses the `<math.h>` float functions.
 )";
   return r;
 }

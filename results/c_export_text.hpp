@@ -14,6 +14,8 @@ struct Dialect {
 };
 
 std::string Subst(std::string text, const Dialect& d);
+/// The pragmas that keep a compiler from fusing a * b + c into one rounding.
+std::string NoContraction();
 std::string SignHelper();
 std::string MinMaxHelper(bool max);
 // The math (c_export_math.cpp): core/law_math.hpp's kernels in double, <math.h>'s in float.

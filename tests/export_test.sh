@@ -8,6 +8,8 @@
 #    -mfpu=fpv4-sp-d16 -O2), with their .text/.data sizes (arm-none-eabi-size) and the deepest
 #    stack frame (-fstack-usage) printed; without the cross compiler this part is skipped,
 #    except under CI (CI=true), where it fails;
+#  - on an x86-64 host with FMA, the replay again with gcc and clang under -std=gnu99
+#    -march=haswell (contraction on by default): the generated pragmas keep a * b + c unfused;
 #  - where qemu-system-arm is found, tests/export_qemu.sh runs the float and double controllers
 #    on the emulated Cortex-M4 (mps2-an386) and compares their u with the host's.
 # Usage: export_test.sh SMCTUNE_EXE SOURCE_DIR WORK_DIR
@@ -27,6 +29,17 @@ else
 fi
 compilers=(cc)
 command -v clang > /dev/null && compilers+=(clang)
+fma=0
+grep -qw fma /proc/cpuinfo 2> /dev/null && grep -qw avx2 /proc/cpuinfo && fma=1
+# Column 19 of trajectory.csv is u_cmd; every row of the replay must agree to 1e-12 relative.
+check_replay() {  # label, trajectory.csv, replay output
+  paste -d, <(tail -n +2 "$2" | cut -d, -f19) <(tail -n +2 "$3" | cut -d, -f2) |
+    awk -F, -v what="$1" '
+      { d = $1 - $2; if (d < 0) d = -d; a = $1 < 0 ? -$1 : $1;
+        r = d == 0 ? 0 : d / a; if (r > worst) worst = r; n++ }
+      END { printf "replay %s: %d instants, max relative difference %.3g\n", what, n, worst;
+            if (n < 8000 || worst > 1e-12) exit 1 }'
+}
 sets=0
 for gains in "$src"/results/gains/*.json; do
   name=$(basename "$gains" .json)
@@ -49,13 +62,15 @@ for gains in "$src"/results/gains/*.json; do
   done
   cc "${cflags[@]}" "$w/double/replay.c" "$w/double/ctl.c" -lm -o "$w/replay"
   "$w/replay" "$w/run/trajectory.csv" > "$w/u.csv"
-  # Column 19 of trajectory.csv is u_cmd; every row must agree to 1e-12 relative.
-  paste -d, <(tail -n +2 "$w/run/trajectory.csv" | cut -d, -f19) <(tail -n +2 "$w/u.csv" | cut -d, -f2) |
-    awk -F, -v set="$name" '
-      { d = $1 - $2; if (d < 0) d = -d; a = $1 < 0 ? -$1 : $1;
-        r = d == 0 ? 0 : d / a; if (r > worst) worst = r; n++ }
-      END { printf "replay %s: %d instants, max relative difference %.3g\n", set, n, worst;
-            if (n < 8000 || worst > 1e-12) exit 1 }'
+  check_replay "$name" "$w/run/trajectory.csv" "$w/u.csv"
+  if [ "$fma" = 1 ]; then
+    for c in "${compilers[@]}"; do
+      "$c" -std=gnu99 -O2 -march=haswell "$w/double/replay.c" "$w/double/ctl.c" -lm \
+        -o "$w/replay-fma"
+      "$w/replay-fma" "$w/run/trajectory.csv" > "$w/u-fma.csv"
+      check_replay "$name ($c -std=gnu99 -march=haswell)" "$w/run/trajectory.csv" "$w/u-fma.csv"
+    done
+  fi
   sets=$((sets + 1))
 done
 [ "$sets" -ge 4 ] || { echo "export_test: only $sets gain sets found" >&2; exit 1; }

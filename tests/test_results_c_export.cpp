@@ -134,9 +134,11 @@ TEST(CExport, ExpressionPlantWithPowersReplays) {
   for (ReferenceFilter rf : {ReferenceFilter::kFd, ReferenceFilter::kAtd}) {
     ControllerConfig c = PaperPreset(PaperController::kSpnftsm);
     c.reference_filter = rf;
-    const ReplayResult r = ExportAndReplay(c, sc, "dc_motor_" + ToString(rf));
-    EXPECT_EQ(r.rows, 8000);
-    EXPECT_LE(r.max_rel, 1e-12);
+    const std::string tag = "dc_motor_" + ToString(rf);
+    const ReplayResult r = ExportAndReplay(c, sc, tag);
+    EXPECT_EQ(r.rows, 8000) << tag;
+    EXPECT_LE(r.max_rel, 1e-12) << tag;
+    RecordProperty(tag, FormatNumber("%.3g", r.max_rel));
   }
 }
 
