@@ -3,6 +3,7 @@
 
 #include "core/math.hpp"
 #include "results/pareto.hpp"
+#include "results/plot_axes.hpp"
 
 namespace smctune {
 
@@ -147,19 +148,35 @@ ParetoPlots ParetoFigures(const ParetoFront& f) {
   // The points inside the reference box (every ratio < reference): the region the hypervolume
   // and the knee use, drawn again on its own scale.
   std::string box = front.substr(0, front.find('\n') + 1);
+  std::vector<std::size_t> in_box;
   for (std::size_t i = 0; i < f.points.size(); ++i) {
     bool in = true;
     for (double r : f.points[i].ratio) in = in && r < f.hv_reference;
-    if (in) box += std::to_string(i) + row(f.points[i].ratio);
+    if (!in) continue;
+    box += std::to_string(i) + row(f.points[i].ratio);
+    in_box.push_back(i);
   }
+  // Each axis fitted to what the figure draws (the points, the paper's gains at 1 and the
+  // knee), logarithmic when the ratios span a decade or more (results/plot_axes.hpp).
+  auto fit = [&](std::size_t k, bool zoom) {
+    std::vector<double> v = {1.0};
+    for (std::size_t i = 0; i < f.points.size(); ++i) v.push_back(f.points[i].ratio[k]);
+    if (zoom) {
+      v = {1.0};
+      for (std::size_t i : in_box) v.push_back(f.points[i].ratio[k]);
+    }
+    return FitAxis(v);
+  };
   out.data_files.push_back({"front_box.dat", box});
   for (const bool zoom : {false, true})
     for (std::size_t a = 0; a < K; ++a)
       for (std::size_t b = a + 1; b < K; ++b) {
         const std::string x = std::to_string(a + 2), y = std::to_string(b + 2);
         PlotPanel p;
-        p.xlabel = f.objectives[a] + " / paper";
-        p.ylabel = f.objectives[b] + " / paper";
+        p.x_axis = fit(a, zoom);
+        p.y_axis = fit(b, zoom);
+        p.xlabel = f.objectives[a] + " / paper" + (p.x_axis->log ? ", log scale" : "");
+        p.ylabel = f.objectives[b] + " / paper" + (p.y_axis->log ? ", log scale" : "");
         p.curves.push_back({zoom ? "front_box.dat" : "front.dat", x, y,
                             zoom ? "front points inside the reference box" : "front points",
                             PlotColor(0), 1.0, 1, "points pt 7 ps 0.8"});

@@ -61,12 +61,17 @@ std::string PlotBody(const PlotFigure& f) {
     }
     b += "set xlabel " + Quote(p.xlabel) + "\n";
     b += "set ylabel " + Quote(p.ylabel) + "\n";
-    b +=
-        p.log_y ? "set logscale y\nset format y \"10^{%L}\"\n" : "unset logscale y\nset format y\n";
-    if (std::isfinite(p.x_min) && std::isfinite(p.x_max))
-      b += "set xrange [" + Num(p.x_min) + ":" + Num(p.x_max) + "]\n";
+    if (p.y_axis)
+      b += GnuplotAxis("y", *p.y_axis) + "set format y\n";
     else
-      b += "set autoscale x\n";
+      b += p.log_y ? "set logscale y\nset format y \"10^{%L}\"\n"
+                   : "unset logscale y\nset format y\n";
+    if (p.x_axis)
+      b += GnuplotAxis("x", *p.x_axis);
+    else if (std::isfinite(p.x_min) && std::isfinite(p.x_max))
+      b += "unset logscale x\nset xrange [" + Num(p.x_min) + ":" + Num(p.x_max) + "]\n";
+    else
+      b += "unset logscale x\nset autoscale x\n";
     b += "plot \\\n";
     for (std::size_t i = 0; i < p.curves.size(); ++i) {
       const PlotCurve& c = p.curves[i];
@@ -92,7 +97,8 @@ std::string GnuplotScriptFromBody(const std::string& name, const std::string& bo
   s += "reset\n";
   s += "set datafile commentschars \"#\"\n";
   s += "set grid lc rgb \"#d0d0d0\"\n";
-  s += "set key below horizontal box samplen 3 spacing 1.2 height 1 width 2\n";
+  // The legend above the plot: gnuplot 5.4 draws a key placed below onto the x label.
+  s += "set key outside top center horizontal box samplen 3 spacing 1.2 width 2\n";
   s += "set border lw 1\n";
   s += "set xtics nomirror\nset ytics nomirror\n";
   s += "set offsets graph 0, graph 0, graph " + Num(kPlotYMargin) + ", graph " + Num(kPlotYMargin) +

@@ -28,11 +28,13 @@
 #include <cmath>
 #include <iosfwd>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "core/simulator.hpp"
+#include "results/plot_axes.hpp"
 
 namespace smctune {
 
@@ -116,6 +118,9 @@ struct PlotPanel {
   bool log_y = false;  ///< logarithmic y axis (curves should give positive values or 1/0)
   double x_min = std::numeric_limits<double>::quiet_NaN();  ///< NaN: autoscale
   double x_max = std::numeric_limits<double>::quiet_NaN();
+  /// Ranges fitted to the data (results/plot_axes.hpp); when set, they replace log_y and
+  /// x_min / x_max for their axis.
+  std::optional<AxisFit> x_axis, y_axis;
 };
 
 struct PlotFigure {

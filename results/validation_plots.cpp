@@ -8,6 +8,7 @@
 
 #include "core/math.hpp"
 #include "objectives/aggregate.hpp"
+#include "results/plot_axes.hpp"
 
 namespace smctune {
 namespace {
@@ -27,17 +28,13 @@ std::string Legend(const ValidationSet& s) { return s.label == s.id ? s.id : s.l
 // The legend of the single-panel figures, above the plot (below it, it meets the x label).
 constexpr const char* kKeyAbove = "set key outside top center horizontal box\n";
 
-/// "set logscale y" or "unset logscale y" by the rule "every value > 0".
-std::string LogIfPositive(const char* axis, const std::vector<double>& v) {
-  const bool pos = !v.empty() && *std::min_element(v.begin(), v.end()) > 0.0;
-  return std::string(pos ? "set" : "unset") + " logscale " + axis + "\n";
-}
-
 void CdfFigure(const ValidationData& d, ValidationPlots& out) {
   std::string curves;
+  std::vector<double> all;
   for (std::size_t s = 0; s < d.sets.size(); ++s) {
     std::vector<double> v = OkMetricValues(SetRuns(d, s), "iae");
     if (v.empty()) continue;
+    all.insert(all.end(), v.begin(), v.end());
     std::sort(v.begin(), v.end());
     std::string text = "# iae F\n";
     for (std::size_t i = 0; i < v.size(); ++i)
@@ -53,8 +50,9 @@ void CdfFigure(const ValidationData& d, ValidationPlots& out) {
   const std::string title = "IAE over held-out samples " + std::to_string(d.first) + ".." +
                             std::to_string(d.first + d.samples - 1) + ": empirical CDF per set";
   std::string b = "set title " + Q(title) + " noenhanced\n";
-  b += "set logscale x\nset yrange [0:1]\n";
-  b += "set xlabel \"IAE (rad s), log scale\"\n";
+  const AxisFit x = FitAxis(all);
+  b += GnuplotAxis("x", x) + "set yrange [0:1]\n";
+  b += std::string("set xlabel \"IAE (rad s)") + (x.log ? ", log scale" : "") + "\"\n";
   b += "set ylabel \"fraction of samples with IAE <= x\"\n";
   b += kKeyAbove;
   b += "plot \\\n" + curves + "\n";
@@ -94,19 +92,19 @@ void PairedFigure(const ValidationData& d, std::size_t s, const std::string& fil
   const ValidationSet& vs = d.sets[s];
   const ValidationSet& ps = d.sets[static_cast<std::size_t>(vs.paper_index)];
   const std::vector<std::size_t> pairs = PairedSamples(d, s);
-  double lo = INFINITY, hi = 0.0;
+  std::vector<double> both;
   for (std::size_t k : pairs)
-    for (std::size_t i : {s, static_cast<std::size_t>(vs.paper_index)}) {
-      lo = std::min(lo, d.runs[k][i].metrics.iae);
-      hi = std::max(hi, d.runs[k][i].metrics.iae);
-    }
+    for (std::size_t i : {s, static_cast<std::size_t>(vs.paper_index)})
+      both.push_back(d.runs[k][i].metrics.iae);
+  // Log-log whatever the span (IAE > 0 on every paired sample): the distance from y = x is then
+  // the ratio, the same on every part of the plot. Both axes share the range.
+  const AxisFit a = FitAxis(both, AxisScale::kLog);
   const std::string name = "iae_paired_" + vs.id;
   const std::string title = Legend(vs) + " against " + ps.id + ": IAE per held-out sample (" +
                             std::to_string(pairs.size()) + " of " + std::to_string(d.runs.size()) +
                             " where both succeed)";
-  const std::string range = "[" + Num(lo / 1.25) + ":" + Num(hi * 1.25) + "]";
   std::string b = "set title " + Q(title) + " noenhanced\n";
-  b += "set logscale xy\nset xrange " + range + "\nset yrange " + range + "\n";
+  b += GnuplotAxis("x", a) + GnuplotAxis("y", a);
   b += "set size ratio -1\n";
   b += kKeyAbove;
   b += "set xlabel " + Q("IAE, " + ps.id + " (rad s)") + " noenhanced\n";
@@ -132,11 +130,20 @@ void InfluenceFigure(const ValidationData& d, std::size_t s, const std::string& 
                             FormatNumber("%+.3f", abs ? *pi.spearman_abs : *pi.spearman) +
                             ", the largest abs(rho); " + std::to_string(inf.n) + " samples)";
   const std::string column = std::to_string(5 + *inf.most_influential);  // after 4 fixed columns
+  std::vector<double> xs, ratios;
+  for (std::size_t k : PairedSamples(d, s)) {
+    const Json& v = d.drawn[k][pi.path];
+    xs.push_back(v.is_number() ? (abs ? std::abs(v.get<double>()) : v.get<double>()) : NAN);
+    ratios.push_back(d.runs[k][s].metrics.iae /
+                     d.runs[k][static_cast<std::size_t>(vs.paper_index)].metrics.iae);
+  }
+  const AxisFit y = FitAxis(ratios);
   std::string b = "set title " + Q(title) + " noenhanced\n";
-  b += "set logscale y\n";
+  b += GnuplotAxis("x", FitAxis(xs, AxisScale::kLinear)) + GnuplotAxis("y", y);
   b += kKeyAbove;
   b += "set xlabel " + Q(shown + " (drawn value)") + " noenhanced\n";
-  b += "set ylabel " + Q("IAE " + vs.id + " / IAE " + paper + ", log scale") + " noenhanced\n";
+  b += "set ylabel " + Q("IAE " + vs.id + " / IAE " + paper + (y.log ? ", log scale" : "")) +
+       " noenhanced\n";
   b += "plot \\\n  " + Q(file) + " using " + (abs ? "(abs($" + column + "))" : column) +
        ":4 with points pt 7 ps 0.5 lc rgb " + Q(PlotColor(s)) +
        " title \"samples\", \\\n  1 with lines dt 2 lw 1.2 lc rgb \"#000000\" title " +
@@ -172,7 +179,7 @@ std::string BoxPanel(const ValidationData& d, const std::string& metric, Validat
   out.data.emplace_back(file, rows);
   out.data.emplace_back(ofile, outl);
   std::string b = "set title " + Q(metric) + " noenhanced\n";
-  b += LogIfPositive("y", all);
+  b += GnuplotAxis("y", FitAxis(all));
   b += "set xrange [0.4:" + std::to_string(x) + ".6]\nset xtics (" + tics + ") noenhanced\n";
   b += "set xlabel \"set\"\nset ylabel " + Q(metric + " (per sample)") + " noenhanced\n";
   b += "set boxwidth 0.4\nunset key\n";

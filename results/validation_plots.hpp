@@ -4,27 +4,31 @@
 // path in a script is relative to the plots directory). Sets are named by their validation id
 // (paper, set1, ...) in file names and on axes; titles and legends add the label.
 //
-//   iae_cdf          empirical CDF of IAE of every set, log x. Data cdf_ID.dat, columns
+// Every axis range is fitted to the data it shows (FitAxis, results/plot_axes.hpp: linear, or
+// logarithmic when the values span a decade or more).
+//
+//   iae_cdf          empirical CDF of IAE of every set. Data cdf_ID.dat, columns
 //                    "iae F": one row per successful sample, IAE ascending, F = rank / (all
 //                    samples) - the fraction of samples with an ok run and IAE <= x, so a set
 //                    with failures ends below 1. A set without a successful sample has no curve.
 //   iae_paired_ID    per set with a paper set: IAE of the paper's gains (x) against the set's
-//                    (y) on each paired sample (PairedSamples, results/validation.hpp), log-log,
-//                    with the line y = x (below it the set is better). Data paired_ID.dat,
-//                    columns "sample iae_paper iae_set iae_ratio" (ratio = set / paper), then one
-//                    column per drawn path in ensemble order ("nan" where not a number).
+//                    (y) on each paired sample (PairedSamples, results/validation.hpp), log-log
+//                    on one range for both axes, with the line y = x (below it the set is
+//                    better). Data paired_ID.dat, columns "sample iae_paper iae_set iae_ratio"
+//                    (ratio = set / paper), then one column per drawn path in ensemble order
+//                    ("nan" where not a number).
 //   effort_tv_u_box  box plots of effort (left) and tv_u (right), one box per set over its
 //                    successful samples (BoxStatistics): the box spans Q1..Q3 with a line at the
 //                    median (type-7 quantiles, objectives/aggregate.hpp); whiskers reach the
 //                    most extreme values within 1.5 IQR of the box (Tukey's rule); values beyond
-//                    are drawn as circles; log y when every value of the panel is > 0. Data
+//                    are drawn as circles; the y axis fitted to the panel's values. Data
 //                    box_METRIC.dat, columns "x id n min whisker_low q1 median q3 whisker_high
 //                    max outliers" (one row per set with n > 0, x = 1, 2, ...), and
 //                    box_METRIC_outliers.dat "x value".
 //   influence_ID     per set with a most influential parameter (InfluenceOf): the IAE ratio
-//                    set / paper (log y) against that parameter's drawn value (its absolute
-//                    value when rho of |x| is the larger), with the line ratio = 1 and rho in
-//                    the title. Data: paired_ID.dat.
+//                    set / paper against that parameter's drawn value (its absolute value when
+//                    rho of |x| is the larger), with the line ratio = 1 and rho in the title.
+//                    Data: paired_ID.dat.
 // A figure without data (no paired sample, no successful run) is omitted.
 
 #include <iosfwd>

@@ -378,17 +378,29 @@ TEST(ResultsValidation, PlotDataFilesHaveTheirRows) {
   EXPECT_EQ(box[1], (std::vector<std::string>{"2", "set1", "4", "1", "1", "1.75", "3", "5.5", "10",
                                               "10", "0"}));
   EXPECT_TRUE(Rows(DataFile(p, "box_effort_outliers.dat")).empty());
-  // Scripts: log axes where the figure says so, the y = x line, the Tukey boxes.
-  EXPECT_THAT(p.scripts[0].second, HasSubstr("set logscale x\n"));
-  EXPECT_THAT(p.scripts[0].second, HasSubstr("\"cdf_set1.dat\" using 1:2 with steps"));
-  EXPECT_THAT(p.scripts[1].second, HasSubstr("set logscale xy\n"));
+  // Scripts: axes fitted to the data (FitAxis), the y = x line, the Tukey boxes. CDF: IAE
+  // 0.5 .. 5 spans a decade, log x.
+  EXPECT_THAT(p.scripts[0].second, HasSubstr("set logscale x\nset xrange ["));
+  EXPECT_THAT(p.scripts[0].second, HasSubstr("'cdf_set1.dat' using 1:2 with steps"));
+  // Paired: log-log on one range, IAE 0.5 .. 5 padded by 5% of its span in log units.
+  const std::string pr = FormatNumber("[%.10g:", 0.5 / std::pow(10.0, 0.05)) +
+                         FormatNumber("%.10g]", 5.0 * std::pow(10.0, 0.05));
+  EXPECT_THAT(p.scripts[1].second, HasSubstr("set logscale x\nset xrange " + pr + "\n"));
+  EXPECT_THAT(p.scripts[1].second, HasSubstr("set logscale y\nset yrange " + pr + "\n"));
   EXPECT_THAT(p.scripts[1].second, HasSubstr("x with lines dt 2"));
   // Influence: x0.0 (rho +1) ties noise.seed (rho -1) and comes first: column 5 (after the 4
-  // fixed columns) against the ratio, column 4.
-  EXPECT_THAT(p.scripts[2].second, HasSubstr("\"paired_set1.dat\" using 5:4 with points"));
+  // fixed columns) against the ratio, column 4. Ratios 0.5, 1, 1.667 span less than a decade:
+  // a linear axis fitted to them.
+  EXPECT_THAT(p.scripts[2].second, HasSubstr("'paired_set1.dat' using 5:4 with points"));
+  const double span = 5.0 / 3.0 - 0.5;
+  EXPECT_THAT(
+      p.scripts[2].second,
+      HasSubstr("unset logscale y\nset yrange " + FormatNumber("[%.10g:", 0.5 - 0.05 * span) +
+                FormatNumber("%.10g]", 5.0 / 3.0 + 0.05 * span) + "\n"));
   EXPECT_THAT(p.scripts[3].second, HasSubstr("using 1:6:5:9:8 with candlesticks whiskerbars"));
-  EXPECT_THAT(p.scripts[3].second, HasSubstr("unset logscale y\n"));  // tv_u is 0 here
-  EXPECT_THAT(p.scripts[3].second, HasSubstr("set logscale y\n"));    // effort > 0
+  // Box panels: tv_u is 0 here (linear), effort 1 .. 10 spans a decade (log).
+  EXPECT_THAT(p.scripts[3].second, HasSubstr("unset logscale y\nset yrange [-0.05:0.05]\n"));
+  EXPECT_THAT(p.scripts[3].second, HasSubstr("set logscale y\nset yrange ["));
 }
 
 TEST(ResultsValidation, PlotsWithoutGnuplotAreDataAndScriptsAndTheReportSaysSo) {
