@@ -9,6 +9,7 @@
 
 #include "cli/cli_compare.hpp"
 #include "cli/cli_pareto.hpp"
+#include "cli/cli_report.hpp"
 #include "cli/cli_sample.hpp"
 #include "cli/cli_sensitivity.hpp"
 #include "cli/cli_validate.hpp"
@@ -380,6 +381,12 @@ int SmctuneMain(int argc, char** argv) {
   ParetoArgs pareto;
   CLI::App* pareto_cmd = AddParetoCommand(app, pareto);
 
+  ReportArgs rep;
+  CLI::App* rep_cmd = AddReportCommand(app, rep);
+  // --report[=R] (cli/cli_report.hpp): the page over the command's --out once it is written.
+  std::optional<std::string> report;
+  for (CLI::App* c : {tune_cmd, cmp_cmd, val_cmd, sens_cmd, pareto_cmd}) AddReportOption(c, report);
+
   bool params_markdown = false;
   CLI::App* params_cmd = app.add_subcommand(
       "params", "list the gain-set parameters (names, JSON paths, rules, bounds)");
@@ -426,19 +433,34 @@ int SmctuneMain(int argc, char** argv) {
         }
       if (tune.resume && tune.command.size() != 2)
         throw InputError("--resume DIR takes no other option: a study continues with its own");
-      return RunTuneCommand(tune, std::cout, std::cerr);
+      CheckReportRequest(report, tune.out_dir, tune.force);
+      return FinishWithReport(RunTuneCommand(tune, std::cout, std::cerr), report, tune.out_dir,
+                              tune.force, std::cout);
     } else if (*cmp_cmd) {
-      return RunCompareCommand(cmp, std::cout, std::cerr);
+      CheckReportRequest(report, cmp.out_dir, cmp.force);
+      return FinishWithReport(RunCompareCommand(cmp, std::cout, std::cerr), report, cmp.out_dir,
+                              cmp.force, std::cout);
     } else if (*smp_cmd) {
       RunSampleCommand(smp, std::cout);
     } else if (*val_cmd) {
-      return RunValidateCommand(val, std::cout, std::cerr);
+      CheckReportRequest(report, val.out_dir, val.force);
+      return FinishWithReport(RunValidateCommand(val, std::cout, std::cerr), report, val.out_dir,
+                              val.force, std::cout);
     } else if (*sens_cmd) {
       for (int i = 1; i < argc; ++i)
         if (std::string(argv[i]) == "sensitivity") sens.command.assign(argv + i + 1, argv + argc);
-      return RunSensitivityCommand(sens, std::cout, std::cerr);
+      CheckReportRequest(report, sens.out_dir, sens.force);
+      return FinishWithReport(RunSensitivityCommand(sens, std::cout, std::cerr), report,
+                              sens.out_dir, sens.force, std::cout);
     } else if (*pareto_cmd) {
-      return RunParetoCommand(pareto, std::cout, std::cerr);
+      if (report && pareto.pick)
+        throw InputError("--report needs a front (pareto without --pick; then smctune report)");
+      const std::string out = pareto.OutDir();
+      CheckReportRequest(report, out, pareto.force);
+      return FinishWithReport(RunParetoCommand(pareto, std::cout, std::cerr), report, out,
+                              pareto.force, std::cout);
+    } else if (*rep_cmd) {
+      return RunReportCommand(rep, std::cout);
     } else if (*params_cmd) {
       PrintParameters(params_markdown, std::cout);
     } else if (*paper_cmd) {

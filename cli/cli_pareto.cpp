@@ -146,7 +146,7 @@ int RunParetoCommand(const ParetoArgs& a, std::ostream& out, std::ostream& err) 
   if (a.from) throw InputError("--from DIR needs --pick knee|index:I");
   const ParetoOptions opt = MakeParetoOptions(a);
   const SimulationTuningProblem problem = MakeParetoProblem(a);  // validates all input
-  StudyDir dir = CreateOutputDir(a.out_dir.value_or("out/pareto"), a.force);
+  StudyDir dir = CreateOutputDir(a.OutDir(), a.force);
   err << "[pareto] " << problem.setup().space.base().name << ", " << problem.dim()
       << " free parameters, " << problem.setup().scenarios.size() << " scenario(s), objectives "
       << a.objectives << ", " << opt.algorithm << ", population " << opt.Population() << ", budget "

@@ -45,6 +45,7 @@ struct ParetoArgs {
   long long seed = 1;
   int threads = 2;
   std::optional<std::string> out_dir;  ///< default out/pareto; required with --pick
+  std::string OutDir() const { return out_dir.value_or("out/pareto"); }
   bool force = false;
   std::optional<std::string> pick;  ///< "knee" or "index:I"
   std::optional<std::string> from;  ///< the front's folder, with --pick

@@ -14,3 +14,15 @@ add_custom_target(smctune_git_version
   COMMENT "smctune version header")
 add_dependencies(smctune_results smctune_git_version)
 target_include_directories(smctune_results PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+
+# The report page's own script and style (results/html/), built into the library as text.
+set(SMCTUNE_REPORT_ASSETS ${CMAKE_CURRENT_BINARY_DIR}/html_assets_embedded.cpp)
+add_custom_command(
+  OUTPUT ${SMCTUNE_REPORT_ASSETS}
+  COMMAND ${CMAKE_COMMAND} -DJS=${CMAKE_CURRENT_SOURCE_DIR}/html/report.js
+          -DCSS=${CMAKE_CURRENT_SOURCE_DIR}/html/report.css -DOUT=${SMCTUNE_REPORT_ASSETS}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/html/embed.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/html/report.js ${CMAKE_CURRENT_SOURCE_DIR}/html/report.css
+          ${CMAKE_CURRENT_SOURCE_DIR}/html/embed.cmake
+  COMMENT "smctune report script and style")
+target_sources(smctune_results PRIVATE ${SMCTUNE_REPORT_ASSETS})

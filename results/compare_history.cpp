@@ -75,14 +75,15 @@ std::string HistoryBeside(const std::string& gains_path) {
   return std::filesystem::is_regular_file(h, ec) ? h.string() : std::string();
 }
 
-TuneHistory ReadTuneHistory(const std::string& path) {
+TuneHistory ReadTuneHistory(const std::string& path, const std::vector<std::string>& extra) {
   TuneHistory h;
   h.file = path;
+  h.extra_columns = extra;
   std::ifstream in = OpenHistory(path);
   std::string line;
   if (!std::getline(in, line)) throw InputError(path + ": empty file, no header");
   const std::vector<std::string> head = SplitCsv(line);
-  auto col = [&](const char* name) {
+  auto col = [&](const std::string& name) {
     const auto it = std::find(head.begin(), head.end(), name);
     if (it == head.end()) throw InputError(path + " line 1: no column \"" + name + "\"");
     return static_cast<std::size_t>(it - head.begin());
@@ -90,6 +91,8 @@ TuneHistory ReadTuneHistory(const std::string& path) {
   const std::size_t c_start = col("start"), c_stage = col("stage"), c_index = col("index"),
                     c_cost = col("cost"), c_feas = col("feasible"), c_out = col("outcome"),
                     c_art = col("artefact");
+  std::vector<std::size_t> c_extra;
+  for (const std::string& name : extra) c_extra.push_back(col(name));
   for (long n = 2; std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
@@ -108,6 +111,8 @@ TuneHistory ReadTuneHistory(const std::string& path) {
     e.feasible = ParseFlag(cells[c_feas], where + " feasible");
     e.ok = cells[c_out] == "ok";
     e.artefact = ParseFlag(cells[c_art], where + " artefact");
+    for (std::size_t k = 0; k < c_extra.size(); ++k)
+      e.extra.push_back(ParseCost(cells[c_extra[k]], where + " " + extra[k]));
     h.rows.push_back(e);
   }
   return h;

@@ -35,12 +35,14 @@ struct HistoryEvaluation {
   bool ok = false;    ///< outcome "ok"
   bool feasible = false;
   bool artefact = false;
+  std::vector<double> extra;  ///< the values of TuneHistory::extra_columns (NaN where empty)
   /// Counts toward the convergence curve.
   bool Counts() const { return ok && feasible && !artefact && !std::isnan(cost); }
 };
 
 struct TuneHistory {
-  std::string file;  ///< as found
+  std::string file;                        ///< as found
+  std::vector<std::string> extra_columns;  ///< further numeric columns read (e.g. free gains)
   std::vector<HistoryEvaluation> rows;
 };
 
@@ -51,8 +53,9 @@ inline constexpr long long kMaxHistoryBytes = 1LL << 30;
 std::string HistoryBeside(const std::string& gains_path);
 /// Reads a history.csv. Throws InputError naming the file, the line and the column for a
 /// missing column, a row of the wrong width or a malformed number, and for a file that is not
-/// regular or is larger than kMaxHistoryBytes.
-TuneHistory ReadTuneHistory(const std::string& path);
+/// regular or is larger than kMaxHistoryBytes. `extra`: further columns to read as numbers
+/// (empty cells give NaN) into each row's `extra`, in that order.
+TuneHistory ReadTuneHistory(const std::string& path, const std::vector<std::string>& extra = {});
 
 /// The best feasible cost so far at each row (NaN until the start's first counting row).
 std::vector<double> BestSoFar(const TuneHistory& h);

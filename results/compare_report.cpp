@@ -88,8 +88,12 @@ ControllerConfig ConfigFor(const CompareSet& set, const CompareVariant& v) {
 // ---------------------------------------------------------------------------------------------
 // Figures
 
+std::string CompareRunFileName(const std::string& variant_slug, const std::string& set_id) {
+  return variant_slug + "__" + set_id + ".dat";
+}
+
 std::string CompareDataFileName(const CompareData& d, std::size_t v, std::size_t i) {
-  return d.variants[v].slug + "__" + d.sets[i].id + ".dat";
+  return CompareRunFileName(d.variants[v].slug, d.sets[i].id);
 }
 
 std::string CompareDiffFileName(const CompareData& d, std::size_t v, std::size_t i) {

@@ -130,7 +130,9 @@ struct CompareData {
   std::vector<std::vector<CompareVariantChecks>> checks;  ///< checks[i][v]: set i, variant v
 };
 
-/// Data file name of run (v, i) inside the plots directory.
+/// Data file name of a run inside the plots directory: SLUG__ID.dat.
+std::string CompareRunFileName(const std::string& variant_slug, const std::string& set_id);
+/// CompareRunFileName of run (v, i).
 std::string CompareDataFileName(const CompareData& d, std::size_t v, std::size_t i);
 /// Data file of set i (>= 1) minus the paper on variant v: SLUG__ID-minus-paper.dat.
 std::string CompareDiffFileName(const CompareData& d, std::size_t v, std::size_t i);
@@ -154,6 +156,12 @@ std::vector<CompareFigure> CompareVariantFigures(const CompareData& d);
 Json VerdictJson(const CompareData& d);
 /// The verdict lines that open report.md, from the comparison JSON alone.
 std::string VerdictMarkdown(const Json& comparison);
+/// What a gain set's "tuning" annotation says about its tuning, as the verdict's "tuning" object
+/// (compare_verdict.cpp; every entry null when the set has no annotation).
+Json TuningSummaryJson(const std::optional<Json>& tuning);
+/// The verdict's "- Tuned: ..." line of that object (free gains, objective, constraints,
+/// pipeline, evaluations, starts, seed, training data, robustness).
+std::string TunedLineMarkdown(const Json& tuning_summary);
 /// Text made safe for one Markdown line or table cell: control characters as "\n", "\xHH",
 /// and "|" escaped.
 std::string MarkdownText(const std::string& s);

@@ -68,8 +68,9 @@ std::string TrainedOn(const std::optional<Json>& t) {
   return s;
 }
 
-Json TuningJson(const CompareSet& set) {
-  const std::optional<Json>& t = set.tuning;
+}  // namespace
+
+Json TuningSummaryJson(const std::optional<Json>& t) {
   Json j;
   j["annotated"] = t.has_value();
   const Json obj = Get(t, "objective");
@@ -94,6 +95,8 @@ Json TuningJson(const CompareSet& set) {
   j["ensemble_tuned"] = Get(t, "ensemble").is_object();
   return j;
 }
+
+namespace {
 
 // The constraints of a set on one variant, each by cost.hpp's own formula: a run metric
 // against the paper's run, a design metric of the gains at the variant's sample time. A set
@@ -218,7 +221,7 @@ Json VerdictJson(const CompareData& d) {
     js["set"] = s.id;
     js["label"] = s.label;
     js["file"] = s.file;
-    js["tuning"] = TuningJson(s);
+    js["tuning"] = TuningSummaryJson(s.tuning);
     Json vs = Json::array();
     Json counts{{"better", 0}, {"worse", 0}, {"equal", 0}, {"failed", 0}, {"paper_failed", 0}};
     for (std::size_t v = 0; v < d.variants.size(); ++v) {

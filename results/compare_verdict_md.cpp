@@ -52,7 +52,9 @@ std::string Headline(const Json& set, const std::string& paper) {
   return h + ".**";
 }
 
-std::string TunedLine(const Json& t) {
+}  // namespace
+
+std::string TunedLineMarkdown(const Json& t) {
   if (!t["annotated"].get<bool>())
     return "- Tuned: the file has no tuning annotation; the cost below assumes the objective " +
            S(t, "objective") + " (tune's default) and no constraints.";
@@ -72,6 +74,8 @@ std::string TunedLine(const Json& t) {
     l += std::string("; robustness check: ") + (t["fragile"].get<bool>() ? "fragile" : "robust");
   return l + ".";
 }
+
+namespace {
 
 std::string ConstraintText(const Json& c) {
   const std::string name = S(c, "constraint");
@@ -136,7 +140,7 @@ std::string VerdictMarkdown(const Json& c) {
   const std::string paper = S(c, "paper_controller");
   for (const Json& set : c["verdict"]["sets"]) {
     md += Headline(set, paper) + "\n\n";
-    md += TunedLine(set["tuning"]) + "\n";
+    md += TunedLineMarkdown(set["tuning"]) + "\n";
     for (const Json& v : set["variants"]) md += VariantLines(v);
     md += "\n";
   }

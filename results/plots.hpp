@@ -89,6 +89,11 @@ std::vector<std::size_t> MinMaxRows(const std::vector<std::vector<double>>& colu
 std::string PlotTableText(const std::vector<std::string>& header,
                           const std::vector<std::vector<double>>& columns,
                           const std::vector<std::size_t>& rows);
+/// A table as PlotTableText writes it, read back: (column name without its [UNIT], values) in
+/// header order; "nan" reads as NaN. Throws InputError naming `what` and the line for a row of
+/// the wrong width or a cell that is not a number.
+std::vector<std::pair<std::string, std::vector<double>>> ParsePlotTable(const std::string& text,
+                                                                        const std::string& what);
 /// The columns of kPlotColumnTable of a run, column-major.
 std::vector<std::vector<double>> PlotColumnsOf(const std::vector<Sample>& samples);
 /// A run's data file: the header NAME[UNIT] of kPlotColumnTable and the MinMaxRows of the run.

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
 #include <stdexcept>
+
+#include "core/math.hpp"
 
 #include "results/plots.hpp"
 
@@ -65,6 +69,36 @@ std::string PlotTableText(const std::vector<std::string>& header,
     out += "\n";
   }
   return out;
+}
+
+std::vector<std::pair<std::string, std::vector<double>>> ParsePlotTable(const std::string& text,
+                                                                        const std::string& what) {
+  std::vector<std::pair<std::string, std::vector<double>>> cols;
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("#", 0) != 0)
+    throw InputError(what + " line 1: no \"# NAME[UNIT] ...\" header");
+  std::istringstream head(line.substr(1));
+  for (std::string tok; head >> tok;)
+    cols.emplace_back(tok.substr(0, tok.find('[')), std::vector<double>());
+  for (long n = 2; std::getline(in, line); ++n) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream row(line);
+    std::size_t c = 0;
+    for (std::string tok; row >> tok; ++c) {
+      char* end = nullptr;
+      const double v = std::strtod(tok.c_str(), &end);
+      if (c >= cols.size() || end == tok.c_str() || *end != '\0')
+        throw InputError(what + " line " + std::to_string(n) + ": \"" + tok +
+                         "\" is not a number " + "of one of the " + std::to_string(cols.size()) +
+                         " columns");
+      cols[c].second.push_back(v);
+    }
+    if (c != cols.size())
+      throw InputError(what + " line " + std::to_string(n) + ": " + std::to_string(c) +
+                       " values, the header has " + std::to_string(cols.size()));
+  }
+  return cols;
 }
 
 std::vector<std::vector<double>> PlotColumnsOf(const std::vector<Sample>& samples) {

@@ -1,0 +1,471 @@
+// smctune report: draws the figures of index.html from the data the page embeds.
+//
+// The page (written by results/html_page.cpp) holds one <figure class="smc-figure" id=ID> per
+// figure, with an empty <div class="smc-plot">, and a JSON block #smctune-data:
+//   {"tables": {TID: {COLUMN: [numbers or null]}}, "figures": {ID: SPEC}}
+// SPEC.kind selects the renderer below; the spec layouts are documented in
+// results/html_report.hpp. Time series are drawn with dygraphs (zoom by dragging, double-click
+// to reset, hover for values); the other figures with d3 (version 3) as SVG. Every legend entry
+// toggles its series. Numbers shown have at most 4 significant digits (fmt).
+//
+// When every figure is drawn, window.smctuneReport = {figures, rendered, failed} tells a test
+// (tests/test_report_browser.cpp) how it went; an error in a renderer is reported on the console
+// and leaves that figure marked data-failed.
+(function () {
+  'use strict';
+
+  var W = 860;   // plot width in CSS pixels
+  var H = 320;   // plot height
+  var M = {top: 12, right: 24, bottom: 48, left: 78};
+
+  // At most 4 significant digits, no trailing zeros; exponent form outside [1e-3, 1e5).
+  function fmt(v) {
+    if (v === null || v === undefined || typeof v !== 'number' || !isFinite(v)) return 'n/a';
+    if (v === 0) return '0';
+    var a = Math.abs(v);
+    if (a >= 1e-3 && a < 1e5) return String(Number(v.toPrecision(4)));
+    var s = v.toExponential(3).split('e');
+    return String(Number(s[0])) + 'e' + s[1];
+  }
+
+  function el(tag, cls, parent, text) {
+    var e = document.createElement(tag);
+    if (cls) e.className = cls;
+    if (text !== undefined) e.textContent = text;
+    if (parent) parent.appendChild(e);
+    return e;
+  }
+
+  // A legend of toggles: items [{name, color, dash}], onToggle(index, visible).
+  function legend(parent, items, onToggle) {
+    var box = el('div', 'smc-legend', parent);
+    items.forEach(function (it, i) {
+      var b = el('button', 'smc-key', box);
+      b.type = 'button';
+      var sw = el('span', 'smc-swatch', b);
+      sw.style.borderColor = it.color;
+      if (it.dash) sw.style.borderTopStyle = 'dashed';
+      el('span', null, b, it.name);
+      b.addEventListener('click', function () {
+        var off = b.classList.toggle('smc-off');
+        onToggle(i, !off);
+      });
+    });
+    return box;
+  }
+
+  // A <select> over views (each with a label); onPick(index). Returns nothing without choices.
+  function chooser(parent, views, initial, onPick) {
+    if (views.length < 2) return;
+    var wrap = el('label', 'smc-choose', parent, 'show: ');
+    var s = el('select', null, wrap);
+    views.forEach(function (v, i) {
+      var o = el('option', null, s, v.label);
+      o.value = String(i);
+    });
+    s.value = String(initial);
+    s.addEventListener('change', function () { onPick(Number(s.value)); });
+  }
+
+  // ---- time series (dygraphs) -------------------------------------------------------------
+
+  var groups = {};  // synchronised x ranges: group name -> [dygraph]
+
+  // Rows [x, y_line0, y_line1, ...] over the union of the lines' x values; a step line keeps
+  // its last value between its own points (a step function), other lines are null there.
+  function mergeLines(tables, lines) {
+    var xs = [];
+    var cols = lines.map(function (ln) {
+      var t = tables[ln.table];
+      if (!t || !t[ln.x] || !t[ln.y]) throw new Error('table ' + ln.table + ' lacks ' + ln.x + '/' + ln.y);
+      var m = {};
+      t[ln.x].forEach(function (x, k) {
+        if (x === null) return;
+        if (!(x in m)) xs.push(x);
+        m[x] = t[ln.y][k];
+      });
+      return {map: m, xs: t[ln.x].filter(function (x) { return x !== null; })};
+    });
+    var seen = {};
+    xs = xs.filter(function (x) { if (seen[x]) return false; seen[x] = true; return true; });
+    xs.sort(function (a, b) { return a - b; });
+    var last = lines.map(function () { return null; });
+    var ends = cols.map(function (c) {
+      return c.xs.length ? [Math.min.apply(null, c.xs), Math.max.apply(null, c.xs)] : [1, 0];
+    });
+    return xs.map(function (x) {
+      var row = [x];
+      lines.forEach(function (ln, i) {
+        var v = cols[i].map[x];
+        if (v === undefined) v = null;
+        if (ln.step) {
+          if (v !== null) last[i] = v;
+          else if (x >= ends[i][0] && x <= ends[i][1]) v = last[i];
+        }
+        row.push(v);
+      });
+      return row;
+    });
+  }
+
+  function series(plot, spec, fig, tables) {
+    var rows = mergeLines(tables, spec.lines);
+    var labels = [spec.x_label].concat(spec.lines.map(function (l) { return l.name; }));
+    var per = {};
+    spec.lines.forEach(function (l) {
+      per[l.name] = {
+        strokeWidth: l.points ? 0 : (l.width || 1.5),
+        drawPoints: !!l.points,
+        pointSize: l.points ? 1.5 : 1,
+        stepPlot: !!l.step,
+        strokePattern: l.dash ? [6, 3] : null
+      };
+    });
+    var holder = el('div', 'smc-dygraph', plot);
+    var values = el('div', 'smc-values', plot);
+    var g = new Dygraph(holder, rows, {
+      labels: labels,
+      colors: spec.lines.map(function (l) { return l.color; }),
+      series: per,
+      xlabel: spec.x_label,
+      ylabel: spec.y_label,
+      width: W,
+      height: spec.height || H,
+      connectSeparatedPoints: true,
+      labelsDiv: values,
+      legend: 'follow',
+      labelsSeparateLines: true,
+      axes: {
+        x: {logscale: !!spec.log_x, valueFormatter: fmt, axisLabelFormatter: fmt},
+        y: {logscale: !!spec.log_y, valueFormatter: fmt, axisLabelFormatter: fmt,
+            valueRange: spec.y_axis ? [spec.y_axis.lo, spec.y_axis.hi] : null}
+      },
+      drawCallback: function (me, initial) {
+        if (initial || !spec.group) return;
+        var range = me.xAxisRange();
+        (groups[spec.group] || []).forEach(function (other) {
+          if (other === me) return;
+          var r = other.xAxisRange();
+          if (r[0] !== range[0] || r[1] !== range[1]) other.updateOptions({dateWindow: range});
+        });
+      }
+    });
+    if (spec.group) (groups[spec.group] = groups[spec.group] || []).push(g);
+    legend(fig.querySelector('.smc-controls'), spec.lines.map(function (l) {
+      return {name: l.name, color: l.color, dash: l.dash};
+    }), function (i, on) { g.setVisibility(i, on); });
+  }
+
+  // ---- SVG helpers (d3 v3) ------------------------------------------------------------------
+
+  function scale(axis, range) {
+    var s = axis.log ? d3.scale.log() : d3.scale.linear();
+    return s.domain([axis.lo, axis.hi]).range(range);
+  }
+
+  // Ticks of a scale: a log axis keeps the 1, 2, 5 multiples when it has more than ~8.
+  function ticks(s, axis) {
+    var t = s.ticks(6);
+    if (axis.log && t.length > 8) {
+      t = t.filter(function (v) {
+        var m = Math.round(v / Math.pow(10, Math.floor(Math.log(v) / Math.LN10 + 1e-9)));
+        return m === 1 || m === 2 || m === 5;
+      });
+    }
+    return t;
+  }
+
+  function frame(plot, height) {
+    var svg = d3.select(plot).append('svg')
+        .attr('width', W).attr('height', height).attr('class', 'smc-svg');
+    return svg;
+  }
+
+  function axes(g, x, y, xa, ya, w, h, xl, yl) {
+    g.append('g').attr('class', 'smc-axis').attr('transform', 'translate(0,' + h + ')')
+        .call(d3.svg.axis().scale(x).orient('bottom').tickValues(ticks(x, xa)).tickFormat(fmt));
+    g.append('g').attr('class', 'smc-axis')
+        .call(d3.svg.axis().scale(y).orient('left').tickValues(ticks(y, ya)).tickFormat(fmt));
+    g.append('text').attr('class', 'smc-label').attr('x', w / 2).attr('y', h + 38)
+        .attr('text-anchor', 'middle').text(xl);
+    g.append('text').attr('class', 'smc-label').attr('transform', 'rotate(-90)')
+        .attr('x', -h / 2).attr('y', -60).attr('text-anchor', 'middle').text(yl);
+  }
+
+  var tip = null;
+  function showTip(ev, text) {
+    if (!tip) tip = el('div', 'smc-tip', document.body);
+    tip.textContent = text;
+    tip.style.display = 'block';
+    tip.style.left = (ev.pageX + 12) + 'px';
+    tip.style.top = (ev.pageY + 12) + 'px';
+  }
+  function hideTip() { if (tip) tip.style.display = 'none'; }
+
+  function marker(sel, m, size) {
+    if (m === 'square' || m === 'diamond') {
+      return sel.append('rect').attr('x', -size).attr('y', -size)
+          .attr('width', 2 * size).attr('height', 2 * size)
+          .attr('transform', m === 'diamond' ? 'rotate(45)' : null);
+    }
+    return sel.append('circle').attr('r', size);
+  }
+
+  // ---- scatter ------------------------------------------------------------------------------
+
+  function scatterView(plot, v, fig) {
+    var w = W - M.left - M.right, h = H - M.top - M.bottom;
+    var svg = frame(plot, H);
+    var g = svg.append('g').attr('transform', 'translate(' + M.left + ',' + M.top + ')');
+    var x = scale(v.x_axis, [0, w]), y = scale(v.y_axis, [h, 0]);
+    axes(g, x, y, v.x_axis, v.y_axis, w, h, v.x_label, v.y_label);
+    var clip = 'clip-' + fig.id + '-' + Math.random().toString(36).slice(2);
+    svg.append('clipPath').attr('id', clip).append('rect').attr('width', w).attr('height', h)
+        .attr('transform', 'translate(' + M.left + ',' + M.top + ')');
+    var area = svg.append('g').attr('clip-path', 'url(#' + clip + ')')
+        .append('g').attr('transform', 'translate(' + M.left + ',' + M.top + ')');
+    (v.lines || []).forEach(function (ln) {
+      var p = area.append('line').attr('class', 'smc-ref');
+      if (ln.kind === 'diagonal') {
+        var lo = Math.max(v.x_axis.lo, v.y_axis.lo), hi = Math.min(v.x_axis.hi, v.y_axis.hi);
+        p.attr('x1', x(lo)).attr('y1', y(lo)).attr('x2', x(hi)).attr('y2', y(hi));
+      } else if (ln.kind === 'h') {
+        p.attr('x1', 0).attr('x2', w).attr('y1', y(ln.value)).attr('y2', y(ln.value));
+      } else {
+        p.attr('y1', 0).attr('y2', h).attr('x1', x(ln.value)).attr('x2', x(ln.value));
+      }
+    });
+    var layers = v.series.map(function (s) {
+      var layer = area.append('g').style('fill', s.marker === 'ring' ? 'none' : s.color)
+          .style('stroke', s.color);
+      s.points.forEach(function (p, k) {
+        if (p[0] === null || p[1] === null) return;
+        var node = layer.append('g').attr('class', 'smc-point')
+            .attr('transform', 'translate(' + x(p[0]) + ',' + y(p[1]) + ')');
+        marker(node, s.marker, s.size || 3).style('stroke-width', s.marker === 'ring' ? 2.5 : 1);
+        if (s.labels) node.append('text').attr('x', 6).attr('y', 4).attr('class', 'smc-ptlabel')
+            .style('stroke', 'none').style('fill', '#333').text(s.labels[k]);
+        var text = s.tips ? s.tips[k] : s.name + ': ' + fmt(p[0]) + ', ' + fmt(p[1]);
+        node.on('mousemove', function () { showTip(d3.event, text); }).on('mouseout', hideTip);
+      });
+      return layer;
+    });
+    return {svg: svg, layers: layers};
+  }
+
+  function viewsFigure(plot, spec, fig, draw, legendItems) {
+    var views = spec.views, current = spec.initial || 0, hidden = {};
+    var controls = fig.querySelector('.smc-controls');
+    var drawn = null, note = el('div', 'smc-note', fig.querySelector('.smc-plot-notes'));
+    function render() {
+      plot.innerHTML = '';
+      drawn = draw(plot, views[current], fig);
+      (drawn.layers || []).forEach(function (l, i) { l.style('display', hidden[i] ? 'none' : null); });
+      note.textContent = views[current].note || '';
+    }
+    chooser(controls, views, current, function (i) { current = i; render(); });
+    if (legendItems) {
+      legend(controls, legendItems(views[0]), function (i, on) {
+        hidden[i] = !on;
+        if (drawn && drawn.layers[i]) drawn.layers[i].style('display', on ? null : 'none');
+      });
+    }
+    render();
+  }
+
+  function seriesItems(v) {
+    return v.series.map(function (s) { return {name: s.name, color: s.color}; });
+  }
+
+  function scatter(plot, spec, fig) { viewsFigure(plot, spec, fig, scatterView, seriesItems); }
+
+  // ---- horizontal bars (ranked) --------------------------------------------------------------
+
+  function barsView(plot, v) {
+    var rowH = 22, h = Math.max(80, v.bars.length * rowH);
+    var left = 130, w = W - left - M.right;
+    var svg = frame(plot, h + M.top + M.bottom);
+    var g = svg.append('g').attr('transform', 'translate(' + left + ',' + M.top + ')');
+    var x = scale(v.x_axis, [0, w]);
+    var y = function (i) { return i * rowH + rowH / 2; };
+    g.append('g').attr('class', 'smc-axis').attr('transform', 'translate(0,' + h + ')')
+        .call(d3.svg.axis().scale(x).orient('bottom').tickValues(ticks(x, v.x_axis)).tickFormat(fmt));
+    g.append('text').attr('class', 'smc-label').attr('x', w / 2).attr('y', h + 38)
+        .attr('text-anchor', 'middle').text(v.x_label);
+    var x0 = x(v.x_axis.lo <= 0 && v.x_axis.hi >= 0 ? 0 : v.x_axis.lo);
+    g.append('line').attr('class', 'smc-ref').attr('x1', x0).attr('x2', x0).attr('y1', 0).attr('y2', h);
+    var layer = g.append('g');
+    v.bars.forEach(function (b, i) {
+      var row = layer.append('g').attr('class', 'smc-point');
+      row.append('text').attr('x', -8).attr('y', y(i) + 4).attr('text-anchor', 'end')
+          .attr('class', 'smc-ptlabel').text(b.name);
+      if (b.value === null) {
+        row.append('text').attr('x', 4).attr('y', y(i) + 4).attr('class', 'smc-ptlabel')
+            .text(b.missing || 'n/a');
+        return;
+      }
+      var a = x(b.value);
+      row.append('rect').attr('x', Math.min(a, x0)).attr('y', y(i) - 7)
+          .attr('width', Math.max(1, Math.abs(a - x0))).attr('height', 14)
+          .style('fill', b.color || '#4c78a8');
+      if (b.err) {
+        var lo = x(Math.max(v.x_axis.lo, b.value - b.err)), hi = x(Math.min(v.x_axis.hi, b.value + b.err));
+        row.append('line').attr('class', 'smc-err').attr('x1', lo).attr('x2', hi)
+            .attr('y1', y(i)).attr('y2', y(i));
+      }
+      var text = b.tip || b.name + ': ' + fmt(b.value) + (b.err ? ' \u00b1 ' + fmt(b.err) : '');
+      row.on('mousemove', function () { showTip(d3.event, text); }).on('mouseout', hideTip);
+    });
+    return {svg: svg, layers: []};
+  }
+
+  function bars(plot, spec, fig) { viewsFigure(plot, spec, fig, barsView, null); }
+
+  // ---- box plots ------------------------------------------------------------------------------
+
+  function box(plot, spec, fig) {
+    var n = spec.panels.length, gap = 90;
+    var pw = (W - M.left - M.right - gap * (n - 1)) / n, h = H - M.top - M.bottom;
+    var svg = frame(plot, H);
+    spec.panels.forEach(function (p, k) {
+      var g = svg.append('g').attr('transform',
+          'translate(' + (M.left + k * (pw + gap)) + ',' + M.top + ')');
+      var y = scale(p.y_axis, [h, 0]);
+      var x = d3.scale.ordinal().domain(p.boxes.map(function (b) { return b.name; }))
+          .rangeBands([0, pw], 0.35);
+      g.append('g').attr('class', 'smc-axis').attr('transform', 'translate(0,' + h + ')')
+          .call(d3.svg.axis().scale(x).orient('bottom'));
+      g.append('g').attr('class', 'smc-axis')
+          .call(d3.svg.axis().scale(y).orient('left').tickValues(ticks(y, p.y_axis)).tickFormat(fmt));
+      g.append('text').attr('class', 'smc-label').attr('transform', 'rotate(-90)')
+          .attr('x', -h / 2).attr('y', -60).attr('text-anchor', 'middle').text(p.y_label);
+      p.boxes.forEach(function (b) {
+        var bx = x(b.name), bw = x.rangeBand(), c = bx + bw / 2;
+        var node = g.append('g').attr('class', 'smc-point');
+        node.append('line').attr('class', 'smc-whisker').attr('x1', c).attr('x2', c)
+            .attr('y1', y(b.whisker_low)).attr('y2', y(b.whisker_high));
+        [b.whisker_low, b.whisker_high].forEach(function (v) {
+          node.append('line').attr('class', 'smc-whisker').attr('x1', c - bw / 4)
+              .attr('x2', c + bw / 4).attr('y1', y(v)).attr('y2', y(v));
+        });
+        node.append('rect').attr('x', bx).attr('width', bw).attr('y', y(b.q3))
+            .attr('height', Math.max(1, y(b.q1) - y(b.q3))).attr('class', 'smc-box')
+            .style('fill', b.color);
+        node.append('line').attr('class', 'smc-median').attr('x1', bx).attr('x2', bx + bw)
+            .attr('y1', y(b.median)).attr('y2', y(b.median));
+        b.outliers.forEach(function (o) {
+          node.append('circle').attr('cx', c).attr('cy', y(o)).attr('r', 2.5)
+              .attr('class', 'smc-outlier');
+        });
+        var text = b.name + ' (' + b.n + ' samples): median ' + fmt(b.median) + ', Q1 ' +
+            fmt(b.q1) + ', Q3 ' + fmt(b.q3) + ', whiskers ' + fmt(b.whisker_low) + ' .. ' +
+            fmt(b.whisker_high) + ', ' + b.outliers.length + ' beyond';
+        node.on('mousemove', function () { showTip(d3.event, text); }).on('mouseout', hideTip);
+      });
+      g.append('text').attr('class', 'smc-label').attr('x', pw / 2).attr('y', h + 38)
+          .attr('text-anchor', 'middle').text(p.title);
+    });
+  }
+
+  // ---- parallel coordinates -----------------------------------------------------------------
+
+  function parallel(plot, spec, fig) {
+    var h = H - M.top - M.bottom, left = 40, w = W - left - M.right;
+    var svg = frame(plot, H);
+    var g = svg.append('g').attr('transform', 'translate(' + left + ',' + M.top + ')');
+    var n = spec.axes.length;
+    var xs = function (i) { return n > 1 ? i * w / (n - 1) : w / 2; };
+    var ys = spec.axes.map(function (a) { return scale(a, [h, 0]).clamp(true); });
+    var path = function (v) {
+      var d = '';
+      v.forEach(function (val, i) {
+        if (val === null) return;
+        d += (d ? 'L' : 'M') + xs(i).toFixed(1) + ',' + ys[i](val).toFixed(1);
+      });
+      return d;
+    };
+    var color = d3.scale.linear().domain([0, 1]).range(['#2c7bb6', '#fdae61']);
+    var bg = g.append('g').attr('class', 'smc-lines');
+    spec.lines.forEach(function (l) {
+      bg.append('path').attr('d', path(l.v)).style('stroke', color(l.c)).attr('class', 'smc-pline');
+    });
+    var layers = [bg];
+    (spec.highlights || []).forEach(function (hl) {
+      var layer = g.append('g');
+      layer.append('path').attr('d', path(hl.v)).style('stroke', hl.color)
+          .style('stroke-width', hl.width || 3).style('fill', 'none')
+          .style('stroke-dasharray', hl.dash ? '6,3' : null);
+      layer.on('mousemove', function () { showTip(d3.event, hl.tip || hl.name); }).on('mouseout', hideTip);
+      layers.push(layer);
+    });
+    spec.axes.forEach(function (a, i) {
+      var ag = g.append('g').attr('class', 'smc-axis').attr('transform', 'translate(' + xs(i) + ',0)');
+      ag.call(d3.svg.axis().scale(ys[i]).orient('left').tickValues([a.lo, a.hi]).tickFormat(fmt));
+      ag.append('text').attr('y', h + 16).attr('text-anchor', 'middle').attr('class', 'smc-ptlabel')
+          .text(a.name);
+    });
+    var items = [{name: spec.lines_label, color: '#2c7bb6'}].concat((spec.highlights || []).map(
+        function (hl) { return {name: hl.name, color: hl.color, dash: hl.dash}; }));
+    legend(fig.querySelector('.smc-controls'), items, function (i, on) {
+      layers[i].style('display', on ? null : 'none');
+    });
+  }
+
+  // ---- gains against their bounds -----------------------------------------------------------
+
+  function bounds(plot, spec, fig) {
+    var rowH = 26, h = spec.rows.length * rowH, left = 130, w = W - left - 90;
+    var svg = frame(plot, h + 30);
+    var g = svg.append('g').attr('transform', 'translate(' + left + ',10)');
+    var layers = spec.marks.map(function () { return g.append('g'); });
+    spec.rows.forEach(function (r, i) {
+      var y = i * rowH + rowH / 2;
+      var x = scale({lo: r.lo, hi: r.hi, log: r.log}, [0, w]).clamp(true);
+      g.append('text').attr('x', -8).attr('y', y + 4).attr('text-anchor', 'end')
+          .attr('class', 'smc-ptlabel').text(r.name);
+      g.append('line').attr('class', 'smc-track').attr('x1', 0).attr('x2', w).attr('y1', y).attr('y2', y);
+      g.append('text').attr('x', 0).attr('y', y - 6).attr('class', 'smc-bound').text(fmt(r.lo));
+      g.append('text').attr('x', w).attr('y', y - 6).attr('text-anchor', 'end')
+          .attr('class', 'smc-bound').text(fmt(r.hi) + (r.log ? ' (log)' : ''));
+      spec.marks.forEach(function (m, k) {
+        var v = r.values[k];
+        if (v === null) return;
+        var node = layers[k].append('g').attr('class', 'smc-point')
+            .attr('transform', 'translate(' + x(v) + ',' + y + ')');
+        marker(node, m.marker, 5).style('fill', m.marker === 'ring' ? 'none' : m.color)
+            .style('stroke', m.color).style('stroke-width', 2);
+        var text = r.name + ' ' + m.name + ': ' + fmt(v) + ' (bounds ' + fmt(r.lo) + ' .. ' + fmt(r.hi) + ')';
+        node.on('mousemove', function () { showTip(d3.event, text); }).on('mouseout', hideTip);
+      });
+    });
+    legend(fig.querySelector('.smc-controls'), spec.marks, function (i, on) {
+      layers[i].style('display', on ? null : 'none');
+    });
+  }
+
+  var renderers = {series: series, scatter: scatter, bars: bars, box: box, parallel: parallel,
+                   bounds: bounds};
+
+  function main() {
+    var data = JSON.parse(document.getElementById('smctune-data').textContent);
+    var figs = document.querySelectorAll('figure.smc-figure');
+    var result = {figures: figs.length, rendered: 0, failed: []};
+    Array.prototype.forEach.call(figs, function (fig) {
+      var spec = data.figures[fig.id];
+      try {
+        if (!spec || !renderers[spec.kind]) throw new Error('no renderer for ' + fig.id);
+        renderers[spec.kind](fig.querySelector('.smc-plot'), spec, fig, data.tables);
+        fig.setAttribute('data-rendered', '1');
+        result.rendered += 1;
+      } catch (e) {
+        fig.setAttribute('data-failed', String(e.message || e));
+        result.failed.push(fig.id);
+        console.error('smctune report: figure ' + fig.id + ': ' + (e.stack || e));
+      }
+    });
+    window.smctuneReport = result;
+  }
+
+  if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', main);
+  else main();
+})();
