@@ -17,8 +17,8 @@ std::string Str(const Json& j, const char* key) {
 }
 
 double Metric(const Json& run, const char* name) {
-  if (!run.contains("metrics") || !run["metrics"].is_object()) return NAN;
-  const Json& m = run["metrics"];
+  if (!run.contains("metrics") || !Field(run, "metrics").is_object()) return NAN;
+  const Json& m = Field(run, "metrics");
   return m.contains(name) && m[name].is_number() ? m[name].get<double>() : NAN;
 }
 
@@ -122,29 +122,29 @@ ReportSection CompareSection(const std::string& dir, int n, Json& tables) {
   s.id = "compare-" + std::to_string(n);
   s.title = "Trajectories on the paper's scenarios";
   s.verdict_md = VerdictMarkdown(c);
-  for (const Json& set : c["verdict"]["sets"]) {
-    const Json& n = set["counts"];
+  for (const Json& set : Field(Field(c, "verdict"), "sets")) {
+    const Json& n = Field(set, "counts");
     s.summary += (s.summary.empty() ? "" : "; ") + Str(set, "label") + " against the paper's " +
                  "gains: better on " + std::to_string(n.value("better", 0)) + ", worse on " +
                  std::to_string(n.value("worse", 0)) + ", failed on " +
                  std::to_string(n.value("failed", 0)) + " of " +
-                 std::to_string(set["variants"].size()) + " scenario(s)";
+                 std::to_string(Field(set, "variants").size()) + " scenario(s)";
   }
   int k = 0;
-  for (const Json& v : c["variants"]) {
+  for (const Json& v : Field(c, "variants")) {
     ++k;
     const std::string id = s.id + "-v" + std::to_string(k);
     std::vector<RunData> runs;
-    for (const Json& set : c["sets"]) {
+    for (const Json& set : Field(c, "sets")) {
       RunData r;
       r.id = Str(set, "id");
       r.label = Str(set, "label");
-      for (const Json& run : v["runs"])
+      for (const Json& run : Field(v, "runs"))
         if (Str(run, "set") == r.id) r.run = run;
       if (r.run.is_null())
         throw InputError("report: " + dir + "/comparison.json: variant " + Str(v, "variant") +
                          " has no run of set " + r.id);
-      r.observer = r.run.contains("metrics") && r.run["metrics"].contains("observer_ise");
+      r.observer = Field(r.run, "metrics").contains("observer_ise");
       r.table = id + "-" + r.id;
       tables[r.table] = RunTable(dir + "/plots/" + CompareRunFileName(Str(v, "slug"), r.id));
       if (Str(r.run, "outcome") != "ok") r.label += " (" + Str(r.run, "outcome") + ")";

@@ -104,7 +104,12 @@ ReportPage BuildReportPage(const std::vector<std::string>& dirs) {
           build = SensitivitySection;
           break;
       }
-      page.sections.push_back(build(f.dir, n, page.tables));
+      try {
+        page.sections.push_back(build(f.dir, n, page.tables));
+      } catch (const Json::exception& e) {  // a value of the wrong type in a study file
+        throw InputError("report: " + f.dir + " holds a malformed " + StudyKindName(kind) +
+                         " output: " + e.what());
+      }
       page.sections.back().dir = f.dir;
     }
   return page;

@@ -26,9 +26,9 @@ std::string ParetoVerdict(const std::string& dir, const Json& f) {
   try {
     md = ReadReportInput(dir + "/report.md");
   } catch (const InputError&) {
-    const Json& hv = f["hypervolume"];
-    return std::to_string(f["dominating_paper"].size()) + " of " +
-           std::to_string(f["points"].size()) +
+    const Json& hv = Field(f, "hypervolume");
+    return std::to_string(Field(f, "dominating_paper").size()) + " of " +
+           std::to_string(Field(f, "points").size()) +
            " front points dominate the paper's gains; "
            "hypervolume " +
            Sig4(Num(hv, "value")) + " (the paper's gains alone: " + Sig4(Num(hv, "paper")) +
@@ -41,19 +41,20 @@ std::string ParetoVerdict(const std::string& dir, const Json& f) {
 
 std::string PointTip(const Json& f, const Json& p) {
   std::string t = "point " + std::to_string(p.value("index", 0)) + ":";
-  for (const Json& o : f["objectives"])
-    t += " " + o.get<std::string>() + " " + Sig4(Num(p["ratio"], o.get<std::string>())) + "x";
+  for (const Json& o : Field(f, "objectives"))
+    t +=
+        " " + o.get<std::string>() + " " + Sig4(Num(Field(p, "ratio"), o.get<std::string>())) + "x";
   t += " |";
-  for (const auto& [path, v] : p["free"].items())
+  for (const auto& [path, v] : Field(p, "free").items())
     t += " " + path + " " + (v.is_number() ? Sig4(v.get<double>()) : v.dump());
   return t;
 }
 
 ReportFigure FrontScatter(const std::string& id, const Json& f) {
   std::vector<std::string> obj;
-  for (const Json& o : f["objectives"]) obj.push_back(o.get<std::string>());
-  const Json& pts = f["points"];
-  const long knee = f["knee"].is_object() ? f["knee"].value("index", -1L) : -1L;
+  for (const Json& o : Field(f, "objectives")) obj.push_back(o.get<std::string>());
+  const Json& pts = Field(f, "points");
+  const long knee = Field(f, "knee").is_object() ? Field(f, "knee").value("index", -1L) : -1L;
   Json views = Json::array();
   for (std::size_t a = 0; a < obj.size(); ++a)
     for (std::size_t b = a + 1; b < obj.size(); ++b) {
@@ -61,7 +62,7 @@ ReportFigure FrontScatter(const std::string& id, const Json& f) {
       Json front = Json::array(), dom = Json::array(), tips = Json::array(),
            dom_tips = Json::array(), kp = Json::array();
       for (const Json& p : pts) {
-        const double x = Num(p["ratio"], obj[a]), y = Num(p["ratio"], obj[b]);
+        const double x = Num(Field(p, "ratio"), obj[a]), y = Num(Field(p, "ratio"), obj[b]);
         xs.push_back(x);
         ys.push_back(y);
         const bool d = p.value("dominates_paper", false);
@@ -101,7 +102,7 @@ ReportFigure FrontScatter(const std::string& id, const Json& f) {
            {"series", series},
            {"lines", {{{"kind", "h"}, {"value", 1.0}}, {{"kind", "v"}, {"value", 1.0}}}}});
     }
-  const Json& hv = f["hypervolume"];
+  const Json& hv = Field(f, "hypervolume");
   return {id,
           "The Pareto front in two of its objectives (choose them), as ratios to the paper's "
           "gains: " +
@@ -116,7 +117,7 @@ ReportFigure FrontScatter(const std::string& id, const Json& f) {
 ReportFigure FrontParallel(const std::string& id, const Json& f) {
   Json axes = Json::array();
   std::vector<std::string> paths;
-  for (const Json& p : f["free_parameters"]) {
+  for (const Json& p : Field(f, "free_parameters")) {
     axes.push_back({{"name", Str(p, "name")},
                     {"lo", Num(p, "lo")},
                     {"hi", Num(p, "hi")},
@@ -129,26 +130,27 @@ ReportFigure FrontParallel(const std::string& id, const Json& f) {
     return v;
   };
   Json lines = Json::array();
-  const Json& pts = f["points"];
+  const Json& pts = Field(f, "points");
   for (std::size_t i = 0; i < pts.size(); ++i)
-    lines.push_back({{"v", values(pts[i]["free"])},
+    lines.push_back({{"v", values(Field(pts[i], "free"))},
                      {"c", pts.size() > 1 ? static_cast<double>(i) / (pts.size() - 1) : 0.0}});
   Json highlights = {{{"name", "the paper's gains"},
-                      {"v", values(f["paper"]["free"])},
+                      {"v", values(Field(Field(f, "paper"), "free"))},
                       {"color", "#000000"},
                       {"width", 2.5},
                       {"dash", true}}};
-  if (f["knee"].is_object()) {
-    const long k = f["knee"].value("index", -1L);
+  if (Field(f, "knee").is_object()) {
+    const long k = Field(f, "knee").value("index", -1L);
     for (const Json& p : pts)
       if (p.value("index", -2L) == k)
         highlights.push_back({{"name", "knee"},
-                              {"v", values(p["free"])},
+                              {"v", values(Field(p, "free"))},
                               {"color", PlotColor(1)},
                               {"width", 3},
                               {"tip", PointTip(f, p)}});
   }
-  const std::string first = f["objectives"].empty() ? "" : f["objectives"][0].get<std::string>();
+  const std::string first =
+      Field(f, "objectives").empty() ? "" : Field(f, "objectives")[0].get<std::string>();
   return {id,
           "The free gains of every front point in parallel coordinates (each axis from its "
           "lower to its upper bound), coloured from the lowest " +
@@ -166,7 +168,7 @@ ReportFigure FrontParallel(const std::string& id, const Json& f) {
 
 ReportSection ParetoSection(const std::string& dir, int n, Json& /*tables*/) {
   const Json f = ReadJsonFile(dir + "/front.json");
-  if (!f.is_object() || !f.contains("points") || !f["points"].is_array() ||
+  if (!f.is_object() || !f.contains("points") || !Field(f, "points").is_array() ||
       !f.contains("objectives") || !f.contains("hypervolume") || !f.contains("free_parameters") ||
       !f.contains("paper"))
     throw InputError("report: " + dir + "/front.json is not the output of smctune pareto");
@@ -175,9 +177,10 @@ ReportSection ParetoSection(const std::string& dir, int n, Json& /*tables*/) {
   s.title = "Pareto front";
   s.verdict_md = ParetoVerdict(dir, f);
   s.summary = std::to_string(f.value("dominating_paper", Json::array()).size()) + " of " +
-              std::to_string(f["points"].size()) + " front points dominate the paper's gains; " +
-              "hypervolume " + Sig4(Num(f["hypervolume"], "value")) + " (the paper's gains alone " +
-              Sig4(Num(f["hypervolume"], "paper")) + ")";
+              std::to_string(Field(f, "points").size()) +
+              " front points dominate the paper's gains; " + "hypervolume " +
+              Sig4(Num(Field(f, "hypervolume"), "value")) + " (the paper's gains alone " +
+              Sig4(Num(Field(f, "hypervolume"), "paper")) + ")";
   s.figures.push_back(FrontScatter(s.id + "-front", f));
   s.figures.push_back(FrontParallel(s.id + "-gains", f));
   return s;

@@ -141,6 +141,10 @@ std::string MarkdownToHtml(const std::string& md);
 /// The section of md under the heading "## TITLE" (without the heading), up to the next "## "
 /// heading; "" when there is none.
 std::string MarkdownSection(const std::string& md, const std::string& title);
+/// j[key] when j is an object that holds key, else null: how the sections read study files,
+/// so a file that lacks a key gives a null (and at worst a type error, reported as bad input)
+/// instead of indexing what is not there.
+const Json& Field(const Json& j, const std::string& key);
 /// %.4g, "n/a" for a non-finite value.
 std::string Sig4(double v);
 /// v rounded to 6 significant digits (what figure data keep; NaN and infinities give null).

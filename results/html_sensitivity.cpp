@@ -25,10 +25,10 @@ Json Axis(const AxisFit& a) { return {{"lo", a.lo}, {"hi", a.hi}, {"log", a.log}
 // the unranked ones (failed, or without effects) in parameter order.
 std::vector<Json> Ranked(const Json& j, const char* block, const std::string& output) {
   std::vector<Json> mine;
-  for (const Json& e : j[block]["entries"])
+  for (const Json& e : Field(Field(j, block), "entries"))
     if (Str(e, "output") == output) mine.push_back(e);
   std::vector<std::string> order;
-  for (const Json& r : j["ranking"])
+  for (const Json& r : Field(j, "ranking"))
     if (Str(r, "output") == output && r.contains(block))
       for (const Json& p : r[block]) order.push_back(p.get<std::string>());
   auto rank = [&](const Json& e) {
@@ -42,7 +42,7 @@ std::vector<Json> Ranked(const Json& j, const char* block, const std::string& ou
 
 ReportFigure Local(const std::string& id, const Json& j) {
   Json views = Json::array();
-  for (const Json& o : j["outputs"]) {
+  for (const Json& o : Field(j, "outputs")) {
     const std::string out = Str(o, "label");
     Json bars = Json::array();
     std::vector<double> ends = {0.0};
@@ -68,14 +68,14 @@ ReportFigure Local(const std::string& id, const Json& j) {
           "Local sensitivity of each metric (choose it) at the gain set: the elasticity "
           "d ln m / d ln theta per free gain by central differences, ranked by size, with "
           "the error estimate |S(h) - S(h/2)| (h = " +
-              Sig4(Num(j["local"], "step")) + " in ln theta); red bars are negative",
+              Sig4(Num(Field(j, "local"), "step")) + " in ln theta); red bars are negative",
           {{"kind", "bars"}, {"initial", 0}, {"views", views}}};
 }
 
 ReportFigure Morris(const std::string& id, const Json& j) {
-  const Json& m = j["morris"];
+  const Json& m = Field(j, "morris");
   Json views = Json::array();
-  for (const Json& o : j["outputs"]) {
+  for (const Json& o : Field(j, "outputs")) {
     const std::string out = Str(o, "label");
     Json pts = Json::array(), labels = Json::array(), tips = Json::array();
     std::vector<double> xs = {0.0}, ys = {0.0};
@@ -126,7 +126,7 @@ ReportSection SensitivitySection(const std::string& dir, int n, Json& /*tables*/
   s.id = "sensitivity-" + std::to_string(n);
   s.title = "Sensitivity of " + Str(j, "controller");
   s.verdict_md = MarkdownSection(SensitivityReportMarkdown(j), "Verdict");
-  for (const Json& r : j["ranking"]) {
+  for (const Json& r : Field(j, "ranking")) {
     auto top = [&](const char* block) {
       return r.contains(block) && r[block].is_array() && !r[block].empty()
                  ? r[block][0].get<std::string>()
@@ -136,7 +136,8 @@ ReportSection SensitivitySection(const std::string& dir, int n, Json& /*tables*/
                  top("local") + " (local), " + top("morris") + " (Morris)";
   }
   s.figures.push_back(Local(s.id + "-local", j));
-  if (j.contains("morris") && j["morris"].is_object() && j["morris"].contains("entries"))
+  if (j.contains("morris") && Field(j, "morris").is_object() &&
+      Field(j, "morris").contains("entries"))
     s.figures.push_back(Morris(s.id + "-morris", j));
   return s;
 }

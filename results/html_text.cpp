@@ -37,6 +37,13 @@ std::string HtmlEscape(const std::string& s) {
   return out;
 }
 
+const Json& Field(const Json& j, const std::string& key) {
+  static const Json null;
+  if (!j.is_object()) return null;
+  const auto it = j.find(key);
+  return it == j.end() ? null : *it;
+}
+
 std::string Sig4(double v) { return std::isfinite(v) ? FormatNumber("%.4g", v) : "n/a"; }
 
 Json PlotValue(double v) {
@@ -98,11 +105,10 @@ std::string RoundDigits(const std::string& text) {
       }
     }
     const std::string tok = text.substr(i, j - i);
-    // Part of a word, a path or a version ("4.1.json", "0.1.0", "12ab"): left as it is.
+    // Part of a word, a path or a version ("4.12345.json", "0.1.0", "12ab"): left as it is.
     const bool embedded =
         j < text.size() &&
-        (WordChar(text[j]) || (text[j] == '.' && j + 1 < text.size() &&
-                               std::isdigit(static_cast<unsigned char>(text[j + 1]))));
+        (WordChar(text[j]) || (text[j] == '.' && j + 1 < text.size() && WordChar(text[j + 1])));
     if (decimal && !embedded && SignificantDigits(tok) > 4)
       out += FormatNumber("%.4g", std::strtod(tok.c_str(), nullptr));
     else
@@ -256,7 +262,8 @@ std::string MarkdownToHtml(const std::string& md) {
       continue;
     }
     if (list > 0 && indent != std::string::npos && indent >= 2) {  // continuation of an item
-      html += " " + Inline(l.substr(indent));
+      html += ' ';  // appended apart: GCC 12 warns falsely on " " + std::string (PR 105651)
+      html += Inline(l.substr(indent));
       continue;
     }
     close_lists(0);

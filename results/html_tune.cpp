@@ -26,7 +26,7 @@ std::string Str(const Json& j, const char* key) {
 }
 
 std::string Verdict(const Json& gains, const Json& t) {
-  const double tuned = Num(t["cost"], "tuned"), paper = Num(t["cost"], "paper");
+  const double tuned = Num(Field(t, "cost"), "tuned"), paper = Num(Field(t, "cost"), "paper");
   std::string md = "**" + MarkdownText(Str(gains, "controller")) + " tuned: cost " + Sig4(tuned) +
                    " against the paper's " + Sig4(paper);
   if (std::isfinite(tuned) && std::isfinite(paper) && paper != 0.0)
@@ -36,8 +36,8 @@ std::string Verdict(const Json& gains, const Json& t) {
     md += "; the tuner found nothing better than the start point";
   if (t.value("interrupted", false)) md += "; the study was interrupted";
   md += ".**\n\n" + TunedLineMarkdown(TuningSummaryJson(t)) + "\n";
-  if (t.contains("constraint_values") && t["constraint_values"].is_array())
-    for (const Json& c : t["constraint_values"]) {
+  if (t.contains("constraint_values") && Field(t, "constraint_values").is_array())
+    for (const Json& c : Field(t, "constraint_values")) {
       const double g = Num(c, "g_tuned");
       md += "- " + MarkdownText(Str(c, "constraint")) + ": tuned " + Sig4(Num(c, "value_tuned")) +
             ", limit " + Sig4(Num(c, "limit")) + ", paper " + Sig4(Num(c, "value_paper")) + " (" +
@@ -46,11 +46,11 @@ std::string Verdict(const Json& gains, const Json& t) {
                                 : "n/a") +
             ")\n";
     }
-  const Json& ch = t.contains("checks") ? t["checks"] : Json();
+  const Json& ch = t.contains("checks") ? Field(t, "checks") : Json();
   if (ch.is_object()) {
     md += std::string("- Checks: ") +
           (ch.value("all_passed", false) ? "all passed" : "**not all passed**");
-    const Json& r = ch.contains("robustness") ? ch["robustness"] : Json();
+    const Json& r = ch.contains("robustness") ? Field(ch, "robustness") : Json();
     if (r.is_object()) {
       md += "; robustness on " + std::to_string(r.value("samples", 0)) + " samples of " +
             MarkdownText(Str(r, "ensemble")) + ": p90 IAE " + Sig4(Num(r, "tuned_p90_iae")) +
@@ -65,7 +65,7 @@ std::string Verdict(const Json& gains, const Json& t) {
 
 std::vector<std::string> FreeNames(const Json& t) {
   std::vector<std::string> names;
-  for (const Json& f : t["free_parameters"]) names.push_back(Str(f, "name"));
+  for (const Json& f : Field(t, "free_parameters")) names.push_back(Str(f, "name"));
   return names;
 }
 
@@ -112,7 +112,7 @@ ReportFigure Convergence(const std::string& id, const TuneHistory& h, const Json
                      {"color", color},
                      {"points", true}});
   }
-  const double paper = Num(t["cost"], "paper");
+  const double paper = Num(Field(t, "cost"), "paper");
   if (std::isfinite(paper)) {
     tables[id + "-paper"] = {{"evaluation", {1, std::max(1L, max_eval)}},
                              {"cost", {PlotValue(paper), PlotValue(paper)}}};
@@ -128,7 +128,7 @@ ReportFigure Convergence(const std::string& id, const TuneHistory& h, const Json
   const AxisFit y = FitAxis(costs);
   spec["log_y"] = y.log;
   spec["y_axis"] = {{"lo", y.lo}, {"hi", y.hi}, {"log", y.log}};
-  const double tuned = Num(t["cost"], "tuned");
+  const double tuned = Num(Field(t, "cost"), "tuned");
   return {id,
           "Convergence: the best feasible cost so far (steps) and every feasible evaluation "
           "(dots) of each of the " +
@@ -140,7 +140,7 @@ ReportFigure Convergence(const std::string& id, const TuneHistory& h, const Json
 
 ReportFigure Bounds(const std::string& id, const Json& t) {
   Json rows = Json::array();
-  for (const Json& f : t["free_parameters"])
+  for (const Json& f : Field(t, "free_parameters"))
     rows.push_back({{"name", Str(f, "name")},
                     {"lo", Num(f, "lo")},
                     {"hi", Num(f, "hi")},
@@ -161,7 +161,7 @@ ReportFigure Bounds(const std::string& id, const Json& t) {
 ReportFigure Parallel(const std::string& id, const TuneHistory& h, const Json& t) {
   Json axes = Json::array();
   std::vector<double> paper, tuned;
-  for (const Json& f : t["free_parameters"]) {
+  for (const Json& f : Field(t, "free_parameters")) {
     axes.push_back({{"name", Str(f, "name")},
                     {"lo", Num(f, "lo")},
                     {"hi", Num(f, "hi")},
@@ -176,7 +176,8 @@ ReportFigure Parallel(const std::string& id, const TuneHistory& h, const Json& t
       ok.push_back(i);
       costs.push_back(h.rows[i].cost);
     }
-  const double paper_cost = Num(t["cost"], "paper"), tuned_cost = Num(t["cost"], "tuned");
+  const double paper_cost = Num(Field(t, "cost"), "paper"),
+               tuned_cost = Num(Field(t, "cost"), "tuned");
   std::vector<double> fit_costs = costs;
   fit_costs.push_back(paper_cost);
   const AxisFit cf = FitAxis(fit_costs);
@@ -227,13 +228,13 @@ ReportFigure Parallel(const std::string& id, const TuneHistory& h, const Json& t
 
 ReportSection TuneSection(const std::string& dir, int n, Json& tables) {
   const Json gains = ReadJsonFile(dir + "/gains.json");
-  if (!gains.is_object() || !gains.contains("tuning") || !gains["tuning"].is_object())
+  if (!gains.is_object() || !gains.contains("tuning") || !Field(gains, "tuning").is_object())
     throw InputError("report: " + dir +
                      "/gains.json has no \"tuning\" annotation (written by "
                      "smctune tune)");
-  const Json& t = gains["tuning"];
-  if (!t.contains("free_parameters") || !t["free_parameters"].is_array() || !t.contains("cost") ||
-      !t["cost"].is_object())
+  const Json& t = Field(gains, "tuning");
+  if (!t.contains("free_parameters") || !Field(t, "free_parameters").is_array() ||
+      !t.contains("cost") || !Field(t, "cost").is_object())
     throw InputError("report: " + dir +
                      "/gains.json: tuning.free_parameters or tuning.cost is missing");
   const TuneHistory h = ReadTuneHistory(dir + "/history.csv", FreeNames(t));

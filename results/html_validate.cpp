@@ -59,16 +59,16 @@ Outcome OutcomeNamed(const std::string& s, const std::string& where) {
 // options and gain sets are not needed to draw and are left default).
 ValidationData ReadValidation(const std::string& dir, const Json& j) {
   ValidationData d;
-  d.first = j["ensemble"].value("first", 0LL);
-  d.samples = j["ensemble"].value("samples", 0LL);
-  for (const Json& s : j["sets"]) {
+  d.first = Field(j, "ensemble").value("first", 0LL);
+  d.samples = Field(j, "ensemble").value("samples", 0LL);
+  for (const Json& s : Field(j, "sets")) {
     ValidationSet vs;
     vs.id = s.value("id", std::string());
     vs.label = s.value("label", std::string());
     d.sets.push_back(vs);
   }
   for (std::size_t i = 0; i < d.sets.size(); ++i) {
-    const Json& p = j["sets"][i]["paper"];
+    const Json& p = Field(Field(j, "sets")[i], "paper");
     for (std::size_t k = 0; k < d.sets.size() && p.is_string(); ++k)
       if (d.sets[k].id == p.get<std::string>()) d.sets[i].paper_index = static_cast<int>(k);
   }
@@ -302,7 +302,7 @@ ReportFigure Influence(const std::string& id, const ValidationData& d, std::size
 ReportSection ValidateSection(const std::string& dir, int n, Json& tables) {
   const Json j = ReadJsonFile(dir + "/validation.json");
   if (!j.is_object() || j.value("report", std::string()) != "smctune validate" ||
-      !j.contains("sets") || !j["sets"].is_array() || !j.contains("ensemble"))
+      !j.contains("sets") || !Field(j, "sets").is_array() || !j.contains("ensemble"))
     throw InputError("report: " + dir + "/validation.json is not the output of smctune validate");
   const ValidationData d = ReadValidation(dir, j);
   const SignalLabels L = SignalLabelsOf(nullptr);
@@ -310,12 +310,13 @@ ReportSection ValidateSection(const std::string& dir, int n, Json& tables) {
   s.id = "validate-" + std::to_string(n);
   s.title = "Held-out validation";
   s.verdict_md = MarkdownSection(ValidationReportMarkdown(j), "Verdict");
-  for (const Json& set : j["sets"]) {
-    if (!set["paper"].is_string() || !set.contains("win_rate") || !set["win_rate"].contains("iae"))
+  for (const Json& set : Field(j, "sets")) {
+    if (!Field(set, "paper").is_string() || !set.contains("win_rate") ||
+        !Field(set, "win_rate").contains("iae"))
       continue;
-    const Json& w = set["win_rate"]["iae"];
+    const Json& w = Field(Field(set, "win_rate"), "iae");
     s.summary += (s.summary.empty() ? "" : "; ") + set.value("label", std::string()) + " " +
-                 WinVerdict(w) + " against " + set["paper"].get<std::string>() +
+                 WinVerdict(w) + " against " + Field(set, "paper").get<std::string>() +
                  " on held-out IAE, win rate " + WinRateCell(w);
   }
   s.figures.push_back(Cdf(s.id + "-cdf", d, L, tables));

@@ -17,6 +17,9 @@ AxisFit FitAxis(std::span<const double> v, AxisScale scale) {
     }
   AxisFit a;
   if (!(lo <= hi)) return a;  // no finite value
+  // A spread within rounding (ratios of equal runs, 1 +- 1e-16) is one value: a range that
+  // narrow would print as [1:1].
+  if (hi - lo <= kAxisFlat * std::max(std::abs(lo), std::abs(hi))) lo = hi = 0.5 * (lo + hi);
   const bool positive = lo > 0.0;
   a.log = positive &&
           (scale == AxisScale::kLog || (scale == AxisScale::kAuto && hi / lo >= kLogAxisSpan));

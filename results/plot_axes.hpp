@@ -9,8 +9,9 @@
 //     [min / f, max * f] with f = (max / min)^kAxisPad (f = 1 + kAxisPad when max = min);
 //   - otherwise linear, [min - kAxisPad span, max + kAxisPad span] with span = max - min
 //     (span = |max|, or 1 when max = 0, if every value is equal).
-// No value: [0, 1], linear. The range is the data's, not rounded out to decades or tics, so
-// values between 100 and 300 fill the axis instead of a corner of 10 .. 10000.
+// Values within kAxisFlat of each other (relative) count as one value. No value: [0, 1], linear.
+// The range is the data's, not rounded out to decades or tics, so values between 100 and 300 fill
+// the axis instead of a corner of 10 .. 10000.
 
 #include <span>
 #include <string>
@@ -21,6 +22,8 @@ namespace smctune {
 inline constexpr double kLogAxisSpan = 10.0;
 /// Fraction of the span added below and above the data (in log units on a log axis).
 inline constexpr double kAxisPad = 0.05;
+/// Relative spread below which values count as equal.
+inline constexpr double kAxisFlat = 1e-9;
 
 enum class AxisScale { kAuto, kLinear, kLog };
 

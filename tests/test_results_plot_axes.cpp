@@ -68,6 +68,10 @@ TEST(PlotAxes, DegenerateInputsStillGiveAnAxis) {
   const AxisFit zero = FitAxis(std::vector<double>{0.0, 0.0});
   EXPECT_DOUBLE_EQ(zero.lo, -0.05);
   EXPECT_DOUBLE_EQ(zero.hi, 0.05);
+  // Values equal but for rounding (IAE ratios of two equal sets) are one value: 1 +- 5%.
+  const AxisFit flat = FitAxis(std::vector<double>{1.0, 1.0 + 2e-16, 1.0 - 1e-16});
+  EXPECT_NEAR(flat.lo, 0.95, 1e-12);
+  EXPECT_NEAR(flat.hi, 1.05, 1e-12);
   // A positive constant on a log axis: a factor 1.05 either side.
   const AxisFit c = FitAxis(std::vector<double>{2.0, 2.0}, AxisScale::kLog);
   EXPECT_TRUE(c.log);
