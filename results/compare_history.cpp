@@ -230,15 +230,24 @@ std::string ConvergenceDataText(const TuneHistory& h) {
                        cols, rows);
 }
 
+AxisFit ConvergenceAxis(const TuneHistory& h, double paper_cost) {
+  std::vector<double> v;
+  for (const HistoryEvaluation& e : h.rows)
+    if (e.Counts()) v.push_back(e.cost);
+  if (std::isfinite(paper_cost)) v.push_back(paper_cost);
+  return FitAxis(v);
+}
+
 PlotFigure ConvergenceFigure(const std::string& name, const std::string& title,
-                             const std::string& data_file, const Json& hj, double paper_cost) {
+                             const std::string& data_file, const Json& hj, double paper_cost,
+                             const AxisFit& y) {
   PlotFigure f;
   f.name = name;
   f.title = title;
   PlotPanel p;
   p.xlabel = "evaluation (within its start)";
   p.ylabel = "cost (the paper's gains: sum of the weights)";
-  p.log_y = true;
+  p.y_axis = y;
   std::size_t k = 0;
   for (const Json& s : hj["starts"]) {
     const int start = s["start"].get<int>();

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "results/json_io.hpp"
+#include "results/plot_axes.hpp"
 #include "results/plots.hpp"
 
 namespace smctune {
@@ -72,10 +73,14 @@ Json HistoryJson(const std::string& set_id, const TuneHistory& h, const std::opt
 /// The convergence data file: start stage evaluation cost best (one row per evaluation; cost and
 /// best "nan" where undefined).
 std::string ConvergenceDataText(const TuneHistory& h);
+/// The cost axis of a convergence figure: FitAxis over the counting costs and the paper's cost
+/// (NaN: none), so the static figure and the report page show the same range.
+AxisFit ConvergenceAxis(const TuneHistory& h, double paper_cost);
 /// Best feasible cost so far vs evaluation, one step curve per (start, stage), the feasible
-/// evaluations as points, and the paper's cost when known (paper_cost NaN: none).
+/// evaluations as points, and the paper's cost when known (paper_cost NaN: none), on the cost
+/// axis `y` (ConvergenceAxis).
 PlotFigure ConvergenceFigure(const std::string& name, const std::string& title,
                              const std::string& data_file, const Json& history_json,
-                             double paper_cost);
+                             double paper_cost, const AxisFit& y);
 
 }  // namespace smctune

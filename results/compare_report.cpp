@@ -209,10 +209,11 @@ std::vector<CompareFigure> CompareVariantFigures(const CompareData& d) {
     const Json hj = HistoryJson(d.sets[i].id, *d.sets[i].history, d.sets[i].tuning, "", "");
     const Json paper = hj["paper_cost"];
     const std::string name = CompareHistoryFileName(d, i);
+    const double paper_cost = paper.is_number() ? paper.get<double>() : std::nan("");
     out.push_back({"tuning of " + d.sets[i].id,
                    ConvergenceFigure(unique(name), d.sets[i].label + ": convergence of the tune",
-                                     name + ".dat", hj,
-                                     paper.is_number() ? paper.get<double>() : std::nan(""))});
+                                     name + ".dat", hj, paper_cost,
+                                     ConvergenceAxis(*d.sets[i].history, paper_cost))});
   }
   return out;
 }

@@ -81,7 +81,8 @@ void VariantFigures(const Json& v, const std::vector<RunData>& runs, const std::
                     const std::string& caption) {
     Json spec = {{"kind", "series"},          {"x_label", t}, {"y_label", y_label}, {"group", id},
                  {"lines", std::move(lines)}, {"height", 260}};
-    s.figures.push_back({id + "-" + kind, name + ": " + caption, spec});
+    s.figures.push_back({id + "-" + kind, name + ": " + caption, spec,
+                         kind == "angle" ? "Scenario " + name : std::string()});
   };
   Json angle = Json::array(), err = Json::array(), u = Json::array(), sv = Json::array(),
        obs = Json::array();

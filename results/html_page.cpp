@@ -125,7 +125,8 @@ StudyKind KindOf(const ReportSection& s) {
 }
 
 std::string FigureHtml(const ReportFigure& f) {
-  return "<figure class=\"smc-figure\" id=\"" + HtmlEscape(f.id) + "\">\n<figcaption>" +
+  const std::string h = f.heading.empty() ? "" : "<h3>" + HtmlEscape(f.heading) + "</h3>\n";
+  return h + "<figure class=\"smc-figure\" id=\"" + HtmlEscape(f.id) + "\">\n<figcaption>" +
          HtmlEscape(RoundDigits(f.caption)) +
          "</figcaption>\n<div class=\"smc-controls\"></div>\n<div class=\"smc-plot\"></div>\n"
          "<div class=\"smc-plot-notes\"></div>\n</figure>\n";

@@ -78,6 +78,7 @@ struct ReportFigure {
   std::string id;       ///< HTML id, unique in the page
   std::string caption;  ///< one line saying what the figure shows (plain text)
   Json spec;            ///< the figure spec above
+  std::string heading;  ///< a sub-heading shown before the figure ("" for none)
 };
 
 struct ReportSection {

@@ -76,7 +76,6 @@ ReportFigure Convergence(const std::string& id, const TuneHistory& h, const Json
                {"y_label", "cost (the paper's gains: the weight sum)"},
                {"group", nullptr}};
   Json lines = Json::array();
-  std::vector<double> costs;
   long max_eval = 0, counted = 0;
   std::vector<int> starts;
   for (const HistoryEvaluation& e : h.rows)
@@ -90,10 +89,7 @@ ReportFigure Convergence(const std::string& id, const TuneHistory& h, const Json
       max_eval = std::max(max_eval, e.index + 1);
       cost.push_back(e.Counts() ? PlotValue(e.cost) : Json(nullptr));
       b.push_back(PlotValue(best[i]));
-      if (e.Counts()) {
-        costs.push_back(e.cost);
-        ++counted;
-      }
+      if (e.Counts()) ++counted;
     }
     const std::string table = id + "-start" + std::to_string(s);
     tables[table] = {{"evaluation", x}, {"cost", cost}, {"best", b}};
@@ -122,10 +118,9 @@ ReportFigure Convergence(const std::string& id, const TuneHistory& h, const Json
                      {"name", "the paper's gains"},
                      {"color", "#000000"},
                      {"dash", true}});
-    costs.push_back(paper);
   }
   spec["lines"] = lines;
-  const AxisFit y = FitAxis(costs);
+  const AxisFit y = ConvergenceAxis(h, paper);
   spec["log_y"] = y.log;
   spec["y_axis"] = {{"lo", y.lo}, {"hi", y.hi}, {"log", y.log}};
   const double tuned = Num(Field(t, "cost"), "tuned");
@@ -170,17 +165,11 @@ ReportFigure Parallel(const std::string& id, const TuneHistory& h, const Json& t
     tuned.push_back(Num(f, "tuned"));
   }
   std::vector<std::size_t> ok;
-  std::vector<double> costs;
   for (std::size_t i = 0; i < h.rows.size(); ++i)
-    if (h.rows[i].Counts()) {
-      ok.push_back(i);
-      costs.push_back(h.rows[i].cost);
-    }
+    if (h.rows[i].Counts()) ok.push_back(i);
   const double paper_cost = Num(Field(t, "cost"), "paper"),
                tuned_cost = Num(Field(t, "cost"), "tuned");
-  std::vector<double> fit_costs = costs;
-  fit_costs.push_back(paper_cost);
-  const AxisFit cf = FitAxis(fit_costs);
+  const AxisFit cf = ConvergenceAxis(h, paper_cost);
   axes.push_back({{"name", "cost"}, {"lo", cf.lo}, {"hi", cf.hi}, {"log", cf.log}});
   std::sort(ok.begin(), ok.end(),
             [&](std::size_t a, std::size_t b) { return h.rows[a].cost < h.rows[b].cost; });
@@ -244,9 +233,11 @@ ReportSection TuneSection(const std::string& dir, int n, Json& tables) {
   s.verdict_md = Verdict(gains, t);
   s.summary = s.verdict_md.substr(0, s.verdict_md.find('\n'));
   s.summary.erase(std::remove(s.summary.begin(), s.summary.end(), '*'), s.summary.end());
-  s.figures.push_back(Convergence(s.id + "-convergence", h, t, tables));
-  s.figures.push_back(Bounds(s.id + "-bounds", t));
-  s.figures.push_back(Parallel(s.id + "-parallel", h, t));
+  if (!h.rows.empty()) s.figures.push_back(Convergence(s.id + "-convergence", h, t, tables));
+  if (!Field(t, "free_parameters").empty()) {
+    s.figures.push_back(Bounds(s.id + "-bounds", t));
+    s.figures.push_back(Parallel(s.id + "-parallel", h, t));
+  }
   return s;
 }
 

@@ -267,7 +267,9 @@ ReportFigure Influence(const std::string& id, const ValidationData& d, std::size
         const double x = v.is_number() ? (abs ? std::abs(v.get<double>()) : v.get<double>()) : NAN;
         xs.push_back(x);
         pts.push_back({PlotValue(x), PlotValue(ratios[n])});
-        tips.push_back(Tip(d.first + static_cast<long long>(k), d.drawn[k]) + ": ratio " +
+        // The sample's whole plant is in the paired figure's tips; here its number and values.
+        tips.push_back("sample " + std::to_string(d.first + static_cast<long long>(k)) + ": " +
+                       pi.path + " " + Sig4(v.is_number() ? v.get<double>() : NAN) + ", ratio " +
                        Sig4(ratios[n]));
       }
       const std::string shown = abs ? "abs(" + pi.path + ")" : pi.path;
@@ -319,13 +321,19 @@ ReportSection ValidateSection(const std::string& dir, int n, Json& tables) {
                  WinVerdict(w) + " against " + Field(set, "paper").get<std::string>() +
                  " on held-out IAE, win rate " + WinRateCell(w);
   }
-  s.figures.push_back(Cdf(s.id + "-cdf", d, L, tables));
+  // A figure without data is left out (no successful run, no paired sample, no rho).
+  ReportFigure cdf = Cdf(s.id + "-cdf", d, L, tables);
+  if (!cdf.spec["lines"].empty()) s.figures.push_back(cdf);
   for (std::size_t k = 0; k < d.sets.size(); ++k) {
     if (d.sets[k].paper_index < 0 || PairedSamples(d, k).empty()) continue;
     s.figures.push_back(Paired(s.id + "-paired-" + d.sets[k].id, d, k, L));
-    s.figures.push_back(Influence(s.id + "-influence-" + d.sets[k].id, d, k));
+    s.figures.back().heading =
+        d.sets[k].label + " against " + d.sets[static_cast<std::size_t>(d.sets[k].paper_index)].id;
+    ReportFigure inf = Influence(s.id + "-influence-" + d.sets[k].id, d, k);
+    if (!inf.spec["views"].empty()) s.figures.push_back(inf);
   }
-  s.figures.push_back(Box(s.id + "-box", d, L));
+  ReportFigure box = Box(s.id + "-box", d, L);
+  if (!box.spec["panels"].empty()) s.figures.push_back(box);
   return s;
 }
 

@@ -234,6 +234,7 @@ TEST(CompareConvergence, BestFeasibleCostPerStartAndStage) {
   const std::string gp = Slurp(o / "plots" / "set1_convergence.gp");
   EXPECT_THAT(gp, HasSubstr("(($1==0 && $2==1) ? $5 : 1/0)"));
   EXPECT_THAT(gp, HasSubstr("with steps"));
+  EXPECT_THAT(gp, HasSubstr("set yrange ["));  // fitted to the costs (ConvergenceAxis)
   const std::string md = Slurp(o / "report.md");
   EXPECT_THAT(md, HasSubstr("## Convergence of the tunes"));
   EXPECT_THAT(md, HasSubstr("| set1 | " + (f.dir / "history.csv").string() +

@@ -254,6 +254,12 @@ TEST_F(ReportFolderTest, TuneSectionConvergesPerStartAndRanksTheHistory) {
   EXPECT_EQ(tables["tune-1-convergence-start0"]["cost"], (Json{1.0, nullptr, 0.7}));
   EXPECT_EQ(tables["tune-1-convergence-start1"]["best"], (Json{nullptr, 0.9, 0.5}));
   EXPECT_EQ(tables["tune-1-convergence-start1"]["evaluation"], (Json{1, 2, 3}));
+  // The cost axis: the counting costs 0.5 .. 1 and the paper's 1, linear, padded by 5% of 0.5;
+  // the static figure of compare uses the same ConvergenceAxis.
+  const Json& y = s.figures[0].spec["y_axis"];
+  EXPECT_FALSE(y["log"].get<bool>());
+  EXPECT_DOUBLE_EQ(y["lo"].get<double>(), 0.475);
+  EXPECT_DOUBLE_EQ(y["hi"].get<double>(), 1.025);
   // Bounds: paper and tuned per free gain, on its own scale.
   const Json& rows = s.figures[1].spec["rows"];
   EXPECT_EQ(rows[0]["values"], (Json{100.0, 120.0}));

@@ -110,6 +110,10 @@
 
   function series(plot, spec, fig, tables) {
     var rows = mergeLines(tables, spec.lines);
+    if (rows.length === 0) {  // dygraphs refuses an empty table; say so instead
+      el('p', 'smc-note', plot, 'no data to draw');
+      return;
+    }
     var labels = [spec.x_label].concat(spec.lines.map(function (l) { return l.name; }));
     var per = {};
     spec.lines.forEach(function (l) {
@@ -167,13 +171,20 @@
   function ticks(s, axis) {
     var t = s.ticks(6);
     if (axis.log && t.length > 8) {
-      t = t.filter(function (v) {
+      var f = t.filter(function (v) {
         var m = Math.round(v / Math.pow(10, Math.floor(Math.log(v) / Math.LN10 + 1e-9)));
         return m === 1 || m === 2 || m === 5;
       });
+      if (f.length >= 2) return f;
+      var step = Math.ceil(t.length / 6);
+      t = t.filter(function (v, i) { return i % step === 0; });
     }
+    if (t.length < 2) t = [axis.lo, axis.hi];  // a log axis within one decade may have none
     return t;
   }
+
+  // A coordinate the SVG can take (a log scale maps 0 and below to NaN).
+  function finite(v) { return typeof v === 'number' && isFinite(v); }
 
   function frame(plot, height) {
     var svg = d3.select(plot).append('svg')
@@ -239,7 +250,7 @@
       var layer = area.append('g').style('fill', s.marker === 'ring' ? 'none' : s.color)
           .style('stroke', s.color);
       s.points.forEach(function (p, k) {
-        if (p[0] === null || p[1] === null) return;
+        if (p[0] === null || p[1] === null || !finite(x(p[0])) || !finite(y(p[1]))) return;
         var node = layer.append('g').attr('class', 'smc-point')
             .attr('transform', 'translate(' + x(p[0]) + ',' + y(p[1]) + ')');
         marker(node, s.marker, s.size || 3).style('stroke-width', s.marker === 'ring' ? 2.5 : 1);
@@ -379,10 +390,10 @@
     var path = function (v) {
       var d = '';
       v.forEach(function (val, i) {
-        if (val === null) return;
+        if (val === null || !finite(ys[i](val))) return;
         d += (d ? 'L' : 'M') + xs(i).toFixed(1) + ',' + ys[i](val).toFixed(1);
       });
-      return d;
+      return d || 'M0,0';
     };
     var color = d3.scale.linear().domain([0, 1]).range(['#2c7bb6', '#fdae61']);
     var bg = g.append('g').attr('class', 'smc-lines');
@@ -429,7 +440,7 @@
           .attr('class', 'smc-bound').text(fmt(r.hi) + (r.log ? ' (log)' : ''));
       spec.marks.forEach(function (m, k) {
         var v = r.values[k];
-        if (v === null) return;
+        if (v === null || !finite(x(v))) return;
         var node = layers[k].append('g').attr('class', 'smc-point')
             .attr('transform', 'translate(' + x(v) + ',' + y + ')');
         marker(node, m.marker, 5).style('fill', m.marker === 'ring' ? 'none' : m.color)
