@@ -17,12 +17,15 @@ target_include_directories(smctune_results PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
 # The report page's own script and style (results/html/), built into the library as text.
 set(SMCTUNE_REPORT_ASSETS ${CMAKE_CURRENT_BINARY_DIR}/html_assets_embedded.cpp)
+set(SMCTUNE_REPORT_JS ${CMAKE_CURRENT_SOURCE_DIR}/html/report_core.js
+                      ${CMAKE_CURRENT_SOURCE_DIR}/html/report_svg.js)
+string(REPLACE ";" "," SMCTUNE_REPORT_JS_ARG "${SMCTUNE_REPORT_JS}")
 add_custom_command(
   OUTPUT ${SMCTUNE_REPORT_ASSETS}
-  COMMAND ${CMAKE_COMMAND} -DJS=${CMAKE_CURRENT_SOURCE_DIR}/html/report.js
+  COMMAND ${CMAKE_COMMAND} -DJS=${SMCTUNE_REPORT_JS_ARG}
           -DCSS=${CMAKE_CURRENT_SOURCE_DIR}/html/report.css -DOUT=${SMCTUNE_REPORT_ASSETS}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/html/embed.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/html/report.js ${CMAKE_CURRENT_SOURCE_DIR}/html/report.css
+  DEPENDS ${SMCTUNE_REPORT_JS} ${CMAKE_CURRENT_SOURCE_DIR}/html/report.css
           ${CMAKE_CURRENT_SOURCE_DIR}/html/embed.cmake
   COMMENT "smctune report script and style")
 target_sources(smctune_results PRIVATE ${SMCTUNE_REPORT_ASSETS})

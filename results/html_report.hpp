@@ -5,7 +5,8 @@
 // The page folder R holds
 //   index.html         the page: the verdicts first, then one section per folder, and the data
 //                      of every figure as one JSON block (#smctune-data)
-//   smctune-report.js  the project's figure set-up (results/html/report.js, built into smctune)
+//   smctune-report.js  the project's figure set-up (results/html/report_core.js and
+//                      report_svg.js, built into smctune)
 //   smctune-report.css its style (results/html/report.css)
 //   lib/               the libraries, copied from their Debian packages when the page is
 //                      written (kReportLibraries): dygraphs for time series, d3 for the rest,
@@ -32,7 +33,7 @@
 // keeps every digit); each figure has a one-line caption. Signal names and units come from
 // SignalLabelsOf, the one place that knows them.
 //
-// Figure specs (#smctune-data "figures", drawn by report.js):
+// Figure specs (#smctune-data "figures", drawn by smctune-report.js):
 //   {"kind": "series", "x_label", "y_label", "log_x", "log_y", "y_axis" (optional {lo, hi}),
 //    "group" (figures that zoom together, or null), "height", "lines": [{"table", "x", "y", "name",
 //    "color", "width", "dash", "points" (markers only), "step"}]}; a line reads columns x and y of
@@ -172,7 +173,8 @@ extern const std::vector<ReportLibrary> kReportLibraries;
 std::string ReportLibraryRoot();
 /// Throws InputError naming the first missing library and the package to install.
 void CheckReportLibraries();
-/// The project's figure script and style (results/html/report.js and report.css, built in).
+/// The project's figure script (results/html/report_core.js and report_svg.js, concatenated) and
+/// style (report.css), built in.
 std::string_view ReportScriptText();
 std::string_view ReportStyleText();
 /// Writes index.html, the project's script and style and lib/ into dir (which must exist).
