@@ -160,8 +160,8 @@ std::string ReportHtml(const ReportPage& page) {
   for (std::size_t i = 0; i < page.sections.size(); ++i)
     h += std::string(i ? ", " : "") + "<code>" + HtmlEscape(page.sections[i].dir) + "</code> (" +
          HtmlEscape(StudyKindName(KindOf(page.sections[i]))) + ")";
-  h += ". Drag across a time series to zoom, double-click to reset; hover a point for its "
-       "values; a legend entry shows or hides its series.</p>\n";
+  h += ". Drag across a time series or a rectangle on a scatter to zoom, double-click to reset; "
+       "hover a point for its values; a legend entry shows or hides its series.</p>\n";
   h += "<nav class=\"smc-toc\"><a href=\"#verdict\">Verdict</a>";
   for (const ReportSection& s : page.sections)
     h += "<a href=\"#" + HtmlEscape(s.id) + "\">" + HtmlEscape(s.title) + "</a>";

@@ -34,7 +34,9 @@ constexpr const char* kCheckFigures = R"js(
     f.querySelectorAll('svg').forEach(function (svg) {
       var b = svg.getBoundingClientRect();
       var marks = Array.prototype.filter.call(svg.querySelectorAll('circle, rect, path, line'),
-          function (e) { return !e.closest('.smc-axis') && !e.closest('clipPath'); });
+          function (e) {
+            return !e.closest('.smc-axis') && !e.closest('clipPath') && !e.closest('.smc-brush');
+          });
       if (b.width > 0 && b.height > 0 && marks.length > 0) ok = true;
     });
     f.querySelectorAll('canvas').forEach(function (c) {

@@ -223,18 +223,19 @@
   }
 
   // A figure with a selector over views (each with a label) and, optionally, a legend of its
-  // series: draw(plot, view, fig) returns {layers: [d3 selection per series]}.
+  // series: draw(plot, view, fig, zoom, onZoom) returns {layers: [d3 selection per series]};
+  // onZoom(z) draws the view again with the axes z (null: its own).
   function viewsFigure(plot, spec, fig, draw, legendItems) {
-    var views = spec.views, current = spec.initial || 0, hidden = {};
+    var views = spec.views, current = spec.initial || 0, hidden = {}, zoom = null;
     var controls = fig.querySelector('.smc-controls');
     var drawn = null, note = el('div', 'smc-note', fig.querySelector('.smc-plot-notes'));
     function render() {
       plot.innerHTML = '';
-      drawn = draw(plot, views[current], fig);
+      drawn = draw(plot, views[current], fig, zoom, function (z) { zoom = z; render(); });
       (drawn.layers || []).forEach(function (l, i) { l.style('display', hidden[i] ? 'none' : null); });
       note.textContent = views[current].note || '';
     }
-    chooser(controls, views, current, function (i) { current = i; render(); });
+    chooser(controls, views, current, function (i) { current = i; zoom = null; render(); });
     if (legendItems) {
       legend(controls, legendItems(views[0]), function (i, on) {
         hidden[i] = !on;

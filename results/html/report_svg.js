@@ -9,21 +9,33 @@
 
   // ---- scatter ------------------------------------------------------------------------------
 
-  function scatterView(plot, v, fig) {
+  // zoom: {x_axis, y_axis} chosen by dragging a rectangle (onZoom), null for the view's own axes.
+  function scatterView(plot, v, fig, zoom, onZoom) {
     var w = W - M.left - M.right, h = H - M.top - M.bottom;
+    var xa = zoom ? zoom.x_axis : v.x_axis, ya = zoom ? zoom.y_axis : v.y_axis;
     var svg = frame(plot, H);
     var g = svg.append('g').attr('transform', 'translate(' + M.left + ',' + M.top + ')');
-    var x = scale(v.x_axis, [0, w]), y = scale(v.y_axis, [h, 0]);
-    axes(g, x, y, v.x_axis, v.y_axis, w, h, v.x_label, v.y_label);
+    var x = scale(xa, [0, w]), y = scale(ya, [h, 0]);
+    axes(g, x, y, xa, ya, w, h, v.x_label, v.y_label);
     var clip = 'clip-' + fig.id + '-' + Math.random().toString(36).slice(2);
     svg.append('clipPath').attr('id', clip).append('rect').attr('width', w).attr('height', h)
         .attr('transform', 'translate(' + M.left + ',' + M.top + ')');
     var area = svg.append('g').attr('clip-path', 'url(#' + clip + ')')
         .append('g').attr('transform', 'translate(' + M.left + ',' + M.top + ')');
+    // Drag a rectangle to zoom into it, double-click to go back (under the points, which keep
+    // their hover).
+    var brush = d3.svg.brush().x(x).y(y).on('brushend', function () {
+      if (brush.empty()) return;
+      var e = brush.extent();
+      onZoom({x_axis: {lo: e[0][0], hi: e[1][0], log: xa.log},
+              y_axis: {lo: e[0][1], hi: e[1][1], log: ya.log}});
+    });
+    area.append('g').attr('class', 'smc-brush').call(brush);
+    svg.on('dblclick', function () { onZoom(null); });
     (v.lines || []).forEach(function (ln) {
       var p = area.append('line').attr('class', 'smc-ref');
       if (ln.kind === 'diagonal') {
-        var lo = Math.max(v.x_axis.lo, v.y_axis.lo), hi = Math.min(v.x_axis.hi, v.y_axis.hi);
+        var lo = Math.max(xa.lo, ya.lo), hi = Math.min(xa.hi, ya.hi);
         p.attr('x1', x(lo)).attr('y1', y(lo)).attr('x2', x(hi)).attr('y2', y(hi));
       } else if (ln.kind === 'h') {
         p.attr('x1', 0).attr('x2', w).attr('y1', y(ln.value)).attr('y2', y(ln.value));
