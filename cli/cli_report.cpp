@@ -15,7 +15,10 @@ namespace smctune {
 namespace {
 
 bool SamePath(const std::string& a, const std::string& b) {
-  return std::filesystem::weakly_canonical(a) == std::filesystem::weakly_canonical(b);
+  std::error_code ea, eb;
+  const auto pa = std::filesystem::weakly_canonical(a, ea);
+  const auto pb = std::filesystem::weakly_canonical(b, eb);
+  return !ea && !eb && pa == pb;
 }
 
 int WritePage(const std::vector<std::string>& dirs, const std::string& out_dir, bool force,
@@ -43,8 +46,7 @@ int WritePage(const std::vector<std::string>& dirs, const std::string& out_dir, 
 CLI::App* AddReportCommand(CLI::App& app, ReportArgs& a) {
   CLI::App* cmd = app.add_subcommand(
       "report",
-      "one HTML page (verdicts, convergence, trajectories, validation, fronts) over "
-      "the --out folders of tune, validate, compare, pareto and sensitivity");
+      "one HTML page over the --out folders of tune, validate, compare, pareto and sensitivity");
   cmd->add_option("dirs", a.dirs, "study folders")->required();
   cmd->add_option("--out", a.out_dir, "page folder: R/index.html and its scripts")
       ->capture_default_str();

@@ -73,12 +73,14 @@ SignalLabels SignalLabelsOf(const Json& scenario) {
 ReportPage BuildReportPage(const std::vector<std::string>& dirs) {
   if (dirs.empty()) throw InputError("report: give at least one study folder");
   std::vector<StudyFolder> folders;
+  std::vector<std::filesystem::path> seen;
   for (const std::string& d : dirs) {
-    const std::string canon = std::filesystem::weakly_canonical(d).string();
-    for (const StudyFolder& f : folders)
-      if (std::filesystem::weakly_canonical(f.dir).string() == canon)
-        throw InputError("report: " + d + " is given twice");
-    folders.push_back(DetectStudyFolder(d));
+    folders.push_back(DetectStudyFolder(d));  // a folder, so it has a canonical path
+    std::error_code ec;
+    const std::filesystem::path canon = std::filesystem::weakly_canonical(d, ec);
+    if (std::find(seen.begin(), seen.end(), canon) != seen.end())
+      throw InputError("report: " + d + " is given twice");
+    seen.push_back(canon);
   }
   ReportPage page;
   int n = 0;
