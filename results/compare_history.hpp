@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "results/json_io.hpp"
+#include "results/plot_axes.hpp"
 #include "results/plots.hpp"
 
 namespace smctune {
@@ -35,12 +36,14 @@ struct HistoryEvaluation {
   bool ok = false;    ///< outcome "ok"
   bool feasible = false;
   bool artefact = false;
+  std::vector<double> extra;  ///< the values of TuneHistory::extra_columns (NaN where empty)
   /// Counts toward the convergence curve.
   bool Counts() const { return ok && feasible && !artefact && !std::isnan(cost); }
 };
 
 struct TuneHistory {
-  std::string file;  ///< as found
+  std::string file;                        ///< as found
+  std::vector<std::string> extra_columns;  ///< further numeric columns read (e.g. free gains)
   std::vector<HistoryEvaluation> rows;
 };
 
@@ -51,8 +54,9 @@ inline constexpr long long kMaxHistoryBytes = 1LL << 30;
 std::string HistoryBeside(const std::string& gains_path);
 /// Reads a history.csv. Throws InputError naming the file, the line and the column for a
 /// missing column, a row of the wrong width or a malformed number, and for a file that is not
-/// regular or is larger than kMaxHistoryBytes.
-TuneHistory ReadTuneHistory(const std::string& path);
+/// regular or is larger than kMaxHistoryBytes. `extra`: further columns to read as numbers
+/// (empty cells give NaN) into each row's `extra`, in that order.
+TuneHistory ReadTuneHistory(const std::string& path, const std::vector<std::string>& extra = {});
 
 /// The best feasible cost so far at each row (NaN until the start's first counting row).
 std::vector<double> BestSoFar(const TuneHistory& h);
@@ -69,10 +73,14 @@ Json HistoryJson(const std::string& set_id, const TuneHistory& h, const std::opt
 /// The convergence data file: start stage evaluation cost best (one row per evaluation; cost and
 /// best "nan" where undefined).
 std::string ConvergenceDataText(const TuneHistory& h);
+/// The cost axis of a convergence figure: FitAxis over the counting costs and the paper's cost
+/// (NaN: none), so the static figure and the report page show the same range.
+AxisFit ConvergenceAxis(const TuneHistory& h, double paper_cost);
 /// Best feasible cost so far vs evaluation, one step curve per (start, stage), the feasible
-/// evaluations as points, and the paper's cost when known (paper_cost NaN: none).
+/// evaluations as points, and the paper's cost when known (paper_cost NaN: none), on the cost
+/// axis `y` (ConvergenceAxis).
 PlotFigure ConvergenceFigure(const std::string& name, const std::string& title,
                              const std::string& data_file, const Json& history_json,
-                             double paper_cost);
+                             double paper_cost, const AxisFit& y);
 
 }  // namespace smctune

@@ -28,11 +28,13 @@
 #include <cmath>
 #include <iosfwd>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "core/simulator.hpp"
+#include "results/plot_axes.hpp"
 
 namespace smctune {
 
@@ -87,6 +89,11 @@ std::vector<std::size_t> MinMaxRows(const std::vector<std::vector<double>>& colu
 std::string PlotTableText(const std::vector<std::string>& header,
                           const std::vector<std::vector<double>>& columns,
                           const std::vector<std::size_t>& rows);
+/// A table as PlotTableText writes it, read back: (column name without its [UNIT], values) in
+/// header order; "nan" reads as NaN. Throws InputError naming `what` and the line for a row of
+/// the wrong width or a cell that is not a number.
+std::vector<std::pair<std::string, std::vector<double>>> ParsePlotTable(const std::string& text,
+                                                                        const std::string& what);
 /// The columns of kPlotColumnTable of a run, column-major.
 std::vector<std::vector<double>> PlotColumnsOf(const std::vector<Sample>& samples);
 /// A run's data file: the header NAME[UNIT] of kPlotColumnTable and the MinMaxRows of the run.
@@ -116,6 +123,9 @@ struct PlotPanel {
   bool log_y = false;  ///< logarithmic y axis (curves should give positive values or 1/0)
   double x_min = std::numeric_limits<double>::quiet_NaN();  ///< NaN: autoscale
   double x_max = std::numeric_limits<double>::quiet_NaN();
+  /// Ranges fitted to the data (results/plot_axes.hpp); when set, they replace log_y and
+  /// x_min / x_max for their axis.
+  std::optional<AxisFit> x_axis, y_axis;
 };
 
 struct PlotFigure {
