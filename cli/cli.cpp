@@ -377,6 +377,9 @@ int SmctuneMain(int argc, char** argv) {
   AddLanesOption(val_cmd, val.lanes);
   val_cmd->add_flag("--allow-overlap", val.allow_overlap,
                     "accept samples inside a set's training range (tuning.ensemble.train)");
+  val_cmd->add_option("--constraint", val.constraints,
+                      "METRIC<=LIMIT or METRIC<=FACTORx (repeatable): a limit on the held-out p90 "
+                      "every set's verdict judges, besides the constraints it was tuned under");
   val_cmd->add_option("--out", val.out_dir, "output directory")->capture_default_str();
   AddForceFlag(val_cmd, val.force);
 

@@ -12,6 +12,7 @@
 #include "cli/study_dir.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
+#include "objectives/cost.hpp"
 #include "results/ensemble.hpp"
 #include "results/run_io.hpp"
 #include "results/validation_plots.hpp"
@@ -38,6 +39,15 @@ std::vector<ValidationSet> LoadSets(const ValidateArgs& a) {
     s.file = cs.file;
     s.config = cs.config;
     if (cs.tuning) ReadTrainRange(*cs.tuning, cs.file, s);
+    for (const Json& c : TuningSummaryJson(cs.tuning)["constraints"]) {
+      const std::string text = c.get<std::string>();
+      try {
+        (void)ParseConstraint(text);
+      } catch (const InputError& e) {
+        throw InputError(cs.file + ": tuning.constraints: " + e.what());
+      }
+      s.constraints.push_back(text);
+    }
     out.push_back(std::move(s));
   }
   return out;
@@ -51,6 +61,11 @@ ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* s
   if (a.threads < 1 || a.threads > kMaxValidateThreads)
     throw InputError("--threads = " + std::to_string(a.threads) +
                      " violates 1 <= --threads <= " + std::to_string(kMaxValidateThreads));
+  for (const std::string& c : a.constraints)
+    if (ParseConstraint(c).design())
+      throw InputError("--constraint \"" + c +
+                       "\": a design metric is a property of the gains, not of a held-out "
+                       "sample; validate judges run metrics only (compare reads design metrics)");
   const std::vector<ValidationSet> given = LoadSets(a);
   for (const ValidationSet& s : given) {
     if (!s.train_first || a.allow_overlap) continue;
@@ -64,6 +79,7 @@ ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* s
   }
   ValidationData d;
   d.ensemble_file = a.ensemble;
+  d.user_constraints = a.constraints;
   d.first = a.first;
   d.samples = a.samples;
   // One paper set per distinct controller, first; "paper" when there is only one.

@@ -32,6 +32,8 @@ struct ValidateArgs {
   int threads = 2;                       ///< 1 .. kMaxValidateThreads
   std::string lanes = "on";              ///< --lanes on|off (AddLanesOption)
   bool allow_overlap = false;
+  /// --constraint: limits every set's verdict judges on the held-out p90 (results/verdict_rule.hpp)
+  std::vector<std::string> constraints;
   std::string out_dir = "out/validate";
   bool force = false;  ///< replace a non-empty out_dir (cli/study_dir.hpp)
 };

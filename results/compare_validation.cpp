@@ -112,6 +112,12 @@ Json CompareValidationJson(const std::string& dir, const std::vector<CompareSet>
     for (const char* k : {"samples", "ok", "failures", "failures_where_paper_succeeds"})
       row[k] = Field(*s, k);
     row["iae_win_rate"] = Field(Field(*s, "win_rate"), "iae");
+    // The verdict validate wrote; for a file of an older smctune, the same rule on its entry.
+    std::vector<std::string> user;
+    for (const Json& c : Field(v, "user_constraints"))
+      if (c.is_string()) user.push_back(c.get<std::string>());
+    row["verdict"] =
+        Field(*s, "verdict").is_object() ? Field(*s, "verdict") : ValidationVerdictJson(*s, user);
     for (const char* k : {"iae", "effort", "tv_u"})
       row["p90_ratio_vs_paper"][k] = Field(Field(m, k), "p90_ratio_vs_paper");
     rows.push_back(std::move(row));
@@ -140,14 +146,13 @@ std::string CompareValidationMarkdown(const Json& b) {
     const Json& p90 = s["p90_ratio_vs_paper"];
     md += "| " + s["label"].get<std::string>() + " | " + s["validation_label"].get<std::string>() +
           " | " + s["against"].get<std::string>() + " | " + WinRateCell(s["iae_win_rate"]) + " | " +
-          WinVerdict(s["iae_win_rate"]) + " | " + ratio(p90["iae"]) + " | " + ratio(p90["effort"]) +
+          "**" + VerdictText(s) + "** | " + ratio(p90["iae"]) + " | " + ratio(p90["effort"]) +
           " | " + ratio(p90["tv_u"]) + " | " +
           std::to_string(s["samples"].get<long>() - s["ok"].get<long>()) + " of " +
           s["samples"].dump() + " | " + s["failures_where_paper_succeeds"].dump() + " |\n";
   }
-  md +=
-      "\nA set *wins* when the whole 95% interval of its IAE win rate lies above 50%. Win rule: " +
-      b["win_rule"].get<std::string>() + ".\n\n";
+  md += std::string("\n") + kVerdictRuleMarkdown +
+        " Win rule: " + b["win_rule"].get<std::string>() + ".\n\n";
   if (b["cdf_png"].is_string())
     md += "![IAE over the held-out samples: empirical CDF per set](" +
           b["cdf_png"].get<std::string>() + ")\n\n";

@@ -13,7 +13,9 @@
 //              "validation_label", "against": the id of its paper set there, "samples", "ok",
 //              "failures": {kind: count}, "failures_where_paper_succeeds",
 //              "iae_win_rate": {"wins", "n", "rate", "ci95"},
-//              "p90_ratio_vs_paper": {"iae", "effort", "tv_u"} (null where n/a)}]}
+//              "p90_ratio_vs_paper": {"iae", "effort", "tv_u"} (null where n/a),
+//              "verdict": validate's (ValidationVerdictJson; recomputed by the same function
+//              for a validation.json without one)}]}
 // Bad input throws InputError with one line, before compare writes anything: DIR missing or not
 // a folder, no DIR/validation.json, a file that is not validate's (report != "smctune validate",
 // a set without gain_set_fnv1a64, a field the section reads missing or of the wrong type), a

@@ -8,7 +8,9 @@
 //               "trained_on", "fragile", "ensemble_tuned"}   (missing annotation entries are
 //               null; ensemble_tuned: the annotation has tuning.ensemble),
 //    "variants": [{"variant", "title" (the variant as figures name it), "status"
-//    (better|worse|equal|failed|paper_failed), "outcome",
+//    (better|trades|worse|equal|failed|paper_failed: results/verdict_rule.hpp's rule on the
+//    cost, the scenario-scope constraints and the default iae<=1x, effort<=1x; "verdict" its
+//    SetVerdictJson), "outcome",
 //                  "message", "t_end", "paper_outcome", "cost", "paper_cost", "cost_rel_pct",
 //                  "objectives": [{"metric", "weight", "value", "paper", "rel_change_pct"}],
 //                  "effort_rel_pct", "tv_u_rel_pct",
@@ -16,7 +18,7 @@
 //                                   "satisfied", "g_paper" (the paper's gains' own g),
 //                                   "scope" (scenario|ensemble|design, ConstraintsJson)}],
 //                  "worse": [{"metric", "value", "paper", "rel_change_pct"}]}],
-//    "counts": {"better", "worse", "equal", "failed", "paper_failed"}}]}
+//    "counts": {"better", "trades", "worse", "equal", "failed", "paper_failed"}}]}
 // The cost is objectives/cost.hpp's CompositeCost on the one variant (the paper's gains cost
 // the weight sum) and a constraint's g its ConstraintValues (g <= 0: met; the margin is -g of
 // the limit), so any constraint form cost.hpp reads (METRIC<=L, METRIC<=Fx, and whatever it
@@ -27,6 +29,7 @@
 #include "core/math.hpp"
 #include "objectives/cost.hpp"
 #include "results/compare_report.hpp"
+#include "results/verdict_rule.hpp"
 
 namespace smctune {
 
@@ -188,7 +191,51 @@ Json VariantVerdict(const CompareData& d, std::size_t v, std::size_t i, const Js
   } catch (const InputError& e) {
     j["cost_note"] = std::string("objective not evaluated: ") + e.what();
   }
-  j["status"] = status;
+  // The one verdict rule (results/verdict_rule.hpp): the cost is the primary, the limits the
+  // set's scenario-scope constraints (an ensemble-tuned set's are validate's to judge) and the
+  // default iae<=1x, effort<=1x, each read on this run against the paper's.
+  const bool ensemble_tuned = tuning["ensemble_tuned"].get<bool>();
+  std::vector<std::string> tuned;
+  for (const Json& tx : tuning["constraints"]) {
+    if (ensemble_tuned) break;
+    try {
+      (void)ParseConstraint(tx.get<std::string>());
+      tuned.push_back(tx.get<std::string>());
+    } catch (const InputError&) {  // listed as not evaluated by ConstraintsJson
+    }
+  }
+  const ControllerConfig& set_config = d.sets[i].config;
+  const ControllerConfig& paper_config = d.sets[0].config;
+  const double ts = var.scenario.sample_time;
+  const VerdictReader read = [&](const std::string& name) -> std::optional<VerdictReading> {
+    if (FindDesignMetric(name) != nullptr) {
+      try {
+        MetricConstraint c;
+        c.metric = name;
+        c.limit = 1.0;
+        c.relative_to_paper = true;  // the limit read back is the paper's value
+        const ConstraintReading r = ReadDesignConstraint(c, set_config, paper_config, ts);
+        VerdictReading out;
+        out.value = r.value;
+        if (r.limit != 0.0) out.ratio = r.value / r.limit;
+        return out;
+      } catch (const InputError&) {
+        return std::nullopt;
+      }
+    }
+    if (!m.Has(name) || !p.Has(name)) return std::nullopt;
+    VerdictReading out;
+    const double a = m.Get(name, T), b = p.Get(name, T);
+    out.value = a;
+    if (b != 0.0 && std::isfinite(a) && std::isfinite(b)) out.ratio = a / b;
+    return out;
+  };
+  const VerdictPrimary primary = status == "better"  ? VerdictPrimary::kWins
+                                 : status == "worse" ? VerdictPrimary::kLoses
+                                                     : VerdictPrimary::kNeutral;
+  const SetVerdict verdict = JudgeSet(primary, VerdictLimits(tuned, {}, read), "", "equal");
+  j["status"] = verdict.word;
+  j["verdict"] = SetVerdictJson(verdict);
   j["effort_rel_pct"] = JNum(Rel(m.effort, p.effort));
   j["tv_u_rel_pct"] = JNum(Rel(m.tv_u, p.tv_u));
   j["constraints"] =
@@ -223,7 +270,8 @@ Json VerdictJson(const CompareData& d) {
     js["file"] = s.file;
     js["tuning"] = TuningSummaryJson(s.tuning);
     Json vs = Json::array();
-    Json counts{{"better", 0}, {"worse", 0}, {"equal", 0}, {"failed", 0}, {"paper_failed", 0}};
+    Json counts{{"better", 0}, {"trades", 0}, {"worse", 0},
+                {"equal", 0},  {"failed", 0}, {"paper_failed", 0}};
     for (std::size_t v = 0; v < d.variants.size(); ++v) {
       Json vj = VariantVerdict(d, v, i, js["tuning"]);
       const std::string st = vj["status"].get<std::string>();

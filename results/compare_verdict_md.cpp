@@ -24,10 +24,10 @@ std::string Join(const std::vector<std::string>& items, const std::string& sep =
 }
 
 std::string Headline(const Json& set, const std::string& paper) {
-  std::vector<std::string> by[5];
-  const char* kinds[] = {"better", "worse", "equal", "failed", "paper_failed"};
+  std::vector<std::string> by[6];
+  const char* kinds[] = {"better", "worse", "equal", "failed", "paper_failed", "trades"};
   for (const Json& v : set["variants"])
-    for (std::size_t k = 0; k < 5; ++k)
+    for (std::size_t k = 0; k < 6; ++k)
       if (v["status"] == kinds[k]) by[k].push_back(S(v, "title"));
   const std::size_t n = set["variants"].size();
   auto part = [&](std::size_t k, const std::string& word) {
@@ -36,7 +36,7 @@ std::string Headline(const Json& set, const std::string& paper) {
   };
   std::string h = "**" + S(set, "label") + " against the paper's " + paper + " gains, on " +
                   std::to_string(n) + " scenario(s): " + part(0, "better") + ", " +
-                  part(1, "worse") + ", " + part(3, "FAILED");
+                  part(5, "trades") + ", " + part(1, "worse") + ", " + part(3, "FAILED");
   if (!by[2].empty()) h += ", " + part(2, "equal");
   if (!by[4].empty()) h += ", " + part(4, "better where the paper's gains FAILED");
   std::vector<std::string> violated;  // an ensemble constraint is not judged on one scenario
@@ -107,6 +107,9 @@ std::string VariantLines(const Json& v) {
   std::string up = st;
   for (char& ch : up) ch = static_cast<char>(ch - 'a' + 'A');
   std::string l = "- " + name + ": **" + up + "**";
+  // The limits the verdict found exceeded (results/verdict_rule.hpp), after the word.
+  const std::string text = v.contains("verdict") ? S(v["verdict"], "text") : std::string();
+  if (text.size() > st.size() + 2) l += " (" + text.substr(st.size() + 2) + ")";
   if (v["cost"].is_number()) {
     l += ", cost " + Num(v["cost"]) + " vs " + Num(v["paper_cost"]) + " (" +
          Pct(v["cost_rel_pct"]) + ")";
@@ -146,7 +149,11 @@ std::string VerdictMarkdown(const Json& c) {
   }
   md +=
       "Cost: the set's objective on the scenario, each metric over the paper's value (the "
-      "paper's gains cost the weight sum). Change = (set - paper) / |paper|. Worse: every "
+      "paper's gains cost the weight sum). BETTER: a lower cost with every limit held: the "
+      "set's constraints (not an ensemble-tuned set's) and iae<=1x, effort<=1x where no "
+      "constraint names them; TRADES: a lower cost with a limit exceeded (named); WORSE: a "
+      "higher cost, or an equal one with a limit exceeded. Change = (set - paper) / |paper|. "
+      "Worse: every "
       "metric more than " +
       FormatPercent(c["verdict"]["worse_threshold_pct"].get<double>(), false) +
       " above the paper's (all are better lower). A constraint's margin is its slack in "

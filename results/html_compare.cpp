@@ -126,7 +126,8 @@ ReportSection CompareSection(const std::string& dir, int n, Json& tables) {
   for (const Json& set : Field(Field(c, "verdict"), "sets")) {
     const Json& n = Field(set, "counts");
     s.summary += (s.summary.empty() ? "" : "; ") + Str(set, "label") + " against the paper's " +
-                 "gains: better on " + std::to_string(n.value("better", 0)) + ", worse on " +
+                 "gains: better on " + std::to_string(n.value("better", 0)) + ", trades on " +
+                 std::to_string(n.value("trades", 0)) + ", worse on " +
                  std::to_string(n.value("worse", 0)) + ", failed on " +
                  std::to_string(n.value("failed", 0)) + " of " +
                  std::to_string(Field(set, "variants").size()) + " scenario(s)";

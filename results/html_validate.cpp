@@ -318,8 +318,8 @@ ReportSection ValidateSection(const std::string& dir, int n, Json& tables) {
       continue;
     const Json& w = Field(Field(set, "win_rate"), "iae");
     s.summary += (s.summary.empty() ? "" : "; ") + set.value("label", std::string()) + " " +
-                 WinVerdict(w) + " against " + Field(set, "paper").get<std::string>() +
-                 " on held-out IAE, win rate " + WinRateCell(w);
+                 VerdictText(set) + " against " + Field(set, "paper").get<std::string>() +
+                 " on held-out samples, IAE win rate " + WinRateCell(w);
   }
   // A figure without data is left out (no successful run, no paired sample, no rho).
   ReportFigure cdf = Cdf(s.id + "-cdf", d, L, tables);

@@ -7,6 +7,7 @@
 #include "core/math.hpp"
 #include "results/compare_report.hpp"
 #include "results/run_io.hpp"
+#include "results/verdict_rule.hpp"
 
 namespace smctune {
 namespace {
@@ -171,6 +172,7 @@ Json ValidationJson(const ValidationData& d, const Json& plots) {
   j["win_rule"] = kWinRule;
   j["confidence"] = 0.95;
   j["influence_rule"] = kInfluenceRule;
+  j["user_constraints"] = d.user_constraints;
   std::vector<SetSummary> sums;
   for (std::size_t s = 0; s < d.sets.size(); ++s) {
     const int p = d.sets[s].paper_index;
@@ -222,12 +224,44 @@ Json ValidationJson(const ValidationData& d, const Json& plots) {
                       {"rate", w.n > 0 ? Json(static_cast<double>(w.wins) / w.n) : Json(nullptr)},
                       {"ci95", Json::array({w.ci95.low, w.ci95.high})}};
     js["win_rate"] = std::move(jw);
-    if (p >= 0) js["influence"] = InfluenceJson(InfluenceOf(d, s));
+    if (p >= 0) {
+      js["constraints"] = vs.constraints;
+      js["verdict"] = ValidationVerdictJson(js, d.user_constraints);
+      js["influence"] = InfluenceJson(InfluenceOf(d, s));
+    }
     sets.push_back(std::move(js));
   }
   j["sets"] = std::move(sets);
   j["plots"] = plots;
   return j;
+}
+
+Json ValidationVerdictJson(const Json& set, const std::vector<std::string>& user) {
+  const Json& metrics = set["metrics"];
+  const VerdictReader read = [&metrics](const std::string& m) -> std::optional<VerdictReading> {
+    if (!metrics.is_object() || !metrics.contains(m)) return std::nullopt;
+    const Json& e = metrics[m];
+    VerdictReading r;
+    if (e.contains("p90") && e["p90"].is_number()) r.value = e["p90"].get<double>();
+    if (e.contains("p90_ratio_vs_paper") && e["p90_ratio_vs_paper"].is_number())
+      r.ratio = e["p90_ratio_vs_paper"].get<double>();
+    return r;
+  };
+  std::vector<std::string> tuned;
+  if (set.contains("constraints") && set["constraints"].is_array())
+    for (const Json& c : set["constraints"])
+      if (c.is_string()) tuned.push_back(c.get<std::string>());
+  const Json& w = set.contains("win_rate") && set["win_rate"].contains("iae")
+                      ? set["win_rate"]["iae"]
+                      : Json(nullptr);
+  const std::string primary = WinVerdict(w);
+  const VerdictPrimary p = primary == "wins"      ? VerdictPrimary::kWins
+                           : primary == "loses"   ? VerdictPrimary::kLoses
+                           : primary == "no data" ? VerdictPrimary::kNoData
+                                                  : VerdictPrimary::kNeutral;
+  Json v = SetVerdictJson(JudgeSet(p, VerdictLimits(tuned, user, read), "p90 ", "inconclusive"));
+  v["primary"] = "iae win rate " + primary;
+  return v;
 }
 
 std::string ValidationSamplesCsv(const ValidationData& d) {

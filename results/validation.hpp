@@ -28,6 +28,9 @@
 //                                  "p90_ratio_vs_paper" (absent for a paper set)}, ...},
 //              "win_rate": {"iae": {"wins", "n", "rate", "ci95": [low, high]}, ...}}]}
 //   (statistics with n = 0 are null).
+//   Per set with a paper set also "constraints" (its tuning.constraints) and "verdict"
+//   (ValidationVerdictJson: the one rule of results/verdict_rule.hpp on the IAE win rate and
+//   the held-out p90 of every constrained metric); top level "user_constraints" (--constraint).
 //   Also per set "gain_set_fnv1a64" (GainSetHash: what `compare --validation` matches sets by)
 //   and, for a set with a paper set, "influence" (below); top level "influence_rule" (the rule
 //   in one sentence) and "plots" (results/validation_plots.hpp; null when none were written).
@@ -106,6 +109,8 @@ struct ValidationSet {
   ControllerConfig config;
   int paper_index = -1;  ///< index of its paper set in ValidationData::sets
   std::optional<long long> train_first, train_samples;  ///< tuning.ensemble.train
+  /// The constraints of its tuning annotation (tuning.constraints), judged by the verdict.
+  std::vector<std::string> constraints;
 };
 
 /// Everything a validation computed. runs[k][s] is set s on sample first + k.
@@ -115,7 +120,9 @@ struct ValidationData {
   std::uint64_t seed = 1;
   long long first = 0, samples = 0;
   std::vector<ValidationSet> sets;  ///< paper sets first
-  std::vector<Json> drawn;          ///< per sample: {path: value}
+  /// validate --constraint: limits every set's verdict judges besides its own constraints.
+  std::vector<std::string> user_constraints;
+  std::vector<Json> drawn;  ///< per sample: {path: value}
   std::vector<std::vector<ValidationRun>> runs;
 };
 
@@ -174,6 +181,18 @@ std::string ValidationReportMarkdown(const Json& validation);
 /// Verdict of one win-rate object of validation.json: "wins" when the whole 95% interval lies
 /// above one half, "loses" when below, else "inconclusive" ("no data" when n = 0).
 std::string WinVerdict(const Json& win_rate);
+/// The verdict of one set entry of validation.json (with a paper set) under the rule of
+/// results/verdict_rule.hpp: primary WinVerdict of its IAE win rate; limits its "constraints"
+/// and user_constraints, read on the held-out p90 ("p90_ratio_vs_paper" for a relative limit,
+/// "p90" for an absolute one). SetVerdictJson's object.
+Json ValidationVerdictJson(const Json& set_entry, const std::vector<std::string>& user_constraints);
+/// The verdict's text of one set entry ("trades: p90 effort 18.65x the paper's (limit 1x)"),
+/// its IAE WinVerdict for a validation.json without "verdict".
+std::string VerdictText(const Json& set_entry);
+/// "Limits of each verdict:" and per set the limits its verdict judged ("" when none).
+std::string LimitsMarkdown(const Json& validation);
+/// The rule in one paragraph, as validate's and compare's held-out sections state it.
+extern const char* const kVerdictRuleMarkdown;
 /// "74.5% [71.7%, 77.1%] (745/1000)" ("n/a" when n = 0).
 std::string WinRateCell(const Json& win_rate);
 

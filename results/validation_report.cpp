@@ -117,6 +117,36 @@ std::string PlotsMarkdown(const Json& p) {
 
 }  // namespace
 
+const char* const kVerdictRuleMarkdown =
+    "A set is *better* when its IAE win rate *wins* (the whole 95% interval lies above 50%) and "
+    "every limit below holds on the held-out p90; it *trades* when the win rate wins but a limit "
+    "is exceeded (each is named with its reading), and it is *worse* when the win rate *loses* "
+    "(the interval lies below 50%) or is inconclusive with a limit exceeded. The limits: the "
+    "run-metric constraints the set was tuned under, those given to validate (--constraint), and "
+    "iae<=1x and effort<=1x (no worse than the paper's p90) for each of the two no constraint "
+    "names.";
+
+std::string VerdictText(const Json& set) {
+  const Json& v = Get(set, "verdict");
+  if (v.is_object() && v.contains("text") && v["text"].is_string())
+    return v["text"].get<std::string>();
+  return WinVerdict(Get(Get(set, "win_rate"), "iae"));  // a validation.json of an older smctune
+}
+
+std::string LimitsMarkdown(const Json& validation) {
+  std::string md;
+  for (const Json& s : validation["sets"]) {
+    const Json& v = Get(s, "verdict");
+    if (!v.is_object()) continue;
+    std::string l;
+    for (const Json& x : v["limits"])
+      l += (l.empty() ? "" : ", ") + x["constraint"].get<std::string>() + " (" +
+           x["source"].get<std::string>() + ")";
+    md += "- " + s["label"].get<std::string>() + " judged on: " + (l.empty() ? "none" : l) + "\n";
+  }
+  return md.empty() ? md : "Limits of each verdict:\n\n" + md + "\n";
+}
+
 std::string WinVerdict(const Json& w) {
   if (!w.is_object() || w["n"].get<long>() == 0) return "no data";
   const double lo = w["ci95"][0].get<double>(), hi = w["ci95"][1].get<double>();
@@ -149,16 +179,14 @@ std::string ValidationReportMarkdown(const Json& v) {
       return Ratio(Get(Get(s["metrics"], m), "p90_ratio_vs_paper"));
     };
     md += "| " + s["label"].get<std::string>() + " | " + s["paper"].get<std::string>() + " | " +
-          WinRateCell(w) + " | " + WinVerdict(w) + " | " + ratio("iae") + " | " + ratio("effort") +
-          " | " + ratio("tv_u") + " | " +
+          WinRateCell(w) + " | **" + VerdictText(s) + "** | " + ratio("iae") + " | " +
+          ratio("effort") + " | " + ratio("tv_u") + " | " +
           std::to_string(s["failures_where_paper_succeeds"].get<long>()) + " |\n";
   }
-  md +=
-      "\nA set *wins* when the whole 95% interval of its IAE win rate lies above 50%, *loses* "
-      "when it lies below. Win rule: " +
-      v["win_rule"].get<std::string>() +
-      ". Ratios compare each set's p90 with its paper set's "
-      "p90, each over its own successful samples.\n";
+  md += "\n" + LimitsMarkdown(v) + kVerdictRuleMarkdown +
+        " Win rule: " + v["win_rule"].get<std::string>() +
+        ". Ratios compare each set's p90 with its paper set's "
+        "p90, each over its own successful samples.\n";
 
   md += "\n" + InfluenceMarkdown(v) + PlotsMarkdown(Get(v, "plots"));
   md +=

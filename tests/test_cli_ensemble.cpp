@@ -273,9 +273,29 @@ TEST_F(CliEnsembleTest, ValidateWritesPlotsAndCompareAddsItsHeldOutVerdict) {
   md << in.rdbuf();
   EXPECT_THAT(md.str(), HasSubstr("## Held-out validation\n\nFrom [" + v + "](../v/report.md)"));
   EXPECT_THAT(md.str(), HasSubstr("| set1 (g.json) | set1 (g.json) | paper | "));
+  // compare shows validate's verdict (results/verdict_rule.hpp), not a second one.
+  EXPECT_EQ(cj["validation"]["sets"][0]["verdict"], val["sets"][1]["verdict"]);
+  EXPECT_THAT(md.str(),
+              HasSubstr(" | **" + val["sets"][1]["verdict"]["text"].get<std::string>() + "** | "));
+  // A user limit on the held-out p90 enters the verdict and validation.json.
+  ASSERT_EQ(Run("validate --gains " + g + " --ensemble " + E() +
+                " --samples 6 --constraint 'effort<=100x' --constraint 'iae<=100x' --out " +
+                (tmp_ / "vu").string()),
+            0)
+      << err_;
+  const Json vu = ReadJsonFile((tmp_ / "vu" / "validation.json").string());
+  EXPECT_EQ(vu["user_constraints"], Json({"effort<=100x", "iae<=100x"}));
+  ASSERT_EQ(vu["sets"][1]["verdict"]["limits"].size(), 2u);
+  EXPECT_EQ(vu["sets"][1]["verdict"]["limits"][0]["source"], "user");
 
   // Bad input: one line, exit 2, nothing created.
   const std::string bad = (tmp_ / "bad").string();
+  ExpectBad("validate --gains " + g + " --ensemble " + E() +
+                " --samples 6 --constraint 'effort<=0x' --out " + bad,
+            "--constraint \"effort<=0x\": limit must be a finite number > 0");
+  ExpectBad("validate --gains " + g + " --ensemble " + E() +
+                " --samples 6 --constraint 'observer_damping>=0.3' --out " + bad,
+            "--constraint \"observer_damping>=0.3\": a design metric is a property of the gains");
   ExpectBad(cmp + g + " --validation " + (tmp_ / "nope").string() + " --out " + bad,
             "--validation " + (tmp_ / "nope").string() + ": no such folder");
   ExpectBad(cmp + g + " --validation " + (tmp_ / "c").string() + " --out " + bad,

@@ -33,7 +33,7 @@ TEST_F(ReportCli, WritesOnePageWithItsLibrariesAndSaysWhereAndWhat) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("/page/index.html: 1 section(s), 4 figure(s); open file://"));
   EXPECT_THAT(r.out, HasSubstr("Held-out validation: set1 (rbfdospnftsm-paper-4.1.json) "));
-  EXPECT_THAT(r.out, HasSubstr("against paper on held-out IAE, win rate "));
+  EXPECT_THAT(r.out, HasSubstr("against paper on held-out samples, IAE win rate "));
   for (const char* f : {"index.html", "smctune-report.js", "smctune-report.css",
                         "lib/dygraph.min.js", "lib/dygraph.min.css", "lib/d3.min.js"})
     EXPECT_TRUE(Exists(std::string("page/") + f)) << f;

@@ -60,13 +60,29 @@ TEST(CompareVerdict, FirstTwentyLinesSayBetterByHowMuchAtWhatCostAndWhatGotWorse
     EXPECT_NEAR(vv["cost"].get<double>(), cost, 1e-12 * cost);
     EXPECT_EQ(vv["paper_cost"].get<double>(), 1.5);
     const double rel = 100.0 * (cost - 1.5) / 1.5;
-    const std::string status = rel < -0.1 ? "better" : rel > 0.1 ? "worse" : "equal";
+    // The rule of results/verdict_rule.hpp: the cost, then the run-metric constraints
+    // (effort<=1x, tv_u<=1.5x, u_max<=50) and iae's default <=1x (effort has its constraint).
+    bool exceeded = false;
+    std::vector<std::string> judged;
+    for (const Json& l : vv["verdict"]["limits"]) {
+      judged.push_back(l["constraint"].get<std::string>());
+      exceeded = exceeded || l["within"] == false;
+    }
+    EXPECT_EQ(judged, (std::vector<std::string>{"effort<=1x", "tv_u<=1.5x", "u_max<=50",
+                                                "observer_damping>=0.3", "iae<=1x"}));
+    const double r_iae = mt["iae"].get<double>() / mp["iae"].get<double>();
+    EXPECT_EQ(vv["verdict"]["limits"][4]["within"], r_iae <= 1.001) << r_iae;
+    const std::string status = rel < -0.1  ? (exceeded ? "trades" : "better")
+                               : rel > 0.1 ? "worse"
+                                           : (exceeded ? "worse" : "equal");
     EXPECT_EQ(vv["status"], status);
     std::string up = status;
     for (char& ch : up) ch = static_cast<char>(ch - 'a' + 'A');
+    const std::string text = vv["verdict"]["text"].get<std::string>();
     const std::string line =
-        "- " + vv["title"].get<std::string>() + ": **" + up + "**, cost " +
-        FormatTableNumber(vv["cost"]) + " vs 1.5 (" + FormatPercent(rel) + "): iae " +
+        "- " + vv["title"].get<std::string>() + ": **" + up + "**" +
+        (text.size() > status.size() + 2 ? " (" + text.substr(status.size() + 2) + ")" : "") +
+        ", cost " + FormatTableNumber(vv["cost"]) + " vs 1.5 (" + FormatPercent(rel) + "): iae " +
         FormatTableNumber(mt["iae"]) + " vs " + FormatTableNumber(mp["iae"]) + " (" +
         FormatPercent(vv["objectives"][0]["rel_change_pct"].get<double>()) + "), ise ";
     EXPECT_THAT(head, HasSubstr(line));

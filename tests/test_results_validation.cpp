@@ -128,8 +128,11 @@ TEST(ResultsValidation, JsonCsvAndReport) {
 
   const std::string md = ValidationReportMarkdown(j);
   EXPECT_EQ(md.find("## Verdict"), md.find("## "));  // the verdict comes first
-  EXPECT_THAT(md, HasSubstr("| set1 (g.json) | paper | 40.0% [11.8%, 76.9%] (2/5) | "
-                            "inconclusive | 1.108x | 1.108x | n/a | 1 |"));
+  // An inconclusive win rate with p90 IAE and effort above the paper's is worse
+  // (results/verdict_rule.hpp).
+  EXPECT_THAT(md, HasSubstr("| set1 (g.json) | paper | 40.0% [11.8%, 76.9%] (2/5) | **worse: p90 "
+                            "iae 1.108x the paper's (limit 1x), p90 effort 1.108x the paper's "
+                            "(limit 1x)** | 1.108x | 1.108x | n/a | 1 |"));
   EXPECT_THAT(md, HasSubstr("Tuned on samples 0..9."));
 }
 
