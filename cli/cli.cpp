@@ -229,6 +229,9 @@ void AddProblemOptions(CLI::App* cmd, TuneArgs& t) {
                   "fraction of training samples a candidate may fail on (0: none)")
       ->capture_default_str();
   AddRunOptions(cmd, t.run);
+  cmd->get_option("--reference-filter")
+      ->description("none | fd | atd (default " + ToString(kTuneReferenceFilter) +
+                    " for a preset; a --gains file keeps its own)");
   cmd->add_option("--free", t.free,
                   "comma-separated free parameters (default per controller; e.g. "
                   "alpha1,alpha2,k3,k4,c2,c3,k,observer.R,...; gamma is searched as "

@@ -53,6 +53,14 @@ struct PaperArgs {
   bool plots = false;  ///< figures 3-15 into DIR/plots (needs out_dir)
 };
 
+/// The reference filter tune and pareto start a preset from when --reference-filter is not
+/// given (simulate and a preset itself use the preset's, fd). Not fd: the paper's RBFDOSPNFTSM
+/// gains with fd fail on tune's default scenario paper-4.2 (b_hat_floor at t = 1.008 s), so
+/// they could not normalise the cost. The tuned set records its filter, and every comparison
+/// (tune's robustness check, validate, compare) runs the paper's gains with the set's own
+/// filter (PaperSetFor, results/compare_report.hpp); the headers name it.
+inline constexpr ReferenceFilter kTuneReferenceFilter = ReferenceFilter::kAtd;
+
 struct TuneArgs {
   RunArgs run;
   /// Named scenarios; empty: paper-4.1 and paper-4.2, or none when tuning over an ensemble.

@@ -93,7 +93,8 @@ int TuneArgs::ResolvedBatchThreads() const {
 SimulationTuningProblem MakeTuningProblem(const TuneArgs& a,
                                           std::shared_ptr<const BatchEvaluator> evaluator) {
   RunArgs run = a.run;
-  if (!run.reference_filter && !run.gains_file) run.reference_filter = "atd";
+  if (!run.reference_filter && !run.gains_file)
+    run.reference_filter = ToString(kTuneReferenceFilter);
   const ControllerConfig base = ResolveController(run);
   std::vector<std::string> names = a.free ? SplitComma(*a.free) : ParameterSpace::DefaultFree(base);
   if (names.empty()) throw InputError("--free names no parameter");
@@ -263,7 +264,8 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
       err << line << "\n";
     }
   };
-  err << "[tune] " << problem.setup().space.base().name << ", " << problem.dim()
+  err << "[tune] " << problem.setup().space.base().name << " (reference filter "
+      << ToString(problem.setup().space.base().reference_filter) << "), " << problem.dim()
       << " free parameters, " << problem.setup().scenarios.size() << " scenario(s), pipeline "
       << a.algorithm << ", budget " << a.budget << ", " << a.starts << " start(s) on " << a.threads
       << " thread(s)"
@@ -285,8 +287,7 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   const Scenario robust_base = a.ensemble && a.scenarios.empty()
                                    ? ScenarioFromJson(ensemble->base)
                                    : problem.setup().scenarios.front();
-  ControllerConfig paper = PaperSetFor(problem.setup().space.base());
-  paper.reference_filter = r.best.reference_filter;
+  const ControllerConfig paper = PaperSetFor(r.best);
   const RobustnessReport robust = CheckRobustness(r.best, paper, robust_base, problem.setup().sim);
   gains[kGainSetAnnotationKey]["checks"]["robustness"] = RobustnessJson(robust);
   gains[kGainSetAnnotationKey]["fragile"] = robust.fragile;

@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <ostream>
+#include <set>
 
 #include "cli/cli.hpp"
 #include "cli/cli_compare.hpp"
@@ -82,19 +83,33 @@ ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* s
   d.user_constraints = a.constraints;
   d.first = a.first;
   d.samples = a.samples;
-  // One paper set per distinct controller, first; "paper" when there is only one.
-  std::map<std::string, int> paper_of;
-  for (const ValidationSet& s : given) paper_of.emplace(PaperSetFor(s.config).name, -1);
-  for (auto& [name, index] : paper_of) {
+  // One paper set per distinct (controller, reference filter), first (PaperSetFor: the set's
+  // own filter on both sides); "paper" when there is only one, else named by what differs.
+  std::map<std::pair<std::string, std::string>, int> paper_of;
+  std::set<std::string> names, filters;
+  auto key = [](const ControllerConfig& c) {
+    const ControllerConfig p = PaperSetFor(c);
+    return std::make_pair(p.name, ToString(p.reference_filter));
+  };
+  for (const ValidationSet& s : given) {
+    paper_of.emplace(key(s.config), -1);
+    names.insert(key(s.config).first);
+    filters.insert(key(s.config).second);
+  }
+  for (const ValidationSet& s : given) {
+    int& index = paper_of.at(key(s.config));
+    if (index >= 0) continue;
     ValidationSet p;
-    p.config = PaperPreset(PaperControllerFromString(name));
-    p.id = paper_of.size() == 1 ? "paper" : "paper-" + name;
+    p.config = PaperSetFor(s.config);
+    p.id = "paper";
+    if (names.size() > 1) p.id += "-" + p.config.name;
+    if (filters.size() > 1) p.id += "-" + ToString(p.config.reference_filter);
     p.label = p.id;
     index = static_cast<int>(d.sets.size());
     d.sets.push_back(std::move(p));
   }
   for (ValidationSet s : given) {
-    s.paper_index = paper_of.at(PaperSetFor(s.config).name);
+    s.paper_index = paper_of.at(key(s.config));
     d.sets.push_back(std::move(s));
   }
   const Ensemble e = LoadEnsembleFile(a.ensemble);

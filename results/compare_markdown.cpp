@@ -158,7 +158,8 @@ std::string VariantMarkdown(const Json& v, const std::vector<std::string>& ids) 
   md += "## Scenario " + Str(v, "variant") + "\n\n";
   md += "Scenario " + Str(v, "scenario") + ", Ts = " + Cell(v["sample_time"]) +
         " s, T = " + Cell(v["duration"]) + " s; reference filter: " +
-        (v["filter"].is_null() ? std::string("each set's own")
+        (v["filter"].is_null() ? "each set's own (the paper's gains: the first set's, " +
+                                     Str(v["runs"][0], "reference_filter") + ")"
                                : Str(v, "filter") + " for every set") +
         ". Change = (set - paper) / |paper|.\n\n";
   std::vector<std::string> head = {"metric", "paper"};

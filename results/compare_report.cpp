@@ -75,8 +75,11 @@ CompareVariant ParseCompareVariant(const std::string& spec) {
 }
 
 ControllerConfig PaperSetFor(const ControllerConfig& first) {
-  if (Lower(first.name) == "custom") return PaperPreset(PaperController::kRbfdospnftsm);
-  return PaperPreset(PaperControllerFromString(first.name));
+  ControllerConfig c =
+      PaperPreset(Lower(first.name) == "custom" ? PaperController::kRbfdospnftsm
+                                                : PaperControllerFromString(first.name));
+  c.reference_filter = first.reference_filter;  // both sides of a comparison: the set's own
+  return c;
 }
 
 ControllerConfig ConfigFor(const CompareSet& set, const CompareVariant& v) {

@@ -107,7 +107,8 @@ CompareVariant ParseCompareVariant(const std::string& spec);
 /// paper-4.1, paper-4.2:atd, paper-4.2:fd.
 const std::vector<std::string>& DefaultCompareVariants();
 /// The paper set a comparison uses: the Table 2 preset of the first set's controller name
-/// (RBFDOSPNFTSM when it is "custom").
+/// (RBFDOSPNFTSM when it is "custom") with the first set's own reference filter, so that both
+/// sides of every comparison (tune's robustness check, validate, compare) run the same filter.
 ControllerConfig PaperSetFor(const ControllerConfig& first);
 /// The configuration a set runs with in a variant (its filter overridden by the variant's).
 ControllerConfig ConfigFor(const CompareSet& set, const CompareVariant& v);

@@ -191,6 +191,7 @@ Json ValidationJson(const ValidationData& d, const Json& plots) {
     js["file"] = vs.file.empty() ? Json(nullptr) : Json(vs.file);
     js["controller"] = vs.config.name;
     js["realisation"] = ToString(vs.config.realisation);
+    js["reference_filter"] = ToString(vs.config.reference_filter);
     js["gain_set_fnv1a64"] = GainSetHash(vs.config);
     js["paper"] = p >= 0 ? Json(d.sets[static_cast<std::size_t>(p)].id) : Json(nullptr);
     js["train"] = vs.train_first ? Json{{"first", *vs.train_first}, {"samples", *vs.train_samples}}

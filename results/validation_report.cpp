@@ -167,6 +167,15 @@ std::string ValidationReportMarkdown(const Json& v) {
   md += "Ensemble `" + e["file"].get<std::string>() + "` (seed " + Get(e, "seed").dump() +
         "), samples " + std::to_string(first) + ".." + std::to_string(first + n - 1) + " (" +
         std::to_string(n) + " samples).\n\n";
+  std::string filters;  // the filters of the sets, in order, each once
+  for (const Json& s : v["sets"]) {
+    const std::string f = s.value("reference_filter", std::string());
+    if (!f.empty() && (", " + filters + ",").find(", " + f + ",") == std::string::npos)
+      filters += (filters.empty() ? "" : ", ") + f;
+  }
+  if (!filters.empty())
+    md += "Reference filter: " + filters +
+          " (every set and its paper set run with the set's own filter).\n\n";
   md += "## Verdict\n\n";
   md +=
       "| set | against | IAE win rate [95% CI] | verdict | p90 IAE / paper | p90 effort / paper "
@@ -190,11 +199,12 @@ std::string ValidationReportMarkdown(const Json& v) {
 
   md += "\n" + InfluenceMarkdown(v) + PlotsMarkdown(Get(v, "plots"));
   md +=
-      "## Outcomes\n\n| set | controller | realisation | samples | ok | failures |\n"
-      "|---|---|---|---|---|---|\n";
+      "## Outcomes\n\n| set | controller | reference filter | realisation | samples | ok | "
+      "failures |\n|---|---|---|---|---|---|---|\n";
   for (const Json& s : v["sets"])
     md += "| " + s["label"].get<std::string>() + " | " + s["controller"].get<std::string>() +
-          " | " + s.value("realisation", std::string("continuous")) + " | " +
+          " | " + s.value("reference_filter", std::string("n/a")) + " | " +
+          s.value("realisation", std::string("continuous")) + " | " +
           std::to_string(s["samples"].get<long>()) + " | " + std::to_string(s["ok"].get<long>()) +
           " | " + Failures(s["failures"]) + " |\n";
 

@@ -230,6 +230,62 @@ TEST_F(CliEnsembleTest, RobustTuneIsDeterministicForAnyThreadCountAndRecordsItsT
   EXPECT_FALSE(fs::exists(tmp_ / "bad"));
 }
 
+// One reference filter on both sides: tune records the filter it tuned with (its default,
+// kTuneReferenceFilter = atd, for a preset) and validate runs every set's paper set with that
+// set's own filter, so the paper set validated is the one tune normalised by.
+TEST_F(CliEnsembleTest, TuneOnDefaultsIsValidatedAgainstThePaperWithTheSameFilter) {
+  Write("short.json", R"({"name": "short", "duration": 1.0})");
+  const std::string t = (tmp_ / "t").string();
+  const cli_test::CmdResult r =
+      cli_test::Smctune("tune --scenario " + (tmp_ / "short.json").string() +
+                            " --free k3 --budget 6 --starts 1 --algorithm LN_COBYLA --out " + t,
+                        tmp_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("[tune] RBFDOSPNFTSM (reference filter atd), 1 free parameters"));
+  EXPECT_THAT(r.out, HasSubstr("reference filter atd for both the paper's and the tuned gains"));
+  const Json g = ReadJsonFile(t + "/gains.json");
+  EXPECT_EQ(g["reference_filter"], "atd");
+  ASSERT_EQ(Run("validate --gains " + t + "/gains.json --ensemble " + E() + " --samples 2 --out " +
+                (tmp_ / "v").string()),
+            0)
+      << err_;
+  const Json v = ReadJsonFile((tmp_ / "v" / "validation.json").string());
+  ASSERT_EQ(v["sets"].size(), 2u);
+  EXPECT_EQ(v["sets"][0]["id"], "paper");
+  EXPECT_EQ(v["sets"][0]["reference_filter"], "atd");  // the preset alone would be fd
+  EXPECT_EQ(v["sets"][1]["reference_filter"], "atd");
+  EXPECT_THAT(cli_test::Slurp(tmp_ / "v" / "report.md"),
+              HasSubstr("Reference filter: atd (every set and its paper set run with the set's "
+                        "own filter)."));
+  // compare runs the paper's gains with the set's filter too, and says so.
+  ASSERT_EQ(Run("compare --scenario " + (tmp_ / "short.json").string() + " --gains " + t +
+                "/gains.json --out " + (tmp_ / "c").string()),
+            0)
+      << err_;
+  const Json c = ReadJsonFile((tmp_ / "c" / "comparison.json").string());
+  EXPECT_EQ(c["variants"][0]["runs"][0]["set"], "paper");
+  EXPECT_EQ(c["variants"][0]["runs"][0]["reference_filter"], "atd");
+  EXPECT_THAT(cli_test::Slurp(tmp_ / "c" / "report.md"),
+              HasSubstr("reference filter: each set's own (the paper's gains: the first set's, "
+                        "atd)"));
+  // Two sets of different filters get one paper set each.
+  Json fd = g;
+  fd["reference_filter"] = "fd";
+  fd.erase("differentiator");  // a gain set lists only the parts it uses
+  Write("fd.json", fd.dump());
+  ASSERT_EQ(Run("validate --gains " + t + "/gains.json --gains " + (tmp_ / "fd.json").string() +
+                " --ensemble " + E() + " --samples 2 --out " + (tmp_ / "v2").string()),
+            0)
+      << err_;
+  const Json v2 = ReadJsonFile((tmp_ / "v2" / "validation.json").string());
+  ASSERT_EQ(v2["sets"].size(), 4u);
+  EXPECT_EQ(v2["sets"][0]["id"], "paper-atd");
+  EXPECT_EQ(v2["sets"][1]["id"], "paper-fd");
+  EXPECT_EQ(v2["sets"][1]["reference_filter"], "fd");
+  EXPECT_EQ(v2["sets"][2]["paper"], "paper-atd");
+  EXPECT_EQ(v2["sets"][3]["paper"], "paper-fd");
+}
+
 TEST_F(CliEnsembleTest, ValidateWritesPlotsAndCompareAddsItsHeldOutVerdict) {
   Write("g.json", R"({"controller": "SPNFTSM", "gains": {"k3": 80}})");
   Write("g2.json", R"({"controller": "SPNFTSM", "gains": {"k3": 90}})");

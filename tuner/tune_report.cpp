@@ -203,7 +203,9 @@ std::string TuneResultMarkdown(const SimulationTuningProblem& p, const TuneResul
                    "\n\n";
   md += "cost " + (r.tuned.eval.ok ? FormatNumber("%.4f", r.tuned.eval.cost) : std::string("n/a")) +
         " (paper " + FormatNumber("%.4f", p.paper_cost()) + "), " + std::to_string(r.evaluations) +
-        " evaluations, " + FormatNumber("%.1f", r.seconds) + " s\n\n";
+        " evaluations, " + FormatNumber("%.1f", r.seconds) + " s; reference filter " +
+        ToString(p.setup().space.base().reference_filter) +
+        " for both the paper's and the tuned gains\n\n";
   md += "| scenario | metric | paper | tuned | ratio |\n|---|---|---|---|---|\n";
   for (std::size_t s = 0; s < p.setup().scenarios.size(); ++s) {
     const Scenario& sc = p.setup().scenarios[s];
