@@ -51,16 +51,9 @@ double ParseBound(const std::string& text, const std::string& whole) {
 // overlap with the training range and anyone can redraw the same samples.
 Json EnsembleAnnotation(const TuneArgs& a, const Ensemble& e) {
   const Json contents = ReadJsonFile(*a.ensemble);
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a 64 of the compact JSON text
-  for (const char ch : contents.dump()) {
-    h ^= static_cast<unsigned char>(ch);
-    h *= 1099511628211ULL;
-  }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   Json j;
   j["file"] = *a.ensemble;
-  j["fnv1a64"] = hex;
+  j["fnv1a64"] = EnsembleContentHash(contents);  // what validate tells ensembles apart by
   j["contents"] = contents;
   j["seed"] = e.seed;
   j["train"] = {{"first", a.train_first}, {"samples", a.train}};

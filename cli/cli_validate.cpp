@@ -40,6 +40,7 @@ std::vector<ValidationSet> LoadSets(const ValidateArgs& a) {
     s.file = cs.file;
     s.config = cs.config;
     if (cs.tuning) ReadTrainRange(*cs.tuning, cs.file, s);
+    if (cs.tuning) ReadTunedEnsemble(*cs.tuning, s);
     for (const Json& c : TuningSummaryJson(cs.tuning)["constraints"]) {
       const std::string text = c.get<std::string>();
       try {
@@ -68,8 +69,11 @@ ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* s
                        "\": a design metric is a property of the gains, not of a held-out "
                        "sample; validate judges run metrics only (compare reads design metrics)");
   const std::vector<ValidationSet> given = LoadSets(a);
+  const Ensemble e = LoadEnsembleFile(a.ensemble);
+  const std::string hash = EnsembleContentHash(ReadJsonFile(a.ensemble));
   for (const ValidationSet& s : given) {
-    if (!s.train_first || a.allow_overlap) continue;
+    // The training range is a range of this ensemble only when the set was tuned on it.
+    if (!s.train_first || a.allow_overlap || TunedOnAnotherEnsemble(s, hash)) continue;
     const long long lo = std::max(a.first, *s.train_first);
     const long long hi = std::min(a.first + a.samples, *s.train_first + *s.train_samples);
     if (lo < hi)
@@ -80,6 +84,7 @@ ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* s
   }
   ValidationData d;
   d.ensemble_file = a.ensemble;
+  d.ensemble_hash = hash;
   d.user_constraints = a.constraints;
   d.first = a.first;
   d.samples = a.samples;
@@ -112,7 +117,6 @@ ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* s
     s.paper_index = paper_of.at(key(s.config));
     d.sets.push_back(std::move(s));
   }
-  const Ensemble e = LoadEnsembleFile(a.ensemble);
   d.seed = e.seed;
   scenarios->clear();
   for (long long i = a.first; i < a.first + a.samples; ++i) {
@@ -186,6 +190,11 @@ int RunValidateCommand(const ValidateArgs& a, std::ostream& out, std::ostream& e
   err << "[validate] " << d.sets.size() << " set(s) including the paper's on samples "
       << Range(a.first, a.samples) << ", " << a.threads << " thread(s)"
       << (MpiSize() > 1 ? " x " + std::to_string(MpiSize()) + " MPI ranks" : std::string()) << "\n";
+  for (const ValidationSet& s : d.sets)
+    if (TunedOnAnotherEnsemble(s, d.ensemble_hash))
+      err << "[validate] " << s.label << " was tuned on another ensemble (" << s.tuned_ensemble_file
+          << ", fnv1a64 " << s.tuned_ensemble_hash << ") than " << d.ensemble_file << " (fnv1a64 "
+          << d.ensemble_hash << ")\n";
   RunValidationSimulations(d, scenarios, *evaluator);
   const ValidationPlots plots = MakeValidationPlots(d);
   const PlotOutput rendered = WriteValidationPlots(plots_dir, plots, err);

@@ -106,6 +106,13 @@ Json SampleToJson(const EnsembleSample& s);
 std::uint64_t EnsembleWord(std::uint64_t seed, std::uint64_t index, std::uint64_t stream);
 double WordToUniform(std::uint64_t h);
 std::uint64_t PathStream(const std::string& path);
+/// FNV-1a 64 of a text (PathStream) as 16 hex digits.
+std::string Fnv1a64Hex(const std::string& text);
+/// The identity of an ensemble: Fnv1a64Hex of the compact dump of its file's JSON (keys in
+/// file order, no whitespace), what tune records as tuning.ensemble.fnv1a64 and validate
+/// compares to tell the ensemble a set was tuned on from another. A "base" given as a file
+/// name is hashed as that name, not as the file's contents.
+std::string EnsembleContentHash(const Json& contents);
 /// One draw of d from the word h (JSON: a double, an integer, or a choice value).
 Json DrawValue(const Distribution& d, std::uint64_t h);
 

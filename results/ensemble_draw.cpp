@@ -1,6 +1,7 @@
 // Random words and draws of the ensemble distributions (results/ensemble.hpp).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -40,6 +41,14 @@ double TruncatedNormal(const Distribution& d, double u) {
 }
 
 }  // namespace
+
+std::string Fnv1a64Hex(const std::string& text) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(PathStream(text)));
+  return hex;
+}
+
+std::string EnsembleContentHash(const Json& contents) { return Fnv1a64Hex(contents.dump()); }
 
 std::uint64_t PathStream(const std::string& path) {
   std::uint64_t h = 0xcbf29ce484222325ULL;

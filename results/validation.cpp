@@ -6,6 +6,7 @@
 
 #include "core/math.hpp"
 #include "results/compare_report.hpp"
+#include "results/ensemble.hpp"
 #include "results/run_io.hpp"
 #include "results/verdict_rule.hpp"
 
@@ -135,6 +136,21 @@ void ReadTrainRange(const Json& tuning, const std::string& file, ValidationSet& 
   set.train_samples = get("samples", 1);
 }
 
+void ReadTunedEnsemble(const Json& tuning, ValidationSet& set) {
+  if (!tuning.is_object() || !tuning.contains("ensemble") || !tuning["ensemble"].is_object())
+    return;
+  const Json& e = tuning["ensemble"];
+  if (e.contains("file") && e["file"].is_string()) set.tuned_ensemble_file = e["file"];
+  if (e.contains("contents") && e["contents"].is_object())
+    set.tuned_ensemble_hash = EnsembleContentHash(e["contents"]);
+  else if (e.contains("fnv1a64") && e["fnv1a64"].is_string())
+    set.tuned_ensemble_hash = e["fnv1a64"];
+}
+
+bool TunedOnAnotherEnsemble(const ValidationSet& set, const std::string& hash) {
+  return !set.tuned_ensemble_hash.empty() && set.tuned_ensemble_hash != hash;
+}
+
 namespace {
 
 Json InfluenceJson(const SetInfluence& inf) {
@@ -167,8 +183,11 @@ Json ValidationJson(const ValidationData& d, const Json& plots) {
   j["report"] = "smctune validate";
   j["provenance"] = ProvenanceJson();
   j["simulation"] = SimOptionsToJson(d.options);
-  j["ensemble"] = {
-      {"file", d.ensemble_file}, {"seed", d.seed}, {"first", d.first}, {"samples", d.samples}};
+  j["ensemble"] = {{"file", d.ensemble_file},
+                   {"seed", d.seed},
+                   {"first", d.first},
+                   {"samples", d.samples},
+                   {"fnv1a64", d.ensemble_hash}};
   j["win_rule"] = kWinRule;
   j["confidence"] = 0.95;
   j["influence_rule"] = kInfluenceRule;
@@ -196,6 +215,11 @@ Json ValidationJson(const ValidationData& d, const Json& plots) {
     js["paper"] = p >= 0 ? Json(d.sets[static_cast<std::size_t>(p)].id) : Json(nullptr);
     js["train"] = vs.train_first ? Json{{"first", *vs.train_first}, {"samples", *vs.train_samples}}
                                  : Json(nullptr);
+    js["tuned_on"] = vs.tuned_ensemble_hash.empty()
+                         ? Json(nullptr)
+                         : Json{{"file", vs.tuned_ensemble_file},
+                                {"fnv1a64", vs.tuned_ensemble_hash},
+                                {"same_ensemble", !TunedOnAnotherEnsemble(vs, d.ensemble_hash)}};
     js["samples"] = sum.samples;
     js["ok"] = sum.ok;
     js["failures"] = Json::object();

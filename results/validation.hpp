@@ -17,12 +17,15 @@
 //
 // validation.json:
 //   {"report": "smctune validate", "provenance": {...}, "simulation": {...},
-//    "ensemble": {"file", "seed", "first", "samples"},
+//    "ensemble": {"file", "seed", "first", "samples", "fnv1a64" (EnsembleContentHash)},
 //    "win_rule": "<the rule above in one sentence>", "confidence": 0.95,
 //    "sets": [{"id": "paper"|"paper-NAME"|"set1"..., "label", "file" (null for a paper set),
 //              "controller", "reference_filter" (a paper set runs its set's own),
 //              "paper": ID of its paper set (null for a paper set),
 //              "train": {"first", "samples"} | null  (tuning.ensemble.train of the file),
+//              "tuned_on": {"file", "fnv1a64", "same_ensemble": true|false} | null (the
+//              ensemble of its tuning annotation; same_ensemble: its identity is this
+//              validation's; the training range overlaps only within the same ensemble),
 //              "samples", "ok", "failures": {"diverged": 2, ...} (kinds with a count),
 //              "failures_where_paper_succeeds" (absent for a paper set),
 //              "metrics": {"iae": {"n", "mean", "p50", "p90", "p99", "max",
@@ -112,12 +115,17 @@ struct ValidationSet {
   std::optional<long long> train_first, train_samples;  ///< tuning.ensemble.train
   /// The constraints of its tuning annotation (tuning.constraints), judged by the verdict.
   std::vector<std::string> constraints;
+  /// The ensemble it was tuned on (tuning.ensemble): its file as recorded and its identity,
+  /// EnsembleContentHash of the recorded contents (else the recorded fnv1a64); empty when the
+  /// set records no ensemble or no identity.
+  std::string tuned_ensemble_file, tuned_ensemble_hash;
 };
 
 /// Everything a validation computed. runs[k][s] is set s on sample first + k.
 struct ValidationData {
   SimOptions options;
   std::string ensemble_file;
+  std::string ensemble_hash;  ///< EnsembleContentHash of ensemble_file
   std::uint64_t seed = 1;
   long long first = 0, samples = 0;
   std::vector<ValidationSet> sets;  ///< paper sets first
@@ -139,6 +147,10 @@ inline constexpr const char* kTrainAnnotation = "tuning.ensemble.train";
 /// there the sample range it tuned on: "tuning": {"ensemble": {"file", "seed",
 /// "train": {"first", "samples"}}}. Throws InputError naming the file and the key.
 void ReadTrainRange(const Json& tuning, const std::string& file, ValidationSet& set);
+/// Reads tuning.ensemble's file and identity into set (tuned_ensemble_file, _hash), if any.
+void ReadTunedEnsemble(const Json& tuning, ValidationSet& set);
+/// True when set was tuned on a recorded ensemble whose identity differs from hash.
+bool TunedOnAnotherEnsemble(const ValidationSet& set, const std::string& hash);
 
 /// FNV-1a 64 (as hex, 16 digits) of the compact text of GainSetToJson(c): equal for two files
 /// that load to the same controller, whatever their annotations, names or paths.

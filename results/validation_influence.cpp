@@ -32,11 +32,7 @@ std::vector<double> AverageRanks(std::span<const double> v) {
 }  // namespace
 
 std::string GainSetHash(const ControllerConfig& c) {
-  // PathStream is FNV-1a 64 of a text (results/ensemble.hpp): the one implementation.
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx",
-                static_cast<unsigned long long>(PathStream(GainSetToJson(c).dump())));
-  return hex;
+  return Fnv1a64Hex(GainSetToJson(c).dump());  // results/ensemble.hpp: the one implementation
 }
 
 std::optional<double> SpearmanRho(std::span<const double> x, std::span<const double> y) {

@@ -34,6 +34,19 @@ std::string Rho(const Json& v) {
   return v.is_number() ? FormatNumber("%+.3f", v.get<double>()) : "n/a";
 }
 
+// "LABEL was **tuned on a different ensemble** ..." for a set whose tuned_on is another
+// ensemble, else "".
+std::string OtherEnsembleLine(const Json& set, const Json& ensemble) {
+  const Json& on = Get(set, "tuned_on");
+  if (!on.is_object() || on["same_ensemble"] != false) return "";
+  const Json& here = Get(ensemble, "fnv1a64");
+  return set["label"].get<std::string>() +
+         " was **tuned on a different ensemble**: " + on["file"].get<std::string>() + " (fnv1a64 " +
+         on["fnv1a64"].get<std::string>() + "), not this validation's " +
+         ensemble["file"].get<std::string>() + " (fnv1a64 " +
+         (here.is_string() ? here.get<std::string>() : std::string("n/a")) + ")";
+}
+
 // "## Influence of the uncertain parameters": rho per parameter (rows) and set (columns), with
 // rho of |x| beside it for a parameter drawn with both signs.
 std::string InfluenceMarkdown(const Json& v) {
@@ -192,6 +205,10 @@ std::string ValidationReportMarkdown(const Json& v) {
           ratio("effort") + " | " + ratio("tv_u") + " | " +
           std::to_string(s["failures_where_paper_succeeds"].get<long>()) + " |\n";
   }
+  std::string others;
+  for (const Json& s : v["sets"])
+    if (const std::string l = OtherEnsembleLine(s, e); !l.empty()) others += "- " + l + ".\n";
+  if (!others.empty()) md += "\n" + others;
   md += "\n" + LimitsMarkdown(v) + kVerdictRuleMarkdown +
         " Win rule: " + v["win_rule"].get<std::string>() +
         ". Ratios compare each set's p90 with its paper set's "
@@ -210,7 +227,9 @@ std::string ValidationReportMarkdown(const Json& v) {
 
   for (const Json& s : v["sets"]) {
     md += "\n## " + s["label"].get<std::string>() + "\n\n";
-    if (!s["train"].is_null()) {
+    if (const std::string other = OtherEnsembleLine(s, e); !other.empty())
+      md += other + "; its training range is not a range of these samples.\n\n";
+    else if (!s["train"].is_null()) {
       const long long tf = s["train"]["first"].get<long long>();
       md += "Tuned on samples " + std::to_string(tf) + ".." +
             std::to_string(tf + s["train"]["samples"].get<long long>() - 1) + ".\n\n";

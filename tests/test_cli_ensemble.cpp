@@ -18,6 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 class CliEnsembleTest : public cli_test::TempDirTest {
  protected:
@@ -223,6 +224,33 @@ TEST_F(CliEnsembleTest, RobustTuneIsDeterministicForAnyThreadCountAndRecordsItsT
                 (tmp_ / "v").string()),
             0)
       << err_;
+  // The ensemble's identity: FNV-1a 64 of its compact JSON, the same for the same contents
+  // whatever the whitespace; validate records it and finds it the same.
+  EXPECT_EQ(e["fnv1a64"], EnsembleContentHash(ReadJsonFile(E())));
+  EXPECT_EQ(e["fnv1a64"], EnsembleContentHash(e["contents"]));
+  const Json same = ReadJsonFile((tmp_ / "v" / "validation.json").string());
+  EXPECT_EQ(same["ensemble"]["fnv1a64"], e["fnv1a64"]);
+  EXPECT_EQ(same["sets"][1]["tuned_on"]["same_ensemble"], true);
+  EXPECT_THAT(err_, Not(HasSubstr("another ensemble")));
+  // Another ensemble (another seed): its samples 0..2 are not the training samples, so they are
+  // not refused, and validate says the ensembles differ.
+  Json other = ReadJsonFile(E());
+  other["seed"] = 4;
+  Write("e2.json", other.dump(2));
+  const std::string hash2 = EnsembleContentHash(other);
+  ASSERT_NE(hash2, e["fnv1a64"].get<std::string>());
+  ASSERT_EQ(Run("validate --gains " + g + " --ensemble " + (tmp_ / "e2.json").string() +
+                " --first 0 --samples 3 --out " + (tmp_ / "v2").string()),
+            0)
+      << err_;
+  EXPECT_THAT(err_, HasSubstr("was tuned on another ensemble (" + E() + ", fnv1a64 " +
+                              e["fnv1a64"].get<std::string>() + ") than "));
+  const Json v2 = ReadJsonFile((tmp_ / "v2" / "validation.json").string());
+  EXPECT_EQ(v2["sets"][1]["tuned_on"]["same_ensemble"], false);
+  EXPECT_THAT(cli_test::Slurp(tmp_ / "v2" / "report.md"),
+              HasSubstr("was **tuned on a different ensemble**: " + E() + " (fnv1a64 " +
+                        e["fnv1a64"].get<std::string>() + "), not this validation's " +
+                        (tmp_ / "e2.json").string() + " (fnv1a64 " + hash2 + ")"));
   ExpectBad(
       "tune --ensemble " + E() + " --train 3 --aggregate cvar:1 --out " + (tmp_ / "bad").string(),
       "cvar:1");

@@ -355,3 +355,23 @@ TEST(ResultsEnsemble, SampleOutsideAJointDomainNamesTheIndex) {
 
 }  // namespace
 }  // namespace smctune
+
+namespace smctune {
+namespace {
+
+// FNV-1a 64 (the published test vectors) and the ensemble's identity built on it: the compact
+// dump, so whitespace does not change it and any value does.
+TEST(ResultsEnsemble, ContentHashIsFnv1a64OfTheCompactJson) {
+  EXPECT_EQ(Fnv1a64Hex(""), "cbf29ce484222325");
+  EXPECT_EQ(Fnv1a64Hex("a"), "af63dc4c8601ec8c");
+  EXPECT_EQ(Fnv1a64Hex("foobar"), "85944171f73967e8");
+  const Json a = Json::parse(R"({"base": "paper-4.1", "seed": 3})");
+  const Json b = Json::parse("{\n  \"base\" :  \"paper-4.1\",\n  \"seed\": 3\n}");
+  EXPECT_EQ(EnsembleContentHash(a), EnsembleContentHash(b));
+  EXPECT_EQ(EnsembleContentHash(a), Fnv1a64Hex(R"({"base":"paper-4.1","seed":3})"));
+  EXPECT_NE(EnsembleContentHash(a), EnsembleContentHash(Json::parse(R"({"base": "paper-4.1",
+                                                                       "seed": 4})")));
+}
+
+}  // namespace
+}  // namespace smctune
