@@ -13,6 +13,7 @@
 #include "cli/cli_report.hpp"
 #include "cli/cli_sample.hpp"
 #include "cli/cli_sensitivity.hpp"
+#include "cli/cli_suggest.hpp"
 #include "cli/cli_validate.hpp"
 #include "cli/mpi.hpp"
 #include "cli/study_dir.hpp"
@@ -431,6 +432,14 @@ int SmctuneMain(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // An option the subcommand does not have is named with its nearest registered one.
+    for (const CLI::App* sub : app.get_subcommands({}))
+      if (argc > 1 && sub->get_name() == argv[1]) {
+        if (const auto m = UnknownOptionMessage(*sub, {argv + 2, argv + argc})) {
+          std::cerr << "smctune: error: " << *m << " (see smctune " << argv[1] << " --help)\n";
+          return 2;
+        }
+      }
     std::cerr << "smctune: error: " << e.what() << " (see --help)\n";
     return 2;
   }

@@ -296,8 +296,23 @@ std::vector<Row> FlagRows() {
                           "sample --ensemble {E} --samples 2", "params"}) {
     const std::string s = sub;
     rows.push_back(Cmd(s + " --no-such-flag --out {OUT}", "--no-such-flag"));
-    rows.push_back(Cmd(s + " --out {OUT} extra-word", "extra-word"));
+    // params has no --out: that is named first.
+    rows.push_back(
+        Cmd(s + " --out {OUT} extra-word", s == "params" ? "unknown option --out" : "extra-word"));
+    // Nothing near: named alone (cli/cli_suggest.hpp).
+    rows.push_back(
+        Cmd(s + " --no-such-flag --out {OUT}",
+            "unknown option --no-such-flag (see smctune " + s.substr(0, s.find(' ')) + " --help)"));
   }
+  // A near miss gets the nearest option of its own subcommand.
+  rows.push_back(Cmd("tune --budjet 300 --out {OUT}",
+                     "unknown option --budjet; did you mean --budget? (see smctune tune --help)"));
+  rows.push_back(Cmd("validate --gains {G} --ensemble {E} --sampels 2 --out {OUT}",
+                     "unknown option --sampels; did you mean --samples?"));
+  rows.push_back(Cmd("simulate --scenaro=paper-4.1 --out {OUT}",
+                     "unknown option --scenaro; did you mean --scenario?"));
+  rows.push_back(Cmd("compare --gains {G} --validaton x --out {OUT}",
+                     "unknown option --validaton; did you mean --validation?"));
   // Missing required options.
   rows.push_back(Cmd("compare --out {OUT}", "--gains is required"));
   rows.push_back(Cmd("validate --gains {G} --samples 2 --out {OUT}", "--ensemble is required"));
