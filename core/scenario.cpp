@@ -73,6 +73,14 @@ bool CheckPlantAtX0(const PlantSpec& spec, const std::string& path, bool true_pl
                  " at x0 = " + x0_text + " (must be finite)";
       return false;
     }
+  // b = 0 at the start leaves u without effect: every control law divides by b, so the run
+  // would only end non_finite. Refused here, with b's value.
+  if (pt.b == 0.0) {
+    if (error)
+      *error = path + ".b = \"" + e.b + "\" evaluates to 0 at x0 = " + x0_text +
+               ": the plant is uncontrollable there (b must be non-zero)";
+    return false;
+  }
   if (true_plant && !plant->IsInValidRegion(x0[0], x0[1])) {
     if (error)
       *error = "scenario.x0 = " + x0_text + " is outside " + path + ".valid = \"" + e.valid + "\"";
@@ -116,7 +124,6 @@ std::shared_ptr<const Plant> Scenario::MakePlant() const { return smctune::MakeP
 std::shared_ptr<const Plant> Scenario::MakeDesignPlant() const {
   return smctune::MakePlant(DesignModelSpec());
 }
-
 
 const std::vector<std::string>& BuiltinScenarioNames() {
   static const std::vector<std::string> names = {"paper-4.1", "paper-4.2"};

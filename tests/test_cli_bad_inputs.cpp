@@ -220,6 +220,16 @@ std::vector<Row> FileRows() {
   rows.push_back(
       Text(sim_s, "scenario.design_model.junk is not a known key",
            R"({"design_model": {"type": "expression", "f": "x1", "b": "1", "junk": 1}})"));
+  // An uncontrollable plant (b = 0 at x0) is refused before it runs, with b's value.
+  rows.push_back(Text(sim_s,
+                      "scenario.plant.b = \"0\" evaluates to 0 at x0 = [0, 0]: the plant is "
+                      "uncontrollable there (b must be non-zero)",
+                      R"({"x0": [0, 0], "plant": {"type": "expression", "f": "x1", "b": "0"}})"));
+  rows.push_back(
+      Text("tune --scenario {F} --budget 5 --out {OUT}",
+           "scenario.plant.b = \"k*x1\" evaluates to 0 at x0 = [0, 0]: the plant is uncontrollable",
+           R"({"x0": [0, 0], "plant": {"type": "expression", "parameters": {"k": 2}, "f": "x1",
+          "b": "k*x1"}})"));
   // Unknown keys: ensemble, every level (its base is a scenario).
   rows.push_back(Text(sample_e, "junk is not a known key of an ensemble",
                       R"({"base": "paper-4.1", "uncertain": {}, "junk": 1})"));

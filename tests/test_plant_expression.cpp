@@ -172,7 +172,7 @@ std::string ScenarioError(const std::string& text) {
   return "(no error)";
 }
 
-TEST(ExpressionPlant, ScenarioRejectsNonFiniteTermsAtX0AndAStartOutsideTheRegion) {
+TEST(ExpressionPlant, ScenarioRejectsNonFiniteOrZeroBTermsAtX0AndAStartOutsideTheRegion) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {R"({"x0": [0, 0], "plant": {"type": "expression", "f": "1/x1", "b": "1"}})",
        "scenario.plant.f = \"1/x1\" evaluates to inf at x0 = [0, 0] (must be finite)"},
@@ -195,6 +195,15 @@ TEST(ExpressionPlant, ScenarioRejectsNonFiniteTermsAtX0AndAStartOutsideTheRegion
        "scenario.design_model.f = \"k*\" does not parse"},
       {R"({"x0": [0, 0], "design_model": {"type": "expression", "f": "0", "b": "1/x2"}})",
        "scenario.design_model.b = \"1/x2\" evaluates to inf at x0 = [0, 0]"},
+      // b = 0 at the start: u has no effect, refused with b's value (not run to non_finite).
+      {R"({"x0": [0, 0], "plant": {"type": "expression", "f": "x1", "b": "0"}})",
+       "scenario.plant.b = \"0\" evaluates to 0 at x0 = [0, 0]: the plant is uncontrollable "
+       "there (b must be non-zero)"},
+      {R"({"x0": [0.5, 0], "plant": {"type": "expression", "f": "x1", "b": "cos(x1 * 0) - 1"}})",
+       "scenario.plant.b = \"cos(x1 * 0) - 1\" evaluates to 0 at x0 = [0.5, 0]"},
+      {R"({"x0": [0, 0], "design_model": {"type": "expression", "f": "0", "b": "x2"}})",
+       "scenario.design_model.b = \"x2\" evaluates to 0 at x0 = [0, 0]: the plant is "
+       "uncontrollable"},
   };
   for (const auto& [text, message] : cases) {
     SCOPED_TRACE(text);
