@@ -242,6 +242,16 @@ void AddProblemOptions(CLI::App* cmd, TuneArgs& t) {
                   "gamma - q_over_p)");
 }
 
+void CheckEnsembleOnlyOptions(const CLI::App& cmd, const TuneArgs& t) {
+  if (t.ensemble) return;
+  for (const char* name : {"--aggregate", "--train", "--train-first", "--max-failure-rate"})
+    if (cmd.count(name) > 0)
+      throw InputError(std::string(name) +
+                       " has no effect without --ensemble (it applies to the training samples of "
+                       "a robust tune); give --ensemble FILE or drop " +
+                       name);
+}
+
 void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
   AddProblemOptions(cmd, t);
   cmd->add_option("--objective", t.objective,
@@ -450,6 +460,7 @@ int SmctuneMain(int argc, char** argv) {
     if (*sim_cmd) {
       RunSimulate(sim, std::cout);
     } else if (*tune_cmd) {
+      CheckEnsembleOnlyOptions(*tune_cmd, tune);
       for (int i = 1; i < argc; ++i)
         if (std::string(argv[i]) == "tune") {
           tune.command.assign(argv + i + 1, argv + argc);
@@ -477,6 +488,7 @@ int SmctuneMain(int argc, char** argv) {
       return FinishWithReport(RunSensitivityCommand(sens, std::cout, std::cerr), report,
                               sens.out_dir, sens.force, std::cout);
     } else if (*pareto_cmd) {
+      CheckEnsembleOnlyOptions(*pareto_cmd, pareto.problem);
       if (report && pareto.pick)
         throw InputError("--report needs a front (pareto without --pick; then smctune report)");
       const std::string out = pareto.OutDir();

@@ -124,6 +124,9 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t);
 /// --aggregate, --max-failure-rate, the run options (--controller, --gains, --set, ...), --free
 /// and --bounds (what MakeTuningProblem reads besides objective and constraints).
 void AddProblemOptions(CLI::App* cmd, TuneArgs& t);
+/// Throws InputError when cmd (tune, pareto) was given an option of robust tuning (--aggregate,
+/// --train, --train-first, --max-failure-rate) without --ensemble: it would have no effect.
+void CheckEnsembleOnlyOptions(const CLI::App& cmd, const TuneArgs& t);
 
 /// Runs `simulate`; prints the metrics table to out. Throws InputError.
 void RunSimulate(const SimulateArgs& a, std::ostream& out);

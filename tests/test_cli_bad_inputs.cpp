@@ -314,6 +314,14 @@ std::vector<Row> FlagRows() {
         Cmd(s + " --no-such-flag --out {OUT}",
             "unknown option --no-such-flag (see smctune " + s.substr(0, s.find(' ')) + " --help)"));
   }
+  // Options of a robust tune without --ensemble would have no effect: refused, not ignored.
+  rows.push_back(Cmd("tune --aggregate median --out {OUT}",
+                     "--aggregate has no effect without --ensemble (it applies to the training "
+                     "samples of a robust tune); give --ensemble FILE or drop --aggregate"));
+  rows.push_back(Cmd("tune --scenario {S} --max-failure-rate 0.1 --out {OUT}",
+                     "--max-failure-rate has no effect without --ensemble"));
+  rows.push_back(Cmd("pareto --scenario {S} --train 5 --out {OUT}",
+                     "--train has no effect without --ensemble"));
   // A near miss gets the nearest option of its own subcommand.
   rows.push_back(Cmd("tune --budjet 300 --out {OUT}",
                      "unknown option --budjet; did you mean --budget? (see smctune tune --help)"));
