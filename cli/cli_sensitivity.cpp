@@ -167,6 +167,7 @@ int RunSensitivityCommand(const SensitivityArgs& a, std::ostream& out, std::ostr
   WriteFileAtomic(dir.work + "/report.md", md);
   dir.Commit();
   for (const std::string& f : plots.failures) err << "[sensitivity] " << f << "\n";
+  for (const std::string& w : MorrisThinWarnings(j)) err << "[sensitivity] warning: " << w << "\n";
   out << md.substr(0, md.find("\n## Local")) << "\n";
   out << "wall time " << FormatNumber("%.1f", wall) << " s on " << a.threads << " thread(s)\n";
   out << "wrote " << dir.final << "/sensitivity.json, report.md and " << plots.scripts.size()

@@ -91,6 +91,31 @@ std::string SensitivityLocalTableMarkdown(const Json& s) {
   return md + "\n";
 }
 
+std::vector<std::string> MorrisThinWarnings(const Json& s) {
+  std::vector<std::string> out;
+  if (!s.contains("morris") || !s["morris"].is_object()) return out;
+  const Json& m = s["morris"];
+  const long r = m["trajectories"].get<long>();
+  std::vector<std::pair<std::string, long>> fewest;  // per parameter, in order
+  for (const Json& e : m["entries"]) {
+    const std::string p = e["parameter"].get<std::string>();
+    const long n = e["effects_log"].get<long>();
+    auto it =
+        std::find_if(fewest.begin(), fewest.end(), [&](const auto& x) { return x.first == p; });
+    if (it == fewest.end())
+      fewest.push_back({p, n});
+    else
+      it->second = std::min(it->second, n);
+  }
+  for (const auto& [p, n] : fewest)
+    if (2 * n < r)
+      out.push_back("the Morris ranking of " + p + " rests on " + std::to_string(n) + " of " +
+                    std::to_string(r) +
+                    " elementary effects (fewer than half: failed points drop the effects they "
+                    "end or start)");
+  return out;
+}
+
 std::string SensitivityReportMarkdown(const Json& s) {
   const bool morris = !s["morris"].is_null();
   std::string md = "# Sensitivity of " + Str(s["controller"]) + "\n\n## Verdict\n\n";
@@ -109,6 +134,7 @@ std::string SensitivityReportMarkdown(const Json& s) {
             });
     md += "\n";
   }
+  for (const std::string& w : MorrisThinWarnings(s)) md += "\n**Warning**: " + w + ".\n";
   md += "\n" + std::to_string(s["simulations"].get<long>()) + " evaluations (" +
         std::to_string(s["scenario_runs"].get<long>()) + " simulations).\n";
   md += "\n## Local sensitivities\n\n" + SensitivityLocalTableMarkdown(s);

@@ -41,6 +41,12 @@ std::string SensitivityLocalTableMarkdown(const Json& sensitivity);
 /// report.md: verdict (top 3 parameters per output, local and Morris), the local table, the
 /// Morris table, definitions and the figures.
 std::string SensitivityReportMarkdown(const Json& sensitivity);
+/// One line per parameter whose Morris ranking rests on fewer than half the requested
+/// elementary effects (r, one per trajectory): "the Morris ranking of k3 rests on 2 of 10
+/// elementary effects (fewer than half: failed points drop the effects they end or start)",
+/// with the fewest effects of ln m over its outputs. Empty without Morris. The report's verdict
+/// and sensitivity's stderr print them.
+std::vector<std::string> MorrisThinWarnings(const Json& sensitivity);
 
 /// File stem of an output's figures: the label with every character outside [A-Za-z0-9_.-]
 /// replaced by '_'.

@@ -28,6 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 PointValue Ok(std::vector<double> v) { return {true, "", std::move(v)}; }
 
@@ -363,6 +364,36 @@ TEST_F(SensitivityCli, WritesTheStudyAndTheSameSeedGivesTheSameNumbers) {
   md << in.rdbuf();
   EXPECT_EQ(md.str(), SensitivityReportMarkdown(ReadJsonFile(a + "/sensitivity.json")));
   EXPECT_LT(md.str().find("## Verdict"), md.str().find("## Local sensitivities"));
+  // Rankings on fewer than half the r = 2 requested effects (failed points on these bounds
+  // leave some parameters none) are warned of on stderr, one line per parameter, as listed.
+  std::vector<std::string> expected;
+  for (const Json& par : ja["parameters"]) {
+    long fewest = 2;
+    for (const Json& e : ja["morris"]["entries"])
+      if (e["parameter"] == par["name"]) fewest = std::min(fewest, e["effects_log"].get<long>());
+    if (fewest < 1) expected.push_back(par["name"].get<std::string>());
+  }
+  ASSERT_FALSE(expected.empty()) << "seed 3 on these bounds leaves some parameter no effect";
+  const std::vector<std::string> warned = MorrisThinWarnings(ja);
+  ASSERT_EQ(warned.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(warned[i], "the Morris ranking of " + expected[i] +
+                             " rests on 0 of 2 elementary effects (fewer than half: failed points "
+                             "drop the effects they end or start)");
+    EXPECT_THAT(ra.err, HasSubstr("[sensitivity] warning: " + warned[i] + "\n"));
+  }
+  // Half (1 of 2) is enough; with every effect there is no warning at all.
+  Json thin = ja;
+  for (Json& e : thin["morris"]["entries"]) e["effects_log"] = 1;
+  EXPECT_TRUE(MorrisThinWarnings(thin).empty());
+  EXPECT_THAT(SensitivityReportMarkdown(thin), Not(HasSubstr("**Warning**")));
+  const std::string p0 = thin["parameters"][0]["name"].get<std::string>();
+  for (Json& e : thin["morris"]["entries"])
+    if (e["parameter"] == p0) e["effects_log"] = 0;
+  ASSERT_EQ(MorrisThinWarnings(thin).size(), 1u);
+  const std::string tmd = SensitivityReportMarkdown(thin);
+  EXPECT_LT(tmd.find("**Warning**: the Morris ranking of " + p0 + " rests on 0 of 2"),
+            tmd.find("## Local"));
   // --force replaces the study.
   EXPECT_EQ(SmctuneRun(Base() + opts + " --no-morris --force --out " + a, tmp_).code, 0);
   EXPECT_TRUE(ReadJsonFile(a + "/sensitivity.json")["morris"].is_null());
