@@ -41,7 +41,8 @@ std::vector<ValidationSet> LoadSets(const ValidateArgs& a) {
     s.config = cs.config;
     if (cs.tuning) ReadTrainRange(*cs.tuning, cs.file, s);
     if (cs.tuning) ReadTunedEnsemble(*cs.tuning, s);
-    for (const Json& c : TuningSummaryJson(cs.tuning)["constraints"]) {
+    const Json summary = TuningSummaryJson(cs.tuning);  // named: a temporary's member would
+    for (const Json& c : summary["constraints"]) {      // dangle in the range-for (C++20)
       const std::string text = c.get<std::string>();
       try {
         (void)ParseConstraint(text);

@@ -371,6 +371,21 @@ TEST_F(CliEnsembleTest, ValidateWritesPlotsAndCompareAddsItsHeldOutVerdict) {
   EXPECT_EQ(vu["user_constraints"], Json({"effort<=100x", "iae<=100x"}));
   ASSERT_EQ(vu["sets"][1]["verdict"]["limits"].size(), 2u);
   EXPECT_EQ(vu["sets"][1]["verdict"]["limits"][0]["source"], "user");
+  // The constraints a set was tuned under are its limits (their text as recorded).
+  Write("gc.json", R"({"controller": "SPNFTSM", "gains": {"k3": 80},
+                       "tuning": {"constraints": ["effort<=2.5x", "u_max<=40"]}})");
+  ASSERT_EQ(Run("validate --gains " + (tmp_ / "gc.json").string() + " --ensemble " + E() +
+                " --samples 2 --out " + (tmp_ / "vc").string()),
+            0)
+      << err_;
+  const Json vc = ReadJsonFile((tmp_ / "vc" / "validation.json").string());
+  EXPECT_EQ(vc["sets"][1]["constraints"], Json({"effort<=2.5x", "u_max<=40"}));
+  const Json& lim = vc["sets"][1]["verdict"]["limits"];
+  ASSERT_EQ(lim.size(), 3u);  // effort and u_max as tuned, iae by default
+  EXPECT_EQ(lim[0]["constraint"], "effort<=2.5x");
+  EXPECT_EQ(lim[0]["source"], "tuned");
+  EXPECT_EQ(lim[1]["reading"], vc["sets"][1]["metrics"]["u_max"]["p90"]);
+  EXPECT_EQ(lim[2]["constraint"], "iae<=1x");
 
   // Bad input: one line, exit 2, nothing created.
   const std::string bad = (tmp_ / "bad").string();
@@ -380,6 +395,11 @@ TEST_F(CliEnsembleTest, ValidateWritesPlotsAndCompareAddsItsHeldOutVerdict) {
   ExpectBad("validate --gains " + g + " --ensemble " + E() +
                 " --samples 6 --constraint 'observer_damping>=0.3' --out " + bad,
             "--constraint \"observer_damping>=0.3\": a design metric is a property of the gains");
+  Write("gbad.json", R"({"controller": "SPNFTSM", "tuning": {"constraints": ["effort<=0x"]}})");
+  ExpectBad("validate --gains " + (tmp_ / "gbad.json").string() + " --ensemble " + E() +
+                " --samples 6 --out " + bad,
+            "gbad.json: tuning.constraints: --constraint \"effort<=0x\": limit must be a finite "
+            "number > 0");
   ExpectBad(cmp + g + " --validation " + (tmp_ / "nope").string() + " --out " + bad,
             "--validation " + (tmp_ / "nope").string() + ": no such folder");
   ExpectBad(cmp + g + " --validation " + (tmp_ / "c").string() + " --out " + bad,
