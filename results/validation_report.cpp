@@ -132,7 +132,7 @@ std::string PlotsMarkdown(const Json& p) {
 
 const char* const kVerdictRuleMarkdown =
     "A set is *better* when its IAE win rate *wins* (the whole 95% interval lies above 50%) and "
-    "every limit below holds on the held-out p90; it *trades* when the win rate wins but a limit "
+    "every limit holds on the held-out p90; it *trades* when the win rate wins but a limit "
     "is exceeded (each is named with its reading), and it is *worse* when the win rate *loses* "
     "(the interval lies below 50%) or is inconclusive with a limit exceeded. The limits: the "
     "run-metric constraints the set was tuned under, those given to validate (--constraint), and "
