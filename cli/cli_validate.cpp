@@ -41,8 +41,16 @@ std::vector<ValidationSet> LoadSets(const ValidateArgs& a) {
     s.config = cs.config;
     if (cs.tuning) ReadTrainRange(*cs.tuning, cs.file, s);
     if (cs.tuning) ReadTunedEnsemble(*cs.tuning, s);
-    const Json summary = TuningSummaryJson(cs.tuning);  // named: a temporary's member would
-    for (const Json& c : summary["constraints"]) {      // dangle in the range-for (C++20)
+    const Json summary = TuningSummaryJson(cs.tuning);
+    if (!summary["objective_assumed"].get<bool>()) {
+      s.objective = summary["objective"].get<std::string>();
+      try {
+        (void)ParseObjective(s.objective);
+      } catch (const InputError& e) {
+        throw InputError(cs.file + ": tuning.objective: " + e.what());
+      }
+    }                                               // named: a temporary's member would
+    for (const Json& c : summary["constraints"]) {  // dangle in the range-for (C++20)
       const std::string text = c.get<std::string>();
       try {
         (void)ParseConstraint(text);

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "core/math.hpp"
+#include "objectives/cost.hpp"
 #include "results/compare_report.hpp"
 #include "results/ensemble.hpp"
 #include "results/run_io.hpp"
@@ -106,6 +107,33 @@ SetSummary SummariseSet(std::span<const ValidationRun> runs, std::span<const Val
     s.win_rates.push_back(w);
   }
   return s;
+}
+
+WinRate ObjectiveWinRate(std::span<const ValidationRun> runs, std::span<const ValidationRun> paper,
+                         const std::string& objective) {
+  if (paper.size() != runs.size())
+    throw InputError("ObjectiveWinRate: " + std::to_string(runs.size()) + " runs but " +
+                     std::to_string(paper.size()) + " paper runs");
+  CostSpec spec;
+  spec.terms = ParseObjective(objective);
+  WinRate w;
+  w.metric = objective;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const bool a = Ok(runs[i]), b = Ok(paper[i]);
+    if (a != b) {
+      w.n += 1;
+      w.wins += a ? 1 : 0;
+      continue;
+    }
+    if (!a) continue;
+    const double c =
+        CompositeCost(spec, {runs[i].metrics}, {paper[i].metrics}, {runs[i].window_end});
+    if (!std::isfinite(c)) continue;
+    w.n += 1;
+    w.wins += c < spec.WeightSum() ? 1 : 0;
+  }
+  w.ci95 = WilsonInterval(w.wins, w.n);
+  return w;
 }
 
 std::vector<std::string> ValidationMetrics(const ValidationData& d) {
@@ -249,6 +277,16 @@ Json ValidationJson(const ValidationData& d, const Json& plots) {
                       {"rate", w.n > 0 ? Json(static_cast<double>(w.wins) / w.n) : Json(nullptr)},
                       {"ci95", Json::array({w.ci95.low, w.ci95.high})}};
     js["win_rate"] = std::move(jw);
+    if (p >= 0 && !vs.objective.empty()) {
+      const WinRate w =
+          ObjectiveWinRate(SetRuns(d, s), SetRuns(d, static_cast<std::size_t>(p)), vs.objective);
+      js["objective_win_rate"] = {
+          {"objective", vs.objective},
+          {"wins", w.wins},
+          {"n", w.n},
+          {"rate", w.n > 0 ? Json(static_cast<double>(w.wins) / w.n) : Json(nullptr)},
+          {"ci95", Json::array({w.ci95.low, w.ci95.high})}};
+    }
     if (p >= 0) {
       js["constraints"] = vs.constraints;
       js["verdict"] = ValidationVerdictJson(js, d.user_constraints);
@@ -276,7 +314,9 @@ Json ValidationVerdictJson(const Json& set, const std::vector<std::string>& user
   if (set.contains("constraints") && set["constraints"].is_array())
     for (const Json& c : set["constraints"])
       if (c.is_string()) tuned.push_back(c.get<std::string>());
-  const Json& w = set.contains("win_rate") && set["win_rate"].contains("iae")
+  const bool by_objective = set.contains("objective_win_rate");
+  const Json& w = by_objective ? set["objective_win_rate"]
+                  : set.contains("win_rate") && set["win_rate"].contains("iae")
                       ? set["win_rate"]["iae"]
                       : Json(nullptr);
   const std::string primary = WinVerdict(w);
@@ -285,7 +325,9 @@ Json ValidationVerdictJson(const Json& set, const std::vector<std::string>& user
                            : primary == "no data" ? VerdictPrimary::kNoData
                                                   : VerdictPrimary::kNeutral;
   Json v = SetVerdictJson(JudgeSet(p, VerdictLimits(tuned, user, read), "p90 ", "inconclusive"));
-  v["primary"] = "iae win rate " + primary;
+  v["primary"] =
+      (by_objective ? "objective " + w["objective"].get<std::string>() : std::string("iae")) +
+      " win rate " + primary;
   return v;
 }
 

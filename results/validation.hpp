@@ -32,7 +32,9 @@
 //                                  "p90_ratio_vs_paper" (absent for a paper set)}, ...},
 //              "win_rate": {"iae": {"wins", "n", "rate", "ci95": [low, high]}, ...}}]}
 //   (statistics with n = 0 are null).
-//   Per set with a paper set also "constraints" (its tuning.constraints) and "verdict"
+//   Per set with a paper set also "objective_win_rate" ({"objective", "wins", "n", "rate",
+//   "ci95"}, ObjectiveWinRate; only for a set that records tuning.objective), "constraints"
+//   (its tuning.constraints) and "verdict"
 //   (ValidationVerdictJson: the one rule of results/verdict_rule.hpp on the IAE win rate and
 //   the held-out p90 of every constrained metric); top level "user_constraints" (--constraint).
 //   Also per set "gain_set_fnv1a64" (GainSetHash: what `compare --validation` matches sets by)
@@ -119,6 +121,8 @@ struct ValidationSet {
   /// EnsembleContentHash of the recorded contents (else the recorded fnv1a64); empty when the
   /// set records no ensemble or no identity.
   std::string tuned_ensemble_file, tuned_ensemble_hash;
+  /// The objective it was tuned for (tuning.objective); empty when none is recorded.
+  std::string objective;
 };
 
 /// Everything a validation computed. runs[k][s] is set s on sample first + k.
@@ -194,8 +198,17 @@ std::string ValidationReportMarkdown(const Json& validation);
 /// Verdict of one win-rate object of validation.json: "wins" when the whole 95% interval lies
 /// above one half, "loses" when below, else "inconclusive" ("no data" when n = 0).
 std::string WinVerdict(const Json& win_rate);
+/// The paired win rate of a set's own objective (cost.hpp's CompositeCost of one sample, the
+/// paper's gains costing the weight sum): a sample is won when the set succeeds and the paper
+/// fails, or both succeed and its cost is strictly below the weight sum; a sample where the set
+/// fails and the paper succeeds is lost; samples where both fail, or where the cost is not
+/// finite (a paper metric of 0), are left out. Throws InputError for a bad objective text.
+WinRate ObjectiveWinRate(std::span<const ValidationRun> runs, std::span<const ValidationRun> paper,
+                         const std::string& objective);
 /// The verdict of one set entry of validation.json (with a paper set) under the rule of
-/// results/verdict_rule.hpp: primary WinVerdict of its IAE win rate; limits its "constraints"
+/// results/verdict_rule.hpp: primary WinVerdict of its objective's win rate
+/// ("objective_win_rate", present when the set records its objective; the IAE win rate
+/// otherwise); limits its "constraints"
 /// and user_constraints, read on the held-out p90 ("p90_ratio_vs_paper" for a relative limit,
 /// "p90" for an absolute one). SetVerdictJson's object.
 Json ValidationVerdictJson(const Json& set_entry, const std::vector<std::string>& user_constraints);

@@ -131,7 +131,9 @@ std::string PlotsMarkdown(const Json& p) {
 }  // namespace
 
 const char* const kVerdictRuleMarkdown =
-    "A set is *better* when its IAE win rate *wins* (the whole 95% interval lies above 50%) and "
+    "A set is *better* when its win rate *wins* (the whole 95% interval lies above 50%; the "
+    "win rate of the objective it was tuned for, a sample won when its cost is below the "
+    "paper's, or of IAE for a set that records none) and "
     "every limit holds on the held-out p90; it *trades* when the win rate wins but a limit "
     "is exceeded (each is named with its reading), and it is *worse* when the win rate *loses* "
     "(the interval lies below 50%) or is inconclusive with a limit exceeded. The limits: the "
@@ -155,9 +157,15 @@ std::string LimitsMarkdown(const Json& validation) {
     for (const Json& x : v["limits"])
       l += (l.empty() ? "" : ", ") + x["constraint"].get<std::string>() + " (" +
            x["source"].get<std::string>() + ")";
-    md += "- " + s["label"].get<std::string>() + " judged on: " + (l.empty() ? "none" : l) + "\n";
+    const Json& ow = Get(s, "objective_win_rate");
+    const std::string primary =
+        ow.is_object() ? "objective " + ow["objective"].get<std::string>() + " win rate " +
+                             WinRateCell(ow) + " (" + WinVerdict(ow) + ")"
+                       : "IAE win rate (" + WinVerdict(Get(Get(s, "win_rate"), "iae")) + ")";
+    md += "- " + s["label"].get<std::string>() + ": " + primary +
+          "; limits: " + (l.empty() ? "none" : l) + "\n";
   }
-  return md.empty() ? md : "Limits of each verdict:\n\n" + md + "\n";
+  return md.empty() ? md : "What each verdict judged:\n\n" + md + "\n";
 }
 
 std::string WinVerdict(const Json& w) {

@@ -141,13 +141,82 @@ TEST(VerdictRule, ValidateReportNamesTheTrade) {
   const std::string md = ValidationReportMarkdown(j);
   EXPECT_THAT(md, HasSubstr("| **trades: p90 iae 5.81x the paper's (limit 1x), p90 effort 5.81x "
                             "the paper's (limit 1x)** | 5.81x | 5.81x |"));
-  EXPECT_THAT(md, HasSubstr("- set1 (g.json) judged on: iae<=1x (default), effort<=1x (default)"));
+  EXPECT_THAT(md, HasSubstr("- set1 (g.json): IAE win rate (wins); limits: iae<=1x (default), "
+                            "effort<=1x (default)"));
   EXPECT_THAT(md, Not(HasSubstr("| wins |")));
   // With the user's limits the same runs are better.
   d.user_constraints = {"iae<=6x", "effort<=6x"};
   const Json j2 = ValidationJson(d);
   EXPECT_EQ(j2["sets"][1]["verdict"]["text"], "better");
   EXPECT_EQ(j2["user_constraints"], Json({"iae<=6x", "effort<=6x"}));
+}
+
+ValidationRun RI(double iae, double ise, Outcome o = Outcome::kOk) {
+  ValidationRun r = R(iae);
+  r.metrics.ise = ise;
+  r.outcome = o;
+  return r;
+}
+
+// The objective's own win rate: per sample the set's CompositeCost against the weight sum.
+TEST(VerdictRule, ObjectiveWinRateIsTheCostOfEachSampleAgainstThePapers) {
+  // paper: iae 1, ise 1 everywhere. Samples: cost 0.5+1.5 = 2 (tie: not won), 0.5+1 = 1.5
+  // (won), 1.2+1 = 2.2 (lost), set fails (lost), paper fails (won), both fail (left out), paper
+  // ise 0 (cost not finite: left out).
+  const std::vector<ValidationRun> paper = {RI(1, 1),
+                                            RI(1, 1),
+                                            RI(1, 1),
+                                            RI(1, 1),
+                                            RI(1, 1, Outcome::kDiverged),
+                                            RI(1, 1, Outcome::kDiverged),
+                                            RI(1, 0)};
+  const std::vector<ValidationRun> set = {RI(0.5, 1.5), RI(0.5, 1),
+                                          RI(1.2, 1),   RI(1, 1, Outcome::kFellOver),
+                                          RI(1, 1),     RI(1, 1, Outcome::kDiverged),
+                                          RI(0.1, 0.1)};
+  const WinRate w = ObjectiveWinRate(set, paper, "iae=1,ise=1");
+  EXPECT_EQ(w.wins, 2);
+  EXPECT_EQ(w.n, 5);
+  EXPECT_EQ(w.ci95.low, WilsonInterval(2, 5).low);
+  // Weights count: iae=3,ise=1 makes sample 0 (1.5+1.5 = 3 < 4) a win.
+  EXPECT_EQ(ObjectiveWinRate(set, paper, "iae=3,ise=1").wins, 3);
+  try {
+    (void)ObjectiveWinRate(set, paper, "iae=-1");
+    ADD_FAILURE() << "a negative weight accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("iae=-1"));
+  }
+}
+
+// A set tuned for ise is judged on its ise: its IAE win rate wins, its objective loses.
+TEST(VerdictRule, ASetIsJudgedOnTheObjectiveItWasTunedFor) {
+  ValidationData d;
+  d.ensemble_file = "e.json";
+  d.samples = 10;
+  ValidationSet paper;
+  paper.id = paper.label = "paper";
+  paper.config = PaperPreset(PaperController::kSpnftsm);
+  ValidationSet set = paper;
+  set.id = "set1";
+  set.label = "set1";
+  set.file = "g.json";
+  set.paper_index = 0;
+  set.objective = "ise=1";
+  d.sets = {paper, set};
+  for (int k = 0; k < 10; ++k) {
+    d.runs.push_back({RI(1.0, 1.0), RI(0.9, 1.5)});
+    d.drawn.push_back(Json::object());
+  }
+  const Json j = ValidationJson(d);
+  const Json& s1 = j["sets"][1];
+  ASSERT_EQ(WinVerdict(s1["win_rate"]["iae"]), "wins");
+  EXPECT_EQ(s1["objective_win_rate"]["objective"], "ise=1");
+  EXPECT_EQ(s1["objective_win_rate"]["wins"], 0);
+  EXPECT_EQ(s1["verdict"]["primary"], "objective ise=1 win rate loses");
+  EXPECT_EQ(s1["verdict"]["text"], "worse");
+  EXPECT_THAT(ValidationReportMarkdown(j),
+              HasSubstr("- set1: objective ise=1 win rate 0.0% [0.0%, 27.8%] (0/10) (loses); "
+                        "limits: iae<=1x (default), effort<=1x (default)"));
 }
 
 }  // namespace
