@@ -13,6 +13,7 @@
 #include "browser_cdp.hpp"
 #include "cli_test_util.hpp"
 #include "results/html_report.hpp"
+#include "results/json_io.hpp"
 
 namespace smctune {
 namespace {
@@ -72,7 +73,10 @@ TEST_F(ReportBrowser, PageOpensOfflineAndDrawsEveryFigure) {
   const std::string t = tmp_.string(), src = SMCTUNE_SOURCE_DIR;
   // One small study of each kind (a few seconds each).
   const std::string study[] = {
-      "tune --scenario paper-4.1 --algorithm LN_COBYLA --budget 40 --starts 2 --threads 2 --out " +
+      // BOBYQA leaves the paper's gains within this budget (COBYLA's first 40 points do not, and
+      // a tune that finds nothing better returns the paper's set: no influence figure then).
+      "tune --scenario paper-4.1 --algorithm LN_BOBYQA --budget 150 --starts 2 --threads 2 "
+      "--out " +
           t + "/tune",
       "validate --gains " + t + "/tune/gains.json --ensemble " + src +
           "/examples/ensembles/pendulum-robust.json --first 1000 --samples 24 --out " + t +
@@ -85,6 +89,10 @@ TEST_F(ReportBrowser, PageOpensOfflineAndDrawsEveryFigure) {
       "report " + t + "/tune " + t + "/validate " + t + "/compare " + t + "/pareto " + t +
           "/sensitivity --out " + t + "/page"};
   for (const std::string& args : study) ASSERT_NO_FATAL_FAILURE(Run(args));
+  const Json tuned = ReadJsonFile((tmp_ / "tune" / "gains.json").string());
+  ASSERT_LT(tuned["tuning"]["cost"]["tuned"].get<double>(),
+            tuned["tuning"]["cost"]["paper"].get<double>())
+      << "the tune must leave the paper's gains for the influence figure to have a spread";
   // tune: convergence, bounds, parallel; compare: angle, error, input, sliding, observer per
   // variant (RBFDOSPNFTSM has an observer); validate: CDF, paired and influence of the one set,
   // box plots; pareto: front, gains; sensitivity: local, Morris.
