@@ -126,13 +126,15 @@ void RunCompareSimulations(CompareData& d) {
   d.runs.assign(nv, std::vector<Evaluation>(ns));
   d.checks.assign(ns, {});
   // Independent pure runs: spread over a few threads; results do not depend on the order.
+  // A variant's sets run together on the lanes (EvaluateRuns: the same results as one by one).
   std::vector<std::function<void()>> jobs;
   for (std::size_t v = 0; v < nv; ++v)
-    for (std::size_t i = 0; i < ns; ++i)
-      jobs.push_back([&d, v, i] {
-        d.runs[v][i] =
-            Evaluate(ConfigFor(d.sets[i], d.variants[v]), d.variants[v].scenario, d.options, true);
-      });
+    jobs.push_back([&d, v, ns] {
+      std::vector<LaneRun> runs;
+      for (std::size_t i = 0; i < ns; ++i)
+        runs.push_back({ConfigFor(d.sets[i], d.variants[v]), d.variants[v].scenario});
+      d.runs[v] = EvaluateRuns(runs, d.options, LaneWidth(), nullptr, /*record=*/true);
+    });
   for (std::size_t i = 0; i < ns; ++i)
     jobs.push_back([&d, i] { d.checks[i] = ChecksOf(d.sets[i], d.variants, d.options); });
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());

@@ -15,6 +15,7 @@
 #include "results/pareto.hpp"
 #include "results/plots.hpp"
 #include "results/run_io.hpp"
+#include "tuner/batch_evaluator.hpp"
 #include "tuner/pareto.hpp"
 #include "tuner/tuning_problem.hpp"
 
@@ -39,7 +40,9 @@ CLI::App* AddParetoCommand(CLI::App& app, ParetoArgs& a) {
       ->capture_default_str();
   cmd->add_option("--seed", a.seed, "seed of the initial population and the algorithm")
       ->capture_default_str();
-  cmd->add_option("--threads", a.threads, "candidates evaluated at once")->capture_default_str();
+  cmd->add_option("--threads", a.threads, "threads the simulations of each batch run on")
+      ->capture_default_str();
+  AddLanesOption(cmd, a.problem.lanes);
   cmd->add_option("--out", a.out_dir, "output directory (default out/pareto; must be empty)");
   cmd->add_flag("--force", a.force, "replace a non-empty --out");
   cmd->add_option("--pick", a.pick,
@@ -76,10 +79,13 @@ SimulationTuningProblem MakeParetoProblem(const ParetoArgs& a) {
   for (const std::string& o : objectives) t.objective += (t.objective.empty() ? "" : ",") + o;
   t.constraints = a.constraints.empty() ? ParetoArgs::DefaultConstraints() : a.constraints;
   t.no_constraints = a.no_constraints;
-  // Candidates of a batch run on the threads; each evaluates its scenarios on one.
+  // Every (candidate, scenario) run of a batch is a work item of one evaluator: the threads
+  // and the lanes (RunPareto hands whole populations to ParetoProblem::EvaluateBatch).
   t.starts = 1;
   t.threads = 1;
-  return MakeTuningProblem(t);
+  if (a.threads < 1)
+    throw InputError("--threads " + std::to_string(a.threads) + " violates threads >= 1");
+  return MakeTuningProblem(t, MakeBatchEvaluator(a.threads, LaneCount(t.lanes)));
 }
 
 ParetoOptions MakeParetoOptions(const ParetoArgs& a) {

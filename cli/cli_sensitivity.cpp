@@ -77,6 +77,7 @@ void AddSensitivityOptions(CLI::App* cmd, SensitivityArgs& a) {
       ->capture_default_str();
   cmd->add_option("--threads", a.threads, "worker threads (results do not depend on it)")
       ->capture_default_str();
+  AddLanesOption(cmd, a.lanes);
   cmd->add_option("--out", a.out_dir, "output directory (must be empty, see --force)")->required();
   cmd->add_flag("--force", a.force, "replace a non-empty --out");
 }
@@ -120,7 +121,8 @@ SimulationTuningProblem MakeSensitivityProblem(const SensitivityArgs& a) {
 Json RunSensitivityJson(const SensitivityArgs& a) {
   const SensitivityOptions o = MakeSensitivityOptions(a);
   const SimulationTuningProblem problem = MakeSensitivityProblem(a);
-  const SensitivityStudy st = RunSensitivity(problem, o, *MakeBatchEvaluator(a.threads));
+  const SensitivityStudy st =
+      RunSensitivity(problem, o, *MakeBatchEvaluator(a.threads, LaneCount(a.lanes)));
   Json j = SensitivityJson(st);
   Json groups = Json::array();
   for (const ScenarioGroup& g : problem.groups()) groups.push_back(g.name);
@@ -145,7 +147,8 @@ int RunSensitivityCommand(const SensitivityArgs& a, std::ostream& out, std::ostr
       << " free parameters, " << problem.setup().scenarios.size() << " scenario(s), " << a.threads
       << " thread(s)\n";
   const auto t0 = std::chrono::steady_clock::now();
-  const SensitivityStudy st = RunSensitivity(problem, o, *MakeBatchEvaluator(a.threads));
+  const SensitivityStudy st =
+      RunSensitivity(problem, o, *MakeBatchEvaluator(a.threads, LaneCount(a.lanes)));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Json j = SensitivityJson(st);
   Json groups = Json::array();

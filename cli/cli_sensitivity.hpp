@@ -46,7 +46,8 @@ struct SensitivityArgs {
   bool no_morris = false;
   unsigned long long seed = 1;
   int threads = 2;
-  std::string out_dir;  ///< required by the command
+  std::string lanes = "on";  ///< --lanes on|off (AddLanesOption); results do not depend on it
+  std::string out_dir;       ///< required by the command
   bool force = false;
   std::vector<std::string> command;  ///< the arguments after "sensitivity", recorded
 };

@@ -24,7 +24,7 @@ struct Evaluation {
 Evaluation Evaluate(const ControllerConfig& c, const Scenario& sc, const SimOptions& opt,
                     bool record = false);
 
-/// Evaluate() of every run (no trajectories): result i belongs to runs[i] and is bit-identical
+/// Evaluate() of every run: result i belongs to runs[i] and is bit-identical
 /// to Evaluate(runs[i].controller, runs[i].scenario, opt) whatever `lanes` is. lanes <= 1
 /// simulates the runs one by one; lanes > 1 simulates each stretch of 2 to `lanes`
 /// consecutive runs that share a structure (LaneStructureError) together on the kernel
@@ -32,7 +32,8 @@ Evaluation Evaluate(const ControllerConfig& c, const Scenario& sc, const SimOpti
 /// kernel does not support, or a group the kernel refuses, e.g. an invalid run: then
 /// Evaluate() gives the same exception). LaneWidth() is the useful `lanes`. laned (if given)
 /// receives the number of runs the lane kernel simulated.
+/// record: every run's trajectory too (Evaluate(..., true)).
 std::vector<Evaluation> EvaluateRuns(std::span<const LaneRun> runs, const SimOptions& opt,
-                                     int lanes, long* laned = nullptr);
+                                     int lanes, long* laned = nullptr, bool record = false);
 
 }  // namespace smctune

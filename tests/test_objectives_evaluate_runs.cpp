@@ -91,6 +91,29 @@ TEST(EvaluateRuns, BitIdenticalToEvaluateForEveryLaneCount) {
   }
 }
 
+TEST(EvaluateRuns, RecordedTrajectoriesAreEvaluatesSampleForSample) {
+  const std::vector<LaneRun> runs = MixedRuns();
+  const SimOptions opt;
+  long laned = -1;
+  const std::vector<Evaluation> got = EvaluateRuns(runs, opt, 4, &laned, /*record=*/true);
+  EXPECT_GT(laned, 0);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const Evaluation ref = Evaluate(runs[i].controller, runs[i].scenario, opt, true);
+    const std::string where = "run " + std::to_string(i);
+    ExpectSame(got[i], ref, where);
+    ASSERT_EQ(got[i].trajectory.size(), ref.trajectory.size()) << where;
+    ASSERT_FALSE(ref.trajectory.empty()) << where;
+    for (std::size_t k = 0; k < ref.trajectory.size(); ++k) {
+      const Sample &a = got[i].trajectory[k], &b = ref.trajectory[k];
+      ASSERT_TRUE(a.k == b.k && Same(a.t, b.t) && Same(a.x1, b.x1) && Same(a.x2, b.x2) &&
+                  Same(a.u, b.u) && Same(a.s, b.s) && Same(a.d, b.d) && Same(a.d_hat, b.d_hat))
+          << where << " sample " << k;
+    }
+  }
+  // Without record, no trajectory is kept.
+  for (const Evaluation& e : EvaluateRuns(runs, opt, 4)) EXPECT_TRUE(e.trajectory.empty());
+}
+
 TEST(EvaluateRuns, KernelChoicePerGroupSize) {
   const std::vector<std::string> isas = LaneIsas();
   EXPECT_EQ(LaneIsaFor(1000), isas.front());  // none holds them: the widest

@@ -63,38 +63,47 @@ std::vector<std::string> ParetoProblem::extra_names() const {
 }
 
 ProblemEvaluation ParetoProblem::Evaluate(const std::vector<double>& u) const {
-  try {
-    const CandidateResult c = inner_.EvaluateConfig(inner_.setup().space.Decode(u));
-    ProblemEvaluation pe = c.eval;
-    pe.extras.clear();
-    if (!pe.ok) return pe;
-    std::vector<long> failed;
-    const std::vector<Metrics> mg = inner_.GroupMetrics(c.runs, &failed);
-    const std::vector<Metrics>& paper = inner_.paper_group_metrics();
-    const std::vector<double>& d = inner_.group_durations();
-    pe.cost = 0.0;
-    for (const std::string& m : objectives_) {
-      CostSpec one;
-      one.terms = {{m, 1.0}};
-      pe.extras.push_back(CompositeCost(one, mg, paper, d));
-      pe.cost += pe.extras.back();
-    }
-    for (std::size_t g = 0; g < mg.size(); ++g)
-      for (const std::string& m : objectives_) pe.extras.push_back(mg[g].Get(m, d[g]));
-    for (const MetricConstraint& con : inner_.setup().cost.constraints)
-      for (std::size_t g = 0; g < mg.size(); ++g) pe.extras.push_back(mg[g].Get(con.metric, d[g]));
-    if (!std::all_of(pe.extras.begin(), pe.extras.end(),
-                     [](double v) { return std::isfinite(v); })) {
+  return EvaluateBatch({u}).front();
+}
+
+std::vector<ProblemEvaluation> ParetoProblem::EvaluateBatch(
+    const std::vector<std::vector<double>>& us) const {
+  SimulationTuningProblem::BatchRuns b = inner_.RunBatch(us);
+  for (std::size_t k = 0; k < us.size(); ++k) {
+    ProblemEvaluation& pe = b.evals[k];
+    if (b.runs[k].empty()) continue;  // no simulation: the pre-check's failure
+    try {
+      inner_.Combine(b.configs[k], b.runs[k], &pe);
+      pe.extras.clear();
+      if (!pe.ok) continue;
+      std::vector<long> failed;
+      const std::vector<Metrics> mg = inner_.GroupMetrics(b.runs[k], &failed);
+      const std::vector<Metrics>& paper = inner_.paper_group_metrics();
+      const std::vector<double>& d = inner_.group_durations();
+      pe.cost = 0.0;
+      for (const std::string& m : objectives_) {
+        CostSpec one;
+        one.terms = {{m, 1.0}};
+        pe.extras.push_back(CompositeCost(one, mg, paper, d));
+        pe.cost += pe.extras.back();
+      }
+      for (std::size_t g = 0; g < mg.size(); ++g)
+        for (const std::string& m : objectives_) pe.extras.push_back(mg[g].Get(m, d[g]));
+      for (const MetricConstraint& con : inner_.setup().cost.constraints)
+        for (std::size_t g = 0; g < mg.size(); ++g)
+          pe.extras.push_back(mg[g].Get(con.metric, d[g]));
+      if (!std::all_of(pe.extras.begin(), pe.extras.end(),
+                       [](double v) { return std::isfinite(v); })) {
+        pe.ok = false;
+        pe.failure = "non_finite";
+      }
+    } catch (const std::exception& e) {
+      pe = ProblemEvaluation{};
       pe.ok = false;
-      pe.failure = "non_finite";
+      pe.failure = std::string("exception: ") + e.what();
     }
-    return pe;
-  } catch (const std::exception& e) {
-    ProblemEvaluation pe;
-    pe.ok = false;
-    pe.failure = std::string("exception: ") + e.what();
-    return pe;
   }
+  return std::move(b.evals);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -257,12 +266,10 @@ ParetoFront RunPareto(const SimulationTuningProblem& problem, const ParetoOption
   if (!options.IsValid(&err)) throw InputError(err);
   const auto t0 = std::chrono::steady_clock::now();
   const ParetoProblem pp(problem);
-  const std::unique_ptr<BatchEvaluator> evaluator = MakeBatchEvaluator(options.threads);
-  const BatchedProblem batched(pp, *evaluator);
   const long P = options.Population();
   const long G = (options.budget - P) / P;
   Archive a;
-  a.problem = &batched;
+  a.problem = &pp;  // whole batches: the inner problem's evaluator (threads, lanes)
   a.options = &options;
   a.K = pp.num_objectives();
   a.budget = options.budget;

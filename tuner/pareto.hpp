@@ -74,7 +74,7 @@ struct ParetoOptions {
   std::string algorithm = "pagmo:nsga2";
   long budget = 3000;  ///< evaluations, >= 2 populations
   unsigned long long seed = 1;
-  int threads = 2;      ///< candidates of a batch evaluated at once, >= 1
+  int threads = 2;      ///< threads the runs of a batch go to (the inner problem's evaluator), >= 1
   long population = 0;  ///< 0: the smallest multiple of 4 >= sqrt(budget), at least 8
   double penalty_mu = 1e3;
   double failure_value = 1e6;
@@ -88,8 +88,8 @@ struct ParetoOptions {
 const std::vector<std::string>& ParetoAlgorithmNames();
 
 /// The tuning problem's objectives as a Problem: cost = the sum of the ratios, constraints the
-/// tuning problem's, extras = the K ratios, then the raw values (group-major, G * K). Batches go
-/// through Problem::EvaluateBatch of whatever wraps it (BatchedProblem: threads).
+/// tuning problem's, extras = the K ratios, then the raw values (group-major, G * K). A batch's
+/// runs go to the inner problem's evaluator together (threads, lanes).
 class ParetoProblem final : public Problem {
  public:
   /// The objectives are inner's cost terms (their weights are ignored); throws InputError if
@@ -100,7 +100,12 @@ class ParetoProblem final : public Problem {
   std::vector<double> upper_bounds() const override { return inner_.upper_bounds(); }
   std::size_t num_constraints() const override { return inner_.num_constraints(); }
   std::vector<std::string> extra_names() const override;
+  /// EvaluateBatch({u})[0].
   ProblemEvaluation Evaluate(const std::vector<double>& u) const override;
+  /// Every candidate's runs as one batch of the inner problem (SimulationTuningProblem::
+  /// RunBatch: its evaluator's threads, ranks and lanes), then each candidate's objectives.
+  std::vector<ProblemEvaluation> EvaluateBatch(
+      const std::vector<std::vector<double>>& us) const override;
   std::size_t num_objectives() const { return objectives_.size(); }
   const std::vector<std::string>& objectives() const { return objectives_; }
   const SimulationTuningProblem& inner() const { return inner_; }

@@ -10,12 +10,13 @@
 
 namespace smctune {
 
-PointValue SensitivityPointValue(const SimulationTuningProblem& problem,
-                                 const std::vector<SensitivityOutput>& outputs,
-                                 const ControllerConfig& c) {
+namespace {
+
+// The outputs of one evaluated candidate.
+PointValue PointValueOf(const SimulationTuningProblem& problem,
+                        const std::vector<SensitivityOutput>& outputs, const CandidateResult& r) {
   PointValue v;
   try {
-    const CandidateResult r = problem.EvaluateConfig(c);
     if (!r.eval.ok) {
       v.failure = r.eval.failure;
       return v;
@@ -39,6 +40,18 @@ PointValue SensitivityPointValue(const SimulationTuningProblem& problem,
     v.failure = std::string("exception: ") + e.what();
   }
   return v;
+}
+
+}  // namespace
+
+PointValue SensitivityPointValue(const SimulationTuningProblem& problem,
+                                 const std::vector<SensitivityOutput>& outputs,
+                                 const ControllerConfig& c) {
+  try {
+    return PointValueOf(problem, outputs, problem.EvaluateConfig(c));
+  } catch (const std::exception& e) {
+    return {false, std::string("exception: ") + e.what(), {}};
+  }
 }
 
 namespace {
@@ -97,9 +110,19 @@ SensitivityStudy RunSensitivity(const SimulationTuningProblem& problem,
     for (const auto& u : st.morris_design->points) configs.push_back(space.Decode(u));
   }
   std::vector<PointValue> values(configs.size());
+  // A range's candidates are simulated together on the evaluator's lanes (the same values as
+  // one by one); should that throw, each candidate gets its own result.
   evaluator.Run(configs.size(), [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i)
-      values[i] = SensitivityPointValue(problem, st.outputs, configs[i]);
+    try {
+      const std::vector<CandidateResult> rs = problem.EvaluateConfigs(
+          std::span<const ControllerConfig>(configs).subspan(begin, end - begin),
+          evaluator.lanes());
+      for (std::size_t i = begin; i < end; ++i)
+        values[i] = PointValueOf(problem, st.outputs, rs[i - begin]);
+    } catch (const std::exception&) {
+      for (std::size_t i = begin; i < end; ++i)
+        values[i] = SensitivityPointValue(problem, st.outputs, configs[i]);
+    }
   });
   st.simulations = static_cast<long>(configs.size());
   st.scenario_runs = st.simulations * static_cast<long>(problem.setup().scenarios.size());

@@ -266,6 +266,29 @@ CandidateResult SimulationTuningProblem::EvaluateConfig(const ControllerConfig& 
   return res;
 }
 
+std::vector<CandidateResult> SimulationTuningProblem::EvaluateConfigs(
+    std::span<const ControllerConfig> cs, int lanes) const {
+  const std::size_t S = setup_.scenarios.size();
+  std::vector<CandidateResult> out(cs.size());
+  std::vector<LaneRun> runs;
+  std::vector<std::size_t> survivors;
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    out[k].config = cs[k];
+    out[k].eval.failure = PreCheck(cs[k], &out[k].stiffness);
+    if (!out[k].eval.failure.empty()) continue;
+    survivors.push_back(k);
+    for (const Scenario& sc : setup_.scenarios) runs.push_back({cs[k], sc});
+  }
+  std::vector<Evaluation> ev = EvaluateRuns(runs, setup_.sim, lanes);
+  for (std::size_t j = 0; j < survivors.size(); ++j) {
+    CandidateResult& r = out[survivors[j]];
+    r.runs.assign(std::make_move_iterator(ev.begin() + static_cast<std::ptrdiff_t>(j * S)),
+                  std::make_move_iterator(ev.begin() + static_cast<std::ptrdiff_t>((j + 1) * S)));
+    Combine(r.config, r.runs, &r.eval);
+  }
+  return out;
+}
+
 void SimulationTuningProblem::Combine(const ControllerConfig& c,
                                       const std::vector<Evaluation>& runs,
                                       ProblemEvaluation* out) const {
@@ -361,11 +384,13 @@ BatchEvaluator::SerialRangeFn SimulationTuningProblem::SerialRange() const {
   };
 }
 
-std::vector<ProblemEvaluation> SimulationTuningProblem::EvaluateBatch(
+SimulationTuningProblem::BatchRuns SimulationTuningProblem::RunBatch(
     const std::vector<std::vector<double>>& us) const {
   const std::size_t K = us.size(), S = setup_.scenarios.size(), n = dim();
-  std::vector<ProblemEvaluation> out(K);
-  std::vector<ControllerConfig> configs(K);
+  BatchRuns b;
+  b.configs.resize(K);
+  b.evals.resize(K);
+  b.runs.resize(K);
   std::vector<std::size_t> survivors;
   std::string payload;
   for (std::size_t k = 0; k < K; ++k) {
@@ -373,13 +398,16 @@ std::vector<ProblemEvaluation> SimulationTuningProblem::EvaluateBatch(
       if (us[k].size() != n)
         throw InputError("point has " + std::to_string(us[k].size()) + " coordinates, expected " +
                          std::to_string(n));
-      configs[k] = setup_.space.Decode(us[k]);
+      b.configs[k] = setup_.space.Decode(us[k]);
       StiffnessReport stiffness;
-      out[k].failure = PreCheck(configs[k], &stiffness);
+      b.evals[k].failure = PreCheck(b.configs[k], &stiffness);
     } catch (const std::exception& e) {
-      out[k] = ExceptionEvaluation(e.what());
+      b.evals[k] = ExceptionEvaluation(e.what());
     }
-    if (!out[k].failure.empty()) continue;
+    if (!b.evals[k].failure.empty()) {
+      b.evals[k].ok = false;
+      continue;
+    }
     survivors.push_back(k);
     payload.append(reinterpret_cast<const char*>(us[k].data()), n * sizeof(double));
   }
@@ -387,26 +415,33 @@ std::vector<ProblemEvaluation> SimulationTuningProblem::EvaluateBatch(
   try {
     items = setup_.evaluator->RunSerialised(survivors.size() * S, payload, SerialRange());
   } catch (const std::exception& e) {  // the evaluator itself failed (items never throw)
-    for (std::size_t k : survivors) out[k] = ExceptionEvaluation(e.what());
-    return out;
+    for (std::size_t k : survivors) b.evals[k] = ExceptionEvaluation(e.what());
+    return b;
   }
-  std::vector<Evaluation> runs(S);
   for (std::size_t j = 0; j < survivors.size(); ++j) {
     const std::size_t k = survivors[j];
     try {
+      std::vector<Evaluation> runs(S);
       for (std::size_t s = 0; s < S; ++s) {
         const std::string& item = items[j * S + s];
         if (item.empty() || item[0] != 'R')
           throw std::runtime_error(item.empty() ? "empty work item" : item.substr(1));
-        runs[s] = Evaluation{};
         DecodeRun(item.substr(1), &runs[s].sim.outcome, &runs[s].metrics);
       }
-      Combine(configs[k], runs, &out[k]);
+      b.runs[k] = std::move(runs);
     } catch (const std::exception& e) {
-      out[k] = ExceptionEvaluation(e.what());
+      b.evals[k] = ExceptionEvaluation(e.what());
     }
   }
-  return out;
+  return b;
+}
+
+std::vector<ProblemEvaluation> SimulationTuningProblem::EvaluateBatch(
+    const std::vector<std::vector<double>>& us) const {
+  BatchRuns b = RunBatch(us);
+  for (std::size_t k = 0; k < us.size(); ++k)
+    if (!b.runs[k].empty()) Combine(b.configs[k], b.runs[k], &b.evals[k]);
+  return std::move(b.evals);
 }
 
 bool SimulationTuningProblem::Residuals(const std::vector<double>& u,

@@ -23,6 +23,7 @@
 // so that sum r^2 = J + mu sum max(0, g)^2 (the penalty form of the other back-ends).
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,19 @@ class SimulationTuningProblem final : public Problem {
   /// order, of the first group that fails names it), as EvaluateConfig does.
   std::vector<ProblemEvaluation> EvaluateBatch(
       const std::vector<std::vector<double>>& us) const override;
+  /// Steps (1) and (2) of EvaluateBatch: the candidates (decoded), each one's pre-check result
+  /// (evals[k].ok false with its failure label when it gets no simulation) and its S runs
+  /// (runs[k] empty then), through the setup's evaluator. Combine(configs[k], runs[k], &evals[k])
+  /// is step (3).
+  struct BatchRuns {
+    std::vector<ControllerConfig> configs;
+    std::vector<ProblemEvaluation> evals;
+    std::vector<std::vector<Evaluation>> runs;
+  };
+  BatchRuns RunBatch(const std::vector<std::vector<double>>& us) const;
+  /// Step (3): one candidate's runs (one per scenario) -> cost, constraints, extras, failure.
+  void Combine(const ControllerConfig& c, const std::vector<Evaluation>& runs,
+               ProblemEvaluation* pe) const;
   /// The work items of a batch: payload = the survivors' coordinates (dim() doubles each, IEEE
   /// bytes), item i = the run of candidate i / S on scenario i % S, as "R" + EncodeRun(...) or,
   /// if it threw, "E" + the message. A range of items is simulated by EvaluateRuns with the
@@ -114,6 +128,10 @@ class SimulationTuningProblem final : public Problem {
 
   /// Evaluates an explicit gain set (the paper's, a replayed one) with all its runs.
   CandidateResult EvaluateConfig(const ControllerConfig& c) const;
+  /// EvaluateConfig of each config, bit for bit, with the runs of all of them simulated together
+  /// in the calling thread on `lanes` lanes (EvaluateRuns); throws what EvaluateConfig would.
+  std::vector<CandidateResult> EvaluateConfigs(std::span<const ControllerConfig> cs,
+                                               int lanes) const;
 
   const TuningSetup& setup() const { return setup_; }
   const std::vector<Metrics>& paper_metrics() const { return paper_; }
@@ -153,9 +171,6 @@ class SimulationTuningProblem final : public Problem {
   const ScenarioGroup& GroupOf(std::size_t scenario) const;
   /// One run per scenario, through the evaluator's Run() (results independent of it).
   std::vector<Evaluation> RunAll(const ControllerConfig& c) const;
-  /// Step (3) of EvaluateBatch and the tail of EvaluateConfig: runs (one per scenario) -> pe.
-  void Combine(const ControllerConfig& c, const std::vector<Evaluation>& runs,
-               ProblemEvaluation* pe) const;
   /// Step (1): the failure label of a candidate that gets no simulation ("invalid",
   /// "step_size_check"), empty if it passes.
   std::string PreCheck(const ControllerConfig& c, StiffnessReport* stiffness) const;
