@@ -284,6 +284,53 @@ TEST(TunerProblem, BaseGainsThatFailCannotNormalise) {
               HasSubstr("the paper's gains fail on scenario paper-4.1: fell_over"));
 }
 
+TEST(TunerRun, AcceptedBestIsTheCheapestPointThatPassesTheValidityCheck) {
+  // Minimising IAE over the differentiator's R draws the optimiser to large R, where one RK4
+  // substep no longer resolves the filter (the artefact of the test above: IAE moves by more
+  // than 1% with two substeps above R = 260 or so). The validity check runs once per stage on
+  // the stage's points in ascending cost: the accepted best must be the cheapest feasible point
+  // that passes, and every cheaper one must fail.
+  ControllerConfig base = Rbfdo();
+  base.reference_filter = ReferenceFilter::kAtd;
+  SimOptions sim;
+  sim.fail_on_b_floor = true;
+  CostSpec cost;
+  cost.terms = ParseObjective("iae=1");
+  const std::vector<Scenario> sc = {Short("paper-4.2", 2.0)};
+  TuningSetup setup{ParameterSpace(base, {{"differentiator.R", 20.0, 300.0, Scale::kLinear}}),
+                    sc,
+                    sim,
+                    cost,
+                    0.5,
+                    1,
+                    1e3,
+                    {}};
+  const SimulationTuningProblem p(std::move(setup));
+  TuneOptions o;
+  o.pipeline = ParsePipeline("GN_CRS2_LM");
+  o.budget = 40;
+  o.starts = 1;
+  o.seed = 3;
+  const TuneResult r = RunTune(p, o);
+  ASSERT_TRUE(r.found);
+  EXPECT_TRUE(r.validity.pass) << r.validity.failure;
+  EXPECT_GT(r.artefacts, 0) << "the test needs an artefact cheaper than the accepted best";
+  double best = std::numeric_limits<double>::infinity();
+  for (const HistoryRow& h : r.history)
+    if (h.accepted_best) best = std::min(best, h.eval.cost);
+  ASSERT_TRUE(std::isfinite(best));
+  EXPECT_EQ(best, r.starts[0].best_cost);
+  const std::vector<std::string> metrics = p.objective_metrics();
+  for (const HistoryRow& h : r.history) {
+    if (!h.eval.ok || !h.eval.Feasible(kConstraintTol) || !(h.eval.cost < best)) continue;
+    const ValidityReport v = CheckIntegratorValidity(p.setup().space.WithSearched(h.values), sc,
+                                                     sim, metrics, o.validity_tol);
+    EXPECT_FALSE(v.pass) << "row " << h.index << " (cost " << h.eval.cost
+                         << ") passes and is cheaper than the accepted best " << best;
+    EXPECT_TRUE(h.artefact) << "row " << h.index;
+  }
+}
+
 TEST(TunerRun, SameSeedSameResultForAnyThreadCount) {
   SimulationTuningProblem p =
       MakeProblem(Rbfdo(), {"alpha1", "k3", "k4", "k"}, {Short("paper-4.1", 1.0)});

@@ -77,7 +77,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Per-start bookkeeping: history rows, the accepted best, and the checks on new bests.
+// Per-start bookkeeping: history rows, the accepted best, and the validity check per stage.
 class StartListener final : public EvaluationListener {
  public:
   StartListener(const SimulationTuningProblem& p, const TuneOptions& o, int start,
@@ -100,23 +100,37 @@ class StartListener final : public EvaluationListener {
     if (!rec.eval.ok) {
       ++failures[rec.eval.failure];
     } else if (rec.eval.Feasible(kConstraintTol) && (!found || rec.eval.cost < best_cost)) {
-      // A new best so far: accept it only if the integrator does not make it.
+      // A candidate for the accepted best: checked when the stage ends (FinishStage).
+      pending_.push_back({rec.eval.cost, history.size(), rec.x});
+    }
+    history.push_back(std::move(row));
+  }
+
+  // Accepts the stage's best valid point. The optimiser never sees the check, so checking the
+  // stage's feasible points below the best at its start in ascending cost (the first of equal
+  // costs first) until one passes accepts the same point as checking each new best as it
+  // comes, with one integrator-validity check per stage instead of one per improvement.
+  void FinishStage() {
+    std::stable_sort(pending_.begin(), pending_.end(),
+                     [](const Pending& a, const Pending& b) { return a.cost < b.cost; });
+    for (Pending& c : pending_) {
+      if (found && !(c.cost < best_cost)) break;
       const ValidityReport v =
-          CheckIntegratorValidity(p_.setup().space.Decode(rec.x), p_.setup().scenarios,
+          CheckIntegratorValidity(p_.setup().space.Decode(c.x), p_.setup().scenarios,
                                   p_.setup().sim, p_.objective_metrics(), o_.validity_tol);
       check_simulations += 3 * static_cast<long>(p_.setup().scenarios.size());
       if (v.pass) {
         found = true;
-        best_cost = rec.eval.cost;
-        best_u = rec.x;
-        row.accepted_best = true;
+        best_cost = c.cost;
+        best_u = std::move(c.x);
+        history[c.row].accepted_best = true;
         if (on_best_) on_best_(best_cost);
-      } else {
-        row.artefact = true;
-        ++artefacts;
+        break;
       }
+      history[c.row].artefact = true;
+      ++artefacts;
     }
-    history.push_back(std::move(row));
+    pending_.clear();
   }
 
   bool ShouldStop() const override {
@@ -146,6 +160,12 @@ class StartListener final : public EvaluationListener {
   const std::atomic<bool>* stop_;
   std::atomic<long>* total_;
   std::function<void(double)> on_best_;
+  struct Pending {
+    double cost;
+    std::size_t row;  // index into history
+    std::vector<double> x;
+  };
+  std::vector<Pending> pending_;
 };
 
 struct StartOutput {
@@ -191,6 +211,7 @@ StartOutput RunOneStart(const SimulationTuningProblem& p, const Problem& eval_pr
     rec.x = x;
     rec.eval = batched.Evaluate(x);
     lis.OnEvaluation(rec);
+    lis.FinishStage();
     --remaining;
     if (lis.found) out.summary.start_cost = lis.best_cost;
   }
@@ -215,6 +236,7 @@ StartOutput RunOneStart(const SimulationTuningProblem& p, const Problem& eval_pr
     lis.SetStage(si);
     const long before = static_cast<long>(lis.history.size());
     StageResult r = RunStage(batched, so, x, &lis);
+    lis.FinishStage();
     remaining -= static_cast<long>(lis.history.size()) - before;
     out.summary.stages.push_back(r);
     if (lis.found)

@@ -67,8 +67,8 @@ struct HistoryRow {
   long index = 0;              ///< evaluation index within the start
   std::vector<double> values;  ///< free parameters in gain units
   ProblemEvaluation eval;
-  bool accepted_best = false;  ///< became the start's accepted best
-  bool artefact = false;       ///< was a best-so-far that failed the validity check
+  bool accepted_best = false;  ///< became the start's accepted best at its stage's end
+  bool artefact = false;       ///< was checked at its stage's end and failed the validity check
   double wall_seconds = 0.0;   ///< since the start of the run (differs between runs)
 };
 
