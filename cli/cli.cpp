@@ -99,6 +99,9 @@ void PrintMetrics(std::ostream& out, const ControllerConfig& c, const Scenario& 
     out << "\n|u| clipped to u_limit at " << ev.sim.saturated_steps << " instants\n";
 }
 
+
+}  // namespace
+
 void AddRunOptions(CLI::App* sub, RunArgs& a) {
   sub->add_option("--controller", a.controller,
                   "paper preset: NTSM, NFTSM, SPNFTSM, RBFSPNFTSM, RBFDOSPNFTSM (default "
@@ -118,8 +121,6 @@ void AddRunOptions(CLI::App* sub, RunArgs& a) {
   sub->add_option("--u-limit", a.u_limit,
                   "actuator limit |u| <= U (clipped; overrides scenario.actuator.u_limit)");
 }
-
-}  // namespace
 
 void RunSimulate(const SimulateArgs& a, std::ostream& out) {
   const ControllerConfig c = ResolveController(a.run);
@@ -172,7 +173,6 @@ int RunPaperCommand(const PaperArgs& a, std::ostream& out) {
 
 // CLI11 reads "-1" into an unsigned option as 2^64 - 1 (and may saturate 2^64); this refuses
 // both by name: digits only, and a value that fits in 64 bits.
-extern const CLI::Validator kNonNegativeInteger;  // also used by cli_sensitivity.cpp
 const CLI::Validator kNonNegativeInteger(
     [](std::string& v) {
       const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
@@ -286,205 +286,6 @@ void PrintParameters(bool markdown, std::ostream& out) {
   for (const ParameterInfo& p : GainParameters())
     out << p.path << "  (" << p.name << ", " << p.unit << "): " << p.RuleText() << "; used by "
         << UsedByText(p.used_by) << "\n";
-}
-
-int SmctuneMain(int argc, char** argv) {
-  // Under mpirun / srun every rank runs this same function (cli/mpi.hpp); rank 0 alone prints
-  // and writes, the others serve the work items of `tune` and `validate`.
-  const MpiSession mpi(&argc, &argv);
-  if (!mpi.error().empty()) {
-    std::cerr << "smctune: error: " << mpi.error() << "\n";
-    return 2;
-  }
-  if (MpiRank() != 0) {
-    std::cout.setstate(std::ios::badbit);
-    std::cerr.setstate(std::ios::badbit);
-  }
-  CLI::App app{
-      "smctune: simulate, evaluate and tune nonsingular fast terminal sliding-mode "
-      "controllers (NFTSM + RBF + disturbance observer + tracking differentiator)"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", SmctuneVersion() + " (" + SmctuneGitCommit() + ")");
-
-  SimulateArgs sim;
-  CLI::App* sim_cmd = app.add_subcommand("simulate", "simulate one controller on one scenario");
-  sim_cmd->add_option("--scenario", sim.scenario,
-                      "paper-4.1 | paper-4.2 | scenario JSON file (default paper-4.1)");
-  sim_cmd->add_option("--ensemble", sim.ensemble, "ensemble JSON file (with --sample)");
-  sim_cmd->add_option("--sample", sim.sample, "index of the ensemble sample to simulate")
-      ->check(kInteger64);
-  AddRunOptions(sim_cmd, sim.run);
-  sim_cmd->add_option("--out", sim.out_dir, "write DIR/summary.json and DIR/trajectory.csv");
-  AddForceFlag(sim_cmd, sim.force);
-
-  PaperArgs paper;
-  CLI::App* paper_cmd =
-      app.add_subcommand("paper", "regenerate the paper's Table 3 and the paper-4.2 comparison");
-  paper_cmd->add_option("--out", paper.out_dir, "write DIR/table3.json and DIR/table3.md");
-  AddForceFlag(paper_cmd, paper.force);
-  paper_cmd->add_option("--integrator", paper.run.integrator, "rk4 | dopri5")
-      ->capture_default_str();
-  paper_cmd->add_option("--substeps", paper.run.substeps, "RK4 steps per control period")
-      ->capture_default_str();
-  paper_cmd->add_flag("--plots", paper.plots,
-                      "also regenerate figures 3-15 with gnuplot into DIR/plots (needs --out)");
-
-  TuneArgs tune;
-  CLI::App* tune_cmd = app.add_subcommand(
-      "tune", "tune the gains with NLopt/Ceres under constraint and stiffness checks");
-  AddTuneOptions(tune_cmd, tune);
-  tune_cmd->add_option("--resume", tune.resume,
-                       "continue the interrupted study in DIR (its own inputs, seed and budget)");
-
-  CompareArgs cmp;
-  CLI::App* cmp_cmd = app.add_subcommand(
-      "compare", "compare tuned gain sets with the paper's gains: report, JSON and plots");
-  cmp_cmd->add_option("--gains", cmp.gains_files, "gain-set JSON file (repeatable)")->required();
-  cmp_cmd->add_option("--scenario", cmp.scenarios,
-                      "variant NAME[:none|fd|atd] (repeatable; default paper-4.1, "
-                      "paper-4.2:atd, paper-4.2:fd)");
-  cmp_cmd->add_option("--out", cmp.out_dir, "output directory")->capture_default_str();
-  cmp_cmd->add_option("--validation", cmp.validation_dir,
-                      "a validate output folder: add its held-out verdict of the same sets");
-  AddForceFlag(cmp_cmd, cmp.force);
-  cmp_cmd->add_flag("--sensitivity", cmp.sensitivity,
-                    "also the local sensitivities of each set on the first variant");
-  cmp_cmd->add_flag(
-      "--realisation", cmp.realisation,
-      "also every set in the other realisation (continuous | discrete), side by side");
-
-  SampleArgs smp;
-  CLI::App* smp_cmd = app.add_subcommand(
-      "sample", "draw scenarios of an uncertainty ensemble into DIR/samples.jsonl");
-  smp_cmd->add_option("--ensemble", smp.ensemble, "ensemble JSON file")->required();
-  smp_cmd->add_option("--first", smp.first, "index of the first sample")
-      ->check(kInteger64)
-      ->capture_default_str();
-  smp_cmd->add_option("--samples", smp.samples, "number of samples")->check(kInteger64)->required();
-  smp_cmd->add_option("--out", smp.out_dir, "output directory")->required();
-  AddForceFlag(smp_cmd, smp.force);
-
-  ValidateArgs val;
-  CLI::App* val_cmd = app.add_subcommand(
-      "validate", "gain sets against the paper's gains on held-out ensemble samples");
-  val_cmd->add_option("--gains", val.gains_files, "gain-set JSON file (repeatable)")->required();
-  val_cmd->add_option("--ensemble", val.ensemble, "ensemble JSON file")->required();
-  val_cmd->add_option("--first", val.first, "index of the first sample")
-      ->check(kInteger64)
-      ->capture_default_str();
-  val_cmd->add_option("--samples", val.samples, "number of samples")->check(kInteger64)->required();
-  val_cmd->add_option("--threads", val.threads, "worker threads")->capture_default_str();
-  AddLanesOption(val_cmd, val.lanes);
-  val_cmd->add_flag("--allow-overlap", val.allow_overlap,
-                    "accept samples inside a set's training range (tuning.ensemble.train)");
-  val_cmd->add_option("--out", val.out_dir, "output directory")->capture_default_str();
-  AddForceFlag(val_cmd, val.force);
-
-  SensitivityArgs sens;
-  CLI::App* sens_cmd = app.add_subcommand(
-      "sensitivity", "local sensitivities and Morris screening of a gain set's metrics");
-  AddSensitivityOptions(sens_cmd, sens);
-
-  ParetoArgs pareto;
-  CLI::App* pareto_cmd = AddParetoCommand(app, pareto);
-  ExportArgs export_args;
-  CLI::App* export_cmd = AddExportCommand(app, export_args);
-
-  ReportArgs rep;
-  CLI::App* rep_cmd = AddReportCommand(app, rep);
-  // --report[=R] (cli/cli_report.hpp): the page over the command's --out once it is written.
-  std::optional<std::string> report;
-  for (CLI::App* c : {tune_cmd, cmp_cmd, val_cmd, sens_cmd, pareto_cmd}) AddReportOption(c, report);
-
-  bool params_markdown = false;
-  CLI::App* params_cmd = app.add_subcommand(
-      "params", "list the gain-set parameters (names, JSON paths, rules, bounds)");
-  params_cmd->add_flag("--markdown", params_markdown,
-                       "print docs/parameters.md (the generated parameter reference)");
-
-  // A first word that is no subcommand is named (CLI11 would only say one is required).
-  if (argc > 1 && argv[1][0] != '-') {
-    std::string names;
-    bool known = false;
-    for (const CLI::App* sub : app.get_subcommands({})) {
-      names += (names.empty() ? "" : ", ") + sub->get_name();
-      known = known || sub->get_name() == argv[1];
-    }
-    if (!known) {
-      std::cerr << "smctune: error: unknown subcommand \"" << argv[1] << "\" (valid: " << names
-                << ")\n";
-      return 2;
-    }
-  }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "smctune: error: " << e.what() << " (see --help)\n";
-    return 2;
-  }
-
-  // Commands without work items to share run on rank 0 only.
-  if (MpiRank() != 0 && !*tune_cmd && !*val_cmd) return 0;
-  try {
-    if (*sim_cmd) {
-      RunSimulate(sim, std::cout);
-    } else if (*tune_cmd) {
-      for (int i = 1; i < argc; ++i)
-        if (std::string(argv[i]) == "tune") {
-          tune.command.assign(argv + i + 1, argv + argc);
-          break;
-        }
-      if (tune.resume && tune.command.size() != 2)
-        throw InputError("--resume DIR takes no other option: a study continues with its own");
-      CheckReportRequest(report, tune.out_dir, tune.force);
-      return FinishWithReport(RunTuneCommand(tune, std::cout, std::cerr), report, tune.out_dir,
-                              tune.force, std::cout);
-    } else if (*cmp_cmd) {
-      CheckReportRequest(report, cmp.out_dir, cmp.force);
-      return FinishWithReport(RunCompareCommand(cmp, std::cout, std::cerr), report, cmp.out_dir,
-                              cmp.force, std::cout);
-    } else if (*smp_cmd) {
-      RunSampleCommand(smp, std::cout);
-    } else if (*val_cmd) {
-      CheckReportRequest(report, val.out_dir, val.force);
-      return FinishWithReport(RunValidateCommand(val, std::cout, std::cerr), report, val.out_dir,
-                              val.force, std::cout);
-    } else if (*sens_cmd) {
-      for (int i = 1; i < argc; ++i)
-        if (std::string(argv[i]) == "sensitivity") sens.command.assign(argv + i + 1, argv + argc);
-      CheckReportRequest(report, sens.out_dir, sens.force);
-      return FinishWithReport(RunSensitivityCommand(sens, std::cout, std::cerr), report,
-                              sens.out_dir, sens.force, std::cout);
-    } else if (*pareto_cmd) {
-      if (report && pareto.pick)
-        throw InputError("--report needs a front (pareto without --pick; then smctune report)");
-      const std::string out = pareto.OutDir();
-      CheckReportRequest(report, out, pareto.force);
-      return FinishWithReport(RunParetoCommand(pareto, std::cout, std::cerr), report, out,
-                              pareto.force, std::cout);
-    } else if (*export_cmd) {
-      return RunExportCommand(export_args, std::cout);
-    } else if (*rep_cmd) {
-      return RunReportCommand(rep, std::cout);
-    } else if (*params_cmd) {
-      PrintParameters(params_markdown, std::cout);
-    } else if (*paper_cmd) {
-      return RunPaperCommand(paper, std::cout);
-    }
-  } catch (const InputError& e) {
-    std::cerr << "smctune: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "smctune: internal error: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
 }
 
 }  // namespace smctune

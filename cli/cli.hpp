@@ -16,6 +16,7 @@
 
 namespace CLI {
 class App;
+class Validator;
 }
 
 namespace smctune {
@@ -103,6 +104,13 @@ SimOptions ResolveSimOptions(const RunArgs& a);
 
 /// Registers --force ("replace a non-empty --out whole") on a subcommand that writes --out.
 void AddForceFlag(CLI::App* cmd, bool& force);
+
+/// The options every command that simulates shares (controller, gains, overrides, integrator).
+void AddRunOptions(CLI::App* cmd, RunArgs& a);
+
+/// Validators of integer options: digits only and below 2^64; inside the 64-bit range.
+extern const CLI::Validator kNonNegativeInteger;
+extern const CLI::Validator kInteger64;
 /// The non-empty items of a comma-separated list ("a,,b" -> a, b).
 std::vector<std::string> SplitComma(const std::string& s);
 /// Registers --lanes on|off (default on): lane-batched simulation of a command's runs.

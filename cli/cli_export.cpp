@@ -11,9 +11,7 @@
 
 namespace smctune {
 
-CLI::App* AddExportCommand(CLI::App& app, ExportArgs& a) {
-  CLI::App* cmd = app.add_subcommand(
-      "export", "write a gain set as a C99 controller (discrete realisation) with a replay tool");
+void AddExportOptions(CLI::App* cmd, ExportArgs& a) {
   cmd->add_option("--gains", a.gains_file, "gain-set JSON file")->required();
   cmd->add_option("--scenario", a.scenario,
                   "paper-4.1 | paper-4.2 | scenario JSON file: Ts, design model, input limit "
@@ -23,7 +21,6 @@ CLI::App* AddExportCommand(CLI::App& app, ExportArgs& a) {
       ->capture_default_str();
   cmd->add_option("--real", a.real, "double | float")->capture_default_str();
   AddForceFlag(cmd, a.force);
-  return cmd;
 }
 
 int RunExportCommand(const ExportArgs& a, std::ostream& out) {

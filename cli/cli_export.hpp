@@ -30,7 +30,7 @@ struct ExportArgs {
 };
 
 /// Registers the `export` subcommand on app.
-CLI::App* AddExportCommand(CLI::App& app, ExportArgs& a);
+void AddExportOptions(CLI::App* cmd, ExportArgs& a);
 /// Runs `export`; prints what it wrote to out. Throws InputError for bad input.
 int RunExportCommand(const ExportArgs& a, std::ostream& out);
 

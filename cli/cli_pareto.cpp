@@ -21,9 +21,7 @@
 
 namespace smctune {
 
-CLI::App* AddParetoCommand(CLI::App& app, ParetoArgs& a) {
-  CLI::App* cmd = app.add_subcommand(
-      "pareto", "Pareto front of gain sets over several metrics (pagmo nsga2, moead, nspso)");
+void AddParetoOptions(CLI::App* cmd, ParetoArgs& a) {
   AddProblemOptions(cmd, a.problem);
   cmd->add_option("--objectives", a.objectives,
                   "comma-separated metrics to minimise, each normalised by the paper's (>= 2)")
@@ -48,7 +46,6 @@ CLI::App* AddParetoCommand(CLI::App& app, ParetoArgs& a) {
   cmd->add_option("--pick", a.pick,
                   "knee | index:I: write that point of the front in --from as --out/gains.json");
   cmd->add_option("--from", a.from, "folder of a front written by pareto (with --pick)");
-  return cmd;
 }
 
 std::vector<std::string> ParseParetoObjectives(const std::string& text) {

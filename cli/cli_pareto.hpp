@@ -53,7 +53,7 @@ struct ParetoArgs {
 };
 
 /// Registers the `pareto` subcommand on app.
-CLI::App* AddParetoCommand(CLI::App& app, ParetoArgs& a);
+void AddParetoOptions(CLI::App* cmd, ParetoArgs& a);
 /// The metric names of --objectives (comma-separated, no weights, no repeats, at least 2).
 /// Throws InputError naming the bad entry.
 std::vector<std::string> ParseParetoObjectives(const std::string& text);

@@ -43,15 +43,11 @@ int WritePage(const std::vector<std::string>& dirs, const std::string& out_dir, 
 
 }  // namespace
 
-CLI::App* AddReportCommand(CLI::App& app, ReportArgs& a) {
-  CLI::App* cmd = app.add_subcommand(
-      "report",
-      "one HTML page over the --out folders of tune, validate, compare, pareto and sensitivity");
+void AddReportOptions(CLI::App* cmd, ReportArgs& a) {
   cmd->add_option("dirs", a.dirs, "study folders")->required();
   cmd->add_option("--out", a.out_dir, "page folder: R/index.html and its scripts")
       ->capture_default_str();
   AddForceFlag(cmd, a.force);
-  return cmd;
 }
 
 int RunReportCommand(const ReportArgs& a, std::ostream& out) {

@@ -20,7 +20,7 @@ struct ReportArgs {
   bool force = false;  ///< replace a non-empty out_dir (cli/study_dir.hpp)
 };
 
-CLI::App* AddReportCommand(CLI::App& app, ReportArgs& a);
+void AddReportOptions(CLI::App* cmd, ReportArgs& a);
 /// Reads every folder, then writes R (as R.partial, renamed at the end) and prints where the
 /// page is and each verdict's first line. Throws InputError (nothing written) for a folder that
 /// is no study, unreadable inputs, a missing library, or an R that cannot be written.

@@ -50,7 +50,6 @@ void FreeFromAnnotation(const std::string& file, TuneArgs* t) {
 
 }  // namespace
 
-extern const CLI::Validator kNonNegativeInteger;  // cli.cpp
 
 void AddSensitivityOptions(CLI::App* cmd, SensitivityArgs& a) {
   cmd->add_option("--gains", a.gains_file, "gain-set JSON file")->required();

@@ -10,6 +10,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <CLI/CLI.hpp>
+
+#include "cli/subcommands.hpp"
 #include "cli_test_util.hpp"
 #include "core/parameters.hpp"
 #include "results/checks_json.hpp"
@@ -89,10 +92,36 @@ TEST_F(CliTest, BadInputExitsTwoWithOneLineAndWritesNothing) {
 }
 
 TEST_F(CliTest, HelpOnEverySubcommand) {
-  for (const char* sub : {"simulate", "paper", "tune", "compare"}) {
-    const CmdResult r = Smctune(std::string(sub) + " --help", tmp_);
-    EXPECT_EQ(r.code, 0) << sub;
-    EXPECT_THAT(r.out, HasSubstr("--")) << sub;
+  const CmdResult top = Smctune("--help", tmp_);
+  EXPECT_EQ(top.code, 0);
+  for (const Subcommand& sub : Subcommands()) {
+    const CmdResult r = Smctune(std::string(sub.name) + " --help", tmp_);
+    EXPECT_EQ(r.code, 0) << sub.name;
+    EXPECT_THAT(r.out, HasSubstr(sub.help)) << sub.name;
+    EXPECT_THAT(r.out, HasSubstr("--")) << sub.name;
+    EXPECT_THAT(top.out, HasSubstr(sub.name));
+  }
+}
+
+TEST(CliDocs, CommittedFileMatchesTheRegistration) {
+  const std::string path = std::string(SMCTUNE_SOURCE_DIR) + "/docs/cli.md";
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << "cannot open " << path;
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), CliMarkdown())
+      << "docs/cli.md is stale: run `build/cli/smctune --cli-markdown > docs/cli.md`";
+}
+
+TEST(CliDocs, EverySubcommandAndOptionIsDocumented) {
+  const std::string md = CliMarkdown();
+  const std::unique_ptr<CommandLine> cl = MakeCommandLine();
+  ASSERT_EQ(cl->commands.size(), Subcommands().size());
+  for (std::size_t i = 0; i < Subcommands().size(); ++i) {
+    EXPECT_THAT(md, HasSubstr(std::string("\n## ") + Subcommands()[i].name + "\n"));
+    for (const CLI::Option* o : cl->commands[i]->get_options())
+      if (o->get_name() != "--help")
+        EXPECT_THAT(md, HasSubstr("`" + o->get_name(false, true) + "`"));
   }
 }
 

@@ -21,10 +21,12 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "cli/subcommands.hpp"
 #include "cli_test_util.hpp"
 #include "core/controller.hpp"
 #include "core/math.hpp"
@@ -284,6 +286,29 @@ std::vector<Row> SpecialFileRows() {
 
 // ---- flags of every subcommand ----------------------------------------------------------------
 
+// The required arguments of each registered subcommand (a subcommand missing here fails the
+// test, so a new one cannot be left out of the flag rows).
+std::string RequiredArgsOf(const std::string& name) {
+  static const std::map<std::string, std::string> required = {
+      {"simulate", ""},
+      {"paper", ""},
+      {"tune", ""},
+      {"compare", " --gains {G}"},
+      {"sample", " --ensemble {E} --samples 2"},
+      {"validate", " --gains {G} --ensemble {E} --samples 2"},
+      {"sensitivity", " --gains {G}"},
+      {"pareto", ""},
+      {"export", " --gains {G}"},
+      {"report", " {T}"},
+      {"params", ""}};
+  const auto it = required.find(name);
+  if (it == required.end()) {
+    ADD_FAILURE() << "subcommand " << name << " has no entry in RequiredArgsOf";
+    return "";
+  }
+  return it->second;
+}
+
 std::vector<Row> FlagRows() {
   std::vector<Row> rows;
   // The subcommand itself.
@@ -291,12 +316,12 @@ std::vector<Row> FlagRows() {
   rows.push_back(Cmd("simulat --out {OUT}", "unknown subcommand \"simulat\""));
   rows.push_back(Cmd("", "A subcommand is required"));
   // Unknown and malformed options, per subcommand.
-  for (const char* sub : {"simulate", "paper", "tune", "compare --gains {G}",
-                          "validate --gains {G} --ensemble {E} --samples 2",
-                          "sample --ensemble {E} --samples 2", "params"}) {
-    const std::string s = sub;
+  for (const Subcommand& sub : Subcommands()) {
+    const std::string s = std::string(sub.name) + RequiredArgsOf(sub.name);
     rows.push_back(Cmd(s + " --no-such-flag --out {OUT}", "--no-such-flag"));
-    rows.push_back(Cmd(s + " --out {OUT} extra-word", "extra-word"));
+    // report takes its folders as positionals: a stray word is one more folder.
+    if (sub.name != std::string("report"))
+      rows.push_back(Cmd(s + " --out {OUT} extra-word", "extra-word"));
   }
   // Missing required options.
   rows.push_back(Cmd("compare --out {OUT}", "--gains is required"));
