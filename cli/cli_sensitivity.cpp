@@ -50,7 +50,6 @@ void FreeFromAnnotation(const std::string& file, TuneArgs* t) {
 
 }  // namespace
 
-extern const CLI::Validator kNonNegativeInteger;  // cli.cpp
 
 void AddSensitivityOptions(CLI::App* cmd, SensitivityArgs& a) {
   cmd->add_option("--gains", a.gains_file, "gain-set JSON file")->required();
@@ -77,6 +76,7 @@ void AddSensitivityOptions(CLI::App* cmd, SensitivityArgs& a) {
       ->capture_default_str();
   cmd->add_option("--threads", a.threads, "worker threads (results do not depend on it)")
       ->capture_default_str();
+  AddLanesOption(cmd, a.lanes);
   cmd->add_option("--out", a.out_dir, "output directory (must be empty, see --force)")->required();
   cmd->add_flag("--force", a.force, "replace a non-empty --out");
 }
@@ -120,7 +120,8 @@ SimulationTuningProblem MakeSensitivityProblem(const SensitivityArgs& a) {
 Json RunSensitivityJson(const SensitivityArgs& a) {
   const SensitivityOptions o = MakeSensitivityOptions(a);
   const SimulationTuningProblem problem = MakeSensitivityProblem(a);
-  const SensitivityStudy st = RunSensitivity(problem, o, *MakeBatchEvaluator(a.threads));
+  const SensitivityStudy st =
+      RunSensitivity(problem, o, *MakeBatchEvaluator(a.threads, LaneCount(a.lanes)));
   Json j = SensitivityJson(st);
   Json groups = Json::array();
   for (const ScenarioGroup& g : problem.groups()) groups.push_back(g.name);
@@ -145,7 +146,8 @@ int RunSensitivityCommand(const SensitivityArgs& a, std::ostream& out, std::ostr
       << " free parameters, " << problem.setup().scenarios.size() << " scenario(s), " << a.threads
       << " thread(s)\n";
   const auto t0 = std::chrono::steady_clock::now();
-  const SensitivityStudy st = RunSensitivity(problem, o, *MakeBatchEvaluator(a.threads));
+  const SensitivityStudy st =
+      RunSensitivity(problem, o, *MakeBatchEvaluator(a.threads, LaneCount(a.lanes)));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Json j = SensitivityJson(st);
   Json groups = Json::array();
