@@ -226,6 +226,9 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
     store->SetMeta("inputs", inputs);
   }
   store->SetMeta("status", "running");
+  // A failed write stops the run (the evaluations are sound; only their record failed): it
+  // ends below with exit 2, leaving DIR.partial to be resumed.
+  store->SetOnWriteFailure([] { g_interrupted.store(true); });
   InstallTestInterruptHook(store.get());
   const long resumed = store->loaded();
   const CachedProblem cached(problem, store.get());
@@ -275,6 +278,9 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   std::signal(SIGINT, previous_int);
   std::signal(SIGTERM, previous_term);
   if (tty) err << "\n";
+  if (const auto failure = store->write_failure())
+    throw InputError(*failure + "; the study so far is in " + dir.work + ": --resume " + dir.final +
+                     " continues it");
   if (r.interrupted) err << "[tune] interrupted: writing the best valid set so far\n";
   Json gains = TuneResultJson(problem, opt, prov, r);
   // The ensemble is read once here for the annotation and the robustness check's base.

@@ -170,6 +170,8 @@ Json StudyInputs(const SimulationTuningProblem& problem, const TuneArgs& a) {
 }
 
 void InstallTestInterruptHook(StudyStore* store) {
+  if (const char* full = std::getenv("SMCTUNE_TEST_STORE_FULL"); full && *full)
+    store->SetFullHook(std::atol(full));
   const char* env = std::getenv("SMCTUNE_TEST_INTERRUPT");
   if (!env || !*env) return;
   const std::string spec = env;

@@ -69,7 +69,9 @@ TuneArgs ResumedTuneArgs(const std::string& dir);
 Json StudyInputs(const SimulationTuningProblem& problem, const TuneArgs& a);
 /// Test hook, from the environment: SMCTUNE_TEST_INTERRUPT="INT|TERM|KILL:N[:flush]" raises that
 /// signal once N new evaluations have been recorded in this process (flushing them first with
-/// ":flush"), to interrupt a study at a deterministic point. Unset: nothing.
+/// ":flush"), to interrupt a study at a deterministic point; SMCTUNE_TEST_STORE_FULL=N caps the
+/// store at its size once N evaluations have been recorded (a full disk, StudyStore::SetFullHook).
+/// Unset: nothing.
 void InstallTestInterruptHook(StudyStore* store);
 
 }  // namespace smctune

@@ -249,6 +249,31 @@ TEST_F(CliTest, InterruptedStudiesResumeToTheUninterruptedResult) {
   }
 }
 
+// A store write failure (the disk full) is not a failed candidate: the run stops with exit 2
+// and a line naming the store and SQLite's error, and the folder it leaves resumes to the
+// uninterrupted result.
+TEST_F(CliTest, AStoreWriteFailureStopsTheRunAndTheStudyResumes) {
+  WriteShortScenarios();
+  const std::string common = "tune --scenario " + (tmp_ / "s41.json").string() +
+                             " --free alpha1,k3,k4,k --budget 60 --seed 3 --starts 2"
+                             " --algorithm GN_CRS2_LM,LN_BOBYQA --threads 2 --out ";
+  ASSERT_EQ(Smctune(common + (tmp_ / "ref").string(), tmp_).code, 0);
+  const fs::path dir = tmp_ / "full";
+  const CmdResult r = Smctune(common + dir.string(), tmp_, "SMCTUNE_TEST_STORE_FULL=20 ");
+  EXPECT_EQ(r.code, 2) << r.err;
+  const std::string last = r.err.substr(r.err.rfind('\n', r.err.size() - 2) + 1);
+  EXPECT_THAT(last, HasSubstr("smctune: error: study store " + dir.string() +
+                              ".partial/study.db: cannot record evaluations: database or disk "
+                              "is full; the study so far is in "));
+  EXPECT_THAT(last, HasSubstr("--resume " + dir.string() + " continues it"));
+  EXPECT_FALSE(fs::exists(dir));
+  ASSERT_TRUE(fs::exists(dir.string() + ".partial/study.db"));
+  const CmdResult res = Smctune("tune --resume " + dir.string(), tmp_);
+  ASSERT_EQ(res.code, 0) << res.err;
+  EXPECT_EQ(WithoutProvenance(dir / "gains.json"), WithoutProvenance(tmp_ / "ref" / "gains.json"));
+  EXPECT_EQ(cli_test::Slurp(dir / "history.csv").find("exception"), std::string::npos);
+}
+
 TEST_F(CliTest, OutputFoldersAreRefusedOrReplacedWhole) {
   WriteShortScenarios();
   const std::string common =

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "core/math.hpp"
 #include "tuner/study_store.hpp"
 #include "tuner/tune_report.hpp"
 
@@ -105,6 +106,55 @@ TEST(StudyStoreHistory, AStoreWithoutHistoryExportsTheHeaderOnly) {
   StudyStore store((dir / "study.db").string());
   EXPECT_EQ(HistoryCsv(store.GetHistory()),
             "start,stage,index,cost,feasible,outcome,accepted_best,artefact,wall_seconds\n");
+  fs::remove_all(dir);
+}
+
+// A full disk (the hook caps the database at its size, so SQLite itself answers "database or
+// disk is full"): the evaluation being recorded is sound, so recording it never throws into the
+// candidate; the failure is kept, reported once, and every batch committed before it stays.
+TEST(StudyStoreWrites, AFailedWriteStopsRecordingAndKeepsTheCommittedBatches) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("smctune_store_full_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string db = (dir / "study.db").string();
+  auto eval = [](int i) {
+    ProblemEvaluation e;
+    e.ok = true;
+    e.cost = 0.5 + i;
+    e.constraints = {-1.0 * i};
+    e.extras.assign(12, 0.25 * i);
+    return e;
+  };
+  auto point = [](int i) { return std::vector<double>{0.001 * i, 0.5, 0.25, 1.0 / (i + 1)}; };
+  int calls = 0;
+  {
+    StudyStore store(db);
+    store.set_batch_rows(4);
+    store.SetOnWriteFailure([&calls] { ++calls; });
+    store.SetFullHook(8);
+    for (int i = 0; i < 400; ++i) EXPECT_NO_THROW(store.AddEvaluation(point(i), eval(i)));
+    ASSERT_TRUE(store.write_failure().has_value());
+    EXPECT_EQ(*store.write_failure(),
+              "study store " + db + ": cannot record evaluations: database or disk is full");
+    EXPECT_EQ(calls, 1);
+    try {
+      store.Flush();
+      ADD_FAILURE() << "Flush after a failed write did not throw";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), *store.write_failure());
+    }
+  }
+  const StudyStore back(db);
+  EXPECT_GE(back.loaded(), 8);
+  EXPECT_LT(back.loaded(), 400);
+  EXPECT_EQ(back.loaded() % 4, 0);  // whole batches, the failed one rolled back
+  for (int i = 0; i < back.loaded(); ++i) {
+    const auto e = back.FindEvaluation(point(i));
+    ASSERT_TRUE(e.has_value()) << i;
+    EXPECT_EQ(e->cost, eval(i).cost);
+  }
+  EXPECT_FALSE(back.FindEvaluation(point(static_cast<int>(back.loaded()))).has_value());
   fs::remove_all(dir);
 }
 

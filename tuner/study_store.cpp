@@ -211,6 +211,15 @@ void StudyStore::AddRow(int kind, const std::vector<double>& x, std::string valu
     pending_.push_back({kind, key, std::move(value)});
     ++added_;
     if (static_cast<int>(pending_.size()) >= batch_rows_) FlushLocked();
+    if (full_hook_count_ > 0 && added_ == full_hook_count_) {
+      sqlite3_stmt* st = nullptr;
+      long pages = 0;
+      if (sqlite3_prepare_v2(db_, "PRAGMA page_count", -1, &st, nullptr) == SQLITE_OK &&
+          sqlite3_step(st) == SQLITE_ROW)
+        pages = static_cast<long>(sqlite3_column_int64(st, 0));
+      sqlite3_finalize(st);
+      Exec(("PRAGMA max_page_count = " + std::to_string(pages)).c_str());
+    }
     if (hook_signal_ != 0 && added_ == hook_count_) {
       if (hook_flush_) FlushLocked();
       raise_signal = hook_signal_;
@@ -222,42 +231,74 @@ void StudyStore::AddRow(int kind, const std::vector<double>& x, std::string valu
 void StudyStore::Flush() {
   std::lock_guard<std::mutex> lk(mu_);
   FlushLocked();
+  if (!write_failure_.empty()) throw InputError(write_failure_);
+}
+
+std::optional<std::string> StudyStore::write_failure() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  if (write_failure_.empty()) return std::nullopt;
+  return write_failure_;
+}
+
+void StudyStore::SetOnWriteFailure(std::function<void()> f) {
+  std::lock_guard<std::mutex> lk(mu_);
+  on_write_failure_ = std::move(f);
 }
 
 void StudyStore::InsertAll(const char* sql, std::size_t n,
                            const std::function<void(sqlite3_stmt*, std::size_t)>& bind,
                            const std::string& what, const char* first) {
-  Exec("BEGIN");
-  if (first) Exec(first);
+  const std::string prefix = "study store " + path_ + ": cannot record " + what + ": ";
+  auto fail = [&](const std::string& why) {
+    // Rolls back whatever is open (a failed COMMIT leaves the transaction open); the first
+    // error is the one reported.
+    if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw InputError(prefix + why);
+  };
+  if (sqlite3_exec(db_, "BEGIN", nullptr, nullptr, nullptr) != SQLITE_OK) fail(sqlite3_errmsg(db_));
+  if (first && sqlite3_exec(db_, first, nullptr, nullptr, nullptr) != SQLITE_OK)
+    fail(sqlite3_errmsg(db_));
   sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db_, sql, -1, &st, nullptr);
-  bool ok = true;
+  if (sqlite3_prepare_v2(db_, sql, -1, &st, nullptr) != SQLITE_OK) {
+    const std::string why = sqlite3_errmsg(db_);
+    sqlite3_finalize(st);
+    fail(why);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     bind(st, i);
-    ok = ok && sqlite3_step(st) == SQLITE_DONE;
+    if (sqlite3_step(st) != SQLITE_DONE) {
+      const std::string why = sqlite3_errmsg(db_);
+      sqlite3_finalize(st);
+      fail(why);
+    }
     sqlite3_reset(st);
   }
   sqlite3_finalize(st);
-  if (!ok) {
-    const std::string why = sqlite3_errmsg(db_);
-    Exec("ROLLBACK");
-    throw InputError("study store " + path_ + ": cannot record " + what + ": " + why);
-  }
-  Exec("COMMIT");
+  if (sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK)
+    fail(sqlite3_errmsg(db_));
 }
 
 void StudyStore::FlushLocked() {
-  if (pending_.empty() || !db_) return;
-  InsertAll(
-      "INSERT INTO evaluations(kind, x, value) VALUES(?1, ?2, ?3)", pending_.size(),
-      [&](sqlite3_stmt* st, std::size_t i) {
-        const Row& r = pending_[i];
-        sqlite3_bind_int(st, 1, r.kind);
-        sqlite3_bind_blob(st, 2, r.x.data(), static_cast<int>(r.x.size()), SQLITE_TRANSIENT);
-        sqlite3_bind_blob(st, 3, r.value.data(), static_cast<int>(r.value.size()),
-                          SQLITE_TRANSIENT);
-      },
-      "evaluations");
+  if (pending_.empty() || !db_ || !write_failure_.empty()) return;
+  try {
+    InsertAll(
+        "INSERT INTO evaluations(kind, x, value) VALUES(?1, ?2, ?3)", pending_.size(),
+        [&](sqlite3_stmt* st, std::size_t i) {
+          const Row& r = pending_[i];
+          sqlite3_bind_int(st, 1, r.kind);
+          sqlite3_bind_blob(st, 2, r.x.data(), static_cast<int>(r.x.size()), SQLITE_TRANSIENT);
+          sqlite3_bind_blob(st, 3, r.value.data(), static_cast<int>(r.value.size()),
+                            SQLITE_TRANSIENT);
+        },
+        "evaluations");
+  } catch (const InputError& e) {
+    // The batch was rolled back; every earlier batch is committed. The evaluations are sound
+    // (only their record failed), so they are not turned into failures: the run stops.
+    write_failure_ = e.what();
+    pending_.clear();
+    if (on_write_failure_) on_write_failure_();
+    return;
+  }
   pending_.clear();
 }
 
@@ -330,6 +371,11 @@ StudyStore::History StudyStore::GetHistory() const {
 long StudyStore::size() const {
   std::lock_guard<std::mutex> lk(mu_);
   return static_cast<long>(cache_[0].size() + cache_[1].size());
+}
+
+void StudyStore::SetFullHook(long count) {
+  std::lock_guard<std::mutex> lk(mu_);
+  full_hook_count_ = count;
 }
 
 void StudyStore::SetInterruptHook(long count, int signal, bool flush_first) {

@@ -63,11 +63,19 @@ class StudyStore {
   /// Stored evaluation at x, if any.
   std::optional<ProblemEvaluation> FindEvaluation(const std::vector<double>& x) const;
   std::optional<std::vector<double>> FindResiduals(const std::vector<double>& x, bool* ok) const;
-  /// Records an evaluation; written with the next batch. Thread-safe.
+  /// Records an evaluation; written with the next batch. Thread-safe. Never throws on a write
+  /// failure: the evaluation itself is sound, so the failure is kept (write_failure()), the
+  /// on-failure callback is called once and nothing more is written; the caller stops the run.
   void AddEvaluation(const std::vector<double>& x, const ProblemEvaluation& e);
   void AddResiduals(const std::vector<double>& x, bool ok, const std::vector<double>& r);
-  /// Writes the pending batch in one transaction. Thread-safe.
+  /// Writes the pending batch in one transaction. Thread-safe. Throws InputError (the store's
+  /// path and SQLite's error) if this or an earlier write failed.
   void Flush();
+  /// The first write failure ("study store PATH: cannot record evaluations: <SQLite's error>"),
+  /// if any. Every batch committed before it stays in the store, so the study can be resumed.
+  std::optional<std::string> write_failure() const;
+  /// Called (once, under the store's lock: keep it short) when a write fails.
+  void SetOnWriteFailure(std::function<void()> f);
 
   /// The history table: column names of the free parameters (HistoryRow::values) and of the
   /// evaluations' extras (Problem::extra_names), and the rows ordered by (start, index).
@@ -89,6 +97,10 @@ class StudyStore {
   /// Test hook: once `count` evaluations have been added in this process, raise `signal` (after
   /// flushing when flush_first). Used to interrupt a study at a deterministic point.
   void SetInterruptHook(long count, int signal, bool flush_first);
+  /// Test hook: once `count` evaluations have been added in this process, cap the database at
+  /// its current size (PRAGMA max_page_count), so that a later batch fails with SQLite's own
+  /// "database or disk is full", as on a full disk.
+  void SetFullHook(long count);
 
  private:
   struct Row {
@@ -115,6 +127,9 @@ class StudyStore {
   long hook_count_ = 0;
   int hook_signal_ = 0;
   bool hook_flush_ = false;
+  long full_hook_count_ = 0;
+  std::string write_failure_;
+  std::function<void()> on_write_failure_;
 };
 
 /// A Problem that answers from a study store where it can and records everything it computes.
