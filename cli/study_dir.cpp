@@ -126,9 +126,21 @@ TuneArgs ResumedTuneArgs(const std::string& dir) {
                      Trim(dir) + ".partial)");
   std::vector<std::string> command;
   {
+    // Whether a write-ahead log is there is looked at before opening makes one.
+    std::error_code ec;
+    const std::string wal = at + "/study.db-wal";
+    const bool had_wal = fs::exists(wal, ec);
     const StudyStore store(at + "/study.db");
     const auto text = store.GetMeta("command");
-    if (!text) throw InputError("--resume " + dir + ": the study records no command");
+    if (!text) {
+      // The command is the study's first write and is checkpointed into study.db at once:
+      // without it, what the write-ahead log held was lost, or the run was killed as it began.
+      std::string why = "its write-ahead log " + wal;
+      why += had_wal ? " is damaged, or the run was killed as it began"
+                     : " is missing (lost with what it held)";
+      throw InputError("--resume " + dir + ": the study records no command: " + why +
+                       "; start a new study");
+    }
     command = Json::parse(*text).get<std::vector<std::string>>();
   }
   TuneArgs a;

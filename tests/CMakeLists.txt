@@ -13,6 +13,9 @@ if(TARGET smctune_tuner)
   target_link_libraries(smctune_tests PRIVATE smctune::tuner smctune::cli)
   # The back-end tests drive NLopt and Ceres directly (the tuner links them PRIVATE).
   target_link_libraries(smctune_tests PRIVATE ${SMCTUNE_NLOPT_TARGET} Ceres::ceres)
+  # The study store tests damage a store through SQL (tests/test_tuner_study_store.cpp).
+  find_package(SQLite3 REQUIRED)
+  target_link_libraries(smctune_tests PRIVATE SQLite::SQLite3)
 endif()
 if(TARGET smctune)
   # Tests that run the CLI find the executable through this definition.

@@ -6,8 +6,11 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <random>
 #include <sstream>
 
 #include "cli_test_util.hpp"
@@ -272,6 +275,95 @@ TEST_F(CliTest, AStoreWriteFailureStopsTheRunAndTheStudyResumes) {
   ASSERT_EQ(res.code, 0) << res.err;
   EXPECT_EQ(WithoutProvenance(dir / "gains.json"), WithoutProvenance(tmp_ / "ref" / "gains.json"));
   EXPECT_EQ(cli_test::Slurp(dir / "history.csv").find("exception"), std::string::npos);
+}
+
+// history.csv without its wall_seconds column (the last), which a replay does not reproduce.
+std::string HistoryWithoutWallTimes(const fs::path& p) {
+  std::istringstream in(cli_test::Slurp(p));
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+// A damaged study.db is never replayed into a different result: the resume refuses it (exit 2,
+// one line naming the damage) or, where the damage touched nothing the study holds, ends with
+// the same gains and history.
+TEST_F(CliTest, ADamagedStoreIsRefusedNeverReplayedDifferently) {
+  WriteShortScenarios();
+  const fs::path ref = tmp_ / "ref";
+  ASSERT_EQ(
+      Smctune("tune --scenario " + (tmp_ / "s41.json").string() +
+                  " --free k3,k4 --budget 30 --seed 3 --algorithm LN_BOBYQA --out " + ref.string(),
+              tmp_)
+          .code,
+      0);
+  const std::string gains = WithoutProvenance(ref / "gains.json");
+  const std::string history = HistoryWithoutWallTimes(ref / "history.csv");
+  std::string bytes;
+  {
+    std::ifstream in(ref / "study.db", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  // Resumes a copy of the finished study whose study.db is `damaged`.
+  auto resume = [&](const std::string& damaged, const std::string& name) {
+    const fs::path d = tmp_ / name;
+    fs::copy(ref, d, fs::copy_options::recursive);
+    std::ofstream(d / "study.db", std::ios::binary | std::ios::trunc) << damaged;
+    return std::make_pair(d, Smctune("tune --resume " + d.string(), tmp_));
+  };
+  // Row data: a bit of the cost of the history's third evaluation, where the evaluations table
+  // and the history table hold it.
+  std::istringstream rows(cli_test::Slurp(ref / "history.csv"));
+  std::string line;
+  for (int i = 0; i < 3; ++i) std::getline(rows, line);
+  std::vector<std::string> cells;
+  for (std::stringstream ls(line); std::getline(ls, cells.emplace_back(), ',');) {
+  }
+  const double cost = std::strtod(cells.at(3).c_str(), nullptr);
+  std::string needle(sizeof cost, '\0');
+  std::memcpy(needle.data(), &cost, sizeof cost);
+  int found = 0;
+  for (auto at = bytes.find(needle); at != std::string::npos; at = bytes.find(needle, at + 1)) {
+    std::string damaged = bytes;
+    damaged[at + 1] = static_cast<char>(damaged[at + 1] ^ 0x04);
+    const auto [d, r] = resume(damaged, "row" + std::to_string(found++));
+    ExpectBadInput(r, "study.db is damaged: ");
+    EXPECT_THAT(r.err, HasSubstr("fails its checksum"));
+  }
+  EXPECT_GE(found, 2);  // in the evaluations and in the history
+  // Flipped bits anywhere (seeded): refused with one line, or the same result.
+  std::mt19937 rng(24);
+  for (int trial = 0; trial < 12; ++trial) {
+    std::string damaged = bytes;
+    const int flips = 1 + static_cast<int>(rng() % 3);
+    std::string where;
+    for (int f = 0; f < flips; ++f) {
+      const std::size_t at = rng() % damaged.size();
+      damaged[at] = static_cast<char>(damaged[at] ^ (1 << (rng() % 8)));
+      where += " " + std::to_string(at);
+    }
+    SCOPED_TRACE("bits flipped at" + where);
+    const auto [d, r] = resume(damaged, "flip" + std::to_string(trial));
+    if (r.code == 0) {
+      EXPECT_EQ(WithoutProvenance(d / "gains.json"), gains);
+      EXPECT_EQ(HistoryWithoutWallTimes(d / "history.csv"), history);
+    } else {
+      EXPECT_EQ(r.code, 2) << r.err;
+      const std::string last = r.err.substr(r.err.rfind('\n', r.err.size() - 2) + 1);
+      EXPECT_THAT(last, ::testing::StartsWith("smctune: error: ")) << r.err;
+    }
+  }
+}
+
+// A study without its command (the run was killed as it began, or the -wal that held its first
+// writes is gone) says which.
+TEST_F(CliTest, AStudyWithoutItsCommandSaysTheWalWasLost) {
+  const fs::path d = tmp_ / "d";
+  fs::create_directories(d.string() + ".partial");
+  { const StudyStore store(d.string() + ".partial/study.db"); }
+  ExpectBadInput(Smctune("tune --resume " + d.string(), tmp_),
+                 "the study records no command: its write-ahead log " + d.string() +
+                     ".partial/study.db-wal is missing (lost with what it held)");
 }
 
 TEST_F(CliTest, OutputFoldersAreRefusedOrReplacedWhole) {

@@ -1,12 +1,18 @@
 // The study store's history table: history.csv is its export, so the rows must come back from
 // SQLite bit for bit (doubles as IEEE bytes or REAL, failures as text) and the exported CSV be
 // byte-identical to the CSV of the rows the run held in memory.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "core/math.hpp"
@@ -156,6 +162,169 @@ TEST(StudyStoreWrites, AFailedWriteStopsRecordingAndKeepsTheCommittedBatches) {
   }
   EXPECT_FALSE(back.FindEvaluation(point(static_cast<int>(back.loaded()))).has_value());
   fs::remove_all(dir);
+}
+
+// ---- damage: nothing damaged is replayed -------------------------------------------------------
+
+class StudyStoreDamage : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("smctune_store_damage_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    db_ = (dir_ / "study.db").string();
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  static ProblemEvaluation Eval(int i) {
+    ProblemEvaluation e;
+    e.ok = true;
+    e.cost = 1234.5678 + i;  // a value whose bytes can be found in the file
+    e.constraints = {-0.5};
+    e.extras = {0.125 * i};
+    return e;
+  }
+  static std::vector<double> Point(int i) { return {0.01 * i, 0.75}; }
+  /// A closed store (WAL checkpointed into study.db) with n evaluations and a history.
+  void Fill(int n) {
+    StudyStore store(db_);
+    store.SetMeta("command", "[\"tune\"]");
+    for (int i = 0; i < n; ++i) store.AddEvaluation(Point(i), Eval(i));
+    store.Flush();
+    store.SetHistory(SampleHistory());
+  }
+  /// Runs sql on the store's file directly (what a damaged disk or another program does).
+  void Sql(const std::string& sql) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(db_.c_str(), &db), SQLITE_OK);
+    char* msg = nullptr;
+    EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &msg), SQLITE_OK) << msg;
+    sqlite3_free(msg);
+    sqlite3_close(db);
+  }
+  /// The message of the InputError that opening the store throws ("" if it opens).
+  std::string OpenError() {
+    try {
+      StudyStore store(db_);
+      store.GetHistory();
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+  std::string db_;
+};
+
+TEST_F(StudyStoreDamage, AFlippedBitInAStoredValueIsRefusedNamingTheRow) {
+  Fill(40);
+  std::string bytes;
+  {
+    std::ifstream in(db_, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const double cost = Eval(17).cost;
+  std::string needle(sizeof cost, '\0');
+  std::memcpy(needle.data(), &cost, sizeof cost);
+  const auto at = bytes.find(needle);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 2] = static_cast<char>(bytes[at + 2] ^ 0x10);  // a mantissa bit of row 18's cost
+  std::ofstream(db_, std::ios::binary | std::ios::trunc) << bytes;
+  EXPECT_EQ(OpenError(),
+            "study store " + db_ + " is damaged: evaluation row 18 fails its checksum");
+}
+
+TEST_F(StudyStoreDamage, ChangedOrVanishedRowsAreRefused) {
+  struct Case {
+    const char* sql;
+    std::string error;
+  };
+  const std::string damaged = " is damaged: ";
+  for (const Case& c : {
+           Case{"UPDATE evaluations SET value = substr(value, 1, 8) || x'00' || "
+                "substr(value, 10) WHERE id = 5",
+                damaged + "evaluation row 5 fails its checksum"},
+           Case{"UPDATE evaluations SET kind = 1 WHERE id = 7",
+                damaged + "evaluation row 7 fails its checksum"},
+           Case{"DELETE FROM evaluations WHERE id = 30",
+                damaged + "it holds 39 evaluation rows, its record says 40"},
+           Case{"UPDATE history SET wall_seconds = 1.5 WHERE start = 0 AND idx = 2",
+                damaged + "history row (start 0, index 2) fails its checksum"},
+           Case{"DELETE FROM history WHERE start = 1",
+                damaged + "it holds 4 history rows, its record says 5"},
+           Case{"UPDATE meta SET value = '[\"tune\",\"--budget\",\"9\"]' WHERE key = 'command'",
+                damaged + "meta row command fails its checksum"},
+           Case{"UPDATE meta SET value = '40x' WHERE key = 'evaluations'",
+                damaged + "meta row evaluations fails its checksum"},
+       }) {
+    SCOPED_TRACE(c.sql);
+    fs::remove(db_);
+    Fill(40);
+    ASSERT_EQ(OpenError(), "");
+    Sql(c.sql);
+    if (std::string(c.sql).find("command") != std::string::npos) {
+      StudyStore store(db_);  // the meta rows are checked as they are read
+      EXPECT_THROW(
+          {
+            try {
+              store.GetMeta("command");
+            } catch (const InputError& e) {
+              EXPECT_EQ(std::string(e.what()), "study store " + db_ + c.error);
+              throw;
+            }
+          },
+          InputError);
+    } else {
+      EXPECT_EQ(OpenError(), "study store " + db_ + c.error);
+    }
+  }
+}
+
+TEST_F(StudyStoreDamage, AStoreWithoutChecksumsIsRefused) {
+  Sql("CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
+      "INSERT INTO meta VALUES('schema', '1');"
+      "CREATE TABLE evaluations(id INTEGER PRIMARY KEY, kind INTEGER NOT NULL, x BLOB NOT NULL, "
+      "value BLOB NOT NULL)");
+  EXPECT_EQ(OpenError(), "study store " + db_ +
+                             " has schema 1 (no row checksums; written by an older smctune), "
+                             "expected 2: start a new study");
+}
+
+TEST_F(StudyStoreDamage, DamagedPagesAreRefusedByTheIntegrityCheck) {
+  Fill(400);  // several pages of evaluations
+  std::string bytes;
+  {
+    std::ifstream in(db_, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(bytes.size(), 4 * 4096u);
+  // The cell-pointer area of the third page: rows point elsewhere.
+  for (std::size_t i = 2 * 4096 + 8; i < 2 * 4096 + 40; ++i) bytes[i] = static_cast<char>(0xA5);
+  std::ofstream(db_, std::ios::binary | std::ios::trunc) << bytes;
+  EXPECT_THAT(OpenError(), ::testing::StartsWith("study store " + db_));
+}
+
+// A killed run whose -wal file is then lost keeps every batch but the one in flight: each batch
+// is checkpointed into study.db as it is written.
+TEST_F(StudyStoreDamage, ALostWalLosesAtMostTheBatchInFlight) {
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    auto* store = new StudyStore(db_);  // never closed: the process dies with the WAL open
+    store->SetMeta("command", "[\"tune\"]");
+    for (int i = 0; i < 40; ++i) store->AddEvaluation(Point(i), Eval(i));  // 2 batches + 8
+    std::_Exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(fs::exists(db_ + "-wal"));
+  fs::remove(db_ + "-wal");
+  fs::remove(db_ + "-shm");
+  const StudyStore store(db_);
+  EXPECT_EQ(store.GetMeta("command").value_or(""), "[\"tune\"]");
+  EXPECT_GE(store.loaded(), 16);  // 32 were written, 8 were pending
+  for (int i = 0; i < store.loaded(); ++i) EXPECT_TRUE(store.FindEvaluation(Point(i))) << i;
 }
 
 }  // namespace

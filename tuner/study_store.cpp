@@ -6,6 +6,7 @@
 #include <cstring>
 #include <functional>
 
+#include "core/excerpt.hpp"
 #include "core/math.hpp"
 #include "results/json_io.hpp"
 
@@ -83,6 +84,119 @@ std::string Key(const std::vector<double>& x) {
   return std::string(reinterpret_cast<const char*>(x.data()), x.size() * sizeof(double));
 }
 
+// ---- row checksums: FNV-1a/64 over a row's fields, each length-prefixed ---------------------
+
+class Fnv {
+ public:
+  Fnv& Bytes(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ b[i]) * 1099511628211ull;
+    return *this;
+  }
+  Fnv& Field(const std::string& s) {
+    Int(static_cast<std::int64_t>(s.size()));
+    return Bytes(s.data(), s.size());
+  }
+  Fnv& Int(std::int64_t v) { return Bytes(&v, sizeof v); }
+  Fnv& Real(double v) { return Bytes(&v, sizeof v); }
+  sqlite3_int64 value() const { return static_cast<sqlite3_int64>(h_); }
+
+ private:
+  std::uint64_t h_ = 14695981039346656037ull;
+};
+
+sqlite3_int64 MetaSum(const std::string& key, const std::string& value) {
+  return Fnv().Field(key).Field(value).value();
+}
+sqlite3_int64 EvaluationSum(std::int64_t kind, const std::string& x, const std::string& value) {
+  return Fnv().Int(kind).Field(x).Field(value).value();
+}
+
+// The raw fields of a history row, as stored.
+struct HistoryFields {
+  std::int64_t start = 0, idx = 0, stage = 0, accepted_best = 0, artefact = 0;
+  std::string vals, eval;
+  double wall_seconds = 0.0;
+  sqlite3_int64 Sum() const {
+    return Fnv()
+        .Int(start)
+        .Int(idx)
+        .Int(stage)
+        .Field(vals)
+        .Field(eval)
+        .Int(accepted_best)
+        .Int(artefact)
+        .Real(wall_seconds)
+        .value();
+  }
+};
+
+}  // namespace
+
+// One prepared statement, finalized on scope exit; every call checked, an error thrown as
+// InputError("<context>: <SQLite's message>").
+class StudyStatement {
+ public:
+  StudyStatement(sqlite3* db, const char* sql, std::string context)
+      : db_(db), context_(std::move(context)) {
+    if (sqlite3_prepare_v2(db, sql, -1, &st_, nullptr) != SQLITE_OK) Fail();
+  }
+  ~StudyStatement() { sqlite3_finalize(st_); }
+  StudyStatement(const StudyStatement&) = delete;
+  StudyStatement& operator=(const StudyStatement&) = delete;
+  void Text(int i, const std::string& s) {
+    Check(sqlite3_bind_text(st_, i, s.data(), static_cast<int>(s.size()), SQLITE_TRANSIENT));
+  }
+  void Blob(int i, const std::string& s) {
+    Check(sqlite3_bind_blob(st_, i, s.data(), static_cast<int>(s.size()), SQLITE_TRANSIENT));
+  }
+  void Int(int i, sqlite3_int64 v) { Check(sqlite3_bind_int64(st_, i, v)); }
+  void Real(int i, double v) { Check(sqlite3_bind_double(st_, i, v)); }
+  /// True for a row, false when done; throws on anything else (busy, corrupt, full, ...).
+  bool Step() {
+    const int rc = sqlite3_step(st_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    Fail();
+  }
+  void Reset() {
+    sqlite3_reset(st_);  // returns the last Step's error, already reported
+    Check(sqlite3_clear_bindings(st_));
+  }
+  std::string Bytes(int col) const {
+    const auto* b = static_cast<const char*>(sqlite3_column_blob(st_, col));
+    return std::string(b ? b : "", static_cast<std::size_t>(sqlite3_column_bytes(st_, col)));
+  }
+  std::int64_t Int(int col) const { return sqlite3_column_int64(st_, col); }
+  double Real(int col) const { return sqlite3_column_double(st_, col); }
+  [[noreturn]] void Fail() const { throw InputError(context_ + ": " + sqlite3_errmsg(db_)); }
+
+ private:
+  void Check(int rc) const {
+    if (rc != SQLITE_OK) Fail();
+  }
+  sqlite3* db_;
+  sqlite3_stmt* st_ = nullptr;
+  std::string context_;
+};
+
+namespace {
+
+// Ranks of an MPI run open the store together (cli/mpi.hpp): a writer waits this long for
+// another connection's lock instead of failing with "database is locked".
+constexpr int kBusyTimeoutMs = 30000;
+constexpr const char* kSchema = "2";
+
+// A row count kept in meta (absent: 0).
+long CountOf(const std::optional<std::string>& text, const std::string& damaged) {
+  if (!text) return 0;
+  char* end = nullptr;
+  const long n = std::strtol(text->c_str(), &end, 10);
+  if (text->empty() || *end != '\0' || n < 0)
+    throw InputError(damaged + "row count " + Excerpt(*text) + " is not a count");
+  return n;
+}
+
 }  // namespace
 
 StudyStore::StudyStore(const std::string& path) : path_(path) {
@@ -94,36 +208,74 @@ StudyStore::StudyStore(const std::string& path) : path_(path) {
     throw InputError("cannot open study store " + path + ": " + why);
   }
   try {
+    if (sqlite3_busy_timeout(db_, kBusyTimeoutMs) != SQLITE_OK)
+      throw InputError("study store " + path + ": " + sqlite3_errmsg(db_));
     // WAL: readers never block the writer and a crash leaves every committed batch intact;
     // synchronous=NORMAL keeps WAL's durability for committed transactions on process death.
     Exec("PRAGMA journal_mode=WAL");
     Exec("PRAGMA synchronous=NORMAL");
-    Exec("CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL)");
+    const std::string damaged = "study store " + path + " is damaged: ";
+    {
+      // The pages themselves (b-trees, free list, record formats); the rows are checked below.
+      StudyStatement q(db_, "PRAGMA quick_check", "study store " + path + ": integrity check");
+      if (q.Step()) {
+        const std::string result = q.Bytes(0);
+        if (result != "ok") throw InputError(damaged + Excerpt(result));
+      }
+    }
+    {
+      // A store of schema 1 (before row checksums) is refused, not trusted.
+      StudyStatement t(db_,
+                       "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'meta'",
+                       "study store " + path);
+      if (t.Step() && t.Int(0) > 0) {
+        StudyStatement c(db_,
+                         "SELECT count(*) FROM pragma_table_info('meta') WHERE name = 'checksum'",
+                         "study store " + path);
+        if (c.Step() && c.Int(0) == 0)
+          throw InputError("study store " + path +
+                           " has schema 1 (no row checksums; written by an older smctune), "
+                           "expected " +
+                           kSchema + ": start a new study");
+      }
+    }
+    Exec(
+        "CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL, "
+        "checksum INTEGER NOT NULL)");
     Exec(
         "CREATE TABLE IF NOT EXISTS evaluations(id INTEGER PRIMARY KEY, kind INTEGER NOT NULL, "
-        "x BLOB NOT NULL, value BLOB NOT NULL)");
+        "x BLOB NOT NULL, value BLOB NOT NULL, checksum INTEGER NOT NULL)");
     Exec(
         "CREATE TABLE IF NOT EXISTS history(start INTEGER NOT NULL, idx INTEGER NOT NULL, "
         "stage INTEGER NOT NULL, vals BLOB NOT NULL, eval BLOB NOT NULL, "
         "accepted_best INTEGER NOT NULL, artefact INTEGER NOT NULL, wall_seconds REAL NOT NULL, "
-        "PRIMARY KEY(start, idx))");
+        "checksum INTEGER NOT NULL, PRIMARY KEY(start, idx))");
     const auto schema = GetMeta("schema");
-    if (schema && *schema != "1")
-      throw InputError("study store " + path + " has schema " + *schema + ", expected 1");
-    if (!schema) SetMeta("schema", "1");
-    sqlite3_stmt* st = nullptr;
-    sqlite3_prepare_v2(db_, "SELECT kind, x, value FROM evaluations ORDER BY id", -1, &st, nullptr);
-    while (sqlite3_step(st) == SQLITE_ROW) {
-      const int kind = sqlite3_column_int(st, 0);
-      if (kind != 0 && kind != 1) continue;
-      const auto* xb = static_cast<const char*>(sqlite3_column_blob(st, 1));
-      const auto* vb = static_cast<const char*>(sqlite3_column_blob(st, 2));
-      std::string x(xb ? xb : "", static_cast<std::size_t>(sqlite3_column_bytes(st, 1)));
-      std::string v(vb ? vb : "", static_cast<std::size_t>(sqlite3_column_bytes(st, 2)));
-      cache_[kind].emplace(std::move(x), std::move(v));
-      ++loaded_;
+    if (schema && *schema != kSchema)
+      throw InputError("study store " + path + " has schema " + Excerpt(*schema) + ", expected " +
+                       kSchema);
+    if (!schema) SetMeta("schema", kSchema);
+    {
+      StudyStatement st(db_, "SELECT id, kind, x, value, checksum FROM evaluations ORDER BY id",
+                        "study store " + path + ": cannot read the evaluations");
+      while (st.Step()) {
+        const std::int64_t kind = st.Int(1);
+        std::string x = st.Bytes(2), v = st.Bytes(3);
+        if ((kind != 0 && kind != 1) || st.Int(4) != EvaluationSum(kind, x, v))
+          throw InputError(damaged + "evaluation row " + std::to_string(st.Int(0)) +
+                           " fails its checksum");
+        cache_[kind].emplace(std::move(x), std::move(v));
+        ++loaded_;
+      }
     }
-    sqlite3_finalize(st);
+    // Rows that vanished whole (a damaged page, a lost WAL frame) are told by the count that
+    // each batch writes with its rows.
+    const long recorded = CountOf(GetMeta("evaluations"), damaged);
+    if (recorded != loaded_)
+      throw InputError(damaged + "it holds " + std::to_string(loaded_) +
+                       " evaluation rows, its record says " + std::to_string(recorded));
+    stored_ = loaded_;
+    ReadHistory(nullptr);  // checks the history's rows too
   } catch (...) {
     sqlite3_close(db_);
     db_ = nullptr;
@@ -143,35 +295,50 @@ StudyStore::~StudyStore() {
 void StudyStore::Exec(const char* sql) {
   char* msg = nullptr;
   if (sqlite3_exec(db_, sql, nullptr, nullptr, &msg) != SQLITE_OK) {
-    const std::string why = msg ? msg : "unknown error";
+    const std::string why = msg ? msg : sqlite3_errmsg(db_);
     sqlite3_free(msg);
     throw InputError("study store " + path_ + ": " + why);
   }
 }
 
+void StudyStore::Checkpoint() {
+  // PASSIVE copies every frame when no other connection reads; a lost -wal then loses at most
+  // the batch written since.
+  if (sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr) !=
+      SQLITE_OK)
+    throw InputError("study store " + path_ + ": cannot checkpoint: " + sqlite3_errmsg(db_));
+}
+
 std::optional<std::string> StudyStore::GetMeta(const std::string& key) const {
   std::lock_guard<std::mutex> lk(mu_);
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db_, "SELECT value FROM meta WHERE key = ?1", -1, &st, nullptr);
-  sqlite3_bind_text(st, 1, key.c_str(), -1, SQLITE_TRANSIENT);
-  std::optional<std::string> out;
-  if (sqlite3_step(st) == SQLITE_ROW)
-    out = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-  sqlite3_finalize(st);
-  return out;
+  return GetMetaLocked(key);
+}
+
+std::optional<std::string> StudyStore::GetMetaLocked(const std::string& key) const {
+  StudyStatement st(db_, "SELECT key, value, checksum FROM meta WHERE key = ?1",
+                    "study store " + path_ + ": cannot read " + key);
+  st.Text(1, key);
+  if (!st.Step()) return std::nullopt;
+  std::string value = st.Bytes(1);
+  if (st.Bytes(0) != key || st.Int(2) != MetaSum(key, value))
+    throw InputError("study store " + path_ + " is damaged: meta row " + key +
+                     " fails its checksum");
+  return value;
+}
+
+void StudyStore::PutMetaLocked(const std::string& key, const std::string& value) {
+  StudyStatement st(db_, "INSERT OR REPLACE INTO meta(key, value, checksum) VALUES(?1, ?2, ?3)",
+                    "study store " + path_ + ": cannot write " + key);
+  st.Text(1, key);
+  st.Text(2, value);
+  st.Int(3, MetaSum(key, value));
+  st.Step();
 }
 
 void StudyStore::SetMeta(const std::string& key, const std::string& value) {
   std::lock_guard<std::mutex> lk(mu_);
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES(?1, ?2)", -1, &st,
-                     nullptr);
-  sqlite3_bind_text(st, 1, key.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_text(st, 2, value.c_str(), -1, SQLITE_TRANSIENT);
-  const int rc = sqlite3_step(st);
-  sqlite3_finalize(st);
-  if (rc != SQLITE_DONE)
-    throw InputError("study store " + path_ + ": cannot write " + key + ": " + sqlite3_errmsg(db_));
+  PutMetaLocked(key, value);
+  Checkpoint();
 }
 
 std::optional<ProblemEvaluation> StudyStore::FindEvaluation(const std::vector<double>& x) const {
@@ -212,12 +379,8 @@ void StudyStore::AddRow(int kind, const std::vector<double>& x, std::string valu
     ++added_;
     if (static_cast<int>(pending_.size()) >= batch_rows_) FlushLocked();
     if (full_hook_count_ > 0 && added_ == full_hook_count_) {
-      sqlite3_stmt* st = nullptr;
-      long pages = 0;
-      if (sqlite3_prepare_v2(db_, "PRAGMA page_count", -1, &st, nullptr) == SQLITE_OK &&
-          sqlite3_step(st) == SQLITE_ROW)
-        pages = static_cast<long>(sqlite3_column_int64(st, 0));
-      sqlite3_finalize(st);
+      StudyStatement st(db_, "PRAGMA page_count", "study store " + path_);
+      const std::int64_t pages = st.Step() ? st.Int(0) : 0;
       Exec(("PRAGMA max_page_count = " + std::to_string(pages)).c_str());
     }
     if (hook_signal_ != 0 && added_ == hook_count_) {
@@ -246,51 +409,49 @@ void StudyStore::SetOnWriteFailure(std::function<void()> f) {
 }
 
 void StudyStore::InsertAll(const char* sql, std::size_t n,
-                           const std::function<void(sqlite3_stmt*, std::size_t)>& bind,
-                           const std::string& what, const char* first) {
-  const std::string prefix = "study store " + path_ + ": cannot record " + what + ": ";
-  auto fail = [&](const std::string& why) {
-    // Rolls back whatever is open (a failed COMMIT leaves the transaction open); the first
-    // error is the one reported.
-    if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw InputError(prefix + why);
-  };
-  if (sqlite3_exec(db_, "BEGIN", nullptr, nullptr, nullptr) != SQLITE_OK) fail(sqlite3_errmsg(db_));
-  if (first && sqlite3_exec(db_, first, nullptr, nullptr, nullptr) != SQLITE_OK)
-    fail(sqlite3_errmsg(db_));
-  sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(db_, sql, -1, &st, nullptr) != SQLITE_OK) {
-    const std::string why = sqlite3_errmsg(db_);
-    sqlite3_finalize(st);
-    fail(why);
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    bind(st, i);
-    if (sqlite3_step(st) != SQLITE_DONE) {
-      const std::string why = sqlite3_errmsg(db_);
-      sqlite3_finalize(st);
-      fail(why);
+                           const std::function<void(StudyStatement&, std::size_t)>& bind,
+                           const std::string& what, const char* first,
+                           const std::function<void()>& also) {
+  const std::string context = "study store " + path_ + ": cannot record " + what;
+  try {
+    StudyStatement begin(db_, "BEGIN", context);
+    begin.Step();
+    if (first) StudyStatement(db_, first, context).Step();
+    StudyStatement st(db_, sql, context);
+    for (std::size_t i = 0; i < n; ++i) {
+      bind(st, i);
+      st.Step();
+      st.Reset();
     }
-    sqlite3_reset(st);
+    if (also) also();
+    StudyStatement(db_, "COMMIT", context).Step();
+    Checkpoint();
+  } catch (const InputError& e) {
+    // Rolls back whatever is open (a failed COMMIT leaves the transaction open).
+    if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    const std::string why = e.what();
+    // One prefix: a message from the statements above already carries the context.
+    throw InputError(why.rfind(context, 0) == 0 ? why : context + ": " + why);
   }
-  sqlite3_finalize(st);
-  if (sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK)
-    fail(sqlite3_errmsg(db_));
 }
 
 void StudyStore::FlushLocked() {
   if (pending_.empty() || !db_ || !write_failure_.empty()) return;
   try {
     InsertAll(
-        "INSERT INTO evaluations(kind, x, value) VALUES(?1, ?2, ?3)", pending_.size(),
-        [&](sqlite3_stmt* st, std::size_t i) {
+        "INSERT INTO evaluations(kind, x, value, checksum) VALUES(?1, ?2, ?3, ?4)", pending_.size(),
+        [&](StudyStatement& st, std::size_t i) {
           const Row& r = pending_[i];
-          sqlite3_bind_int(st, 1, r.kind);
-          sqlite3_bind_blob(st, 2, r.x.data(), static_cast<int>(r.x.size()), SQLITE_TRANSIENT);
-          sqlite3_bind_blob(st, 3, r.value.data(), static_cast<int>(r.value.size()),
-                            SQLITE_TRANSIENT);
+          st.Int(1, r.kind);
+          st.Blob(2, r.x);
+          st.Blob(3, r.value);
+          st.Int(4, EvaluationSum(r.kind, r.x, r.value));
         },
-        "evaluations");
+        "evaluations", nullptr,
+        [&] {
+          PutMetaLocked("evaluations",
+                        std::to_string(stored_ + static_cast<long>(pending_.size())));
+        });
   } catch (const InputError& e) {
     // The batch was rolled back; every earlier batch is committed. The evaluations are sound
     // (only their record failed), so they are not turned into failures: the run stops.
@@ -299,6 +460,7 @@ void StudyStore::FlushLocked() {
     if (on_write_failure_) on_write_failure_();
     return;
   }
+  stored_ += static_cast<long>(pending_.size());
   pending_.clear();
 }
 
@@ -306,27 +468,76 @@ void StudyStore::SetHistory(const History& h) {
   Json columns;
   columns["parameters"] = h.parameters;
   columns["extras"] = h.extras;
-  SetMeta("history_columns", columns.dump());
   std::lock_guard<std::mutex> lk(mu_);
   InsertAll(
       "INSERT INTO history(start, idx, stage, vals, eval, accepted_best, artefact, "
-      "wall_seconds) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+      "wall_seconds, checksum) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)",
       h.rows.size(),
-      [&](sqlite3_stmt* st, std::size_t i) {
+      [&](StudyStatement& st, std::size_t i) {
         const HistoryRow& r = h.rows[i];
-        std::string vals;
-        PutDoubles(vals, r.values);
-        const std::string eval = EncodeEvaluation(r.eval);
-        sqlite3_bind_int(st, 1, r.start);
-        sqlite3_bind_int64(st, 2, r.index);
-        sqlite3_bind_int(st, 3, r.stage);
-        sqlite3_bind_blob(st, 4, vals.data(), static_cast<int>(vals.size()), SQLITE_TRANSIENT);
-        sqlite3_bind_blob(st, 5, eval.data(), static_cast<int>(eval.size()), SQLITE_TRANSIENT);
-        sqlite3_bind_int(st, 6, r.accepted_best ? 1 : 0);
-        sqlite3_bind_int(st, 7, r.artefact ? 1 : 0);
-        sqlite3_bind_double(st, 8, r.wall_seconds);
+        HistoryFields f;
+        f.start = r.start;
+        f.idx = r.index;
+        f.stage = r.stage;
+        PutDoubles(f.vals, r.values);
+        f.eval = EncodeEvaluation(r.eval);
+        f.accepted_best = r.accepted_best ? 1 : 0;
+        f.artefact = r.artefact ? 1 : 0;
+        f.wall_seconds = r.wall_seconds;
+        st.Int(1, f.start);
+        st.Int(2, f.idx);
+        st.Int(3, f.stage);
+        st.Blob(4, f.vals);
+        st.Blob(5, f.eval);
+        st.Int(6, f.accepted_best);
+        st.Int(7, f.artefact);
+        st.Real(8, f.wall_seconds);
+        st.Int(9, f.Sum());
       },
-      "the history", "DELETE FROM history");
+      "the history", "DELETE FROM history",
+      [&] {
+        PutMetaLocked("history_columns", columns.dump());
+        PutMetaLocked("history_rows", std::to_string(h.rows.size()));
+      });
+}
+
+void StudyStore::ReadHistory(History* h) const {
+  const std::string damaged = "study store " + path_ + " is damaged: ";
+  StudyStatement st(db_,
+                    "SELECT start, idx, stage, vals, eval, accepted_best, artefact, wall_seconds, "
+                    "checksum FROM history ORDER BY start, idx",
+                    "study store " + path_ + ": cannot read the history");
+  long n = 0;
+  while (st.Step()) {
+    HistoryFields f;
+    f.start = st.Int(0);
+    f.idx = st.Int(1);
+    f.stage = st.Int(2);
+    f.vals = st.Bytes(3);
+    f.eval = st.Bytes(4);
+    f.accepted_best = st.Int(5);
+    f.artefact = st.Int(6);
+    f.wall_seconds = st.Real(7);
+    if (st.Int(8) != f.Sum())
+      throw InputError(damaged + "history row (start " + std::to_string(f.start) + ", index " +
+                       std::to_string(f.idx) + ") fails its checksum");
+    ++n;
+    if (!h) continue;
+    HistoryRow r;
+    r.start = static_cast<int>(f.start);
+    r.index = static_cast<long>(f.idx);
+    r.stage = static_cast<int>(f.stage);
+    r.values = Reader(f.vals).Doubles();
+    r.eval = DecodeEvaluation(f.eval);
+    r.accepted_best = f.accepted_best != 0;
+    r.artefact = f.artefact != 0;
+    r.wall_seconds = f.wall_seconds;
+    h->rows.push_back(std::move(r));
+  }
+  const long recorded = CountOf(GetMetaLocked("history_rows"), damaged);
+  if (recorded != n)
+    throw InputError(damaged + "it holds " + std::to_string(n) + " history rows, its record says " +
+                     std::to_string(recorded));
 }
 
 StudyStore::History StudyStore::GetHistory() const {
@@ -337,34 +548,7 @@ StudyStore::History StudyStore::GetHistory() const {
     h.extras = j.at("extras").get<std::vector<std::string>>();
   }
   std::lock_guard<std::mutex> lk(mu_);
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db_,
-                     "SELECT start, idx, stage, vals, eval, accepted_best, artefact, wall_seconds "
-                     "FROM history ORDER BY start, idx",
-                     -1, &st, nullptr);
-  auto blob = [st](int col) {
-    const auto* b = static_cast<const char*>(sqlite3_column_blob(st, col));
-    return std::string(b ? b : "", static_cast<std::size_t>(sqlite3_column_bytes(st, col)));
-  };
-  try {
-    while (sqlite3_step(st) == SQLITE_ROW) {
-      HistoryRow r;
-      r.start = sqlite3_column_int(st, 0);
-      r.index = static_cast<long>(sqlite3_column_int64(st, 1));
-      r.stage = sqlite3_column_int(st, 2);
-      const std::string vals = blob(3);
-      r.values = Reader(vals).Doubles();
-      r.eval = DecodeEvaluation(blob(4));
-      r.accepted_best = sqlite3_column_int(st, 5) != 0;
-      r.artefact = sqlite3_column_int(st, 6) != 0;
-      r.wall_seconds = sqlite3_column_double(st, 7);
-      h.rows.push_back(std::move(r));
-    }
-  } catch (...) {
-    sqlite3_finalize(st);
-    throw;
-  }
-  sqlite3_finalize(st);
+  ReadHistory(&h);
   return h;
 }
 

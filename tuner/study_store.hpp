@@ -13,21 +13,31 @@
 // cost/constraints or least-squares residuals), so the key needs neither the start nor the order
 // in which threads finished.
 //
-// Layout (schema 1):
-//   meta(key TEXT PRIMARY KEY, value TEXT)   "schema", "command" (JSON array of the tune
+// Layout (schema 2):
+//   meta(key TEXT PRIMARY KEY, value TEXT, checksum INTEGER)
+//                                            "schema", "command" (JSON array of the tune
 //                                            command's arguments), "inputs" (resolved inputs,
-//                                            JSON), "status" (running | interrupted | done)
-//   evaluations(id INTEGER PRIMARY KEY, kind INTEGER, x BLOB, value BLOB)
+//                                            JSON), "status" (running | interrupted | done),
+//                                            "evaluations" and "history_rows" (row counts)
+//   evaluations(id INTEGER PRIMARY KEY, kind INTEGER, x BLOB, value BLOB, checksum INTEGER)
 //     kind 0: value = ProblemEvaluation (ok, failure, cost, constraints, extras)
 //     kind 1: value = residuals (empty blob: the point could not be evaluated)
 //   history(start INTEGER, idx INTEGER, stage INTEGER, vals BLOB, eval BLOB,
-//           accepted_best INTEGER, artefact INTEGER, wall_seconds REAL,
+//           accepted_best INTEGER, artefact INTEGER, wall_seconds REAL, checksum INTEGER,
 //           PRIMARY KEY(start, idx))
 //     the run's evaluations in order (tuner/tune.hpp HistoryRow: free parameters in gain
 //     units, the ProblemEvaluation as above), written when the run ends (SetHistory; a resumed
 //     run replaces it with its full replayed history); meta "history_columns" holds the names
 //     of vals and of the evaluation's extras. history.csv is its export (HistoryCsv in
 //     tuner/tune_report.hpp).
+//
+// Nothing damaged is replayed. Every row carries a checksum (FNV-1a/64 over its fields); each
+// batch writes its rows and the new row count in one transaction and then checkpoints the WAL,
+// so a lost or damaged -wal file loses at most the batch in flight. Opening runs SQLite's
+// quick_check and verifies every row's checksum and both row counts: a mismatch is an
+// InputError naming the row. Every SQLite call's result is checked. A store of schema 1 (no
+// checksums) is refused. Connections wait up to 30 s for another's lock (MPI ranks open the
+// store together).
 
 #include <atomic>
 #include <cstdint>
@@ -44,9 +54,10 @@
 #include "tuner/tune.hpp"
 
 struct sqlite3;
-struct sqlite3_stmt;
 
 namespace smctune {
+
+class StudyStatement;
 
 class StudyStore {
  public:
@@ -110,12 +121,20 @@ class StudyStore {
   void AddRow(int kind, const std::vector<double>& x, std::string value);
   void FlushLocked();
   void Exec(const char* sql);
+  /// Copies the WAL into the database file (after every batch and meta write).
+  void Checkpoint();
+  std::optional<std::string> GetMetaLocked(const std::string& key) const;
+  void PutMetaLocked(const std::string& key, const std::string& value);
+  /// Reads the history table, checking each row's checksum and the row count (h may be null:
+  /// check only). Throws InputError naming a damaged row.
+  void ReadHistory(History* h) const;
   /// One transaction: `first` (if any), then the statement `sql` once per row i in 0..n-1 with
-  /// bind(statement, i) setting its parameters; rolled back, and InputError naming `what`, if a
-  /// step fails.
+  /// bind(statement, i) setting its parameters, then `also` (if any), then a checkpoint; rolled
+  /// back, and InputError naming `what`, if any step fails.
   void InsertAll(const char* sql, std::size_t n,
-                 const std::function<void(sqlite3_stmt*, std::size_t)>& bind,
-                 const std::string& what, const char* first = nullptr);
+                 const std::function<void(StudyStatement&, std::size_t)>& bind,
+                 const std::string& what, const char* first = nullptr,
+                 const std::function<void()>& also = nullptr);
 
   std::string path_;
   sqlite3* db_ = nullptr;
@@ -123,7 +142,7 @@ class StudyStore {
   std::unordered_map<std::string, std::string> cache_[2];
   std::vector<Row> pending_;
   int batch_rows_ = 16;
-  long loaded_ = 0, added_ = 0;
+  long loaded_ = 0, added_ = 0, stored_ = 0;  // stored_: rows in the evaluations table
   long hook_count_ = 0;
   int hook_signal_ = 0;
   bool hook_flush_ = false;
