@@ -1,10 +1,16 @@
 #include "cli/study_dir.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <system_error>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "core/math.hpp"
 #include "tuner/study_store.hpp"
@@ -33,7 +39,68 @@ std::string FindStudy(const std::string& dir) {
   return "";
 }
 
+constexpr const char* kLockFile = "/smctune.lock";
+
+long ReadPid(int fd) {
+  char buf[32] = {};
+  const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+  if (n <= 0) return -1;
+  char* end = nullptr;
+  const long pid = std::strtol(buf, &end, 10);
+  return pid > 0 ? pid : -1;
+}
+
+std::string LiveRun(const std::string& what, long pid, const std::string& dir) {
+  return what + ": a running smctune (pid " + (pid > 0 ? std::to_string(pid) : "unknown") +
+         ") is writing " + dir + "; wait for it to end or stop it";
+}
+
 }  // namespace
+
+FolderLock::FolderLock(const std::string& dir, const std::string& what) {
+  const std::string file = dir + kLockFile;
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw InputError(what + ": cannot create " + file + ": " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    const long pid = ReadPid(fd_);
+    ::close(fd_);
+    fd_ = -1;
+    if (e == EWOULDBLOCK) throw InputError(LiveRun(what, pid, dir));
+    throw InputError(what + ": cannot lock " + file + ": " + std::strerror(e));
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 ||
+      ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    const int e = errno;
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError(what + ": cannot write " + file + ": " + std::strerror(e));
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+long FolderLock::Holder(const std::string& dir) {
+  const int fd = ::open((dir + kLockFile).c_str(), O_RDWR | O_CLOEXEC);
+  if (fd < 0) return 0;
+  long pid = 0;
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    pid = errno == EWOULDBLOCK ? ReadPid(fd) : 0;
+    if (pid == 0) pid = -1;
+  }
+  ::close(fd);  // releases the lock if it was taken here
+  return pid;
+}
+
+void FolderLock::Release(const std::string& dir) {
+  if (fd_ < 0) return;
+  ::unlink((dir + kLockFile).c_str());  // while held: nobody takes a lock on a file going away
+  ::close(fd_);
+  fd_ = -1;
+}
 
 void StudyDir::Commit() const {
   std::error_code ec;
@@ -46,6 +113,7 @@ void StudyDir::Commit() const {
   fs::rename(work, final, ec);  // onto a missing or empty folder
   if (ec) throw InputError("cannot rename " + work + " to " + final + ": " + ec.message());
   if (!old.empty()) fs::remove_all(old, ec);
+  if (lock) lock->Release(final);
 }
 
 StudyDir CreateOutputDir(const std::string& out, bool force, const std::string& hint) {
@@ -60,6 +128,10 @@ StudyDir CreateOutputDir(const std::string& out, bool force, const std::string& 
     throw InputError("--out " + d.final + " must name a folder of its own (not ., .. or /)");
   if (fs::exists(d.final, ec) && !fs::is_directory(d.final, ec))
     throw InputError("--out " + d.final + " exists and is not a folder");
+  // A live run's folder is refused whatever the flags: --force would delete its files under it.
+  for (const std::string& live : {d.work, d.final})
+    if (const long pid = FolderLock::Holder(live))
+      throw InputError(LiveRun("--out " + d.final, pid, live));
   if (!force && NonEmptyDir(d.final))
     throw InputError("--out " + d.final + " is not empty: pass --force to replace it" + hint);
   if (fs::exists(d.work, ec) || fs::is_symlink(d.work, ec)) {
@@ -75,6 +147,12 @@ StudyDir CreateOutputDir(const std::string& out, bool force, const std::string& 
     std::error_code ignored;
     fs::remove(d.work, ignored);  // EnsureOutputDir may have created it before failing
     throw InputError("--out " + d.final + ": " + e.what());
+  }
+  try {
+    d.lock = std::make_shared<FolderLock>(d.work, "--out " + d.final);
+  } catch (const InputError&) {
+    fs::remove_all(d.work, ec);
+    throw;
   }
   return d;
 }
@@ -103,18 +181,24 @@ StudyDir ResumeStudyDir(const std::string& dir, const std::string& inputs) {
   if (at.empty())
     throw InputError("--resume " + d.final + ": no study there (no study.db in " + d.final +
                      " or " + d.work + ")");
-  {
-    const StudyStore probe(at + "/study.db");
-    if (probe.GetMeta("inputs").value_or("") != inputs)
-      throw InputError("--resume " + d.final +
-                       ": the study's inputs changed since it began (a scenario or gain file it "
-                       "reads was edited); start a new study instead");
-  }
-  if (at == d.final) {
-    // A study that ended (or was stopped by a signal) continues in DIR.partial like any other.
-    std::error_code ec;
-    fs::rename(d.final, d.work, ec);
-    if (ec) throw InputError("cannot rename " + d.final + " to " + d.work + ": " + ec.message());
+  d.lock = std::make_shared<FolderLock>(at, "--resume " + d.final);
+  try {
+    {
+      const StudyStore probe(at + "/study.db");
+      if (probe.GetMeta("inputs").value_or("") != inputs)
+        throw InputError("--resume " + d.final +
+                         ": the study's inputs changed since it began (a scenario or gain file it "
+                         "reads was edited); start a new study instead");
+    }
+    if (at == d.final) {
+      // A study that ended (or was stopped by a signal) continues in DIR.partial like any other.
+      std::error_code ec;
+      fs::rename(d.final, d.work, ec);
+      if (ec) throw InputError("cannot rename " + d.final + " to " + d.work + ": " + ec.message());
+    }
+  } catch (...) {
+    d.lock->Release(at);  // a refused resume leaves the folder as it was
+    throw;
   }
   return d;
 }

@@ -1,7 +1,10 @@
 // End-to-end tests of the smctune executable: exit codes, one-line errors, nothing written on
 // bad input, replay of written summaries and tuned gain sets, determinism across threads.
+#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -340,7 +343,8 @@ TEST_F(CliTest, ADamagedStoreIsRefusedNeverReplayedDifferently) {
     for (int f = 0; f < flips; ++f) {
       const std::size_t at = rng() % damaged.size();
       damaged[at] = static_cast<char>(damaged[at] ^ (1 << (rng() % 8)));
-      where += " " + std::to_string(at);
+      where.push_back(' ');
+      where += std::to_string(at);
     }
     SCOPED_TRACE("bits flipped at" + where);
     const auto [d, r] = resume(damaged, "flip" + std::to_string(trial));
@@ -364,6 +368,44 @@ TEST_F(CliTest, AStudyWithoutItsCommandSaysTheWalWasLost) {
   ExpectBadInput(Smctune("tune --resume " + d.string(), tmp_),
                  "the study records no command: its write-ahead log " + d.string() +
                      ".partial/study.db-wal is missing (lost with what it held)");
+}
+
+// A live folder is locked (cli/study_dir.hpp): while a process holds the flock of
+// DIR.partial/smctune.lock, a new run into DIR (with or without --force) and a --resume are
+// refused naming its pid; once the holder is gone its lock is taken over.
+TEST_F(CliTest, ALiveFolderIsRefusedNamingItsHolder) {
+  WriteShortScenarios();
+  const fs::path dir = tmp_ / "live";
+  const std::string common = "tune --scenario " + (tmp_ / "s41.json").string() +
+                             " --free k3,k4 --budget 40 --seed 3 --algorithm LN_BOBYQA --out " +
+                             dir.string();
+  // A killed run leaves DIR.partial (its lock file too, released by the kernel).
+  EXPECT_NE(Smctune(common, tmp_, "SMCTUNE_TEST_INTERRUPT=KILL:20:flush ").code, 0);
+  ASSERT_TRUE(fs::exists(dir.string() + ".partial/study.db"));
+  // This process stands for a live run writing the folder.
+  const std::string lock_file = dir.string() + ".partial/smctune.lock";
+  const int fd = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string pid = std::to_string(::getpid());
+  ASSERT_EQ(::ftruncate(fd, 0), 0);
+  ASSERT_EQ(::pwrite(fd, pid.data(), pid.size(), 0), static_cast<ssize_t>(pid.size()));
+  const std::string live = "a running smctune (pid " + pid + ") is writing " + dir.string() +
+                           ".partial; wait for it to end or stop it";
+  ExpectBadInput(Smctune("tune --resume " + dir.string(), tmp_),
+                 "--resume " + dir.string() + ": " + live);
+  ExpectBadInput(Smctune(common + " --force", tmp_), "--out " + dir.string() + ": " + live);
+  const CmdResult plain = Smctune(common, tmp_);
+  ExpectBadInput(plain, live);
+  EXPECT_THAT(plain.err, ::testing::Not(HasSubstr("interrupted")));
+  EXPECT_TRUE(fs::exists(dir.string() + ".partial/study.db"));  // nothing of it was touched
+  ::close(fd);
+  // The holder is gone: the study resumes, and its folder keeps no lock file.
+  const CmdResult res = Smctune("tune --resume " + dir.string(), tmp_);
+  ASSERT_EQ(res.code, 0) << res.err;
+  EXPECT_TRUE(fs::exists(dir / "gains.json"));
+  EXPECT_FALSE(fs::exists(dir / "smctune.lock"));
+  EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
 }
 
 TEST_F(CliTest, OutputFoldersAreRefusedOrReplacedWhole) {
