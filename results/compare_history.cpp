@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/math.hpp"
+#include "results/csv.hpp"
 
 namespace smctune {
 
@@ -17,17 +18,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::stringstream ss(line);
-  while (std::getline(ss, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-// Opens a regular file of at most kMaxHistoryBytes for reading line by line.
-std::ifstream OpenHistory(const std::string& path) {
+// The text of a regular file of at most kMaxHistoryBytes.
+std::string ReadHistoryText(const std::string& path) {
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::is_regular_file(st))
@@ -39,7 +31,9 @@ std::ifstream OpenHistory(const std::string& path) {
                      std::to_string(kMaxHistoryBytes) + "-byte limit of a history file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open " + path);
-  return in;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 long ParseLong(const std::string& s, const std::string& where) {
@@ -79,10 +73,9 @@ TuneHistory ReadTuneHistory(const std::string& path, const std::vector<std::stri
   TuneHistory h;
   h.file = path;
   h.extra_columns = extra;
-  std::ifstream in = OpenHistory(path);
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path + ": empty file, no header");
-  const std::vector<std::string> head = SplitCsv(line);
+  CsvReader in(ReadHistoryText(path), path);
+  std::vector<std::string> head, cells;
+  if (!in.Next(&head)) throw InputError(path + ": empty file, no header");
   auto col = [&](const std::string& name) {
     const auto it = std::find(head.begin(), head.end(), name);
     if (it == head.end()) throw InputError(path + " line 1: no column \"" + name + "\"");
@@ -93,11 +86,8 @@ TuneHistory ReadTuneHistory(const std::string& path, const std::vector<std::stri
                     c_art = col("artefact");
   std::vector<std::size_t> c_extra;
   for (const std::string& name : extra) c_extra.push_back(col(name));
-  for (long n = 2; std::getline(in, line); ++n) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    const std::vector<std::string> cells = SplitCsv(line);
-    const std::string where = path + " line " + std::to_string(n);
+  while (in.Next(&cells)) {
+    const std::string where = path + " line " + std::to_string(in.line());
     if (cells.size() != head.size())
       throw InputError(where + ": " + std::to_string(cells.size()) + " columns, the header has " +
                        std::to_string(head.size()));

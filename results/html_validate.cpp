@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "results/csv.hpp"
 #include "results/html_report.hpp"
 #include "results/plots.hpp"
 #include "results/validation.hpp"
@@ -14,32 +15,6 @@
 namespace smctune {
 
 namespace {
-
-// One CSV line (RFC 4180: a quoted field may hold commas and doubled quotes).
-std::vector<std::string> CsvFields(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        out.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        out.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.emplace_back();
-    } else if (c != '\r') {
-      out.back() += c;
-    }
-  }
-  return out;
-}
 
 std::optional<double> Number(const std::string& s) {
   if (s.empty()) return std::nullopt;
@@ -73,10 +48,9 @@ ValidationData ReadValidation(const std::string& dir, const Json& j) {
       if (d.sets[k].id == p.get<std::string>()) d.sets[i].paper_index = static_cast<int>(k);
   }
   const std::string path = dir + "/samples.csv";
-  std::istringstream in(ReadReportInput(path));
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> head = CsvFields(line);
+  CsvReader in(ReadReportInput(path), "report: " + path);
+  std::vector<std::string> head, f;
+  in.Next(&head);
   if (head.size() < 3 || head[0] != "sample" || head[1] != "set" || head[2] != "outcome")
     throw InputError("report: " + path + " line 1: not the header of validate's samples.csv");
   const std::vector<std::string>& metrics = MetricNames();
@@ -84,10 +58,8 @@ ValidationData ReadValidation(const std::string& dir, const Json& j) {
   d.runs.assign(static_cast<std::size_t>(d.samples), std::vector<ValidationRun>(S));
   d.drawn.assign(static_cast<std::size_t>(d.samples), Json::object());
   std::vector<char> seen(static_cast<std::size_t>(d.samples) * S, 0);
-  for (long n = 2; std::getline(in, line); ++n) {
-    if (line.empty()) continue;
-    const std::string where = "report: " + path + " line " + std::to_string(n);
-    const std::vector<std::string> f = CsvFields(line);
+  while (in.Next(&f)) {
+    const std::string where = "report: " + path + " line " + std::to_string(in.line());
     if (f.size() != head.size()) throw InputError(where + ": not as wide as the header");
     const std::optional<double> sample = Number(f[0]);
     const long long k = sample ? static_cast<long long>(*sample) - d.first : -1;

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "core/math.hpp"
+#include "results/csv.hpp"
 #include "results/pareto.hpp"
 #include "results/run_io.hpp"
 
@@ -106,10 +107,11 @@ Json ParetoFrontJson(const ParetoFront& f) {
 }
 
 std::string ParetoFrontCsv(const ParetoFront& f) {
-  std::string out = "index";
-  for (const std::string& c : f.raw_columns) out += "," + c;
-  for (const std::string& p : FreePaths(f)) out += "," + p;
-  out += "\n";
+  std::vector<std::string> head = {"index"};
+  head.insert(head.end(), f.raw_columns.begin(), f.raw_columns.end());
+  for (const std::string& p : FreePaths(f)) head.push_back(p);
+  std::string out;
+  AppendCsvRecord(&out, head);
   char buf[40];
   for (std::size_t i = 0; i < f.points.size(); ++i) {
     out += std::to_string(i);

@@ -6,6 +6,7 @@
 
 #include "core/math.hpp"
 #include "results/compare_report.hpp"
+#include "results/csv.hpp"
 #include "results/run_io.hpp"
 
 namespace smctune {
@@ -24,13 +25,7 @@ Json OrNull(long n, double v) { return n > 0 ? Json(v) : Json(nullptr); }
 std::string Cell(const Json& v) {
   if (v.is_null()) return "";
   if (v.is_number_float()) return FormatNumber("%.17g", v.get<double>());
-  if (v.is_string()) {
-    const std::string s = v.get<std::string>();
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
-    std::string q = "\"";
-    for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-    return q + "\"";
-  }
+  if (v.is_string()) return CsvField(v.get<std::string>());
   return v.dump();
 }
 

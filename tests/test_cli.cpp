@@ -408,6 +408,23 @@ TEST_F(CliTest, ALiveFolderIsRefusedNamingItsHolder) {
   EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
 }
 
+// Names reach CSV files as fields (results/csv.hpp): a scenario named "pend,ulum" gives a
+// history.csv that the tool's own compare reads.
+TEST_F(CliTest, AScenarioNameWithACommaRoundTripsThroughHistoryCsv) {
+  Write("s.json", R"({"name": "pend,ulum", "duration": 0.5})");
+  const fs::path t = tmp_ / "t";
+  const CmdResult tune = Smctune(
+      "tune --scenario " + (tmp_ / "s.json").string() + " --free k3 --budget 6 --out " + t.string(),
+      tmp_);
+  ASSERT_EQ(tune.code, 0) << tune.err;
+  EXPECT_THAT(cli_test::Slurp(t / "history.csv"), HasSubstr(",\"pend,ulum.iae\","));
+  const CmdResult cmp = Smctune("compare --gains " + (t / "gains.json").string() + " --scenario " +
+                                    (tmp_ / "s.json").string() + " --out " + (tmp_ / "c").string(),
+                                tmp_);
+  EXPECT_EQ(cmp.code, 0) << cmp.err;
+  EXPECT_TRUE(fs::exists(tmp_ / "c" / "report.md"));
+}
+
 TEST_F(CliTest, OutputFoldersAreRefusedOrReplacedWhole) {
   WriteShortScenarios();
   const std::string common =

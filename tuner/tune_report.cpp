@@ -6,6 +6,7 @@
 #include "core/math.hpp"
 #include "core/parameters.hpp"
 #include "results/checks_json.hpp"
+#include "results/csv.hpp"
 #include "results/run_io.hpp"
 
 namespace smctune {
@@ -160,11 +161,14 @@ StudyStore::History HistoryOf(const SimulationTuningProblem& p, const TuneResult
 }
 
 std::string HistoryCsv(const StudyStore::History& table) {
-  std::string out = "start,stage,index";
-  for (const std::string& n : table.parameters) out += "," + n;
-  out += ",cost,feasible,outcome";
-  for (const std::string& n : table.extras) out += "," + n;
-  out += ",accepted_best,artefact,wall_seconds\n";
+  // Names (free parameters, scenario metrics) and failure texts are CSV fields (results/csv.hpp).
+  std::vector<std::string> head = {"start", "stage", "index"};
+  head.insert(head.end(), table.parameters.begin(), table.parameters.end());
+  for (const char* c : {"cost", "feasible", "outcome"}) head.emplace_back(c);
+  head.insert(head.end(), table.extras.begin(), table.extras.end());
+  for (const char* c : {"accepted_best", "artefact", "wall_seconds"}) head.emplace_back(c);
+  std::string out;
+  AppendCsvRecord(&out, head);
   char buf[64];
   auto num = [&](double v) {
     if (!std::isfinite(v)) return std::string("");
@@ -183,7 +187,7 @@ std::string HistoryCsv(const StudyStore::History& table) {
     if (h.eval.ok) out += num(h.eval.cost);
     out += std::string(",") + (h.eval.Feasible(kConstraintTol) ? "1" : "0");
     out += ',';
-    out += h.eval.ok ? std::string("ok") : h.eval.failure;
+    out += h.eval.ok ? std::string("ok") : CsvField(h.eval.failure);
     for (std::size_t i = 0; i < nextra; ++i) {
       out += ',';
       if (i < h.eval.extras.size()) out += num(h.eval.extras[i]);
