@@ -1,3 +1,4 @@
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -45,18 +46,37 @@ std::string FormatPercent(double pct, bool sign) {
   return b;
 }
 
+namespace {
+
+// Whether s[i] would be read as Markdown or HTML: a table cell's "|", an escape, code, what
+// opens an HTML tag, comment or declaration ("<" before a letter, "/", "!" or "?") or an entity
+// ("&" before a letter or "#"), and a heading or a quote where the text starts.
+bool MarkdownSpecial(const std::string& s, std::size_t i) {
+  const char ch = s[i];
+  const char next = i + 1 < s.size() ? s[i + 1] : '\0';
+  const bool letter = std::isalpha(static_cast<unsigned char>(next)) != 0;
+  if (ch == '|' || ch == '\\' || ch == '`') return true;
+  if (ch == '<') return letter || next == '/' || next == '!' || next == '?';
+  if (ch == '&') return letter || next == '#';
+  return i == 0 && (ch == '#' || ch == '>');
+}
+
+}  // namespace
+
 std::string MarkdownText(const std::string& s) {
   std::string out;
   char buf[8];
-  for (char ch : s) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char ch = s[i];
     const auto u = static_cast<unsigned char>(ch);
     if (ch == '\n') {
       out += "\\n";
     } else if (u < 0x20 || u == 0x7f) {
       std::snprintf(buf, sizeof buf, "\\x%02x", u);
       out += buf;
-    } else if (ch == '|') {
-      out += "\\|";
+    } else if (MarkdownSpecial(s, i)) {
+      out += '\\';
+      out += ch;
     } else {
       out += ch;
     }

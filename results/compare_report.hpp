@@ -162,8 +162,11 @@ Json TuningSummaryJson(const std::optional<Json>& tuning);
 /// The verdict's "- Tuned: ..." line of that object (free gains, objective, constraints,
 /// pipeline, evaluations, starts, seed, training data, robustness).
 std::string TunedLineMarkdown(const Json& tuning_summary);
-/// Text made safe for one Markdown line or table cell: control characters as "\n", "\xHH",
-/// and "|" escaped.
+/// The one escaper of a name or label in Markdown (every report.md, and through it the report
+/// page): the text stays one line (control characters as "\n", "\xHH"), a table cell ("|"
+/// escaped) and text: a backslash, a backquote, "<" opening a tag, comment or declaration, "&"
+/// opening an entity, and "#" or ">" starting the text are backslash-escaped, so no label makes
+/// a heading, a quote, code or HTML. Kept readable otherwise ("u_max<=50" stays).
 std::string MarkdownText(const std::string& s);
 /// The end of the transient window of a variant's zoom figure: 1.5 times the latest arrival
 /// time of its runs, at least 0.1 s, at most 1 s (1 s when none arrived), within the duration.

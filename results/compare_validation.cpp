@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/math.hpp"
+#include "results/compare_report.hpp"
 #include "results/validation.hpp"
 
 namespace smctune {
@@ -125,10 +126,11 @@ std::string CompareValidationMarkdown(const Json& b) {
   const Json& e = b["ensemble"];
   const long long first = e["first"].get<long long>(), n = e["samples"].get<long long>();
   std::string md = "## Held-out validation\n\n";
-  md += "From [" + b["directory"].get<std::string>() + "](" + b["report"].get<std::string>() +
-        ") (smctune validate): ensemble `" + e["file"].get<std::string>() + "` (seed " +
-        e["seed"].dump() + "), held-out samples " + std::to_string(first) + ".." +
-        std::to_string(first + n - 1) + " (" + std::to_string(n) + " plants).\n\n";
+  md += "From [" + MarkdownText(b["directory"].get<std::string>()) + "](" +
+        b["report"].get<std::string>() + ") (smctune validate): ensemble " +
+        MarkdownText(e["file"].get<std::string>()) + " (seed " + e["seed"].dump() +
+        "), held-out samples " + std::to_string(first) + ".." + std::to_string(first + n - 1) +
+        " (" + std::to_string(n) + " plants).\n\n";
   md +=
       "| set | validated as | against | IAE win rate [95% CI] | verdict | p90 IAE / paper | "
       "p90 effort / paper | p90 tv_u / paper | failed samples | fails where the paper "
@@ -138,10 +140,11 @@ std::string CompareValidationMarkdown(const Json& b) {
   };
   for (const Json& s : b["sets"]) {
     const Json& p90 = s["p90_ratio_vs_paper"];
-    md += "| " + s["label"].get<std::string>() + " | " + s["validation_label"].get<std::string>() +
-          " | " + s["against"].get<std::string>() + " | " + WinRateCell(s["iae_win_rate"]) + " | " +
-          WinVerdict(s["iae_win_rate"]) + " | " + ratio(p90["iae"]) + " | " + ratio(p90["effort"]) +
-          " | " + ratio(p90["tv_u"]) + " | " +
+    md += "| " + MarkdownText(s["label"].get<std::string>()) + " | " +
+          MarkdownText(s["validation_label"].get<std::string>()) + " | " +
+          MarkdownText(s["against"].get<std::string>()) + " | " + WinRateCell(s["iae_win_rate"]) +
+          " | " + WinVerdict(s["iae_win_rate"]) + " | " + ratio(p90["iae"]) + " | " +
+          ratio(p90["effort"]) + " | " + ratio(p90["tv_u"]) + " | " +
           std::to_string(s["samples"].get<long>() - s["ok"].get<long>()) + " of " +
           s["samples"].dump() + " | " + s["failures_where_paper_succeeds"].dump() + " |\n";
   }

@@ -21,7 +21,8 @@ std::string Pct(double v) { return FormatNumber("%.1f%%", 100.0 * v); }
 std::string Failures(const Json& f) {
   std::string s;
   for (const auto& item : f.items())
-    s += (s.empty() ? "" : ", ") + item.key() + " " + std::to_string(item.value().get<long>());
+    s += (s.empty() ? "" : ", ") + MarkdownText(item.key()) + " " +
+         std::to_string(item.value().get<long>());
   return s.empty() ? "none" : s;
 }
 
@@ -49,14 +50,14 @@ std::string InfluenceMarkdown(const Json& v) {
       v["influence_rule"].get<std::string>() + ".\n\n| parameter |";
   for (const Json* s : sets) {  // appended piece by piece: GCC 12's -Wrestrict false positive
     md += ' ';
-    md += (*s)["label"].get<std::string>();
+    md += MarkdownText((*s)["label"].get<std::string>());
     md += " |";
   }
   md += "\n|---|";
   for (std::size_t i = 0; i < sets.size(); ++i) md += "---|";
   md += "\n";
   for (const auto& item : (*sets[0])["influence"]["spearman"].items()) {
-    md += "| " + item.key() + " |";
+    md += "| " + MarkdownText(item.key()) + " |";
     for (const Json* s : sets) {
       const Json& in = (*s)["influence"];
       const Json& abs = Get(Get(in, "spearman_abs"), item.key());
@@ -76,7 +77,7 @@ std::string InfluenceMarkdown(const Json& v) {
     const Json& in = (*s)["influence"];
     std::string cell = "none";
     if (in["most_influential"].is_string()) {
-      const std::string path = in["most_influential"].get<std::string>();
+      const std::string path = MarkdownText(in["most_influential"].get<std::string>());
       cell = "**" + (in["most_influential_of"] == "abs" ? "abs(" + path + ")" : path) + "** " +
              Rho(in["most_influential_spearman"]);
     }
@@ -105,13 +106,14 @@ std::string PlotsMarkdown(const Json& p) {
     if (f["png"].is_string())
       files +=
           " [png](" + f["png"].get<std::string>() + ") [svg](" + f["svg"].get<std::string>() + ")";
-    md += "| " + f["name"].get<std::string>() + " | " + f["title"].get<std::string>() + " | " +
-          files + " |\n";
+    md += "| " + MarkdownText(f["name"].get<std::string>()) + " | " +
+          MarkdownText(f["title"].get<std::string>()) + " | " + files + " |\n";
   }
   md += "\n";
   for (const Json& f : p["figures"])
     if (f["png"].is_string())
-      md += "![" + f["title"].get<std::string>() + "](" + f["png"].get<std::string>() + ")\n\n";
+      md += "![" + MarkdownText(f["title"].get<std::string>()) + "](" +
+            f["png"].get<std::string>() + ")\n\n";
   return md;
 }
 
@@ -134,9 +136,9 @@ std::string ValidationReportMarkdown(const Json& v) {
   const Json& e = v["ensemble"];
   const long long first = e["first"].get<long long>(), n = e["samples"].get<long long>();
   std::string md = "# Held-out validation\n\n";
-  md += "Ensemble `" + e["file"].get<std::string>() + "` (seed " + Get(e, "seed").dump() +
-        "), samples " + std::to_string(first) + ".." + std::to_string(first + n - 1) + " (" +
-        std::to_string(n) + " samples).\n\n";
+  md += "Ensemble " + MarkdownText(e["file"].get<std::string>()) + " (seed " +
+        Get(e, "seed").dump() + "), samples " + std::to_string(first) + ".." +
+        std::to_string(first + n - 1) + " (" + std::to_string(n) + " samples).\n\n";
   md += "## Verdict\n\n";
   md +=
       "| set | against | IAE win rate [95% CI] | verdict | p90 IAE / paper | p90 effort / paper "
@@ -148,10 +150,10 @@ std::string ValidationReportMarkdown(const Json& v) {
     auto ratio = [&](const char* m) {
       return Ratio(Get(Get(s["metrics"], m), "p90_ratio_vs_paper"));
     };
-    md += "| " + s["label"].get<std::string>() + " | " + s["paper"].get<std::string>() + " | " +
-          WinRateCell(w) + " | " + WinVerdict(w) + " | " + ratio("iae") + " | " + ratio("effort") +
-          " | " + ratio("tv_u") + " | " +
-          std::to_string(s["failures_where_paper_succeeds"].get<long>()) + " |\n";
+    md += "| " + MarkdownText(s["label"].get<std::string>()) + " | " +
+          MarkdownText(s["paper"].get<std::string>()) + " | " + WinRateCell(w) + " | " +
+          WinVerdict(w) + " | " + ratio("iae") + " | " + ratio("effort") + " | " + ratio("tv_u") +
+          " | " + std::to_string(s["failures_where_paper_succeeds"].get<long>()) + " |\n";
   }
   md +=
       "\nA set *wins* when the whole 95% interval of its IAE win rate lies above 50%, *loses* "
@@ -165,13 +167,14 @@ std::string ValidationReportMarkdown(const Json& v) {
       "## Outcomes\n\n| set | controller | realisation | samples | ok | failures |\n"
       "|---|---|---|---|---|---|\n";
   for (const Json& s : v["sets"])
-    md += "| " + s["label"].get<std::string>() + " | " + s["controller"].get<std::string>() +
-          " | " + s.value("realisation", std::string("continuous")) + " | " +
+    md += "| " + MarkdownText(s["label"].get<std::string>()) + " | " +
+          MarkdownText(s["controller"].get<std::string>()) + " | " +
+          MarkdownText(s.value("realisation", std::string("continuous"))) + " | " +
           std::to_string(s["samples"].get<long>()) + " | " + std::to_string(s["ok"].get<long>()) +
           " | " + Failures(s["failures"]) + " |\n";
 
   for (const Json& s : v["sets"]) {
-    md += "\n## " + s["label"].get<std::string>() + "\n\n";
+    md += "\n## " + MarkdownText(s["label"].get<std::string>()) + "\n\n";
     if (!s["train"].is_null()) {
       const long long tf = s["train"]["first"].get<long long>();
       md += "Tuned on samples " + std::to_string(tf) + ".." +
@@ -183,8 +186,8 @@ std::string ValidationReportMarkdown(const Json& v) {
              : "\n|---|---|---|---|---|---|---|\n";
     for (const auto& item : s["metrics"].items()) {
       const Json& m = item.value();
-      md += "| " + item.key() + " | " + m["n"].dump() + " | " + Value(m["mean"]) + " | " +
-            Value(m["p50"]) + " | " + Value(m["p90"]) + " | " + Value(m["p99"]) + " | " +
+      md += "| " + MarkdownText(item.key()) + " | " + m["n"].dump() + " | " + Value(m["mean"]) +
+            " | " + Value(m["p50"]) + " | " + Value(m["p90"]) + " | " + Value(m["p99"]) + " | " +
             Value(m["max"]) + " |";
       if (vs) {
         md += ' ';

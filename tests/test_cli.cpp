@@ -425,6 +425,42 @@ TEST_F(CliTest, AScenarioNameWithACommaRoundTripsThroughHistoryCsv) {
   EXPECT_TRUE(fs::exists(tmp_ / "c" / "report.md"));
 }
 
+// A gains file named like Markdown and HTML: validate's report.md keeps every table row whole
+// and holds no heading, tag or entity the name brought.
+TEST_F(CliTest, ValidateReportEscapesLabels) {
+  Write("e.json", R"({"base": {"name": "short", "duration": 0.05},
+    "uncertain": {"x0.0": {"dist": "uniform", "low": -0.1, "high": 0.1}}, "seed": 3})");
+  const std::string name = "g|x <img src=x onerror=alert(1)> &amp;\n# head.json";
+  Write(name, R"({"controller": "SPNFTSM", "gains": {"k3": 80}})");
+  const fs::path out = tmp_ / "v";
+  const CmdResult r = Smctune("validate --gains '" + (tmp_ / name).string() + "' --ensemble " +
+                                  (tmp_ / "e.json").string() + " --samples 2 --out " + out.string(),
+                              tmp_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string md = cli_test::Slurp(out / "report.md");
+  for (auto at = md.find("<img"); at != std::string::npos; at = md.find("<img", at + 1))
+    EXPECT_EQ(md[at - 1], '\\') << md;  // only as escaped text
+  EXPECT_EQ(md.find("\n# head"), std::string::npos) << md;
+  EXPECT_EQ(md.find(" &amp;"), std::string::npos) << md;
+  EXPECT_THAT(md, HasSubstr("g\\|x \\<img src=x onerror=alert(1)> \\&amp;\\n# head.json"));
+  // Every row of every table has as many unescaped | as its header.
+  std::istringstream in(md);
+  std::string line;
+  std::size_t header_bars = 0;
+  while (std::getline(in, line)) {
+    std::size_t bars = 0;
+    for (std::size_t i = 0; i < line.size(); ++i)
+      if (line[i] == '|' && (i == 0 || line[i - 1] != '\\')) ++bars;
+    if (bars == 0) {
+      header_bars = 0;
+    } else if (header_bars == 0) {
+      header_bars = bars;
+    } else {
+      EXPECT_EQ(bars, header_bars) << line;
+    }
+  }
+}
+
 TEST_F(CliTest, OutputFoldersAreRefusedOrReplacedWhole) {
   WriteShortScenarios();
   const std::string common =

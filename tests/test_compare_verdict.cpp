@@ -155,6 +155,21 @@ TEST(CompareVerdict, FormatsHaveThreeOrFourSignificantDigits) {
   EXPECT_EQ(MarkdownText("a|b\nc\x01"), "a\\|b\\nc\\x01");
 }
 
+// The one Markdown escaper: no label makes a heading, a quote, code or HTML, or breaks a table
+// row; text that is none of these stays as it is.
+TEST(CompareVerdict, MarkdownTextEscapesWhatMarkdownWouldInterpret) {
+  EXPECT_EQ(MarkdownText("# heading"), "\\# heading");
+  EXPECT_EQ(MarkdownText("> quote"), "\\> quote");
+  EXPECT_EQ(MarkdownText("<img src=x onerror=alert(1)>"), "\\<img src=x onerror=alert(1)>");
+  EXPECT_EQ(MarkdownText("</td><!-- x --><?php"), "\\</td>\\<!-- x -->\\<?php");
+  EXPECT_EQ(MarkdownText("&lt; &#60;"), "\\&lt; \\&#60;");
+  EXPECT_EQ(MarkdownText("`code` a\\|b"), "\\`code\\` a\\\\\\|b");
+  EXPECT_EQ(MarkdownText("line\n# two"), "line\\n# two");  // one line: no heading can start
+  for (const char* plain :
+       {"u_max<=50", "observer_damping>=0.3", "a < b & c", "g#1.json", "set1 (gains.json)", "x>y"})
+    EXPECT_EQ(MarkdownText(plain), plain);
+}
+
 TEST(CompareVerdict, ASetThatFallsOverIsFailedNeverAPercentage) {
   Fixture f("failed");
   Json g = ReadJsonFile(f.gains);
