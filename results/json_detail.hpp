@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/excerpt.hpp"
 #include "core/math.hpp"
 #include "results/json_io.hpp"
 
@@ -55,7 +56,7 @@ inline void CheckKnownKeys(const Json& obj, const std::string& path,
                            const std::vector<std::string>& known) {
   for (const auto& item : obj.items())
     if (!Contains(known, item.key()))
-      Throw(Child(path, item.key()) + " is not a known key (valid: " + Join(known) + ")");
+      Throw(Excerpt(Child(path, item.key())) + " is not a known key (valid: " + Join(known) + ")");
 }
 
 inline double GetNumber(const Json& v, const std::string& path) {
@@ -68,6 +69,18 @@ inline double GetNumber(const Json& v, const std::string& path) {
 inline std::string GetString(const Json& v, const std::string& path) {
   if (!v.is_string()) Throw(path + " must be a string, got " + v.type_name());
   return v.get<std::string>();
+}
+
+/// Longest name (a scenario's, a label) in bytes: names are copied into every output.
+inline constexpr std::size_t kMaxNameBytes = 256;
+
+/// A string that names something: at most kMaxNameBytes.
+inline std::string GetName(const Json& v, const std::string& path) {
+  std::string s = GetString(v, path);
+  if (s.size() > kMaxNameBytes)
+    Throw(path + " is " + std::to_string(s.size()) + " bytes long, a name is at most " +
+          std::to_string(kMaxNameBytes) + " (\"" + Excerpt(s) + "\")");
+  return s;
 }
 
 inline bool GetBool(const Json& v, const std::string& path) {

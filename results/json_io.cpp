@@ -185,7 +185,7 @@ Scenario ScenarioFromJson(const Json& j) {
 
   Scenario s = BuiltinScenario("paper-4.1");
   s.name = "custom";
-  if (auto it = j.find("name"); it != j.end()) s.name = GetString(*it, "scenario.name");
+  if (auto it = j.find("name"); it != j.end()) s.name = GetName(*it, "scenario.name");
 
   if (auto it = j.find("plant"); it != j.end())
     s.plant = PlantSpecFromJson(*it, "scenario.plant", s.plant);

@@ -1,7 +1,9 @@
 // JSON text: the depth limit and parse errors that name the field (results/json_io.hpp).
+#include <set>
 #include <string>
 #include <vector>
 
+#include "core/excerpt.hpp"
 #include "results/json_detail.hpp"
 #include "results/json_io.hpp"
 
@@ -11,9 +13,11 @@ using json_detail::Throw;
 
 namespace {
 
-// Where a parse error happened, as a dotted path ("gains.k3"), for the message.
+// Where a parse error happened, as a dotted path ("gains.k3"), for the message; with
+// `duplicates`, also the first key given twice in one object (the parse stops there).
 class PathTracker final : public nlohmann::json_sax<Json> {
  public:
+  explicit PathTracker(bool duplicates = false) : duplicates_(duplicates) {}
   bool null() override { return Value(); }
   bool boolean(bool) override { return Value(); }
   bool number_integer(number_integer_t) override { return Value(); }
@@ -28,8 +32,14 @@ class PathTracker final : public nlohmann::json_sax<Json> {
   }
   bool key(string_t& k) override {
     stack_.back().key = k;
+    if (duplicates_ && !stack_.back().keys.insert(k).second) {
+      duplicate_ = Path();
+      return false;
+    }
     return true;
   }
+  /// The path of the first duplicate key ("" if none).
+  const std::string& duplicate() const { return duplicate_; }
   bool end_object() override { return Pop(); }
   bool start_array(std::size_t) override {
     Value();
@@ -62,6 +72,7 @@ class PathTracker final : public nlohmann::json_sax<Json> {
     bool array;
     std::size_t index;
     std::string key;
+    std::set<std::string> keys = {};  // an object's keys so far (with duplicates_)
   };
   bool Value() {
     if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
@@ -72,6 +83,8 @@ class PathTracker final : public nlohmann::json_sax<Json> {
     return true;
   }
   std::vector<Level> stack_;
+  bool duplicates_;
+  std::string duplicate_;
 };
 
 }  // namespace
@@ -100,8 +113,13 @@ void CheckJsonDepth(const std::string& text, const std::string& what) {
 
 Json ParseJsonText(const std::string& text, const std::string& what) {
   CheckJsonDepth(text, what);
+  // nlohmann's lexer takes a NUL for the end of the input, so "{}\0garbage" would parse; JSON
+  // text holds no NUL anywhere (in a string it must be written \u0000).
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    Throw(what + ": a NUL byte at offset " + std::to_string(nul) + " (JSON text holds none)");
+  Json j;
   try {
-    return Json::parse(text);
+    j = Json::parse(text);  // strict: anything after the document is an error
   } catch (const nlohmann::json::exception& e) {
     // Drop nlohmann's "[json.exception.parse_error.101] " prefix; name the field if the
     // document got that far (e.g. a number that overflows a double).
@@ -111,9 +129,14 @@ Json ParseJsonText(const std::string& text, const std::string& what) {
     }
     PathTracker tracker;
     Json::sax_parse(text, &tracker);
-    const std::string at = tracker.Path();
-    Throw(what + ": malformed JSON" + (at.empty() ? "" : " at " + at) + ": " + why);
+    const std::string at = Excerpt(tracker.Path());
+    Throw(what + ": malformed JSON" + (at.empty() ? "" : " at " + at) + ": " + Excerpt(why, 200));
   }
+  // A key given twice in one object would silently keep its last value.
+  PathTracker keys(true);
+  Json::sax_parse(text, &keys);
+  if (!keys.duplicate().empty()) Throw(what + ": duplicate key " + Excerpt(keys.duplicate()));
+  return j;
 }
 
 }  // namespace smctune

@@ -30,6 +30,7 @@ namespace smctune {
 namespace {
 
 namespace fs = std::filesystem;
+using ::testing::EndsWith;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
@@ -526,6 +527,53 @@ TEST_F(ReadJsonFileTest, ReportsMalformedJsonWithThePath) {
   Spit(p, "{\"rbf\": {\"centres\": [[1, 2], [3, -1e400]]}}");
   EXPECT_THAT(InputErrorOf([&] { ReadJsonFile(p.string()); }),
               StartsWith(p.string() + ": malformed JSON at rbf.centres[1][1]: number overflow"));
+}
+
+// A key given twice in one object is refused with its path (nlohmann would keep the last), and
+// nothing may follow the document: garbage, or a NUL (which nlohmann's lexer takes for the end).
+TEST_F(ReadJsonFileTest, RejectsDuplicateKeysAndTrailingBytes) {
+  const fs::path p = dir_ / "gains.json";
+  Spit(p, R"({"controller": "NTSM", "gains": {"k3": 1, "w": 500, "k3": 2}})");
+  EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(p.string()); }),
+            p.string() + ": duplicate key gains.k3");
+  Spit(p, R"({"a": [{"x": 1}, {"y": 2, "x": 3, "y": 4}]})");
+  EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(p.string()); }), p.string() + ": duplicate key a[1].y");
+  Spit(p, R"({"controller": "NTSM", "controller": "NTSM"})");
+  EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(p.string()); }),
+            p.string() + ": duplicate key controller");
+  // The same key in different objects is fine.
+  Spit(p, R"({"a": {"x": 1}, "b": {"x": 2}, "c": [{"x": 3}, {"x": 4}]})");
+  EXPECT_NO_THROW(ReadJsonFile(p.string()));
+
+  Spit(p, std::string("{\"a\": 1}\0garbage", 17));
+  EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(p.string()); }),
+            p.string() + ": a NUL byte at offset 8 (JSON text holds none)");
+  Spit(p, "{\"a\": 1} {\"b\": 2}");
+  EXPECT_THAT(InputErrorOf([&] { ReadJsonFile(p.string()); }),
+              StartsWith(p.string() + ": malformed JSON: "));
+  Spit(p, "{\"a\": 1}\n\t \n");  // trailing white space is fine
+  EXPECT_NO_THROW(ReadJsonFile(p.string()));
+}
+
+// Names are bounded and messages quote at most an excerpt of what they name.
+TEST_F(ReadJsonFileTest, NamesAreBoundedAndMessagesQuoteAnExcerpt) {
+  Json s = {{"name", std::string(256, 'n')}};
+  EXPECT_EQ(ScenarioFromJson(s).name.size(), 256u);
+  s["name"] = std::string(8 << 20, 'n');  // 8 MB
+  const std::string msg = InputErrorOf([&] { ScenarioFromJson(s); });
+  EXPECT_THAT(msg, StartsWith("scenario.name is 8388608 bytes long, a name is at most 256 (\"nnn"));
+  EXPECT_THAT(msg, EndsWith("...\")"));
+  EXPECT_LT(msg.size(), 200u);
+  // An unknown key of 1 MB, and a malformed document with a 1 MB key.
+  Json k = {{std::string(1 << 20, 'k'), 1}};
+  EXPECT_LT(InputErrorOf([&] { ScenarioFromJson(k); }).size(), 2000u);
+  const fs::path p = dir_ / "long.json";
+  Spit(p, "{\"" + std::string(1 << 20, 'k') + "\": }");
+  const std::string parse = InputErrorOf([&] { ReadJsonFile(p.string()); });
+  EXPECT_THAT(parse, HasSubstr(": malformed JSON at kkk"));
+  EXPECT_LT(parse.size(), 600u) << parse.size();
+  Spit(p, "{\"a\": \"" + std::string(1 << 20, 'v') + "}");  // an unterminated string
+  EXPECT_LT(InputErrorOf([&] { ReadJsonFile(p.string()); }).size(), 600u);
 }
 
 TEST_F(ReadJsonFileTest, RejectsDeepNestingBeforeParsing) {
