@@ -22,6 +22,7 @@
 #include <string_view>
 #include <type_traits>
 
+#include "core/excerpt.hpp"
 #include "core/math.hpp"
 
 namespace smctune {
@@ -72,7 +73,7 @@ E FromString(std::string_view s, std::string_view field, bool ignore_case = fals
   };
   for (const EnumName<E>& n : EnumNames(E{}))
     if (same(n.name, s)) return n.value;
-  throw InputError(std::string(field) + " = \"" + std::string(s) +
+  throw InputError(std::string(field) + " = \"" + Excerpt(std::string(s)) +
                    "\" is not one of: " + EnumNameList<E>());
 }
 

@@ -19,19 +19,19 @@ using namespace json_detail;
 SurfaceKind SurfaceKindFromString(const std::string& s, const std::string& path) {
   if (s == "ntsm") return SurfaceKind::kNtsm;
   if (s == "nftsm") return SurfaceKind::kNftsm;
-  Throw(path + " = \"" + s + "\" is not one of: ntsm, nftsm");
+  Throw(path + " = \"" + Excerpt(s) + "\" is not one of: ntsm, nftsm");
 }
 
 ReachingKind ReachingKindFromString(const std::string& s, const std::string& path) {
   if (s == "exponential") return ReachingKind::kExponential;
   if (s == "second_power") return ReachingKind::kSecondPower;
-  Throw(path + " = \"" + s + "\" is not one of: exponential, second_power");
+  Throw(path + " = \"" + Excerpt(s) + "\" is not one of: exponential, second_power");
 }
 
 ModelKind ModelKindFromString(const std::string& s, const std::string& path) {
   if (s == "exact") return ModelKind::kExact;
   if (s == "rbf") return ModelKind::kRbf;
-  Throw(path + " = \"" + s + "\" is not one of: exact, rbf");
+  Throw(path + " = \"" + Excerpt(s) + "\" is not one of: exact, rbf");
 }
 
 // ---- blocks ----------------------------------------------------------------------------------
@@ -180,7 +180,7 @@ ControllerConfig GainSetFromJson(const Json& j) {
     try {
       which = PaperControllerFromString(name);
     } catch (const InputError&) {
-      Throw("controller \"" + name +
+      Throw("controller \"" + Excerpt(name) +
             "\" is not one of: NTSM, NFTSM, SPNFTSM, RBFSPNFTSM, RBFDOSPNFTSM, custom");
     }
     c = PaperPreset(which);  // c.name is the canonical preset name
