@@ -461,6 +461,34 @@ TEST_F(CliTest, ValidateReportEscapesLabels) {
   }
 }
 
+// The reproductions of issue 24 on JSON input: a key given twice, bytes after the document, an
+// 8 MB name: each refused with one short line, nothing written.
+TEST_F(CliTest, DuplicateKeysTrailingBytesAndHugeNamesAreRefused) {
+  Write("dup.json", R"({"controller": "SPNFTSM", "gains": {"k3": 80, "k3": 90}})");
+  ExpectBadInput(Smctune("simulate --gains " + (tmp_ / "dup.json").string() + " --out " +
+                             (tmp_ / "o").string(),
+                         tmp_),
+                 (tmp_ / "dup.json").string() + ": duplicate key gains.k3");
+  std::ofstream(tmp_ / "nul.json", std::ios::binary)
+      << std::string("{\"controller\": \"SPNFTSM\"}\0garbage", 33);
+  ExpectBadInput(Smctune("simulate --gains " + (tmp_ / "nul.json").string() + " --out " +
+                             (tmp_ / "o").string(),
+                         tmp_),
+                 "a NUL byte at offset 25");
+  Write("huge.json", "{\"name\": \"" + std::string(8 << 20, 'n') + "\", \"duration\": 0.1}");
+  const CmdResult r = Smctune(
+      "simulate --scenario " + (tmp_ / "huge.json").string() + " --out " + (tmp_ / "o").string(),
+      tmp_);
+  ExpectBadInput(r, "scenario.name is 8388608 bytes long, a name is at most 256");
+  EXPECT_LT(r.err.size(), 300u);
+  Write("ctl.json", "{\"controller\": \"" + std::string(1 << 20, 'c') + "\"}");
+  const CmdResult c = Smctune(
+      "simulate --gains " + (tmp_ / "ctl.json").string() + " --out " + (tmp_ / "o").string(), tmp_);
+  ExpectBadInput(c, "is not one of");
+  EXPECT_LT(c.err.size(), 400u);
+  EXPECT_FALSE(fs::exists(tmp_ / "o"));
+}
+
 TEST_F(CliTest, OutputFoldersAreRefusedOrReplacedWhole) {
   WriteShortScenarios();
   const std::string common =
