@@ -190,6 +190,9 @@ StudyDir ResumeStudyDir(const std::string& dir, const std::string& inputs) {
                          ": the study's inputs changed since it began (a scenario or gain file it "
                          "reads was edited); start a new study instead");
     }
+    // A killed run in DIR.partial beside a non-empty DIR was a --force run: it replaces DIR
+    // when it ends, as it would have.
+    d.replace = at == d.work && NonEmptyDir(d.final);
     if (at == d.final) {
       // A study that ended (or was stopped by a signal) continues in DIR.partial like any other.
       std::error_code ec;

@@ -489,6 +489,29 @@ TEST_F(CliTest, DuplicateKeysTrailingBytesAndHugeNamesAreRefused) {
   EXPECT_FALSE(fs::exists(tmp_ / "o"));
 }
 
+// A --force run over a finished study, killed: its resume ends with its own result in DIR (it
+// failed with "cannot rename DIR.partial to DIR: Directory not empty").
+TEST_F(CliTest, AKilledForceRunOverAFinishedStudyResumes) {
+  WriteShortScenarios();
+  const std::string first = "tune --scenario " + (tmp_ / "s41.json").string() +
+                            " --free k3,k4 --budget 20 --seed 3 --algorithm LN_BOBYQA --out ";
+  const std::string second = "tune --scenario " + (tmp_ / "s41.json").string() +
+                             " --free k3,k4 --budget 40 --seed 4 --algorithm LN_BOBYQA --out ";
+  const fs::path dir = tmp_ / "d", ref = tmp_ / "ref";
+  ASSERT_EQ(Smctune(first + dir.string(), tmp_).code, 0);
+  ASSERT_EQ(Smctune(second + ref.string(), tmp_).code, 0);
+  EXPECT_NE(
+      Smctune(second + dir.string() + " --force", tmp_, "SMCTUNE_TEST_INTERRUPT=KILL:20:flush ")
+          .code,
+      0);
+  ASSERT_TRUE(fs::exists(dir.string() + ".partial/study.db"));
+  ASSERT_TRUE(fs::exists(dir / "gains.json"));
+  const CmdResult r = Smctune("tune --resume " + dir.string(), tmp_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(WithoutProvenance(dir / "gains.json"), WithoutProvenance(ref / "gains.json"));
+  EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
+}
+
 TEST_F(CliTest, OutputFoldersAreRefusedOrReplacedWhole) {
   WriteShortScenarios();
   const std::string common =
