@@ -247,8 +247,16 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
 
   g_interrupted = false;
   g_signal = 0;
-  auto previous_int = std::signal(SIGINT, OnStopSignal);
-  auto previous_term = std::signal(SIGTERM, OnStopSignal);
+  // Kept until the last file is written: a signal during the final checks must not kill the
+  // run before gains.json exists (the guard restores the previous handlers on every exit).
+  struct SignalGuard {
+    void (*previous_int)(int) = std::signal(SIGINT, OnStopSignal);
+    void (*previous_term)(int) = std::signal(SIGTERM, OnStopSignal);
+    ~SignalGuard() {
+      std::signal(SIGINT, previous_int);
+      std::signal(SIGTERM, previous_term);
+    }
+  } const signal_guard;
   const bool tty = isatty(STDERR_FILENO);
   long last_logged = -1;
   const auto t0 = std::chrono::steady_clock::now();
@@ -275,12 +283,11 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   if (resumed > 0)
     err << "[tune] resuming " << dir.final << ": " << resumed << " stored evaluations\n";
   TuneResult r = RunTune(problem, opt, &g_interrupted, progress, &cached);
-  std::signal(SIGINT, previous_int);
-  std::signal(SIGTERM, previous_term);
   if (tty) err << "\n";
   if (const auto failure = store->write_failure())
     throw InputError(*failure + "; the study so far is in " + dir.work + ": --resume " + dir.final +
                      " continues it");
+  if (const int sig = TestFinalSignal()) std::raise(sig);  // a test stands for a late signal
   if (r.interrupted) err << "[tune] interrupted: writing the best valid set so far\n";
   Json gains = TuneResultJson(problem, opt, prov, r);
   // The ensemble is read once here for the annotation and the robustness check's base.
@@ -317,7 +324,9 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   dir.Commit();
   out << TuneResultMarkdown(problem, r);
   out << "\nwrote " << dir.final << "/gains.json, history.csv and study.db\n";
-  if (!r.interrupted) return 0;
+  // A signal after the run ended (in the final checks) stops nothing: the outputs are whole,
+  // and the exit code still says that a stop was asked for.
+  if (!r.interrupted && g_signal.load() == 0) return 0;
   return g_signal.load() == SIGTERM ? 143 : 130;
 }
 

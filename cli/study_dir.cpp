@@ -279,8 +279,16 @@ void InstallTestInterruptHook(StudyStore* store) {
   const int sig = name == "INT" ? SIGINT : name == "TERM" ? SIGTERM : name == "KILL" ? SIGKILL : 0;
   if (sig == 0 || c1 == std::string::npos)
     throw InputError("SMCTUNE_TEST_INTERRUPT = \"" + spec + "\" must read INT|TERM|KILL:N[:flush]");
+  if (spec.substr(c1 + 1) == "final") return;  // TestFinalSignal
   const long n = std::atol(spec.c_str() + c1 + 1);
   store->SetInterruptHook(n, sig, spec.find(":flush") != std::string::npos);
+}
+
+int TestFinalSignal() {
+  const char* env = std::getenv("SMCTUNE_TEST_INTERRUPT");
+  if (!env) return 0;
+  const std::string spec = env;
+  return spec == "INT:final" ? SIGINT : spec == "TERM:final" ? SIGTERM : 0;
 }
 
 }  // namespace smctune

@@ -104,5 +104,8 @@ Json StudyInputs(const SimulationTuningProblem& problem, const TuneArgs& a);
 /// store at its size once N evaluations have been recorded (a full disk, StudyStore::SetFullHook).
 /// Unset: nothing.
 void InstallTestInterruptHook(StudyStore* store);
+/// Test hook: SMCTUNE_TEST_INTERRUPT="INT|TERM:final" names the signal to raise once the tuning
+/// run has ended, in its final checks (0 otherwise).
+int TestFinalSignal();
 
 }  // namespace smctune

@@ -512,6 +512,27 @@ TEST_F(CliTest, AKilledForceRunOverAFinishedStudyResumes) {
   EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
 }
 
+// A signal in the final checks (after the run, before gains.json) finishes the outputs whole
+// instead of killing the run: the handlers stay until the last file is written.
+TEST_F(CliTest, ASignalInTheFinalChecksStillWritesTheOutputs) {
+  WriteShortScenarios();
+  const std::string common = "tune --scenario " + (tmp_ / "s41.json").string() +
+                             " --free k3,k4 --budget 20 --seed 3 --algorithm LN_BOBYQA --out ";
+  ASSERT_EQ(Smctune(common + (tmp_ / "ref").string(), tmp_).code, 0);
+  for (const char* sig : {"TERM", "INT"}) {
+    SCOPED_TRACE(sig);
+    const fs::path dir = tmp_ / sig;
+    const CmdResult r = Smctune(common + dir.string(), tmp_,
+                                std::string("SMCTUNE_TEST_INTERRUPT=") + sig + ":final ");
+    EXPECT_EQ(r.code, std::string(sig) == "TERM" ? 143 : 130) << r.err;
+    ASSERT_TRUE(fs::exists(dir / "gains.json"));
+    EXPECT_TRUE(fs::exists(dir / "history.csv"));
+    EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
+    EXPECT_EQ(WithoutProvenance(dir / "gains.json"),
+              WithoutProvenance(tmp_ / "ref" / "gains.json"));
+  }
+}
+
 TEST_F(CliTest, OutputFoldersAreRefusedOrReplacedWhole) {
   WriteShortScenarios();
   const std::string common =
