@@ -222,7 +222,7 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
       given.resume ? ResumeStudyDir(*given.resume, inputs) : CreateStudyDir(a.out_dir, a.force);
   auto store = std::make_unique<StudyStore>(dir.store_path());
   if (!given.resume) {
-    store->SetMeta("command", Json(a.command).dump());
+    store->SetMeta("command", Json(RecordedCommand(a.command)).dump());
     store->SetMeta("inputs", inputs);
   }
   store->SetMeta("status", "running");

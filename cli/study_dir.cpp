@@ -206,6 +206,34 @@ StudyDir ResumeStudyDir(const std::string& dir, const std::string& inputs) {
   return d;
 }
 
+std::vector<std::string> RecordedCommand(const std::vector<std::string>& args) {
+  static const char* const kFileOptions[] = {"--scenario", "--gains", "--ensemble"};
+  auto absolute = [](const std::string& v) {
+    std::error_code ec;
+    if (v.empty() || fs::path(v).is_absolute() || !fs::is_regular_file(v, ec)) return v;
+    const fs::path a = fs::absolute(v, ec);
+    return ec ? v : a.lexically_normal().string();
+  };
+  std::vector<std::string> out;
+  bool values = false;  // the tokens after a file option, up to the next option
+  for (const std::string& t : args) {
+    if (!t.empty() && t[0] == '-') {
+      values = false;
+      std::string recorded = t;
+      for (const char* o : kFileOptions) {
+        const std::string name = o;
+        if (t == name) values = true;
+        if (t.rfind(name + "=", 0) == 0)
+          recorded = name + "=" + absolute(t.substr(name.size() + 1));
+      }
+      out.push_back(recorded);
+    } else {
+      out.push_back(values ? absolute(t) : t);
+    }
+  }
+  return out;
+}
+
 TuneArgs ResumedTuneArgs(const std::string& dir) {
   const std::string at = FindStudy(Trim(dir));
   if (at.empty())

@@ -21,6 +21,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli/cli.hpp"
 #include "results/json_io.hpp"
@@ -93,6 +94,9 @@ class OutputRun {
 /// stopped by a signal or has ended), locked first (refused, naming the pid, while a live run
 /// holds it), whose recorded inputs must equal `inputs`.
 StudyDir ResumeStudyDir(const std::string& dir, const std::string& inputs);
+/// The tune arguments `args` as a study records them: the files named by --scenario, --gains
+/// and --ensemble by absolute path, so that --resume works from any working directory.
+std::vector<std::string> RecordedCommand(const std::vector<std::string>& args);
 /// The tune arguments recorded in the study in `dir`, with `out_dir` = dir.
 TuneArgs ResumedTuneArgs(const std::string& dir);
 /// The resolved inputs of a study (scenarios, base gain set, free parameters and bounds, cost,

@@ -533,6 +533,25 @@ TEST_F(CliTest, ASignalInTheFinalChecksStillWritesTheOutputs) {
   }
 }
 
+// A study begun with relative input paths resumes from another working directory: the study
+// records its input files by absolute path.
+TEST_F(CliTest, AStudyWithRelativeInputsResumesFromElsewhere) {
+  WriteShortScenarios();
+  const std::string args = " --free k3,k4 --budget 40 --seed 3 --algorithm LN_BOBYQA --out ";
+  ASSERT_EQ(Smctune("tune --scenario s41.json" + args + "ref", tmp_, "", tmp_).code, 0);
+  EXPECT_NE(Smctune("tune --scenario s41.json" + args + "d", tmp_,
+                    "SMCTUNE_TEST_INTERRUPT=KILL:20:flush ", tmp_)
+                .code,
+            0);
+  ASSERT_TRUE(fs::exists(tmp_ / "d.partial" / "study.db"));
+  fs::create_directories(tmp_ / "elsewhere");
+  const CmdResult r =
+      Smctune("tune --resume " + (tmp_ / "d").string(), tmp_, "", tmp_ / "elsewhere");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(WithoutProvenance(tmp_ / "d" / "gains.json"),
+            WithoutProvenance(tmp_ / "ref" / "gains.json"));
+}
+
 TEST_F(CliTest, OutputFoldersAreRefusedOrReplacedWhole) {
   WriteShortScenarios();
   const std::string common =
