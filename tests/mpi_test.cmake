@@ -59,6 +59,23 @@ foreach(np 1 2 2-lanes)
   endif()
 endforeach()
 
+# A study killed under mpirun resumes under mpirun to the same result: every rank opens the
+# store at once to read the study's command (the store's busy timeout makes them wait for each
+# other's lock instead of failing with "database is locked").
+execute_process(COMMAND ${CMAKE_COMMAND} -E env SMCTUNE_TEST_INTERRUPT=KILL:20:flush
+                        ${MPIRUN} -x SMCTUNE_TEST_INTERRUPT -np 2 ${EXE} ${TUNE}
+                        --out ${WORK_DIR}/tune-killed
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+if(rc EQUAL 0 OR NOT EXISTS ${WORK_DIR}/tune-killed.partial/study.db)
+  message(FATAL_ERROR "the killed mpirun -np 2 tune (${rc}) left no study to resume")
+endif()
+run(resume-np2 ${MPIRUN} -np 2 ${EXE} tune --resume ${WORK_DIR}/tune-killed)
+gains_without_provenance(${WORK_DIR}/tune-killed/gains.json got)
+if(NOT got STREQUAL ref)
+  message(FATAL_ERROR "gains.json of the resumed mpirun -np 2 tune differs from the run without "
+                      "mpirun")
+endif()
+
 # validate: 5 held-out samples x 2 sets, spread unevenly over 2 and 3 ranks.
 set(VALIDATE validate --gains ${SOURCE_DIR}/results/gains/rbfdospnftsm-paper-4.1.json
     --ensemble ${ENSEMBLE} --first 1000 --samples 5 --threads 1)
