@@ -21,7 +21,8 @@ std::string Pct(double v) { return FormatNumber("%.1f%%", 100.0 * v); }
 std::string Failures(const Json& f) {
   std::string s;
   for (const auto& item : f.items())
-    s += (s.empty() ? "" : ", ") + item.key() + " " + std::to_string(item.value().get<long>());
+    s += (s.empty() ? "" : ", ") + MarkdownText(item.key()) + " " +
+         std::to_string(item.value().get<long>());
   return s.empty() ? "none" : s;
 }
 
@@ -40,10 +41,10 @@ std::string OtherEnsembleLine(const Json& set, const Json& ensemble) {
   const Json& on = Get(set, "tuned_on");
   if (!on.is_object() || on["same_ensemble"] != false) return "";
   const Json& here = Get(ensemble, "fnv1a64");
-  return set["label"].get<std::string>() +
-         " was **tuned on a different ensemble**: " + on["file"].get<std::string>() + " (fnv1a64 " +
-         on["fnv1a64"].get<std::string>() + "), not this validation's " +
-         ensemble["file"].get<std::string>() + " (fnv1a64 " +
+  return MarkdownText(set["label"].get<std::string>()) +
+         " was **tuned on a different ensemble**: " + MarkdownText(on["file"].get<std::string>()) +
+         " (fnv1a64 " + on["fnv1a64"].get<std::string>() + "), not this validation's " +
+         MarkdownText(ensemble["file"].get<std::string>()) + " (fnv1a64 " +
          (here.is_string() ? here.get<std::string>() : std::string("n/a")) + ")";
 }
 
@@ -62,14 +63,14 @@ std::string InfluenceMarkdown(const Json& v) {
       v["influence_rule"].get<std::string>() + ".\n\n| parameter |";
   for (const Json* s : sets) {  // appended piece by piece: GCC 12's -Wrestrict false positive
     md += ' ';
-    md += (*s)["label"].get<std::string>();
+    md += MarkdownText((*s)["label"].get<std::string>());
     md += " |";
   }
   md += "\n|---|";
   for (std::size_t i = 0; i < sets.size(); ++i) md += "---|";
   md += "\n";
   for (const auto& item : (*sets[0])["influence"]["spearman"].items()) {
-    md += "| " + item.key() + " |";
+    md += "| " + MarkdownText(item.key()) + " |";
     for (const Json* s : sets) {
       const Json& in = (*s)["influence"];
       const Json& abs = Get(Get(in, "spearman_abs"), item.key());
@@ -89,7 +90,7 @@ std::string InfluenceMarkdown(const Json& v) {
     const Json& in = (*s)["influence"];
     std::string cell = "none";
     if (in["most_influential"].is_string()) {
-      const std::string path = in["most_influential"].get<std::string>();
+      const std::string path = MarkdownText(in["most_influential"].get<std::string>());
       cell = "**" + (in["most_influential_of"] == "abs" ? "abs(" + path + ")" : path) + "** " +
              Rho(in["most_influential_spearman"]);
     }
@@ -118,13 +119,14 @@ std::string PlotsMarkdown(const Json& p) {
     if (f["png"].is_string())
       files +=
           " [png](" + f["png"].get<std::string>() + ") [svg](" + f["svg"].get<std::string>() + ")";
-    md += "| " + f["name"].get<std::string>() + " | " + f["title"].get<std::string>() + " | " +
-          files + " |\n";
+    md += "| " + MarkdownText(f["name"].get<std::string>()) + " | " +
+          MarkdownText(f["title"].get<std::string>()) + " | " + files + " |\n";
   }
   md += "\n";
   for (const Json& f : p["figures"])
     if (f["png"].is_string())
-      md += "![" + f["title"].get<std::string>() + "](" + f["png"].get<std::string>() + ")\n\n";
+      md += "![" + MarkdownText(f["title"].get<std::string>()) + "](" +
+            f["png"].get<std::string>() + ")\n\n";
   return md;
 }
 
@@ -185,9 +187,9 @@ std::string ValidationReportMarkdown(const Json& v) {
   const Json& e = v["ensemble"];
   const long long first = e["first"].get<long long>(), n = e["samples"].get<long long>();
   std::string md = "# Held-out validation\n\n";
-  md += "Ensemble `" + e["file"].get<std::string>() + "` (seed " + Get(e, "seed").dump() +
-        "), samples " + std::to_string(first) + ".." + std::to_string(first + n - 1) + " (" +
-        std::to_string(n) + " samples).\n\n";
+  md += "Ensemble " + MarkdownText(e["file"].get<std::string>()) + " (seed " +
+        Get(e, "seed").dump() + "), samples " + std::to_string(first) + ".." +
+        std::to_string(first + n - 1) + " (" + std::to_string(n) + " samples).\n\n";
   std::string filters;  // the filters of the sets, in order, each once
   for (const Json& s : v["sets"]) {
     const std::string f = s.value("reference_filter", std::string());
@@ -208,10 +210,11 @@ std::string ValidationReportMarkdown(const Json& v) {
     auto ratio = [&](const char* m) {
       return Ratio(Get(Get(s["metrics"], m), "p90_ratio_vs_paper"));
     };
-    md += "| " + s["label"].get<std::string>() + " | " + s["paper"].get<std::string>() + " | " +
-          WinRateCell(w) + " | **" + VerdictText(s) + "** | " + ratio("iae") + " | " +
-          ratio("effort") + " | " + ratio("tv_u") + " | " +
-          std::to_string(s["failures_where_paper_succeeds"].get<long>()) + " |\n";
+    md += "| " + MarkdownText(s["label"].get<std::string>()) + " | " +
+          MarkdownText(s["paper"].get<std::string>()) + " | " + WinRateCell(w) + " | **" +
+          VerdictText(s) + "** | " + ratio("iae") + " | " + ratio("effort") + " | " +
+          ratio("tv_u") + " | " + std::to_string(s["failures_where_paper_succeeds"].get<long>()) +
+          " |\n";
   }
   std::string others;
   for (const Json& s : v["sets"])
@@ -227,14 +230,15 @@ std::string ValidationReportMarkdown(const Json& v) {
       "## Outcomes\n\n| set | controller | reference filter | realisation | samples | ok | "
       "failures |\n|---|---|---|---|---|---|---|\n";
   for (const Json& s : v["sets"])
-    md += "| " + s["label"].get<std::string>() + " | " + s["controller"].get<std::string>() +
-          " | " + s.value("reference_filter", std::string("n/a")) + " | " +
-          s.value("realisation", std::string("continuous")) + " | " +
+    md += "| " + MarkdownText(s["label"].get<std::string>()) + " | " +
+          MarkdownText(s["controller"].get<std::string>()) + " | " +
+          s.value("reference_filter", std::string("n/a")) + " | " +
+          MarkdownText(s.value("realisation", std::string("continuous"))) + " | " +
           std::to_string(s["samples"].get<long>()) + " | " + std::to_string(s["ok"].get<long>()) +
           " | " + Failures(s["failures"]) + " |\n";
 
   for (const Json& s : v["sets"]) {
-    md += "\n## " + s["label"].get<std::string>() + "\n\n";
+    md += "\n## " + MarkdownText(s["label"].get<std::string>()) + "\n\n";
     if (const std::string other = OtherEnsembleLine(s, e); !other.empty())
       md += other + "; its training range is not a range of these samples.\n\n";
     else if (!s["train"].is_null()) {
@@ -248,8 +252,8 @@ std::string ValidationReportMarkdown(const Json& v) {
              : "\n|---|---|---|---|---|---|---|\n";
     for (const auto& item : s["metrics"].items()) {
       const Json& m = item.value();
-      md += "| " + item.key() + " | " + m["n"].dump() + " | " + Value(m["mean"]) + " | " +
-            Value(m["p50"]) + " | " + Value(m["p90"]) + " | " + Value(m["p99"]) + " | " +
+      md += "| " + MarkdownText(item.key()) + " | " + m["n"].dump() + " | " + Value(m["mean"]) +
+            " | " + Value(m["p50"]) + " | " + Value(m["p90"]) + " | " + Value(m["p99"]) + " | " +
             Value(m["max"]) + " |";
       if (vs) {
         md += ' ';

@@ -1,13 +1,19 @@
 // End-to-end tests of the smctune executable: exit codes, one-line errors, nothing written on
 // bad input, replay of written summaries and tuned gain sets, determinism across threads.
+#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <random>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
@@ -276,6 +282,303 @@ TEST_F(CliTest, InterruptedStudiesResumeToTheUninterruptedResult) {
               ref_simulated);
     EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
   }
+}
+
+// A store write failure (the disk full) is not a failed candidate: the run stops with exit 2
+// and a line naming the store and SQLite's error, and the folder it leaves resumes to the
+// uninterrupted result.
+TEST_F(CliTest, AStoreWriteFailureStopsTheRunAndTheStudyResumes) {
+  WriteShortScenarios();
+  const std::string common = "tune --scenario " + (tmp_ / "s41.json").string() +
+                             " --free alpha1,k3,k4,k --budget 60 --seed 3 --starts 2"
+                             " --algorithm GN_CRS2_LM,LN_BOBYQA --threads 2 --out ";
+  ASSERT_EQ(Smctune(common + (tmp_ / "ref").string(), tmp_).code, 0);
+  const fs::path dir = tmp_ / "full";
+  const CmdResult r = Smctune(common + dir.string(), tmp_, "SMCTUNE_TEST_STORE_FULL=20 ");
+  EXPECT_EQ(r.code, 2) << r.err;
+  const std::string last = r.err.substr(r.err.rfind('\n', r.err.size() - 2) + 1);
+  EXPECT_THAT(last, HasSubstr("smctune: error: study store " + dir.string() +
+                              ".partial/study.db: cannot record evaluations: database or disk "
+                              "is full; the study so far is in "));
+  EXPECT_THAT(last, HasSubstr("--resume " + dir.string() + " continues it"));
+  EXPECT_FALSE(fs::exists(dir));
+  ASSERT_TRUE(fs::exists(dir.string() + ".partial/study.db"));
+  const CmdResult res = Smctune("tune --resume " + dir.string(), tmp_);
+  ASSERT_EQ(res.code, 0) << res.err;
+  EXPECT_EQ(WithoutProvenance(dir / "gains.json"), WithoutProvenance(tmp_ / "ref" / "gains.json"));
+  EXPECT_EQ(cli_test::Slurp(dir / "history.csv").find("exception"), std::string::npos);
+}
+
+// history.csv without its wall_seconds column (the last), which a replay does not reproduce.
+std::string HistoryWithoutWallTimes(const fs::path& p) {
+  std::istringstream in(cli_test::Slurp(p));
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+// A damaged study.db is never replayed into a different result: the resume refuses it (exit 2,
+// one line naming the damage) or, where the damage touched nothing the study holds, ends with
+// the same gains and history.
+TEST_F(CliTest, ADamagedStoreIsRefusedNeverReplayedDifferently) {
+  WriteShortScenarios();
+  const fs::path ref = tmp_ / "ref";
+  ASSERT_EQ(
+      Smctune("tune --scenario " + (tmp_ / "s41.json").string() +
+                  " --free k3,k4 --budget 30 --seed 3 --algorithm LN_BOBYQA --out " + ref.string(),
+              tmp_)
+          .code,
+      0);
+  const std::string gains = WithoutProvenance(ref / "gains.json");
+  const std::string history = HistoryWithoutWallTimes(ref / "history.csv");
+  std::string bytes;
+  {
+    std::ifstream in(ref / "study.db", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  // Resumes a copy of the finished study whose study.db is `damaged`.
+  auto resume = [&](const std::string& damaged, const std::string& name) {
+    const fs::path d = tmp_ / name;
+    fs::copy(ref, d, fs::copy_options::recursive);
+    std::ofstream(d / "study.db", std::ios::binary | std::ios::trunc) << damaged;
+    return std::make_pair(d, Smctune("tune --resume " + d.string(), tmp_));
+  };
+  // Row data: a bit of the cost of the history's third evaluation, where the evaluations table
+  // and the history table hold it.
+  std::istringstream rows(cli_test::Slurp(ref / "history.csv"));
+  std::string line;
+  for (int i = 0; i < 3; ++i) std::getline(rows, line);
+  std::vector<std::string> cells;
+  for (std::stringstream ls(line); std::getline(ls, cells.emplace_back(), ',');) {
+  }
+  const double cost = std::strtod(cells.at(3).c_str(), nullptr);
+  std::string needle(sizeof cost, '\0');
+  std::memcpy(needle.data(), &cost, sizeof cost);
+  int found = 0;
+  for (auto at = bytes.find(needle); at != std::string::npos; at = bytes.find(needle, at + 1)) {
+    std::string damaged = bytes;
+    damaged[at + 1] = static_cast<char>(damaged[at + 1] ^ 0x04);
+    const auto [d, r] = resume(damaged, "row" + std::to_string(found++));
+    ExpectBadInput(r, "study.db is damaged: ");
+    EXPECT_THAT(r.err, HasSubstr("fails its checksum"));
+  }
+  EXPECT_GE(found, 2);  // in the evaluations and in the history
+  // Flipped bits anywhere (seeded): refused with one line, or the same result.
+  std::mt19937 rng(24);
+  for (int trial = 0; trial < 12; ++trial) {
+    std::string damaged = bytes;
+    const int flips = 1 + static_cast<int>(rng() % 3);
+    std::string where;
+    for (int f = 0; f < flips; ++f) {
+      const std::size_t at = rng() % damaged.size();
+      damaged[at] = static_cast<char>(damaged[at] ^ (1 << (rng() % 8)));
+      where.push_back(' ');
+      where += std::to_string(at);
+    }
+    SCOPED_TRACE("bits flipped at" + where);
+    const auto [d, r] = resume(damaged, "flip" + std::to_string(trial));
+    if (r.code == 0) {
+      EXPECT_EQ(WithoutProvenance(d / "gains.json"), gains);
+      EXPECT_EQ(HistoryWithoutWallTimes(d / "history.csv"), history);
+    } else {
+      EXPECT_EQ(r.code, 2) << r.err;
+      const std::string last = r.err.substr(r.err.rfind('\n', r.err.size() - 2) + 1);
+      EXPECT_THAT(last, ::testing::StartsWith("smctune: error: ")) << r.err;
+    }
+  }
+}
+
+// A study without its command (the run was killed as it began, or the -wal that held its first
+// writes is gone) says which.
+TEST_F(CliTest, AStudyWithoutItsCommandSaysTheWalWasLost) {
+  const fs::path d = tmp_ / "d";
+  fs::create_directories(d.string() + ".partial");
+  { const StudyStore store(d.string() + ".partial/study.db"); }
+  ExpectBadInput(Smctune("tune --resume " + d.string(), tmp_),
+                 "the study records no command: its write-ahead log " + d.string() +
+                     ".partial/study.db-wal is missing (lost with what it held)");
+}
+
+// A live folder is locked (cli/study_dir.hpp): while a process holds the flock of
+// DIR.partial/smctune.lock, a new run into DIR (with or without --force) and a --resume are
+// refused naming its pid; once the holder is gone its lock is taken over.
+TEST_F(CliTest, ALiveFolderIsRefusedNamingItsHolder) {
+  WriteShortScenarios();
+  const fs::path dir = tmp_ / "live";
+  const std::string common = "tune --scenario " + (tmp_ / "s41.json").string() +
+                             " --free k3,k4 --budget 40 --seed 3 --algorithm LN_BOBYQA --out " +
+                             dir.string();
+  // A killed run leaves DIR.partial (its lock file too, released by the kernel).
+  EXPECT_NE(Smctune(common, tmp_, "SMCTUNE_TEST_INTERRUPT=KILL:20:flush ").code, 0);
+  ASSERT_TRUE(fs::exists(dir.string() + ".partial/study.db"));
+  // This process stands for a live run writing the folder.
+  const std::string lock_file = dir.string() + ".partial/smctune.lock";
+  const int fd = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string pid = std::to_string(::getpid());
+  ASSERT_EQ(::ftruncate(fd, 0), 0);
+  ASSERT_EQ(::pwrite(fd, pid.data(), pid.size(), 0), static_cast<ssize_t>(pid.size()));
+  const std::string live = "a running smctune (pid " + pid + ") is writing " + dir.string() +
+                           ".partial; wait for it to end or stop it";
+  ExpectBadInput(Smctune("tune --resume " + dir.string(), tmp_),
+                 "--resume " + dir.string() + ": " + live);
+  ExpectBadInput(Smctune(common + " --force", tmp_), "--out " + dir.string() + ": " + live);
+  const CmdResult plain = Smctune(common, tmp_);
+  ExpectBadInput(plain, live);
+  EXPECT_THAT(plain.err, ::testing::Not(HasSubstr("interrupted")));
+  EXPECT_TRUE(fs::exists(dir.string() + ".partial/study.db"));  // nothing of it was touched
+  ::close(fd);
+  // The holder is gone: the study resumes, and its folder keeps no lock file.
+  const CmdResult res = Smctune("tune --resume " + dir.string(), tmp_);
+  ASSERT_EQ(res.code, 0) << res.err;
+  EXPECT_TRUE(fs::exists(dir / "gains.json"));
+  EXPECT_FALSE(fs::exists(dir / "smctune.lock"));
+  EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
+}
+
+// Names reach CSV files as fields (results/csv.hpp): a scenario named "pend,ulum" gives a
+// history.csv that the tool's own compare reads.
+TEST_F(CliTest, AScenarioNameWithACommaRoundTripsThroughHistoryCsv) {
+  Write("s.json", R"({"name": "pend,ulum", "duration": 0.5})");
+  const fs::path t = tmp_ / "t";
+  const CmdResult tune = Smctune(
+      "tune --scenario " + (tmp_ / "s.json").string() + " --free k3 --budget 6 --out " + t.string(),
+      tmp_);
+  ASSERT_EQ(tune.code, 0) << tune.err;
+  EXPECT_THAT(cli_test::Slurp(t / "history.csv"), HasSubstr(",\"pend,ulum.iae\","));
+  const CmdResult cmp = Smctune("compare --gains " + (t / "gains.json").string() + " --scenario " +
+                                    (tmp_ / "s.json").string() + " --out " + (tmp_ / "c").string(),
+                                tmp_);
+  EXPECT_EQ(cmp.code, 0) << cmp.err;
+  EXPECT_TRUE(fs::exists(tmp_ / "c" / "report.md"));
+}
+
+// A gains file named like Markdown and HTML: validate's report.md keeps every table row whole
+// and holds no heading, tag or entity the name brought.
+TEST_F(CliTest, ValidateReportEscapesLabels) {
+  Write("e.json", R"({"base": {"name": "short", "duration": 0.05},
+    "uncertain": {"x0.0": {"dist": "uniform", "low": -0.1, "high": 0.1}}, "seed": 3})");
+  const std::string name = "g|x <img src=x onerror=alert(1)> &amp;\n# head.json";
+  Write(name, R"({"controller": "SPNFTSM", "gains": {"k3": 80}})");
+  const fs::path out = tmp_ / "v";
+  const CmdResult r = Smctune("validate --gains '" + (tmp_ / name).string() + "' --ensemble " +
+                                  (tmp_ / "e.json").string() + " --samples 2 --out " + out.string(),
+                              tmp_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string md = cli_test::Slurp(out / "report.md");
+  for (auto at = md.find("<img"); at != std::string::npos; at = md.find("<img", at + 1))
+    EXPECT_EQ(md[at - 1], '\\') << md;  // only as escaped text
+  EXPECT_EQ(md.find("\n# head"), std::string::npos) << md;
+  EXPECT_EQ(md.find(" &amp;"), std::string::npos) << md;
+  EXPECT_THAT(md, HasSubstr("g\\|x \\<img src=x onerror=alert(1)> \\&amp;\\n# head.json"));
+  // Every row of every table has as many unescaped | as its header.
+  std::istringstream in(md);
+  std::string line;
+  std::size_t header_bars = 0;
+  while (std::getline(in, line)) {
+    std::size_t bars = 0;
+    for (std::size_t i = 0; i < line.size(); ++i)
+      if (line[i] == '|' && (i == 0 || line[i - 1] != '\\')) ++bars;
+    if (bars == 0) {
+      header_bars = 0;
+    } else if (header_bars == 0) {
+      header_bars = bars;
+    } else {
+      EXPECT_EQ(bars, header_bars) << line;
+    }
+  }
+}
+
+// The reproductions of issue 24 on JSON input: a key given twice, bytes after the document, an
+// 8 MB name: each refused with one short line, nothing written.
+TEST_F(CliTest, DuplicateKeysTrailingBytesAndHugeNamesAreRefused) {
+  Write("dup.json", R"({"controller": "SPNFTSM", "gains": {"k3": 80, "k3": 90}})");
+  ExpectBadInput(Smctune("simulate --gains " + (tmp_ / "dup.json").string() + " --out " +
+                             (tmp_ / "o").string(),
+                         tmp_),
+                 (tmp_ / "dup.json").string() + ": duplicate key gains.k3");
+  std::ofstream(tmp_ / "nul.json", std::ios::binary)
+      << std::string("{\"controller\": \"SPNFTSM\"}\0garbage", 33);
+  ExpectBadInput(Smctune("simulate --gains " + (tmp_ / "nul.json").string() + " --out " +
+                             (tmp_ / "o").string(),
+                         tmp_),
+                 "a NUL byte at offset 25");
+  Write("huge.json", "{\"name\": \"" + std::string(8 << 20, 'n') + "\", \"duration\": 0.1}");
+  const CmdResult r = Smctune(
+      "simulate --scenario " + (tmp_ / "huge.json").string() + " --out " + (tmp_ / "o").string(),
+      tmp_);
+  ExpectBadInput(r, "scenario.name is 8388608 bytes long, a name is at most 256");
+  EXPECT_LT(r.err.size(), 300u);
+  Write("ctl.json", "{\"controller\": \"" + std::string(1 << 20, 'c') + "\"}");
+  const CmdResult c = Smctune(
+      "simulate --gains " + (tmp_ / "ctl.json").string() + " --out " + (tmp_ / "o").string(), tmp_);
+  ExpectBadInput(c, "is not one of");
+  EXPECT_LT(c.err.size(), 400u);
+  EXPECT_FALSE(fs::exists(tmp_ / "o"));
+}
+
+// A --force run over a finished study, killed: its resume ends with its own result in DIR (it
+// failed with "cannot rename DIR.partial to DIR: Directory not empty").
+TEST_F(CliTest, AKilledForceRunOverAFinishedStudyResumes) {
+  WriteShortScenarios();
+  const std::string first = "tune --scenario " + (tmp_ / "s41.json").string() +
+                            " --free k3,k4 --budget 20 --seed 3 --algorithm LN_BOBYQA --out ";
+  const std::string second = "tune --scenario " + (tmp_ / "s41.json").string() +
+                             " --free k3,k4 --budget 40 --seed 4 --algorithm LN_BOBYQA --out ";
+  const fs::path dir = tmp_ / "d", ref = tmp_ / "ref";
+  ASSERT_EQ(Smctune(first + dir.string(), tmp_).code, 0);
+  ASSERT_EQ(Smctune(second + ref.string(), tmp_).code, 0);
+  EXPECT_NE(
+      Smctune(second + dir.string() + " --force", tmp_, "SMCTUNE_TEST_INTERRUPT=KILL:20:flush ")
+          .code,
+      0);
+  ASSERT_TRUE(fs::exists(dir.string() + ".partial/study.db"));
+  ASSERT_TRUE(fs::exists(dir / "gains.json"));
+  const CmdResult r = Smctune("tune --resume " + dir.string(), tmp_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(WithoutProvenance(dir / "gains.json"), WithoutProvenance(ref / "gains.json"));
+  EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
+}
+
+// A signal in the final checks (after the run, before gains.json) finishes the outputs whole
+// instead of killing the run: the handlers stay until the last file is written.
+TEST_F(CliTest, ASignalInTheFinalChecksStillWritesTheOutputs) {
+  WriteShortScenarios();
+  const std::string common = "tune --scenario " + (tmp_ / "s41.json").string() +
+                             " --free k3,k4 --budget 20 --seed 3 --algorithm LN_BOBYQA --out ";
+  ASSERT_EQ(Smctune(common + (tmp_ / "ref").string(), tmp_).code, 0);
+  for (const char* sig : {"TERM", "INT"}) {
+    SCOPED_TRACE(sig);
+    const fs::path dir = tmp_ / sig;
+    const CmdResult r = Smctune(common + dir.string(), tmp_,
+                                std::string("SMCTUNE_TEST_INTERRUPT=") + sig + ":final ");
+    EXPECT_EQ(r.code, std::string(sig) == "TERM" ? 143 : 130) << r.err;
+    ASSERT_TRUE(fs::exists(dir / "gains.json"));
+    EXPECT_TRUE(fs::exists(dir / "history.csv"));
+    EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
+    EXPECT_EQ(WithoutProvenance(dir / "gains.json"),
+              WithoutProvenance(tmp_ / "ref" / "gains.json"));
+  }
+}
+
+// A study begun with relative input paths resumes from another working directory: the study
+// records its input files by absolute path.
+TEST_F(CliTest, AStudyWithRelativeInputsResumesFromElsewhere) {
+  WriteShortScenarios();
+  const std::string args = " --free k3,k4 --budget 40 --seed 3 --algorithm LN_BOBYQA --out ";
+  ASSERT_EQ(Smctune("tune --scenario s41.json" + args + "ref", tmp_, "", tmp_).code, 0);
+  EXPECT_NE(Smctune("tune --scenario s41.json" + args + "d", tmp_,
+                    "SMCTUNE_TEST_INTERRUPT=KILL:20:flush ", tmp_)
+                .code,
+            0);
+  ASSERT_TRUE(fs::exists(tmp_ / "d.partial" / "study.db"));
+  fs::create_directories(tmp_ / "elsewhere");
+  const CmdResult r =
+      Smctune("tune --resume " + (tmp_ / "d").string(), tmp_, "", tmp_ / "elsewhere");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(WithoutProvenance(tmp_ / "d" / "gains.json"),
+            WithoutProvenance(tmp_ / "ref" / "gains.json"));
 }
 
 TEST_F(CliTest, OutputFoldersAreRefusedOrReplacedWhole) {
