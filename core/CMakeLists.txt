@@ -47,3 +47,7 @@ else()
   set_source_files_properties(batch_kernel_portable.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
   target_compile_definitions(smctune_core PRIVATE SMCTUNE_LANES_PORTABLE_WIDTH=2)
 endif()
+
+# The expression plant's program (core/law_expression.hpp) is instantiated for double here and
+# for the lane vectors in the kernels: no multiply-add fusion here either, at any -march.
+set_source_files_properties(plant_expression.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

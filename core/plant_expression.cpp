@@ -2,37 +2,313 @@
 
 #include <muParser.h>
 
-#include <array>
-#include <atomic>
+#include <algorithm>
 #include <bit>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
 
 #include "core/math.hpp"
 
 namespace smctune {
 
 namespace {
-// sin and cos for expressions: the built-in pendulum's kernels (core/math.hpp, < 1 ulp), with
-// the last argument's pair memoised per thread, since a plant's f and b typically call sin(x1)
-// and cos(x1) several times at one state (the pendulum: five calls, one kernel evaluation).
-struct SinCosMemo {
-  double x = std::numeric_limits<double>::quiet_NaN(), s = 0.0, c = 1.0;
-};
-thread_local SinCosMemo t_sincos;
-inline const SinCosMemo& SinCosOf(double x) {
-  SinCosMemo& m = t_sincos;
-  if (x != m.x) {  // bitwise-equal doubles give equal results; NaN never matches
-    law::SinCosSmall(x, &m.s, &m.c);
-    m.x = x;
-  }
-  return m;
+// muParser's MathImpl<double> definitions (muParserTemplateMagic.h), each one an out-of-line
+// function called by the scalar program and lane by lane by the kernels.
+double MuTan(double v) { return std::tan(v); }
+double MuASin(double v) { return std::asin(v); }
+double MuACos(double v) { return std::acos(v); }
+double MuATan(double v) { return std::atan(v); }
+double MuSinh(double v) { return std::sinh(v); }
+double MuCosh(double v) { return std::cosh(v); }
+double MuTanh(double v) { return std::tanh(v); }
+double MuASinh(double v) { return std::log(v + std::sqrt(v * v + 1)); }
+double MuACosh(double v) { return std::log(v + std::sqrt(v * v - 1)); }
+double MuATanh(double v) { return 0.5 * std::log((1 + v) / (1 - v)); }
+double MuLog2(double v) { return std::log(v) / std::log(2.0); }
+double MuLog10(double v) { return std::log10(v); }
+double MuLog(double v) { return std::log(v); }
+double MuExp(double v) { return std::exp(v); }
+double MuSqrt(double v) { return std::sqrt(v); }
+double MuPow(double a, double b) { return std::pow(a, b); }
+double MuATan2(double a, double b) { return std::atan2(a, b); }
+}  // namespace
+
+namespace law {
+const ExprFn1 kExprFn1[kNumExprFn1] = {MuTan,  MuASin,  MuACos,  MuATan,  MuSinh,
+                                       MuCosh, MuTanh,  MuASinh, MuACosh, MuATanh,
+                                       MuLog2, MuLog10, MuLog,   MuExp,   MuSqrt};
+const ExprFn2 kExprFn2[kNumExprFn2] = {MuPow, MuATan2};
+}  // namespace law
+
+namespace {
+
+using law::ExprInstr;
+using law::ExprOp;
+
+// The functions the compiling parser is given, under muParser's names, so that every function
+// token of its bytecode is one of these pointers. Their values are never used for evaluation
+// except by muParser's constant folding at compile time (sin(1), 2^3, ...), which must give the
+// program's values: hence the same definitions as the program's.
+double MuSin(double v) {
+  double s, c;
+  law::SinCosSmall(v, &s, &c);
+  return s;
 }
-double Sin(double x) { return SinCosOf(x).s; }
-double Cos(double x) { return SinCosOf(x).c; }
+double MuCos(double v) {
+  double s, c;
+  law::SinCosSmall(v, &s, &c);
+  return c;
+}
+double MuAbs(double v) { return (v >= 0) ? v : -v; }
+double MuSign(double v) { return (v < 0) ? -1.0 : (v > 0) ? 1.0 : 0.0; }
+double MuRint(double v) { return std::floor(v + 0.5); }
+double MuNeg(double v) { return -v; }
+double MuSum(const double* a, int n) {
+  double r = 0;
+  for (int i = 0; i < n; ++i) r += a[i];
+  return r;
+}
+double MuAvg(const double* a, int n) { return MuSum(a, n) / static_cast<double>(n); }
+double MuMin(const double* a, int n) {
+  double r = a[0];
+  for (int i = 0; i < n; ++i) r = std::min(r, a[i]);
+  return r;
+}
+double MuMax(const double* a, int n) {
+  double r = a[0];
+  for (int i = 0; i < n; ++i) r = std::max(r, a[i]);
+  return r;
+}
+
+struct Fn1Name {
+  const char* name;
+  int fn;  // index into law::kExprFn1
+};
+constexpr Fn1Name kFn1Names[] = {{"tan", 0},   {"asin", 1},  {"acos", 2},  {"atan", 3},
+                                 {"sinh", 4},  {"cosh", 5},  {"tanh", 6},  {"asinh", 7},
+                                 {"acosh", 8}, {"atanh", 9}, {"log2", 10}, {"log10", 11},
+                                 {"log", 12},  {"ln", 12},   {"exp", 13},  {"sqrt", 14}};
+
+using Raw = mu::erased_fun_type;
+template <class F>
+Raw RawOf(F f) {
+  return reinterpret_cast<Raw>(f);
+}
+
+void DefineFunctions(mu::Parser& p) {
+  p.DefineFun("sin", &MuSin);
+  p.DefineFun("cos", &MuCos);
+  for (const Fn1Name& f : kFn1Names) p.DefineFun(f.name, law::kExprFn1[f.fn]);
+  p.DefineFun("atan2", law::kExprFn2[1]);
+  p.DefineFun("abs", &MuAbs);
+  p.DefineFun("sign", &MuSign);
+  p.DefineFun("rint", &MuRint);
+  p.DefineFun("sum", &MuSum);
+  p.DefineFun("avg", &MuAvg);
+  p.DefineFun("min", &MuMin);
+  p.DefineFun("max", &MuMax);
+  p.DefineInfixOprt("-", &MuNeg);  // muParser's unary minus, under a pointer we know
+}
+
+// muParser's bytecode (ParserByteCode, evaluated by ParserBase::ParseCmdCodeBulk) as a program.
+class Translator {
+ public:
+  Translator(const mu::SToken* tok, const double* x1, const double* x2, const std::string& field,
+             const std::string& text)
+      : tok_(tok), x1_(x1), x2_(x2), field_(field), text_(text) {}
+
+  void Run(ExpressionProgram* out) {
+    out_ = out;
+    depth_ = out->outputs;  // the results of the programs before this one stay on the stack
+    int end = 0;
+    while (tok_[end].Cmd != mu::cmEND) ++end;
+    const int before = depth_;
+    Range(0, end);
+    if (depth_ != before + 1) Fail("leaves " + std::to_string(depth_ - before) + " values");
+    ++out_->outputs;
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& why) const {
+    throw InputError(field_ + " = \"" + text_ + "\" cannot be evaluated: " + why);
+  }
+  std::uint32_t Const(double v) {
+    out_->consts.push_back(v);
+    return static_cast<std::uint32_t>(out_->consts.size() - 1);
+  }
+  std::uint8_t Var(const double* ptr) const {
+    if (ptr == x1_) return 0;
+    if (ptr == x2_) return 1;
+    Fail("a variable other than x1, x2");
+  }
+  void Emit(ExprInstr in, int pops, int pushes) {
+    depth_ -= pops;
+    if (depth_ < 0) Fail("stack underflow");
+    depth_ += pushes;
+    out_->depth = std::max(out_->depth, depth_);
+    out_->code.push_back(in);
+  }
+  void Emit(ExprOp op, int pops, int pushes) { Emit(ExprInstr{op}, pops, pushes); }
+  void Fun1(const mu::SToken& t) {
+    const Raw f = t.Fun.cb._pRawFun;
+    if (f == RawOf(&MuSin) || f == RawOf(&MuCos)) {
+      const bool sin = f == RawOf(&MuSin);
+      // sin(x1): from the caller's sin/cos of the state
+      if (!out_->code.empty() && out_->code.back().op == ExprOp::kVar) {
+        ExprInstr& last = out_->code.back();
+        last.op = sin ? ExprOp::kSinVar : ExprOp::kCosVar;
+        out_->sincos_var[last.var] = true;
+        return;
+      }
+      return Emit(sin ? ExprOp::kSin : ExprOp::kCos, 1, 1);
+    }
+    if (f == RawOf(&MuAbs)) return Emit(ExprOp::kAbs, 1, 1);
+    if (f == RawOf(&MuSign)) return Emit(ExprOp::kSign, 1, 1);
+    if (f == RawOf(&MuRint)) return Emit(ExprOp::kRint, 1, 1);
+    if (f == RawOf(&MuNeg)) return Emit(ExprOp::kNeg, 1, 1);
+    for (int k = 0; k < law::kNumExprFn1; ++k)
+      if (f == RawOf(law::kExprFn1[k])) {
+        ExprInstr in{ExprOp::kCall1};
+        in.fn = static_cast<std::uint8_t>(k);
+        return Emit(in, 1, 1);
+      }
+    Fail("an unknown function");
+  }
+  void Fun(const mu::SToken& t) {
+    if (t.Fun.cb._pUserData != nullptr) Fail("a function with user data");
+    const int argc = t.Fun.argc;
+    if (argc == 1) return Fun1(t);
+    if (argc == 2 && t.Fun.cb._pRawFun == RawOf(law::kExprFn2[1])) {
+      ExprInstr in{ExprOp::kCall2};
+      in.fn = 1;
+      return Emit(in, 2, 1);
+    }
+    if (argc < 0) {
+      const Raw f = t.Fun.cb._pRawFun;
+      ExprInstr in{f == RawOf(&MuSum)   ? ExprOp::kSum
+                   : f == RawOf(&MuAvg) ? ExprOp::kAvg
+                   : f == RawOf(&MuMin) ? ExprOp::kMin
+                   : f == RawOf(&MuMax) ? ExprOp::kMax
+                                        : ExprOp::kConst};
+      if (in.op == ExprOp::kConst) Fail("an unknown function of several arguments");
+      in.argc = static_cast<std::uint16_t>(-argc);
+      return Emit(in, -argc, 1);
+    }
+    Fail("a function of " + std::to_string(argc) + " arguments");
+  }
+  // Tokens [begin, end): straight-line code; "c ? a : b" (cmIF a cmELSE b cmENDIF after c)
+  // becomes a, b and a select.
+  void Range(int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const mu::SToken& t = tok_[i];
+      ExprInstr in;
+      switch (t.Cmd) {
+        case mu::cmVAL:
+          in.op = ExprOp::kConst;
+          in.a = Const(t.Val.data2);
+          Emit(in, 0, 1);
+          break;
+        case mu::cmVAR:
+        case mu::cmVARPOW2:
+        case mu::cmVARPOW3:
+        case mu::cmVARPOW4:
+          in.op = t.Cmd == mu::cmVAR       ? ExprOp::kVar
+                  : t.Cmd == mu::cmVARPOW2 ? ExprOp::kVarPow2
+                  : t.Cmd == mu::cmVARPOW3 ? ExprOp::kVarPow3
+                                           : ExprOp::kVarPow4;
+          in.var = Var(t.Val.ptr);
+          Emit(in, 0, 1);
+          break;
+        case mu::cmVARMUL:
+          in.op = ExprOp::kVarMul;
+          in.var = Var(t.Val.ptr);
+          in.a = Const(t.Val.data);
+          in.b = Const(t.Val.data2);
+          Emit(in, 0, 1);
+          break;
+        case mu::cmLE:
+          Emit(ExprOp::kLe, 2, 1);
+          break;
+        case mu::cmGE:
+          Emit(ExprOp::kGe, 2, 1);
+          break;
+        case mu::cmNEQ:
+          Emit(ExprOp::kNe, 2, 1);
+          break;
+        case mu::cmEQ:
+          Emit(ExprOp::kEq, 2, 1);
+          break;
+        case mu::cmLT:
+          Emit(ExprOp::kLt, 2, 1);
+          break;
+        case mu::cmGT:
+          Emit(ExprOp::kGt, 2, 1);
+          break;
+        case mu::cmADD:
+          Emit(ExprOp::kAdd, 2, 1);
+          break;
+        case mu::cmSUB:
+          Emit(ExprOp::kSub, 2, 1);
+          break;
+        case mu::cmMUL:
+          Emit(ExprOp::kMul, 2, 1);
+          break;
+        case mu::cmDIV:
+          Emit(ExprOp::kDiv, 2, 1);
+          break;
+        case mu::cmLAND:
+          Emit(ExprOp::kAnd, 2, 1);
+          break;
+        case mu::cmLOR:
+          Emit(ExprOp::kOr, 2, 1);
+          break;
+        case mu::cmPOW: {
+          in.op = ExprOp::kCall2;
+          in.fn = 0;
+          Emit(in, 2, 1);
+          break;
+        }
+        case mu::cmFUNC:
+          Fun(t);
+          break;
+        case mu::cmIF: {
+          const int at_else = i + t.Oprt.offset;
+          if (at_else <= i || at_else >= end || tok_[at_else].Cmd != mu::cmELSE)
+            Fail("an if without its else");
+          const int at_endif = at_else + tok_[at_else].Oprt.offset;
+          if (at_endif <= at_else || at_endif >= end || tok_[at_endif].Cmd != mu::cmENDIF)
+            Fail("an else without its endif");
+          const int cond = depth_;
+          Range(i + 1, at_else);
+          if (depth_ != cond + 1) Fail("a branch that is not one value");
+          Range(at_else + 1, at_endif);
+          if (depth_ != cond + 2) Fail("a branch that is not one value");
+          Emit(ExprOp::kSelect, 3, 1);
+          i = at_endif;
+          break;
+        }
+        case mu::cmASSIGN:
+          Fail("it assigns to a variable (\"=\"); a plant expression only computes a value");
+        default:
+          Fail("muParser token " + std::to_string(static_cast<int>(t.Cmd)) +
+               " has no instruction (string and bulk functions are not supported)");
+      }
+    }
+  }
+
+  const mu::SToken* tok_;
+  const double *x1_, *x2_;
+  const std::string& field_;
+  const std::string& text_;
+  ExpressionProgram* out_ = nullptr;
+  int depth_ = 0;
+};
 
 bool IsIdentifier(const std::string& s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
@@ -45,130 +321,95 @@ bool IsBuiltInName(const std::string& name) {
   static const mu::Parser defaults;
   return defaults.GetFunDef().count(name) > 0 || defaults.GetConst().count(name) > 0;
 }
+
+/// Compiles text (field key of the plant at path) with muParser and appends its program to out;
+/// throws InputError naming "<path>.<key>".
+void Compile(const ExpressionPlantSpec& spec, const std::string& path, const char* key,
+             const std::string& text, ExpressionProgram* out) {
+  double x1 = 0.0, x2 = 0.0;
+  mu::Parser p;
+  p.DefineVar("x1", &x1);
+  p.DefineVar("x2", &x2);
+  DefineFunctions(p);
+  std::string names;
+  for (const auto& [name, value] : spec.parameters) {
+    names += ", " + name;
+    try {
+      p.DefineConst(name, value);
+    } catch (const mu::ParserError& e) {
+      throw InputError(path + ".parameters." + name + " cannot be defined: " + e.GetMsg());
+    }
+  }
+  const std::string field = path + "." + key;
+  try {
+    p.SetExpr(text);
+    p.Eval();  // muParser parses lazily: the first Eval reports what SetExpr did not
+    if (p.GetNumResults() != 1)
+      throw InputError(field + " = \"" + text + "\" must be one expression, got " +
+                       std::to_string(p.GetNumResults()) + " separated by commas");
+  } catch (const mu::ParserError& e) {
+    std::string msg = field + " = \"" + text + "\" does not parse: ";
+    if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN && IsIdentifier(e.GetToken()))
+      msg += "unknown variable \"" + e.GetToken() + "\" at position " + std::to_string(e.GetPos()) +
+             " (known: x1, x2" + names + ")";
+    else
+      msg += e.GetMsg() + " (position " + std::to_string(e.GetPos()) + ", token \"" + e.GetToken() +
+             "\")";
+    throw InputError(msg);
+  }
+  Translator(p.GetByteCode().GetBase(), &x1, &x2, field, text).Run(out);
+}
+
+// The shared-plant cache (SharedExpressionPlant): a handful of recent specs by their text and
+// parameter bits.
+std::string CacheKey(const ExpressionPlantSpec& s) {
+  std::string k = s.f + '\n' + s.b + '\n' + s.valid + '\n';
+  for (const auto& [name, value] : s.parameters) {
+    k += name + '=' + std::to_string(std::bit_cast<std::uint64_t>(value)) + ';';
+  }
+  return k;
+}
+
 }  // namespace
 
-namespace detail {
-
-/// One thread's compiled copy of a plant: muParser parsers bound to its own x1, x2.
-class ExpressionEvaluator {
- public:
-  /// Compiles every expression; throws InputError naming "<path>.<field>".
-  ExpressionEvaluator(const ExpressionPlantSpec& spec, const std::string& path) : path_(path) {
-    for (const auto& [name, value] : spec.parameters) names_ += ", " + name;
-    mu::Parser f, b, valid;  // each alone first, so that an error names its field
-    Compile(f, spec, "f", spec.f);
-    Compile(b, spec, "b", spec.b);
-    has_valid_ = !spec.valid.empty();
-    if (has_valid_) Compile(valid, spec, "valid", spec.valid);
-    // Then all as one comma-separated expression, evaluated in one call per state. The valid
-    // region is cheap next to f and b, and the simulator checks it at the step's end state,
-    // which is the next control instant's state: computing f, b and valid together there
-    // makes the control law's Eval (and RK4's first stage) a hit of the last-state memo.
-    std::string all = "(" + spec.f + "),(" + spec.b + ")";
-    if (has_valid_) all += ",(" + spec.valid + ")";
-    Compile(all_, spec, "f", all, has_valid_ ? 3 : 2);
+bool ExpressionProgram::SameShape(const ExpressionProgram& o) const {
+  if (code.size() != o.code.size() || consts.size() != o.consts.size()) return false;
+  for (std::size_t i = 0; i < code.size(); ++i) {
+    const ExprInstr &a = code[i], &b = o.code[i];
+    if (a.op != b.op || a.var != b.var || a.fn != b.fn || a.argc != b.argc || a.a != b.a ||
+        a.b != b.b)
+      return false;
   }
-  ExpressionEvaluator(const ExpressionEvaluator&) = delete;  // parsers point at x1_, x2_
-  ExpressionEvaluator& operator=(const ExpressionEvaluator&) = delete;
+  return true;
+}
 
-  PlantTerms Eval(double x1, double x2) {
-    At(x1, x2);
-    return {last_[0], last_[1]};
+void ExpressionProgram::Run(double x1, double x2, double* out) const {
+  const double x[2] = {x1, x2};
+  double sc[2] = {0.0, 0.0}, cc[2] = {1.0, 1.0};
+  for (int v = 0; v < 2; ++v)
+    if (sincos_var[v]) law::SinCosSmall(x[v], &sc[v], &cc[v]);
+  constexpr int kSmall = 32;
+  double small[kSmall];
+  std::vector<double> big;
+  double* stack = small;
+  if (depth > kSmall) {
+    big.resize(static_cast<std::size_t>(depth));
+    stack = big.data();
   }
-  /// Inside the valid region: its expression is non-zero and not NaN.
-  bool Valid(double x1, double x2) {
-    if (!has_valid_) return true;
-    At(x1, x2);
-    return last_[2] != 0.0 && !std::isnan(last_[2]);
-  }
-
- private:
-  // Evaluates at x unless x is (bitwise) the last state evaluated: the simulator evaluates the
-  // sampled state twice (control law, then RK4's first stage). -0 and +0 count as different.
-  void At(double x1, double x2) {
-    const std::uint64_t b1 = std::bit_cast<std::uint64_t>(x1),
-                        b2 = std::bit_cast<std::uint64_t>(x2);
-    if (have_last_ && b1 == last_x1_ && b2 == last_x2_) return;
-    x1_ = x1;
-    x2_ = x2;
-    int n = 0;
-    const double* v = all_.Eval(n);
-    for (int i = 0; i < n; ++i) last_[i] = v[i];
-    last_x1_ = b1;
-    last_x2_ = b2;
-    have_last_ = true;
-  }
-
-  void Compile(mu::Parser& p, const ExpressionPlantSpec& spec, const char* key,
-               const std::string& text, int results = 1) {
-    p.DefineVar("x1", &x1_);
-    p.DefineVar("x2", &x2_);
-    p.DefineFun("sin", &Sin);  // the built-in pendulum's kernels (core/math.hpp), < 1 ulp
-    p.DefineFun("cos", &Cos);
-    for (const auto& [name, value] : spec.parameters) {
-      try {
-        p.DefineConst(name, value);
-      } catch (const mu::ParserError& e) {
-        throw InputError(path_ + ".parameters." + name + " cannot be defined: " + e.GetMsg());
-      }
-    }
-    const std::string field = path_ + "." + key;
-    try {
-      p.SetExpr(text);
-      x1_ = 0.0;
-      x2_ = 0.0;
-      p.Eval();  // muParser parses lazily: the first Eval reports what SetExpr did not
-      if (p.GetNumResults() != results)
-        throw InputError(field + " = \"" + text + "\" must be one expression, got " +
-                         std::to_string(p.GetNumResults()) + " separated by commas");
-    } catch (const mu::ParserError& e) {
-      std::string msg = field + " = \"" + text + "\" does not parse: ";
-      if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN && IsIdentifier(e.GetToken()))
-        msg += "unknown variable \"" + e.GetToken() + "\" at position " +
-               std::to_string(e.GetPos()) + " (known: x1, x2" + names_ + ")";
-      else
-        msg += e.GetMsg() + " (position " + std::to_string(e.GetPos()) + ", token \"" +
-               e.GetToken() + "\")";
-      throw InputError(msg);
-    }
-  }
-
-  double x1_ = 0.0, x2_ = 0.0;
-  std::uint64_t last_x1_ = 0, last_x2_ = 0;  // bits of the last state evaluated
-  bool have_last_ = false;
-  std::array<double, 3> last_ = {0.0, 0.0, 1.0};  // f, b, valid there
-  std::string path_;                              // for messages
-  std::string names_;                             // ", M, l, ..." for messages
-  mu::Parser all_;                                // "(f),(b)[,(valid)]"
-  bool has_valid_ = false;
-};
-
-}  // namespace detail
+  law::RunExpression(code.data(), static_cast<int>(code.size()), consts.data(), x, sc, cc, stack);
+  for (int i = 0; i < outputs; ++i) out[i] = stack[i];
+}
 
 namespace {
 
-std::atomic<std::uint64_t> g_next_plant_id{1};
-
-// The per-thread evaluator cache (see the header): a handful of entries, filled round-robin.
-struct CacheEntry {
-  std::uint64_t id = 0;
-  std::unique_ptr<detail::ExpressionEvaluator> evaluator;
-};
-struct EvaluatorCache {
-  std::array<CacheEntry, 4> entries;
-  std::size_t next = 0;
-};
-thread_local EvaluatorCache t_cache;
-
-}  // namespace
-
-bool ExpressionPlantSpec::IsValid(std::string* error, const std::string& path) const {
+// The checks of IsValid before compiling: parameter names and values, f and b given.
+bool CheckFields(const ExpressionPlantSpec& s, std::string* error, const std::string& path) {
   auto fail = [&](const std::string& msg) {
     if (error) *error = msg;
     return false;
   };
-  for (std::size_t i = 0; i < parameters.size(); ++i) {
-    const auto& [name, value] = parameters[i];
+  for (std::size_t i = 0; i < s.parameters.size(); ++i) {
+    const auto& [name, value] = s.parameters[i];
     const std::string field = path + ".parameters." + name;
     if (!IsIdentifier(name))
       return fail(path + ".parameters: name \"" + name +
@@ -179,39 +420,78 @@ bool ExpressionPlantSpec::IsValid(std::string* error, const std::string& path) c
       return fail(field + ": \"" + name +
                   "\" is a built-in function or constant of the expressions");
     for (std::size_t k = 0; k < i; ++k)
-      if (parameters[k].first == name) return fail(field + " is given twice");
+      if (s.parameters[k].first == name) return fail(field + " is given twice");
     if (!CheckFinite(error, field, value)) return false;
   }
-  if (f.empty()) return fail(path + ".f is required for a plant of type expression");
-  if (b.empty()) return fail(path + ".b is required for a plant of type expression");
+  if (s.f.empty()) return fail(path + ".f is required for a plant of type expression");
+  if (s.b.empty()) return fail(path + ".b is required for a plant of type expression");
+  return true;
+}
+
+// f then b into terms, valid (if given) into valid; throws InputError naming the field.
+void CompileAll(const ExpressionPlantSpec& s, const std::string& path, ExpressionProgram* terms,
+                ExpressionProgram* valid) {
+  Compile(s, path, "f", s.f, terms);
+  Compile(s, path, "b", s.b, terms);
+  if (!s.valid.empty()) Compile(s, path, "valid", s.valid, valid);
+}
+
+}  // namespace
+
+bool ExpressionPlantSpec::IsValid(std::string* error, const std::string& path) const {
+  if (!CheckFields(*this, error, path)) return false;
   try {
-    detail::ExpressionEvaluator compiled(*this, path);
+    ExpressionProgram terms, valid;
+    CompileAll(*this, path, &terms, &valid);
   } catch (const InputError& e) {
-    return fail(e.what());
+    if (error) *error = e.what();
+    return false;
   }
   return true;
 }
 
 ExpressionPlant::ExpressionPlant(ExpressionPlantSpec spec, const std::string& path)
-    : spec_(std::move(spec)), id_(g_next_plant_id.fetch_add(1, std::memory_order_relaxed)) {
+    : spec_(std::move(spec)) {
   std::string err;
-  if (!spec_.IsValid(&err, path)) throw InputError(err);
+  if (!CheckFields(spec_, &err, path)) throw InputError(err);
+  CompileAll(spec_, path, &terms_, &valid_);
 }
 
-detail::ExpressionEvaluator& ExpressionPlant::Local() const {
-  EvaluatorCache& c = t_cache;
-  for (CacheEntry& e : c.entries)
-    if (e.id == id_) return *e.evaluator;
-  // First use on this thread: compile (the spec was checked at construction, so this succeeds).
-  CacheEntry& slot = c.entries[c.next];
-  c.next = (c.next + 1) % c.entries.size();
-  slot.evaluator = std::make_unique<detail::ExpressionEvaluator>(spec_, "plant");
-  slot.id = id_;
-  return *slot.evaluator;
+PlantTerms ExpressionPlant::Eval(double x1, double x2) const {
+  double fb[2];
+  terms_.Run(x1, x2, fb);
+  return {fb[0], fb[1]};
 }
 
-PlantTerms ExpressionPlant::Eval(double x1, double x2) const { return Local().Eval(x1, x2); }
+// Inside the valid region: its expression is non-zero and not NaN.
+bool ExpressionPlant::IsInValidRegion(double x1, double x2) const {
+  if (valid_.code.empty()) return true;
+  double v;
+  valid_.Run(x1, x2, &v);
+  return v != 0.0 && !std::isnan(v);
+}
 
-bool ExpressionPlant::IsInValidRegion(double x1, double x2) const { return Local().Valid(x1, x2); }
+std::shared_ptr<const ExpressionPlant> SharedExpressionPlant(const ExpressionPlantSpec& spec,
+                                                             const std::string& path) {
+  static std::mutex mu;
+  static std::vector<std::pair<std::string, std::shared_ptr<const ExpressionPlant>>> cache;
+  static std::size_t next = 0;
+  constexpr std::size_t kEntries = 64;
+  const std::string key = CacheKey(spec);
+  {
+    const std::lock_guard<std::mutex> lock(mu);
+    for (const auto& [k, plant] : cache)
+      if (k == key) return plant;
+  }
+  auto plant = std::make_shared<const ExpressionPlant>(spec, path);  // may throw: not cached
+  const std::lock_guard<std::mutex> lock(mu);
+  if (cache.size() < kEntries) {
+    cache.emplace_back(key, plant);
+  } else {
+    cache[next] = {key, plant};
+    next = (next + 1) % kEntries;
+  }
+  return plant;
+}
 
 }  // namespace smctune

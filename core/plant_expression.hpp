@@ -19,20 +19,21 @@
 // and the constants _pi, _e. Parameters are compiled in as constants (muParser folds constant
 // sub-expressions such as mc+mp once); a different parameter value is a different plant.
 //
-// Thread safety: a plant is const and shared by parallel runs, but a muParser Parser is not
-// safe to Eval concurrently (it evaluates on an internal mutable stack). Each thread therefore
-// compiles its own evaluator for a plant on first use and keeps it in a small thread_local
-// cache (4 entries, keyed by a process-unique plant id, least recently built evicted), so Eval
-// takes no lock: the hot path is one id comparison and the muParser bytecode evaluation. Plant
-// ids are never reused, so a destroyed plant's cached evaluator is never picked up by another
-// plant; it is freed on eviction or thread exit. A run alternating between two plants (the true
-// plant and a design model) keeps both cached.
+// Evaluation: each expression is compiled once, at construction, by muParser (which checks it
+// and folds its constants), and muParser's optimised bytecode is translated token for token into
+// a postfix program (core/law_expression.hpp) that the plant evaluates itself: the same
+// operations with the same roundings as muParser's interpreter (tested bit for bit against it),
+// and the one source of the plant's f and b for the scalar simulator and every lane kernel. The
+// program is immutable, so a plant is const and Eval is safe to call concurrently without locks
+// or per-thread copies.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "core/law_expression.hpp"
 #include "core/plant.hpp"
 
 namespace smctune {
@@ -50,9 +51,19 @@ struct ExpressionPlantSpec {
   bool IsValid(std::string* error, const std::string& path = "plant") const;
 };
 
-namespace detail {
-class ExpressionEvaluator;
-}
+/// One compiled expression (or several, run one after the other: f then b): the instructions,
+/// one constant per slot, the stack depth the program needs and its results.
+struct ExpressionProgram {
+  std::vector<law::ExprInstr> code;
+  std::vector<double> consts;
+  int depth = 0;                        ///< stack entries needed
+  int outputs = 0;                      ///< results left at stack[0, outputs)
+  bool sincos_var[2] = {false, false};  ///< reads sin/cos of x1 (x2): kSinVar, kCosVar
+  /// The same instructions (the constants may differ): lanes may run both in one group.
+  bool SameShape(const ExpressionProgram& o) const;
+  /// Runs the program at (x1, x2); out receives its `outputs` results.
+  void Run(double x1, double x2, double* out) const;
+};
 
 class ExpressionPlant final : public Plant {
  public:
@@ -63,11 +74,20 @@ class ExpressionPlant final : public Plant {
   std::string ValidRegionText() const override { return spec_.valid; }
   std::string type() const override { return "expression"; }
   const ExpressionPlantSpec& spec() const { return spec_; }
+  /// f then b (two results).
+  const ExpressionProgram& terms_program() const { return terms_; }
+  /// The valid expression (empty code: valid everywhere).
+  const ExpressionProgram& valid_program() const { return valid_; }
 
  private:
-  detail::ExpressionEvaluator& Local() const;  // this thread's evaluator (see header comment)
   ExpressionPlantSpec spec_;
-  std::uint64_t id_;
+  ExpressionProgram terms_, valid_;
 };
+
+/// The compiled plant of spec, shared: plants are immutable, so equal specs (same texts, names
+/// and parameter bits) share one object from a small process-wide cache. Throws as the
+/// constructor does.
+std::shared_ptr<const ExpressionPlant> SharedExpressionPlant(const ExpressionPlantSpec& spec,
+                                                             const std::string& path = "plant");
 
 }  // namespace smctune

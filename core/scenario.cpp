@@ -18,7 +18,7 @@ std::shared_ptr<const Plant> MakePlant(const PlantSpec& spec, const std::string&
           if (!p.IsValid(&err, path)) throw InputError(err);
           return std::make_shared<InvertedPendulum>(p);
         } else {
-          return std::make_shared<ExpressionPlant>(p, path);
+          return SharedExpressionPlant(p, path);  // compiled once, immutable
         }
       },
       spec);
@@ -116,7 +116,6 @@ std::shared_ptr<const Plant> Scenario::MakePlant() const { return smctune::MakeP
 std::shared_ptr<const Plant> Scenario::MakeDesignPlant() const {
   return smctune::MakePlant(DesignModelSpec());
 }
-
 
 const std::vector<std::string>& BuiltinScenarioNames() {
   static const std::vector<std::string> names = {"paper-4.1", "paper-4.2"};

@@ -4,6 +4,8 @@ file(GLOB SMCTUNE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tes
 add_executable(smctune_tests ${SMCTUNE_TEST_SOURCES})
 target_link_libraries(smctune_tests PRIVATE smctune::core smctune::objectives smctune::results
                                             GTest::gtest GTest::gmock GTest::gtest_main)
+# tests/test_plant_expression.cpp compares the compiled programs with muParser's own evaluation.
+target_link_libraries(smctune_tests PRIVATE muparser::muparser)
 # dlopen: tests/test_results_c_export.cpp loads the exported C controller into a test harness.
 target_link_libraries(smctune_tests PRIVATE ${CMAKE_DL_LIBS})
 # Tests that read committed files (docs/parameters.md, results/gains/, examples/plants/) find them

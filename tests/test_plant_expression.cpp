@@ -3,17 +3,21 @@
 // message, thread safety, the valid region and the JSON paths.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <muParser.h>
 
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "core/controller.hpp"
+#include "core/law_math.hpp"
 #include "core/math.hpp"
 #include "core/plant_expression.hpp"
 #include "core/scenario.hpp"
@@ -249,8 +253,8 @@ TEST(ExpressionPlant, ConcurrentRunsOnOneSharedPlantAreIdentical) {
   }
 }
 
-// More plants in turn than the per-thread cache holds: each still evaluates its own expression.
-TEST(ExpressionPlant, EvictedEvaluatorsAreRebuiltCorrectly) {
+// Many plants in turn: each evaluates its own expression (the program holds its constants).
+TEST(ExpressionPlant, ManyPlantsInTurnEachEvaluateTheirOwn) {
   std::vector<ExpressionPlant> plants;
   for (int i = 0; i < 7; ++i)
     plants.emplace_back(ExpressionPlantSpec{{{"k", double(i)}}, "k*x1 + x2", "k + 1", ""});
@@ -260,6 +264,111 @@ TEST(ExpressionPlant, EvictedEvaluatorsAreRebuiltCorrectly) {
       EXPECT_EQ(t.f, 2.0 * i + 0.5);
       EXPECT_EQ(t.b, i + 1.0);
     }
+}
+
+// muParser's own evaluation as the plant evaluated before the program: "(f),(b)" and "valid"
+// compiled by a default mu::Parser whose sin and cos are the built-in pendulum's kernels.
+struct MuReference {
+  explicit MuReference(const ExpressionPlantSpec& s) {
+    for (mu::Parser* p : {&terms, &valid}) {
+      p->DefineVar("x1", &x1);
+      p->DefineVar("x2", &x2);
+      p->DefineFun("sin", &Sin);
+      p->DefineFun("cos", &Cos);
+      for (const auto& [name, value] : s.parameters) p->DefineConst(name, value);
+    }
+    terms.SetExpr("(" + s.f + "),(" + s.b + ")");
+    if (!s.valid.empty()) valid.SetExpr(s.valid);
+    has_valid = !s.valid.empty();
+  }
+  static double Sin(double v) {
+    double s, c;
+    law::SinCosSmall(v, &s, &c);
+    return s;
+  }
+  static double Cos(double v) {
+    double s, c;
+    law::SinCosSmall(v, &s, &c);
+    return c;
+  }
+  void At(double a, double b, double* f, double* g, bool* inside) {
+    x1 = a;
+    x2 = b;
+    int n = 0;
+    const double* v = terms.Eval(n);
+    *f = v[0];
+    *g = v[1];
+    const double r = has_valid ? valid.Eval() : 1.0;
+    *inside = r != 0.0 && !std::isnan(r);
+  }
+  mu::Parser terms, valid;
+  double x1 = 0.0, x2 = 0.0;
+  bool has_valid = false;
+};
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// The compiled program computes muParser's bits: the shipped plants and expressions that use
+// every operator, every function, muParser's bytecode rewrites (x^2, x*2, 2*(3*x1+1), 4*x1/2,
+// constant folding) and "c ? a : b", over a grid of states with zeros of both signs, huge,
+// tiny and non-finite values.
+TEST(ExpressionPlant, ProgramGivesMuParsersBitsEverywhere) {
+  std::vector<ExpressionPlantSpec> specs = {
+      PendulumSpec(),
+      std::get<ExpressionPlantSpec>(PlantSpecFromJson(ReadJsonFile(kExamples + "dc-motor.json"),
+                                                      "plant", InvertedPendulum::Params{}))};
+  const std::vector<std::pair<std::string, std::string>> exprs = {
+      {"(g*sin(x1) - mp*l*x2^2*cos(x1)*sin(x1)/(mc+mp)) / (l*(4/3 - mp*cos(x1)^2/(mc+mp)))",
+       "(cos(x1)/(mc+mp)) / (l*(4/3 - mp*cos(x1)^2/(mc+mp)))"},
+      {"x1^2 + x2^3 - x1^4 + x2^2.5 + x1^0 + x2^1 + (x1+1)^2 + 2^x1", "-x1 + +x2 - -2*x1"},
+      {"x1*2 + 2*x1 + x1*mc*mp + mc*x1*mp + 2*(3*x1+1) + (3*x2+1)*2 + 4*x1/2 + x1 - 3 + 3 - x2",
+       "x1 + x1 + x2*x2 + (x1*2) - (x1*2) + (x1+2) - x1"},
+      {"tan(x1) + asin(x1/8) + acos(x2/8) + atan(x1) + atan2(x1, x2) + sinh(x1) + cosh(x2)",
+       "tanh(x1) + asinh(x2) + acosh(abs(x1)+1) + atanh(x1/9) + log2(abs(x2)+1) + "
+       "log10(abs(x1)+1) + ln(abs(x2)+2) + log(abs(x1)+3) + exp(x2/4) + sqrt(abs(x1))"},
+      {"abs(x1) + sign(x2) + rint(x1) + min(x1, x2, 1) + max(x2, x1) + sum(x1, x2, 3) + "
+       "avg(x1, x2) + sin(2*x1) + cos(x2) + sin(x2)*cos(x1)",
+       "x1 < x2 ? (x1 > 0 ? x1 : -x1) : x2 >= 1 ? 3 : x1 <= 0 && x2 != 0 || x1 == 1"},
+      {"sin(1) + cos(_pi/3) + _e^2 + 1/(mc+mp) + sqrt(2) + (x1 > 0) * x2", "0*x1 + 1/x1 - x2/0"},
+  };
+  for (const auto& [f, b] : exprs) {
+    ExpressionPlantSpec s = PendulumSpec();
+    s.f = f;
+    s.b = b;
+    s.valid = "abs(x1) < _pi/2 && x2*x2 < 1e6";
+    specs.push_back(s);
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> values = {0.0,  -0.0, 1e-300,      -1e-300, 0.05235987755982988,
+                                      -0.3, 0.5,  1.0,         1.5,     -1.5707963,
+                                      2.0,  3.5,  -7.25,       1e10,    -1e300,
+                                      inf,  -inf, std::nan("")};
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const ExpressionPlant plant(specs[k]);
+    MuReference mu(specs[k]);
+    for (double x1 : values)
+      for (double x2 : values) {
+        double f, b;
+        bool inside;
+        mu.At(x1, x2, &f, &b, &inside);
+        const PlantTerms t = plant.Eval(x1, x2);
+        ASSERT_TRUE(SameBits(t.f, f))
+            << "spec " << k << " f at (" << x1 << ", " << x2 << "): " << t.f << " vs " << f;
+        ASSERT_TRUE(SameBits(t.b, b))
+            << "spec " << k << " b at (" << x1 << ", " << x2 << "): " << t.b << " vs " << b;
+        ASSERT_EQ(plant.IsInValidRegion(x1, x2), inside) << k << " " << x1 << " " << x2;
+      }
+  }
+}
+
+// Assignment and other muParser tokens the program has no instruction for are refused, naming
+// the field.
+TEST(ExpressionPlant, AssignmentIsRefusedNamingTheField) {
+  ExpressionPlantSpec s = PendulumSpec();
+  s.b = "x1 = 2";
+  EXPECT_EQ(ErrorOf(s),
+            "scenario.plant.b = \"x1 = 2\" cannot be evaluated: it assigns to a variable (\"=\"); "
+            "a plant expression only computes a value");
 }
 
 // Leaving the valid region is its own outcome, checked after every step.
