@@ -12,6 +12,7 @@
 // xsimd types, whose template names carry the architecture.
 
 #include "core/controller.hpp"
+#include "core/law_expression.hpp"
 #include "core/law_parts.hpp"
 #include "core/parameter_table.hpp"
 
@@ -19,6 +20,18 @@ namespace smctune::lanes {
 
 inline constexpr int kMaxLanes = 16;
 using LaneArray = double[kMaxLanes];
+
+/// An expression plant's f and b for the kernel (core/law_expression.hpp): the program's
+/// instructions, equal for the group, and constant slot j of lane i at consts[j * kMaxLanes + i].
+/// code null: the built-in pendulum (GroupSetup's pendulum parameters).
+struct ExprSetup {
+  const law::ExprInstr* code = nullptr;
+  int size = 0;   ///< instructions
+  int depth = 0;  ///< stack entries
+  int slots = 0;  ///< constants per lane
+  const double* consts = nullptr;
+  bool sincos_x2 = false;  ///< reads sin/cos of x2
+};
 
 /// Everything the kernel needs about one group of runs; per-lane values at index lane (entries
 /// past the group's live lanes repeat lane 0's values and are masked out).
@@ -38,6 +51,7 @@ struct GroupSetup {
   LaneArray x0_1{}, x0_2{};
   LaneArray g{}, mp{}, l{}, inv_m{};      // true pendulum
   LaneArray dg{}, dmp{}, dl{}, dinv_m{};  // design pendulum
+  ExprSetup plant_expr, design_expr;      ///< expression plants instead of the pendulums
   LaneArray dist_gain{}, dist_offset{};
   LaneArray amp{}, omega{}, rot_c{}, rot_s{};  ///< disturbance time part and its rotation
   LaneArray u_limit{};

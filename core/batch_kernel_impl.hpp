@@ -12,6 +12,7 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -28,7 +29,7 @@ namespace {
 // The run-constant inputs of the law, per lane (core/law_parts.hpp): gains by table row, the
 // constants derived from them, the RBF nodes, the plant, the design model and the disturbance.
 struct Params {
-  Pendulum plant, design;
+  PlantLaw plant, design;
   B dist_gain, dist_offset, amp, omega, rot_c, rot_s, u_limit;
   B g[kNumGains];
   law::Derived<B> derived;
@@ -36,8 +37,8 @@ struct Params {
   M sensed;
 
   explicit Params(const GroupSetup& s) {
-    plant = {Load(s.g), Load(s.mp), Load(s.l), Load(s.inv_m)};
-    design = {Load(s.dg), Load(s.dmp), Load(s.dl), Load(s.dinv_m)};
+    plant = PlantLaw({Load(s.g), Load(s.mp), Load(s.l), Load(s.inv_m)}, s.plant_expr);
+    design = PlantLaw({Load(s.dg), Load(s.dmp), Load(s.dl), Load(s.dinv_m)}, s.design_expr);
     dist_gain = Load(s.dist_gain);
     dist_offset = Load(s.dist_offset);
     amp = Load(s.amp), omega = Load(s.omega), rot_c = Load(s.rot_c), rot_s = Load(s.rot_s);
@@ -75,6 +76,8 @@ class Group {
     y_init_ = y_;
     for (auto* v : {&k1_, &k2_, &k3_, &k4_, &yt_}) v->assign(n_, B(0.0));
     h_.assign(m, B(0.0));
+    stack_.assign(static_cast<std::size_t>(std::max({2, s.plant_expr.depth, s.design_expr.depth})),
+                  B(0.0));
   }
 
   void Run(bool* alive) {
@@ -149,6 +152,7 @@ class Group {
   int nodes_;
   std::size_t w_at_ = 0, v_at_ = 0, obs_at_ = 0, filt_at_ = 0, n_ = 0;
   std::vector<B> y_, y_init_, k1_, k2_, k3_, k4_, yt_, h_;
+  std::vector<B> stack_;                // an expression plant's program stack
   B v1_ = B(0.0), v2_ = B(0.0);         // fd filter: v_{k-1}, v_{k-2}
   B dk_[3] = {B(0.0), B(0.0), B(0.0)};  // time part at t_k, the midpoint and t_k+1
   B sin0_ = B(0.0), cos0_ = B(1.0);     // sin/cos of y_[0] at the instant
@@ -193,7 +197,7 @@ void Group::Control(long k, const InstantIn& in, InstantOut* out) {
       break;
     case ModelKind::kExact:
       if (s_.any_sensed) law::SinCosSmall(x1, &sn, &cs);
-      p_.design.Eval(x2, sn, cs, &ci.f_hat, &ci.b_hat);
+      p_.design.Eval(x1, x2, sn, cs, stack_.data(), &ci.f_hat, &ci.b_hat);
       break;
   }
   if (st_.observer) ci.d_hat = y_[obs_at_ + 1];
@@ -244,7 +248,7 @@ void Group::Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state) {
   const B x1 = y[0], x2 = y[1];
   B sn = sin0_, cs = cos0_, f, b;
   if (!at_instant_state) law::SinCosSmall(x1, &sn, &cs);
-  p_.plant.Eval(x2, sn, cs, &f, &b);
+  p_.plant.Eval(x1, x2, sn, cs, stack_.data(), &f, &b);
   const B d_state = p_.dist_gain * sn + p_.dist_offset;
   dy[0] = x2;
   dy[1] = f + b * u_plant_ + d_state + time_part;
@@ -266,7 +270,7 @@ void Group::Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state) {
     } else {
       B sd = sn, cd = cs;
       if (s_.any_sensed) law::SinCosSmall(x1s, &sd, &cd);
-      p_.design.Eval(x2s, sd, cd, &mf, &mb);
+      p_.design.Eval(x1s, x2s, sd, cd, stack_.data(), &mf, &mb);
     }
     const std::size_t o = obs_at_;
     law::ObserverDerivative(p_.g, p_.derived, y[o], y[o + 1], x2s, mf, mb, u_, &dy[o], &dy[o + 1]);

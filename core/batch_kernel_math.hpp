@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "core/batch_kernel.hpp"
 #include "core/law_parts.hpp"
@@ -28,6 +29,49 @@ struct Pendulum {
   B g, mp, l, inv_m;
   void Eval(const B& x2, const B& s, const B& c, B* f, B* b) const {
     law::PendulumTerms(g, mp, l, inv_m, x2, s, c, f, b);
+  }
+};
+
+// The lane-by-lane calls of an expression program (law::RunExpression): each lane calls the
+// scalar program's function.
+SMCTUNE_LANE_INLINE B CallEach(law::ExprFn1 f, const B& x) {
+  alignas(64) double v[kW];
+  Store(x, v);
+  for (int i = 0; i < kW; ++i) v[i] = f(v[i]);
+  return Load(v);
+}
+SMCTUNE_LANE_INLINE B CallEach(law::ExprFn2 f, const B& x, const B& y) {
+  alignas(64) double a[kW], b[kW];
+  Store(x, a);
+  Store(y, b);
+  for (int i = 0; i < kW; ++i) a[i] = f(a[i], b[i]);
+  return Load(a);
+}
+
+// A plant's f and b per lane: the built-in pendulum or an expression program (its constants per
+// lane, the instructions shared).
+struct PlantLaw {
+  Pendulum pendulum;
+  const law::ExprInstr* code = nullptr;  // null: the pendulum
+  int size = 0;
+  bool sincos_x2 = false;
+  std::vector<B> consts;
+
+  PlantLaw() = default;
+  PlantLaw(const Pendulum& p, const ExprSetup& e) : pendulum(p), code(e.code), size(e.size) {
+    sincos_x2 = e.sincos_x2;
+    for (int j = 0; j < (code ? e.slots : 0); ++j) consts.push_back(Load(e.consts + j * kMaxLanes));
+  }
+  /// f, b at (x1, x2), given sin and cos of x1; stack: the program's depth.
+  SMCTUNE_LANE_INLINE void Eval(const B& x1, const B& x2, const B& s, const B& c, B* stack, B* f,
+                                B* b) const {
+    if (!code) return pendulum.Eval(x2, s, c, f, b);
+    const B x[2] = {x1, x2};
+    B sc[2] = {s, B(0.0)}, cc[2] = {c, B(1.0)};
+    if (sincos_x2) law::SinCosSmall(x2, &sc[1], &cc[1]);
+    law::RunExpression(code, size, consts.data(), x, sc, cc, stack);
+    *f = stack[0];
+    *b = stack[1];
   }
 };
 

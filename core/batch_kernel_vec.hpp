@@ -93,9 +93,11 @@ SMCTUNE_LANE_OP(M, >=)
 SMCTUNE_LANE_OP(M, ==)
 SMCTUNE_LANE_OP(M, !=)
 #undef SMCTUNE_LANE_OP
+// The sign bit flipped, as the scalar -x: xsimd's AVX-512 negation is 0 - x, which gives +0
+// for +0 where the scalar code gives -0.
 SMCTUNE_LANE_INLINE B operator-(const B& x) {
   B o;
-  SMCTUNE_LANE_EACH(o, -x.r[i_])
+  SMCTUNE_LANE_EACH(o, x.r[i_] ^ RegD(-0.0))
   return o;
 }
 

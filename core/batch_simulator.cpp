@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <variant>
 
 #include "core/batch_kernel.hpp"
@@ -14,6 +15,7 @@
 #include "core/limits.hpp"
 #include "core/math.hpp"
 #include "core/parameter_table.hpp"
+#include "core/plant_expression.hpp"
 #include "core/sim_parts.hpp"
 
 namespace smctune {
@@ -75,6 +77,11 @@ const Kernel& ChooseKernel(const std::string& isa) {
 const InvertedPendulum::Params* Pendulum(const PlantSpec& spec) {
   return std::get_if<InvertedPendulum::Params>(&spec);
 }
+/// The scalar simulator checks the true plant's region (not the fall angle) unless both plants
+/// are the built-in pendulum (Simulate's devirtualised path).
+bool ChecksRegion(const Scenario& sc) {
+  return !(Pendulum(sc.plant) && Pendulum(sc.DesignModelSpec()));
+}
 
 // One run's scalar parts: what Runner (core/simulator.cpp) keeps per run besides the ODE state.
 struct Lane {
@@ -85,7 +92,9 @@ struct Lane {
         actuator(r.scenario.actuator, r.scenario.sample_time),
         clock(r.scenario.disturbance, r.scenario.sample_time, opt.integrator),
         sensed(r.scenario.sensor.Active()),
-        actuated(r.scenario.actuator.delay > 0 || std::isfinite(r.scenario.actuator.rate_limit)) {}
+        actuated(r.scenario.actuator.delay > 0 || std::isfinite(r.scenario.actuator.rate_limit)) {
+    if (ChecksRegion(r.scenario)) region = r.scenario.MakePlant();
+  }
   const LaneRun* run;
   NoiseSource noise;
   Sensor sensor;
@@ -93,6 +102,7 @@ struct Lane {
   sim::DisturbanceClock clock;
   bool sensed;
   bool actuated;  // delay line or rate limit (Actuator::Apply is the identity otherwise)
+  std::shared_ptr<const Plant> region;  ///< checked every period (ChecksRegion), else null
   SimResult res;
 };
 
@@ -112,6 +122,7 @@ class GroupHost final : public lanes::Host {
     for (const Lane& ln : lanes) {
       plain_in_ = plain_in_ && !ln.sensed && !(ln.run->scenario.noise_eta > 0.0);
       any_actuated_ = any_actuated_ || ln.actuated;
+      any_region_ = any_region_ || ln.region;
     }
   }
 
@@ -155,6 +166,7 @@ class GroupHost final : public lanes::Host {
   /// copies, one loop over the lanes.
   bool plain_in_ = true;
   bool any_actuated_ = false;  ///< some lane has a delay line or a rate limit
+  bool any_region_ = false;    ///< some lane checks its plant's region every period
   RefSample ref_;
   long advanced_ = 0, control_steps_ = 0;
   double h_smallest_ = std::numeric_limits<double>::infinity(), h_largest_ = 0.0;
@@ -251,11 +263,12 @@ void GroupHost::AfterAdvance(long k, double t, double t_next, const double* x1, 
   h_smallest_ = std::min(h_smallest_, h);
   h_largest_ = std::max(h_largest_, h);
   t_end_ = t_next;
-  if (!any_check) return;
+  if (!any_check && !any_region_) return;
   for (int i = 0; i < width_; ++i) {
     if (!Live(i)) continue;
     Lane& ln = lanes_[i];
-    if (sim::CheckPeriodEnd(!nonfinite[i], x1[i], x2[i], nullptr, opt_, t_next, &ln.res)) continue;
+    if (sim::CheckPeriodEnd(!nonfinite[i], x1[i], x2[i], ln.region.get(), opt_, t_next, &ln.res))
+      continue;
     Snapshot(ln, k + 1);
     alive[i] = false;
   }
@@ -284,8 +297,9 @@ void SetLane(lanes::GroupSetup& s, int i, const LaneRun& r, std::vector<double>&
   s.sensed[i] = sc.sensor.Active();
   s.x0_1[i] = sc.x0[0];
   s.x0_2[i] = sc.x0[1];
-  SetPendulum(*Pendulum(sc.plant), i, s.g, s.mp, s.l, s.inv_m);
-  SetPendulum(*Pendulum(sc.DesignModelSpec()), i, s.dg, s.dmp, s.dl, s.dinv_m);
+  if (const auto* p = Pendulum(sc.plant)) SetPendulum(*p, i, s.g, s.mp, s.l, s.inv_m);
+  if (const auto* p = Pendulum(sc.DesignModelSpec()))
+    SetPendulum(*p, i, s.dg, s.dmp, s.dl, s.dinv_m);
   s.dist_gain[i] = sc.disturbance.state_gain;
   s.dist_offset[i] = sc.disturbance.offset;
   const Disturbance& d = sc.disturbance;  // sim::DisturbanceClock's constructor
@@ -302,6 +316,40 @@ void SetLane(lanes::GroupSetup& s, int i, const LaneRun& r, std::vector<double>&
     nodes[(1 * m + j) * kMaxLanes + i] = rb.centres[j][1];
     nodes[(2 * m + j) * kMaxLanes + i] = rb.widths[j];
   }
+}
+
+// An expression plant or design model of a group (ExprSetup): the program of runs[0], whose
+// instructions every run shares (LaneStructureError), and each lane's constants.
+struct ExprLanes {
+  std::shared_ptr<const ExpressionPlant> first;  // keeps the instructions alive
+  std::vector<double> consts;
+};
+const PlantSpec& SpecOf(const Scenario& sc, bool design) {
+  return design ? sc.DesignModelSpec() : sc.plant;
+}
+std::shared_ptr<const ExpressionPlant> Compiled(const Scenario& sc, bool design) {
+  return SharedExpressionPlant(std::get<ExpressionPlantSpec>(SpecOf(sc, design)),
+                               design ? "scenario.design_model" : "scenario.plant");
+}
+void SetExpression(std::span<const LaneRun> runs, bool design, ExprLanes* keep,
+                   lanes::ExprSetup* e) {
+  if (!std::holds_alternative<ExpressionPlantSpec>(SpecOf(runs[0].scenario, design))) return;
+  keep->first = Compiled(runs[0].scenario, design);
+  const ExpressionProgram& p0 = keep->first->terms_program();
+  const std::size_t slots = p0.consts.size();
+  keep->consts.assign(slots * kMaxLanes, 0.0);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(kMaxLanes); ++i) {
+    const LaneRun& r = runs[i < runs.size() ? i : 0];  // padding: lane 0
+    const auto plant = Compiled(r.scenario, design);
+    for (std::size_t j = 0; j < slots; ++j)
+      keep->consts[j * kMaxLanes + i] = plant->terms_program().consts[j];
+  }
+  e->code = p0.code.data();
+  e->size = static_cast<int>(p0.code.size());
+  e->depth = p0.depth;
+  e->slots = static_cast<int>(slots);
+  e->consts = keep->consts.data();
+  e->sincos_x2 = p0.sincos_var[1];
 }
 
 // One group of at most width runs through the kernel.
@@ -329,6 +377,9 @@ void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOption
     if (src == static_cast<std::size_t>(i)) lanes.emplace_back(runs[i], opt);
   }
   for (int i = 0; i < static_cast<int>(runs.size()); ++i) s.any_sensed |= s.sensed[i];
+  ExprLanes plant_expr, design_expr;
+  SetExpression(runs, false, &plant_expr, &s.plant_expr);
+  SetExpression(runs, true, &design_expr, &s.design_expr);
   s.cx1 = nodes.data();
   s.cx2 = nodes.data() + m * kMaxLanes;
   s.rbf_width = nodes.data() + 2 * m * kMaxLanes;
@@ -378,9 +429,20 @@ std::string LaneStructureError(const LaneRun& first, const LaneRun& r, const Sim
   if (opt.jacobian_probe_every != 0)
     return "options.jacobian_probe_every: lane-batched runs have no Jacobian probe (must be 0)";
   const Scenario &a = first.scenario, &b = r.scenario;
-  if (!Pendulum(b.plant) || !Pendulum(b.DesignModelSpec()))
-    return "scenario.plant: lane-batched runs need the built-in inverted_pendulum as plant and "
-           "design model";
+  for (bool design : {false, true}) {
+    const std::string field = design ? "scenario.design_model" : "scenario.plant";
+    const PlantSpec &pa = SpecOf(a, design), &pb = SpecOf(b, design);
+    if (pa.index() != pb.index()) return field + ": the plant type differs from runs[0]";
+    if (!std::holds_alternative<ExpressionPlantSpec>(pb)) continue;
+    try {  // the same instructions, constants per lane
+      if (!Compiled(a, design)->terms_program().SameShape(Compiled(b, design)->terms_program()))
+        return field +
+               ": the compiled f and b differ from runs[0]'s (lanes share one program: the same "
+               "expressions, folded alike)";
+    } catch (const InputError& e) {
+      return e.what();
+    }
+  }
   const ControllerConfig &ca = first.controller, &cb = r.controller;
   if (cb.realisation != Realisation::kContinuous)
     return "realisation: lane-batched runs simulate the continuous realisation only";

@@ -5,12 +5,14 @@
 //
 // What may differ between the runs of one call: every gain of the controller (surface, reaching
 // law, k, RBF centres, widths and adaptation gains, observer and differentiator gains), the
-// plant and design-model parameters (built-in pendulum), the disturbance, x0, the noise stream
+// plant and design-model parameters (the built-in pendulum's, or an expression plant's), the
+// disturbance, x0, the noise stream
 // (eta, seed), the actuator (u_limit, rate limit, delay) and the sensor. What must be equal (the
 // structure, LaneStructureError names the first difference): the surface and reaching-law kinds,
 // model kind and RBF node count, observer on/off and its model, the reference filter, the
-// reference, sample_time, duration, the built-in pendulum as plant and design model, and
-// SimOptions (RK4 only, no Jacobian probe).
+// reference, sample_time, duration, the plant and design-model types, for expression plants
+// their compiled f and b up to the constants (core/law_expression.hpp: one program per group,
+// its constants per lane), and SimOptions (RK4 only, no Jacobian probe).
 //
 // Each lane computes exactly the scalar simulator's operations in the same order, with the one
 // math library of the law (core/law_math.hpp) and no fused multiply-add at any width, masked

@@ -16,10 +16,14 @@
 //       --benchmark_report_aggregates_only=true   (one line)
 //
 // SimulateExpression/...: the same runs on paper-4.1 with the plant read from
-// examples/plants/pendulum.json (muParser expressions, identical results), to compare in one run:
+// examples/plants/pendulum.json (expressions, identical results), to compare in one run;
+// BatchSimulateExpression/...: those on the lanes (runs/s against the scalar case's "runs"):
 //
 //   ./build/tests/smctune_bench --benchmark_filter='Simulate.*/paper-4.1'
 //       --benchmark_repetitions=10 --benchmark_report_aggregates_only=true   (one line)
+//   ./build/tests/smctune_bench --benchmark_filter='(Batch)?SimulateExpression/'
+//       --benchmark_repetitions=10 --benchmark_enable_random_interleaving=true
+//       --benchmark_report_aggregates_only=true   (one line)
 //
 //   ./build/tests/smctune_bench --benchmark_filter=Simulate --benchmark_repetitions=10
 //       --benchmark_report_aggregates_only=true   (one command line)
@@ -48,15 +52,19 @@ namespace {
 
 using namespace smctune;
 
+// A built-in scenario, or "expression": paper-4.1 with the plant from pendulum.json.
+Scenario ScenarioNamed(const std::string& name) {
+  return name == "expression"
+             ? ScenarioFromJson(ReadJsonFile(std::string(SMCTUNE_SOURCE_DIR) +
+                                             "/examples/plants/pendulum-scenario.json"))
+             : BuiltinScenario(name);
+}
+
 void BM_Simulate(benchmark::State& state, PaperController pc, const char* scenario,
                  ReferenceFilter filter, bool metrics) {
   ControllerConfig c = PaperPreset(pc);
   c.reference_filter = filter;
-  const Scenario sc =
-      std::string(scenario) == "expression"
-          ? ScenarioFromJson(ReadJsonFile(std::string(SMCTUNE_SOURCE_DIR) +
-                                          "/examples/plants/pendulum-scenario.json"))
-          : BuiltinScenario(scenario);
+  const Scenario sc = ScenarioNamed(scenario);
   const auto plant = sc.MakePlant();
   const SimOptions opt;
   long steps = 0;
@@ -142,12 +150,16 @@ void BM_BatchSimulate(benchmark::State& state, PaperController pc, const char* s
                       ReferenceFilter filter, std::string isa, bool metrics) {
   std::vector<LaneRun> runs;
   for (int i = 0; i < kBatchRuns; ++i) {
-    LaneRun r{PaperPreset(pc), BuiltinScenario(scenario)};
+    LaneRun r{PaperPreset(pc), ScenarioNamed(scenario)};
     r.controller.reference_filter = filter;
     const double f = 1.0 + 0.01 * i;
     r.controller.reaching.k3 *= f;
     r.controller.surface.alpha1 *= f;
-    std::get<InvertedPendulum::Params>(r.scenario.plant).mp *= f;
+    if (auto* p = std::get_if<InvertedPendulum::Params>(&r.scenario.plant))
+      p->mp *= f;
+    else
+      for (auto& [name, v] : std::get<ExpressionPlantSpec>(r.scenario.plant).parameters)
+        if (name == "mp") v *= f;
     r.scenario.x0[0] *= f;
     r.scenario.noise_seed = 1 + i;
     runs.push_back(std::move(r));
@@ -218,6 +230,10 @@ void Register() {
     const std::string name = "SimulateExpression/" + ToString(pc) + "/paper-4.1/fd";
     benchmark::RegisterBenchmark(name.c_str(), BM_Simulate, pc, "expression", ReferenceFilter::kFd,
                                  true)
+        ->Unit(benchmark::kMillisecond);
+    // The same on the lanes (the expression program per lane, its mp per lane).
+    benchmark::RegisterBenchmark(("Batch" + name).c_str(), BM_BatchSimulate, pc, "expression",
+                                 ReferenceFilter::kFd, std::string(), true)
         ->Unit(benchmark::kMillisecond);
   }
 }

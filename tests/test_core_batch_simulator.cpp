@@ -16,7 +16,10 @@
 #include "core/law_math.hpp"
 #include "core/math.hpp"
 #include "core/parameters.hpp"
+#include "core/plant_expression.hpp"
+#include "core/scenario.hpp"
 #include "objectives/metrics.hpp"
+#include "results/run_io.hpp"
 
 namespace smctune {
 namespace {
@@ -220,6 +223,72 @@ std::vector<LaneRun> RunsWithFailures(PaperController pc, const std::string& sc,
   return runs;
 }
 
+// Expression plants (examples/plants/) on the lanes: runs whose parameters differ (as an
+// ensemble's plant.* uncertainties do), with x0, noise seeds, sensors, delays and an expression
+// design model that differ per run, bit-identical to the scalar expression runs for every paper
+// controller; on the DC motor the RBF controllers leave the valid region within milliseconds,
+// on the pendulum weak gains let it leave |x1| < pi/2 (masked out, the scalar outcome).
+std::vector<LaneRun> ExpressionRuns(const std::string& file, const ControllerConfig& c,
+                                    ReferenceFilter rf, int n) {
+  const Scenario base = LoadScenario(std::string(SMCTUNE_SOURCE_DIR) + "/examples/plants/" + file);
+  std::vector<LaneRun> runs;
+  for (int i = 0; i < n; ++i) {
+    LaneRun r{c, base};
+    r.controller.reference_filter = rf;
+    Scenario& sc = r.scenario;
+    auto& spec = std::get<ExpressionPlantSpec>(sc.plant);
+    for (std::size_t j = 0; j < spec.parameters.size(); ++j)
+      spec.parameters[j].second *= 1.0 + 0.02 * static_cast<double>((i + j) % 5) - 0.04;
+    if (i % 3 == 1) sc.design_model = base.plant;  // the nominal expression as design model
+    sc.x0[0] = base.x0[0] * (1.0 - 0.1 * i);
+    sc.noise_seed = 7 + i;
+    if (i % 2 == 1)
+      sc.sensor.noise = {SensorNoiseKind::kUniform, 1e-4, 1e-3, static_cast<std::uint64_t>(3 + i)};
+    if (i % 4 == 2) sc.actuator.delay = 1;
+    runs.push_back(std::move(r));
+  }
+  return runs;
+}
+
+TEST(BatchSimulator, ExpressionPlantsBitIdentical) {
+  for (PaperController pc : AllPaperControllers()) {
+    SCOPED_TRACE(ToString(pc));
+    const ReferenceFilter rf =
+        pc == PaperController::kRbfdospnftsm ? ReferenceFilter::kAtd : ReferenceFilter::kFd;
+    ExpectBitIdentical(ExpressionRuns("pendulum-scenario.json", PaperPreset(pc), rf, 9),
+                       SimOptions{});
+    ExpectBitIdentical(ExpressionRuns("dc-motor-scenario.json", PaperPreset(pc), rf, 5),
+                       SimOptions{});
+  }
+  ControllerConfig weak = PaperPreset(PaperController::kSpnftsm);
+  weak.reaching.k3 = 1e-3;
+  weak.reaching.k4 = 1e-3;
+  std::vector<LaneRun> falling =
+      ExpressionRuns("pendulum-scenario.json", weak, ReferenceFilter::kFd, 5);
+  for (LaneRun& r : falling)
+    r.scenario.x0[0] = 1.45 + 0.02 * static_cast<double>(r.scenario.noise_seed % 3);
+  std::vector<TrajectoryRecorder> rec;
+  const std::vector<SimResult> res = Scalar(falling, SimOptions{}, &rec);
+  EXPECT_EQ(res[0].outcome, Outcome::kLeftValidRegion) << res[0].message;
+  ExpectBitIdentical(falling, SimOptions{});
+}
+
+// From rest on a zero reference the law's bracket is exactly 0 and u = -0 / b_hat = -0: the
+// lanes' negation flips the sign bit as the scalar one does (xsimd's AVX-512 0 - x gave +0).
+TEST(BatchSimulator, FromRestTheZerosSignsBitIdentical) {
+  std::vector<LaneRun> runs(
+      3, LaneRun{PaperPreset(PaperController::kNtsm), BuiltinScenario("paper-4.1")});
+  for (LaneRun& r : runs) {
+    r.scenario.x0 = {0.0, 0.0};
+    r.scenario.disturbance.amplitude = 0.0;
+    r.scenario.disturbance.state_gain = 0.0;
+  }
+  std::vector<TrajectoryRecorder> rec;
+  Scalar(runs, SimOptions{}, &rec);
+  ASSERT_TRUE(std::signbit(rec[0].samples.at(0).u_cmd));  // the case this test is about
+  ExpectBitIdentical(runs, SimOptions{});
+}
+
 TEST(BatchSimulator, EarlyFailuresMaskedOutAndEqualToScalar) {
   SimOptions opt;
   opt.max_input = 1e4;
@@ -361,7 +430,18 @@ TEST(BatchSimulator, BadInputNamesTheField) {
   linear.f = "-x2";
   linear.b = "1";
   runs[1].scenario.plant = linear;
-  EXPECT_NE(ErrorOf([&] { run(SimOptions{}); }).find("inverted_pendulum"), std::string::npos);
+  EXPECT_EQ(ErrorOf([&] { run(SimOptions{}); }),
+            "runs[1]: scenario.plant: the plant type differs from runs[0]");
+  std::vector<LaneRun> expr(2, runs[1]);
+  linear.f = "-x2 - x1";
+  expr[1].scenario.plant = linear;
+  EXPECT_EQ(ErrorOf([&] { SimulateLanes(expr, SimOptions{}); }),
+            "runs[1]: scenario.plant: the compiled f and b differ from runs[0]'s (lanes share one "
+            "program: the same expressions, folded alike)");
+  expr[1] = expr[0];
+  expr[1].scenario.design_model = InvertedPendulum::Params{};
+  EXPECT_EQ(ErrorOf([&] { SimulateLanes(expr, SimOptions{}); }),
+            "runs[1]: scenario.design_model: the plant type differs from runs[0]");
   runs[1] = runs[0];
   std::vector<SampleSink*> two(2, nullptr);
   EXPECT_EQ(ErrorOf([&] { SimulateLanes(runs, SimOptions{}, two); }),

@@ -76,9 +76,12 @@ TEST(EvaluateRuns, BitIdenticalToEvaluateForEveryLaneCount) {
   for (const LaneRun& r : runs) ref.push_back(Evaluate(r.controller, r.scenario, opt));
   ASSERT_FALSE(ref[2].sim.ok()) << "the weak run must fail for the test to cover masking";
   ASSERT_TRUE(ref[0].sim.ok() && ref[4].sim.ok() && ref[7].sim.ok());
-  ASSERT_FALSE(LaneStructureError(runs[7], runs[7], opt).empty()) << "run 7 is scalar-only";
+  ASSERT_FALSE(LaneStructureError(runs[6], runs[7], opt).empty())
+      << "run 7 (the expression plant) joins no neighbour's group";
+  ASSERT_FALSE(LaneStructureError(runs[7], runs[8], opt).empty());
   // lanes -> runs on the lane kernel. Stretches of 4, 3 and 2 runs around the expression
-  // plant; groups of one run scalar: lanes 2 gives 2+2, 2(+1), 2; lanes 3 gives 3(+1), 3, 2.
+  // plant, which is a group of its own; groups of one run scalar: lanes 2 gives 2+2, 2(+1), 2;
+  // lanes 3 gives 3(+1), 3, 2.
   for (const auto& [lanes, want] :
        std::vector<std::pair<int, long>>{{1, 0}, {2, 8}, {3, 8}, {4, 9}, {8, 9}, {64, 9}}) {
     long laned = -1;
