@@ -81,6 +81,30 @@ TEST_F(CliBatchTest, GainsAndHistoryDoNotDependOnBatchThreadsOrLanes) {
   }
 }
 
+// validate of an expression-plant ensemble (examples/ensembles/pendulum-expression-robust.json)
+// writes the same bytes, every file, with lanes off or on and on 1 or 2 threads.
+TEST_F(CliBatchTest, ExpressionEnsembleValidateDoesNotDependOnLanesOrThreads) {
+  const std::string src = SMCTUNE_SOURCE_DIR;
+  const std::vector<std::tuple<std::string, int, std::string>> runs = {
+      {"v1", 1, "off"}, {"v1L", 1, "on"}, {"v2L", 2, "on"}};
+  for (const auto& [dir, t, lanes] : runs)
+    ASSERT_EQ(Run("validate --gains " + src + "/results/gains/rbfdospnftsm-robust.json" +
+                  " --ensemble " + src + "/examples/ensembles/pendulum-expression-robust.json" +
+                  " --first 1000 --samples 10 --threads " + std::to_string(t) + " --lanes " +
+                  lanes + " --out " + (tmp_ / dir).string()),
+              0)
+        << err_;
+  std::size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(tmp_ / "v1")) {
+    if (!e.is_regular_file()) continue;
+    ++files;
+    const fs::path rel = fs::relative(e.path(), tmp_ / "v1");
+    for (const char* other : {"v1L", "v2L"})
+      EXPECT_EQ(Slurp(e.path()), Slurp(tmp_ / other / rel)) << other << "/" << rel.string();
+  }
+  EXPECT_GE(files, 3u);  // report.md, samples.csv, validation.json (and the plots)
+}
+
 TEST_F(CliBatchTest, BadBatchThreadsIsOneLineAndWritesNothing) {
   for (const char* v : {"-1", "257"}) {
     const fs::path out = tmp_ / "bad";

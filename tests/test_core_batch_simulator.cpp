@@ -260,6 +260,16 @@ TEST(BatchSimulator, ExpressionPlantsBitIdentical) {
     ExpectBitIdentical(ExpressionRuns("dc-motor-scenario.json", PaperPreset(pc), rf, 5),
                        SimOptions{});
   }
+  // The built-in plant with an expression design model (Simulate's generic path: the region of
+  // the true plant, valid everywhere, instead of the fall angle).
+  std::vector<LaneRun> mixed =
+      ExpressionRuns("pendulum-scenario.json", PaperPreset(PaperController::kRbfdospnftsm),
+                     ReferenceFilter::kFd, 5);
+  for (LaneRun& r : mixed) {
+    r.scenario.design_model = r.scenario.plant;
+    r.scenario.plant = InvertedPendulum::Params{};
+  }
+  ExpectBitIdentical(mixed, SimOptions{});
   ControllerConfig weak = PaperPreset(PaperController::kSpnftsm);
   weak.reaching.k3 = 1e-3;
   weak.reaching.k4 = 1e-3;

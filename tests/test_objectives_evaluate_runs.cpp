@@ -2,8 +2,9 @@
 // `validate` use. For every lane count the results are Evaluate()'s bit for bit (outcome,
 // message, step counts, every metric and its presence), on a sequence that mixes controller
 // structures (so the lane groups break where the structure changes), runs that fail early,
-// a run the lane kernel does not support (an expression plant) and options it does not
-// support (dopri5: every run one by one). The laned count shows which path ran. LaneIsaFor
+// an expression-plant run between them (a group of its own, so scalar), a stretch of
+// expression-plant runs (on the lanes) and options the kernel does not support (dopri5: every
+// run one by one). The laned count shows which path ran. LaneIsaFor
 // picks the kernel of each group size.
 #include <gtest/gtest.h>
 
@@ -33,7 +34,7 @@ LaneRun Run(PaperController pc, const char* scenario, double f, ReferenceFilter 
 }
 
 // 4 SPNFTSM runs (one falls over), 3 RBFDOSPNFTSM + ATD runs, one expression-plant run, 2
-// SPNFTSM runs: lane-capable stretches of 4, 3 and 2 runs around one scalar-only run.
+// SPNFTSM runs: lane-capable stretches of 4, 3 and 2 runs around a group of one.
 std::vector<LaneRun> MixedRuns() {
   std::vector<LaneRun> runs;
   for (double f : {1.0, 1.1, 1.2, 1.3})
@@ -92,6 +93,29 @@ TEST(EvaluateRuns, BitIdenticalToEvaluateForEveryLaneCount) {
       ExpectSame(got[i], ref[i],
                  "run " + std::to_string(i) + ", " + std::to_string(lanes) + " lanes");
   }
+}
+
+// Consecutive expression-plant runs whose parameters differ share a lane group.
+TEST(EvaluateRuns, ExpressionPlantRunsGoOnTheLanes) {
+  std::vector<LaneRun> runs;
+  for (double f : {1.0, 0.9, 1.1, 1.2, 0.8}) {
+    LaneRun r = smctune::Run(PaperController::kSpnftsm, "paper-4.1", 1.0, ReferenceFilter::kFd);
+    auto spec = std::get<ExpressionPlantSpec>(PlantSpecFromJson(
+        ReadJsonFile(std::string(SMCTUNE_SOURCE_DIR) + "/examples/plants/pendulum.json"), "plant",
+        InvertedPendulum::Params{}));
+    for (auto& [name, v] : spec.parameters)
+      if (name == "mp" || name == "l") v *= f;
+    r.scenario.plant = spec;
+    r.scenario.x0[0] *= f;
+    runs.push_back(r);
+  }
+  const SimOptions opt;
+  long laned = -1;
+  const std::vector<Evaluation> got = EvaluateRuns(runs, opt, 4, &laned);
+  EXPECT_EQ(laned, 4);  // a group of 4; the fifth run alone is scalar
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    ExpectSame(got[i], Evaluate(runs[i].controller, runs[i].scenario, opt),
+               "run " + std::to_string(i));
 }
 
 TEST(EvaluateRuns, RecordedTrajectoriesAreEvaluatesSampleForSample) {
