@@ -18,7 +18,7 @@ std::shared_ptr<const Plant> MakePlant(const PlantSpec& spec, const std::string&
           if (!p.IsValid(&err, path)) throw InputError(err);
           return std::make_shared<InvertedPendulum>(p);
         } else {
-          return std::make_shared<ExpressionPlant>(p, path);
+          return SharedExpressionPlant(p, path);  // compiled once, immutable
         }
       },
       spec);
