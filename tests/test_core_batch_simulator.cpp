@@ -270,6 +270,23 @@ TEST(BatchSimulator, ExpressionPlantsBitIdentical) {
     r.scenario.plant = InvertedPendulum::Params{};
   }
   ExpectBitIdentical(mixed, SimOptions{});
+  // Every kind of instruction on the lanes: the ternary (a select), comparisons, sin/cos of x2
+  // and of an expression, abs, min, libm calls lane by lane (tanh, exp, sqrt, pow, atan2).
+  std::vector<LaneRun> exotic = ExpressionRuns(
+      "pendulum-scenario.json", PaperPreset(PaperController::kSpnftsm), ReferenceFilter::kFd, 6);
+  for (LaneRun& r : exotic) {
+    auto& spec = std::get<ExpressionPlantSpec>(r.scenario.plant);
+    spec.f =
+        "g*sin(x1) - (x1 > 0 ? mp : l)*x2*(1 + tanh(x1)) + min(x1, 0.1)*abs(sin(x2)) - "
+        "x1^2.5*(x1 >= 0) + 0.1*atan2(x2, 1 + x1*x1) + cos(2*x1)*mc*0.01";
+    spec.b = "(1 + 0.1*cos(x2) + 0.1*sqrt(1 + x1^2) + 0.1*exp(-x1*x1)) * mc";
+    r.scenario.design_model.reset();
+    r.scenario.duration = 2.0;
+  }
+  std::vector<TrajectoryRecorder> erec;
+  const std::vector<SimResult> eres = Scalar(exotic, SimOptions{}, &erec);
+  EXPECT_GT(eres[0].control_steps, 1000) << eres[0].message;  // the instructions ran
+  ExpectBitIdentical(exotic, SimOptions{});
   ControllerConfig weak = PaperPreset(PaperController::kSpnftsm);
   weak.reaching.k3 = 1e-3;
   weak.reaching.k4 = 1e-3;
