@@ -77,6 +77,20 @@ foreach(np 2 3 2-lanes)
   endforeach()
 endforeach()
 
+# validate of the expression-plant ensemble: the lanes under -np 2 against the serial scalar run.
+set(XVALIDATE validate --gains ${SOURCE_DIR}/results/gains/rbfdospnftsm-robust.json
+    --ensemble ${SOURCE_DIR}/examples/ensembles/pendulum-expression-robust.json --first 1000
+    --samples 6 --threads 1)
+run(xserial ${EXE} ${XVALIDATE} --lanes off --out ${WORK_DIR}/xval-serial)
+run(xnp2-lanes ${MPIRUN} -np 2 ${EXE} ${XVALIDATE} --lanes on --out ${WORK_DIR}/xval-np2-lanes)
+foreach(f validation.json samples.csv report.md)
+  file(READ ${WORK_DIR}/xval-serial/${f} a)
+  file(READ ${WORK_DIR}/xval-np2-lanes/${f} b)
+  if(NOT a STREQUAL b)
+    message(FATAL_ERROR "validate ${f} of the expression ensemble differs under mpirun -np 2 --lanes on")
+  endif()
+endforeach()
+
 # Bad input under mpirun: exit code 2 from every rank, nothing created.
 execute_process(COMMAND ${MPIRUN} -np 2 ${EXE} ${TUNE} --budget 0 --out ${WORK_DIR}/bad
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
