@@ -3,6 +3,7 @@
 // The control law's exp, log, tanh and sin/cos are core/law_math.hpp's.
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
@@ -67,5 +68,26 @@ inline bool CheckFinite(std::string* error, const std::string& field, double v) 
   if (!std::isfinite(v)) return Fail(error, field, v, "must be finite");
   return true;
 }
+
+/// splitmix64 (Steele, Lea, Flood 2014), the one definition every stream of the project uses
+/// (reference and sensor noise, ensemble draws, Morris trajectories): the golden-ratio
+/// increment and the bijective finaliser.
+inline constexpr std::uint64_t kSplitMixGamma = 0x9E3779B97F4A7C15ULL;
+constexpr std::uint64_t SplitMixFinalise(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+/// The top 53 bits of z as a fraction in [0, 1).
+constexpr double UnitFraction(std::uint64_t z) { return static_cast<double>(z >> 11) * 0x1.0p-53; }
+/// The generator: each Next() adds the increment to the state and finalises it.
+class SplitMix64 {
+ public:
+  explicit constexpr SplitMix64(std::uint64_t seed) : state_(seed) {}
+  constexpr std::uint64_t Next() { return SplitMixFinalise(state_ += kSplitMixGamma); }
+
+ private:
+  std::uint64_t state_;
+};
 
 }  // namespace smctune

@@ -37,13 +37,7 @@ bool ReferenceSpec::IsValid(std::string* error) const {
 }
 
 double NoiseSource::Next() {
-  // splitmix64 (Steele, Lea, Flood 2014).
-  std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  z ^= z >> 31;
-  const double u01 = static_cast<double>(z >> 11) * 0x1.0p-53;  // [0, 1)
-  return 2.0 * u01 - 1.0;
+  return 2.0 * UnitFraction(SplitMixFinalise(state_ += kSplitMixGamma)) - 1.0;
 }
 
 }  // namespace smctune

@@ -9,21 +9,13 @@ namespace smctune {
 
 namespace {
 
-// splitmix64 finaliser (Steele, Lea, Flood 2014).
-std::uint64_t Mix(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
 // Stream constant: the key is mixed from seed ^ this, so it is unrelated to the reference
-// noise stream's seed + i * kGolden states.
+// noise stream's seed + i * kSplitMixGamma states.
 constexpr std::uint64_t kSensorStream = 0x5E4502D5E4502D5EULL;
 
 // Uniform in [0, 1) from draw i of the stream with key.
 double Uniform01(std::uint64_t key, std::uint64_t i) {
-  return static_cast<double>(Mix(key + (i + 1) * kGolden) >> 11) * 0x1.0p-53;
+  return UnitFraction(SplitMixFinalise(key + (i + 1) * kSplitMixGamma));
 }
 
 }  // namespace
@@ -59,7 +51,8 @@ bool SensorSpec::Active() const {
          (noise.type != SensorNoiseKind::kNone && (noise.x1 > 0.0 || noise.x2 > 0.0));
 }
 
-Sensor::Sensor(const SensorSpec& spec) : spec_(spec), key_(Mix(spec.noise.seed ^ kSensorStream)) {}
+Sensor::Sensor(const SensorSpec& spec)
+    : spec_(spec), key_(SplitMixFinalise(spec.noise.seed ^ kSensorStream)) {}
 
 Measurement Sensor::Noise(long k) const {
   const std::uint64_t i = 2 * static_cast<std::uint64_t>(k);

@@ -175,24 +175,19 @@ bool MorrisOptions::IsValid(std::string* error) const {
 
 namespace {
 
-// splitmix64 (Steele, Lea, Flood 2014): the whole stream is a function of the seed.
+// The splitmix64 stream of the seed (core/math.hpp): the whole draw is a function of it.
 class SplitMix {
  public:
-  explicit SplitMix(std::uint64_t seed) : x_(seed) {}
-  std::uint64_t Next() {
-    std::uint64_t z = (x_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
+  explicit SplitMix(std::uint64_t seed) : g_(seed) {}
+  std::uint64_t Next() { return g_.Next(); }
   /// Uniform in {0, ..., n-1}: the top 53 bits as a fraction, times n (bias < n 2^-53).
   std::size_t Below(std::size_t n) {
-    const double f = static_cast<double>(Next() >> 11) * 0x1.0p-53;
+    const double f = UnitFraction(Next());
     return std::min(n - 1, static_cast<std::size_t>(f * static_cast<double>(n)));
   }
 
  private:
-  std::uint64_t x_;
+  SplitMix64 g_;
 };
 
 }  // namespace

@@ -12,12 +12,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::uint64_t Mix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
+// splitmix64 of z (core/math.hpp): the increment, then the finaliser.
+std::uint64_t Mix(std::uint64_t z) { return SplitMixFinalise(z + kSplitMixGamma); }
 
 /// floor(h * n / 2^64): the high word of the 128-bit product, from 32-bit halves.
 std::uint64_t ScaleWord(std::uint64_t h, std::uint64_t n) {
