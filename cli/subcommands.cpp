@@ -143,7 +143,8 @@ const std::vector<Subcommand>& Subcommands() {
       {"tune", "tune the gains with NLopt/Ceres under constraint and stiffness checks", true, true,
        [](CLI::App* cmd) {
          return Bind<TuneArgs>(
-             cmd, AddTuneCommandOptions, [](TuneArgs& a, const CommandContext& c) {
+             cmd, AddTuneCommandOptions, [cmd](TuneArgs& a, const CommandContext& c) {
+               CheckEnsembleOnlyOptions(*cmd, a);
                a.command = ArgsAfter(c, "tune");
                if (a.resume && a.command.size() != 2)
                  throw InputError(
@@ -191,7 +192,8 @@ const std::vector<Subcommand>& Subcommands() {
        false, true,
        [](CLI::App* cmd) {
          return Bind<ParetoArgs>(
-             cmd, AddParetoOptions, [](const ParetoArgs& a, const CommandContext& c) {
+             cmd, AddParetoOptions, [cmd](const ParetoArgs& a, const CommandContext& c) {
+               CheckEnsembleOnlyOptions(*cmd, a.problem);
                if (*c.report && a.pick)
                  throw InputError(
                      "--report needs a front (pareto without --pick; then smctune report)");

@@ -157,14 +157,14 @@ std::string LimitsMarkdown(const Json& validation) {
     if (!v.is_object()) continue;
     std::string l;
     for (const Json& x : v["limits"])
-      l += (l.empty() ? "" : ", ") + x["constraint"].get<std::string>() + " (" +
+      l += (l.empty() ? "" : ", ") + MarkdownText(x["constraint"].get<std::string>()) + " (" +
            x["source"].get<std::string>() + ")";
     const Json& ow = Get(s, "objective_win_rate");
     const std::string primary =
         ow.is_object() ? "objective " + ow["objective"].get<std::string>() + " win rate " +
                              WinRateCell(ow) + " (" + WinVerdict(ow) + ")"
                        : "IAE win rate (" + WinVerdict(Get(Get(s, "win_rate"), "iae")) + ")";
-    md += "- " + s["label"].get<std::string>() + ": " + primary +
+    md += "- " + MarkdownText(s["label"].get<std::string>()) + ": " + primary +
           "; limits: " + (l.empty() ? "none" : l) + "\n";
   }
   return md.empty() ? md : "What each verdict judged:\n\n" + md + "\n";
