@@ -67,17 +67,20 @@ TEST(BatchEvaluator, EveryImplementationRunsEachIndexOnceAndCollectsByIndex) {
 }
 
 TEST(BatchEvaluator, ThreadsReallyRunConcurrently) {
-  // Two items that each wait for the other: only a concurrent evaluator can finish them.
+  // Two items that each wait, inside their work, for the other to be inside its own: only when
+  // both ranges run at one moment does either see two inside (one after the other, each sees
+  // only itself and gives up).
   ThreadBatchOptions o;
   o.threads = 2;
   o.schedule = ThreadBatchOptions::Schedule::kStatic;
   const ThreadBatchEvaluator ev(o);
-  std::atomic<int> arrived{0};
+  std::atomic<int> inside{0};
   std::atomic<bool> both{false};
   ev.Run(2, [&](std::size_t, std::size_t) {
-    ++arrived;
-    for (int i = 0; i < 2000000 && arrived.load() < 2; ++i) std::this_thread::yield();
-    if (arrived.load() == 2) both = true;
+    ++inside;
+    for (int i = 0; i < 2000000 && inside.load() < 2; ++i) std::this_thread::yield();
+    if (inside.load() == 2) both = true;
+    --inside;
   });
   EXPECT_TRUE(both.load());
 }
