@@ -1,5 +1,5 @@
 #!/bin/bash
-# The README's scaling figures ("Scale-out"): `validate` (2000 simulations) and a robust
+# Scaling on your machine (docs/scale-out.md): `validate` (2000 simulations) and a robust
 # `tune` (pagmo:cmaes, 232 evaluations of 32 samples) on 1 and 2 threads and MPI ranks, with
 # lanes off and on, three runs each. Prints the wall time of every run, the load average after
 # it, and a hash of the outputs that must not change (validation.json and samples.csv; gains.json

@@ -3,10 +3,9 @@
 // once: each control instant of a lane group is folded in structure-of-arrays form, one loop over
 // the lanes that the compiler vectorises, with the same fold per lane as MetricAccumulator
 // (objectives/metrics.hpp, metric_fold::Fold over kMetricTable). Result(i) equals the Result()
-// of a MetricAccumulator that received run i's samples, bit for bit (tested). Per-run
-// accumulators behind SimulateLanes' per-run sinks cost a Sample and a virtual call per lane and
-// instant: 7.9 ns of the SPNFTSM lanes' 42 ns per lane-step, against 3.9 ns with this one
-// (README "Lane-batched simulation").
+// of a MetricAccumulator that received run i's samples, bit for bit (tested). It exists because
+// per-run accumulators behind SimulateLanes' per-run sinks cost a Sample and a virtual call per
+// lane and instant.
 
 #include <cstddef>
 #include <span>

@@ -48,12 +48,10 @@
 namespace smctune {
 
 /// Default step h of the local sensitivities, in ln theta (4% of theta; the reported S(h/2) uses
-/// 2%). Measured on paper-4.1 (README, "Sensitivity"): iae and effort are smooth in the gains
-/// (S agrees to 1e-5..1e-3 from h = 0.08 down to 0.01), tv_u is not: the total variation of a
-/// switching input jitters at small scales, so its |S(h) - S(h/2)| grows as h shrinks (robust
-/// set, median over its 12 gains: 0.06 at h = 0.04, 0.11 at 0.02, 0.25 at 0.01) while the
-/// smooth metrics' truncation error at h = 0.04 stays below 7e-3. Both h and h/2 are reported
-/// with their difference, so a reader sees when a step is too coarse or too fine for a metric.
+/// 2%). iae and effort are smooth in the gains, tv_u is not: the total variation of a switching
+/// input jitters at small scales, so its |S(h) - S(h/2)| grows as h shrinks while a smooth
+/// metric's truncation error shrinks (docs/sensitivity.md). Both h and h/2 are reported with
+/// their difference, so a reader sees when a step is too coarse or too fine for a metric.
 inline constexpr double kDefaultLocalStep = 0.04;
 
 /// The value of one design point: the outputs, or why the point has none.
