@@ -164,13 +164,14 @@ TEST(BatchSimulator, RbfdospnftsmAtdPaper42BitIdentical) {
 // Every structure the tables name: each paper preset with each reference filter, and every
 // surface kind x reaching-law kind x model kind x observer (off, design, estimated) on top of
 // SPNFTSM's gains; two RK4 substeps (the disturbance clock's uncached path), sensors and
-// actuators on some lanes.
-TEST(BatchSimulator, EveryPartCombinationBitIdentical) {
+// actuators on some lanes. One test per reference filter, so that each stays within CTest's
+// timeout under the sanitizers (the three together took over 600 s there).
+void EveryPartCombination(ReferenceFilter f) {
   SimOptions opt;
   opt.integrator.substeps = 2;
-  auto check = [&](const ControllerConfig& c, ReferenceFilter f, const std::string& what) {
+  auto check = [&](const ControllerConfig& c, const std::string& what) {
     std::vector<LaneRun> runs = MakeRuns(c, "paper-4.2", f, 5);
-    for (LaneRun& r : runs) r.scenario.duration = 3.0;  // 87 structures: the first 3 s of each
+    for (LaneRun& r : runs) r.scenario.duration = 3.0;  // 29 structures: the first 3 s of each
     runs[1].scenario.sensor.noise = {SensorNoiseKind::kUniform, 1e-4, 1e-3, 3};
     runs[2].scenario.sensor.resolution = 1e-4;
     runs[3].scenario.actuator.u_limit = 20.0;
@@ -180,33 +181,44 @@ TEST(BatchSimulator, EveryPartCombinationBitIdentical) {
     ExpectBitIdentical(runs, opt);
   };
   int cases = 0;
-  for (const auto& f : kReferenceFilterNames) {
-    for (PaperController pc : AllPaperControllers()) {
-      check(PaperPreset(pc), f.value, ToString(pc));
-      ++cases;
-    }
-    for (const auto& sk : kSurfaceKindNames)
-      for (const auto& rk : kReachingKindNames)
-        for (const auto& mk : kModelKindNames)
-          for (int obs = 0; obs < 3; ++obs) {
-            ControllerConfig c = PaperPreset(PaperController::kSpnftsm);
-            c.surface.kind = sk.value;
-            c.reaching.kind = rk.value;
-            c.model = mk.value;
-            c.use_observer = obs > 0;
-            c.observer.model = obs == 2 ? ObserverModel::kEstimated : ObserverModel::kDesign;
-            check(c, f.value,
-                  std::string(sk.name) + "/" + std::string(rk.name) + "/" + std::string(mk.name) +
-                      "/obs" + std::to_string(obs));
-            ++cases;
-          }
+  for (PaperController pc : AllPaperControllers()) {
+    check(PaperPreset(pc), ToString(pc));
+    ++cases;
   }
+  for (const auto& sk : kSurfaceKindNames)
+    for (const auto& rk : kReachingKindNames)
+      for (const auto& mk : kModelKindNames)
+        for (int obs = 0; obs < 3; ++obs) {
+          ControllerConfig c = PaperPreset(PaperController::kSpnftsm);
+          c.surface.kind = sk.value;
+          c.reaching.kind = rk.value;
+          c.model = mk.value;
+          c.use_observer = obs > 0;
+          c.observer.model = obs == 2 ? ObserverModel::kEstimated : ObserverModel::kDesign;
+          check(c, std::string(sk.name) + "/" + std::string(rk.name) + "/" + std::string(mk.name) +
+                       "/obs" + std::to_string(obs));
+          ++cases;
+        }
   EXPECT_EQ(cases,
-            static_cast<int>(std::size(kReferenceFilterNames)) *
-                (static_cast<int>(AllPaperControllers().size()) +
-                 static_cast<int>(std::size(kSurfaceKindNames) * std::size(kReachingKindNames) *
-                                  std::size(kModelKindNames)) *
-                     3));
+            static_cast<int>(AllPaperControllers().size()) +
+                static_cast<int>(std::size(kSurfaceKindNames) * std::size(kReachingKindNames) *
+                                 std::size(kModelKindNames)) *
+                    3);
+}
+
+TEST(BatchSimulator, EveryPartCombinationBitIdenticalWithoutFilter) {
+  EveryPartCombination(ReferenceFilter::kNone);
+}
+TEST(BatchSimulator, EveryPartCombinationBitIdenticalWithFd) {
+  EveryPartCombination(ReferenceFilter::kFd);
+}
+TEST(BatchSimulator, EveryPartCombinationBitIdenticalWithAtd) {
+  EveryPartCombination(ReferenceFilter::kAtd);
+}
+
+TEST(BatchSimulator, EveryReferenceFilterHasItsCombinationTest) {
+  // The three tests above name the filters one by one: a new filter must get its own.
+  EXPECT_EQ(std::size(kReferenceFilterNames), 3u);
 }
 
 // Lanes that stop early: one falls over, one diverges through max_input, one saturates with
