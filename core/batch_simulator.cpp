@@ -455,7 +455,7 @@ std::string LaneStructureError(const LaneRun& first, const LaneRun& r, const Sim
   if (ca.use_observer && ca.observer.model != cb.observer.model)
     return "observer.model differs from runs[0]";
   if (ca.reference_filter != cb.reference_filter) return "reference_filter differs from runs[0]";
-  if (a.reference.kind != b.reference.kind || a.reference.value != b.reference.value)
+  if (a.reference != b.reference)
     return "scenario.reference differs from runs[0]";
   if (a.sample_time != b.sample_time) return "scenario.sample_time differs from runs[0]";
   if (a.duration != b.duration) return "scenario.duration differs from runs[0]";

@@ -1,5 +1,6 @@
 #include "core/reference.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -17,10 +18,8 @@ RefSample Ramp(double t, double dir, double c) {
   return {dir * (0.5 * t - std::sin(w) / (4.0 * kPi)) + c, dir * 0.5 * (1.0 - std::cos(w)),
           dir * kPi * std::sin(w)};
 }
-}  // namespace
 
-RefSample ReferenceSpec::Eval(double t) const {
-  if (kind == ReferenceKind::kConstant) return {value, 0.0, 0.0};
+RefSample PaperEq58(double t) {
   if (t < 0.0 || t >= 8.0) return {};
   if (t < 1.0) return Ramp(t, +1.0, 0.0);
   if (t < 2.0) return {0.5, 0.0, 0.0};
@@ -32,8 +31,92 @@ RefSample ReferenceSpec::Eval(double t) const {
   return {};
 }
 
+RefSample Table(const std::vector<std::array<double, 2>>& p, double t) {
+  if (t <= p.front()[0]) return {p.front()[1], 0.0, 0.0};
+  if (t >= p.back()[0]) return {p.back()[1], 0.0, 0.0};
+  // The segment [t_j, t_j+1) that holds t: the first point with t_j+1 > t.
+  const auto hi = std::upper_bound(
+      p.begin(), p.end(), t, [](double v, const std::array<double, 2>& q) { return v < q[0]; });
+  const auto& b = *hi;
+  const auto& a = *(hi - 1);
+  const double slope = (b[1] - a[1]) / (b[0] - a[0]);
+  return {a[1] + slope * (t - a[0]), slope, 0.0};
+}
+}  // namespace
+
+bool ReferenceKeyApplies(std::string_view key, ReferenceKind kind) {
+  for (const ReferenceKey& k : kReferenceKeys)
+    if (k.key == key) return (k.kinds & KindBit(kind)) != 0;
+  return false;
+}
+
+RefSample ReferenceSpec::Eval(double t) const {
+  switch (kind) {
+    case ReferenceKind::kConstant:
+      return {value, 0.0, 0.0};
+    case ReferenceKind::kPaperEq58:
+      return PaperEq58(t);
+    case ReferenceKind::kStep:
+      return {t < time ? value : value + size, 0.0, 0.0};
+    case ReferenceKind::kRamp:
+      return t < time ? RefSample{value, 0.0, 0.0}
+                      : RefSample{value + slope * (t - time), slope, 0.0};
+    case ReferenceKind::kSine: {
+      RefSample out{value, 0.0, 0.0};
+      for (const SineTerm& s : sines) {
+        const double w = 2.0 * kPi * s.frequency;
+        const double sn = std::sin(w * t + s.phase), cs = std::cos(w * t + s.phase);
+        out.r += s.amplitude * sn;
+        out.r_dot += s.amplitude * w * cs;
+        out.r_ddot -= s.amplitude * w * w * sn;
+      }
+      return out;
+    }
+    case ReferenceKind::kTable:
+      return Table(points, t);
+  }
+  return {};  // unreachable: the switch names every kind
+}
+
 bool ReferenceSpec::IsValid(std::string* error) const {
-  return CheckFinite(error, "reference.value", value);
+  const auto fail = [error](const std::string& msg) {
+    if (error) *error = msg;
+    return false;
+  };
+  if (!CheckFinite(error, "reference.value", value) ||
+      !CheckNonNegative(error, "reference.time", time) ||
+      !CheckFinite(error, "reference.size", size) || !CheckFinite(error, "reference.slope", slope))
+    return false;
+  if (kind == ReferenceKind::kSine) {
+    if (sines.empty()) return fail("reference.sines is empty: a sine reference needs one term");
+    if (sines.size() > kMaxSineTerms)
+      return fail("reference.sines has " + std::to_string(sines.size()) + " terms, more than " +
+                  std::to_string(kMaxSineTerms));
+  }
+  for (std::size_t i = 0; i < sines.size(); ++i) {
+    const std::string at = "reference.sines[" + std::to_string(i) + "]";
+    if (!CheckFinite(error, at + ".amplitude", sines[i].amplitude) ||
+        !CheckPositive(error, at + ".frequency", sines[i].frequency) ||
+        !CheckFinite(error, at + ".phase", sines[i].phase))
+      return false;
+  }
+  if (kind == ReferenceKind::kTable) {
+    if (points.empty()) return fail("reference.points is empty: a table reference needs a point");
+    if (points.size() > kMaxTablePoints)
+      return fail("reference.points has " + std::to_string(points.size()) + " points, more than " +
+                  std::to_string(kMaxTablePoints));
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::string at = "reference.points[" + std::to_string(i) + "]";
+    if (!CheckFinite(error, at + "[0]", points[i][0]) ||
+        !CheckFinite(error, at + "[1]", points[i][1]))
+      return false;
+    if (i > 0 && !(points[i][0] > points[i - 1][0]))
+      return Fail(error, at + "[0]", points[i][0],
+                  "strictly increasing time (the point before is at t = " +
+                      FormatValue(points[i - 1][0]) + ")");
+  }
+  return true;
 }
 
 double NoiseSource::Next() {

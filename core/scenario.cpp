@@ -138,11 +138,12 @@ Scenario BuiltinScenario(const std::string& name) {
   s.sample_time = 1e-3;
   s.disturbance = Disturbance{};  // sin x1 + 5 sin(pi t), section 4.1
   if (name == "paper-4.1") {
-    s.reference = {ReferenceKind::kConstant, 0.0};
+    s.reference = ReferenceSpec{};  // the constant 0
     return s;
   }
   if (name == "paper-4.2") {
-    s.reference = {ReferenceKind::kPaperEq58, 0.0};
+    s.reference = ReferenceSpec{};
+    s.reference.kind = ReferenceKind::kPaperEq58;
     s.noise_eta = 1e-4;  // section 4.2
     s.noise_seed = 1;
     return s;

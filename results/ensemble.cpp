@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numbers>
 
@@ -189,7 +190,7 @@ std::string Show(const Json& v) {
 
 }  // namespace
 
-Ensemble EnsembleFromJson(const Json& j) {
+Ensemble EnsembleFromJson(const Json& j, const std::string& dir) {
   if (!j.is_object()) Throw(std::string("ensemble must be a JSON object, got ") + j.type_name());
   for (const auto& item : j.items())
     if (item.key() != "base" && item.key() != "uncertain" && item.key() != "seed")
@@ -199,10 +200,13 @@ Ensemble EnsembleFromJson(const Json& j) {
   if (base == j.end()) Throw("base is missing (a scenario name, file or object)");
   Scenario sc;
   if (base->is_string()) {
-    sc = LoadScenario(base->get<std::string>());
+    const std::string name = base->get<std::string>();
+    const auto& builtins = BuiltinScenarioNames();
+    const bool builtin = std::find(builtins.begin(), builtins.end(), name) != builtins.end();
+    sc = LoadScenario(builtin ? name : ResolveAgainst(dir, name));
   } else if (base->is_object()) {
     try {
-      sc = ScenarioFromJson(*base);
+      sc = ScenarioFromJson(*base, dir);
     } catch (const InputError& err) {
       Throw(std::string("base: ") + err.what());
     }
@@ -255,7 +259,7 @@ Ensemble EnsembleFromJson(const Json& j) {
 Ensemble LoadEnsembleFile(const std::string& path) {
   const Json j = ReadJsonFile(path);
   try {
-    return EnsembleFromJson(j);
+    return EnsembleFromJson(j, std::filesystem::path(path).parent_path().string());
   } catch (const InputError& err) {
     Throw(path + ": " + err.what());
   }

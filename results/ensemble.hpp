@@ -7,7 +7,8 @@
 //   {"base": "paper-4.1" | "FILE" | {scenario object},
 //    "uncertain": {"plant.l": {"dist": "uniform", "low": 0.4, "high": 0.6}, ...},
 //    "seed": 1}                                   // optional, default 1, unsigned 64-bit
-// "base" is a built-in scenario name or scenario file (as --scenario reads it) or an inline
+// "base" is a built-in scenario name or scenario file (as --scenario reads it; a relative path
+// resolves against the ensemble file's directory, not the working directory) or an inline
 // scenario object (results/json_io.hpp; missing keys take the paper-4.1 values). It is resolved
 // and written out in full (ScenarioToJson), and every key of "uncertain" is a dotted path to a
 // number, string or null leaf of that full JSON; numeric components index arrays ("x0.0").
@@ -86,8 +87,10 @@ struct Ensemble {
   std::uint64_t seed = 1;
 };
 
-/// Reads and validates an ensemble object (see above). Throws InputError naming the path.
-Ensemble EnsembleFromJson(const Json& j);
+/// Reads and validates an ensemble object (see above). Throws InputError naming the path. dir:
+/// where a relative path inside j resolves (a base file, a base's reference.file); empty: the
+/// working directory. LoadEnsembleFile passes the ensemble file's own directory.
+Ensemble EnsembleFromJson(const Json& j, const std::string& dir = {});
 /// Reads an ensemble file; messages are prefixed with the file name.
 Ensemble LoadEnsembleFile(const std::string& path);
 

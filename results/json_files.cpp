@@ -68,7 +68,7 @@ std::string UniqueSuffix() {
 
 // ---- files -----------------------------------------------------------------------------------
 
-Json ReadJsonFile(const std::string& path) {
+std::string ReadInputFile(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) Throw("cannot open " + path + ": " + ErrnoText(errno));
   struct stat st {};
@@ -106,8 +106,16 @@ Json ReadJsonFile(const std::string& path) {
     }
   }
   ::close(fd);
-  return ParseJsonText(text, path);
+  return text;
 }
+
+std::string ResolveAgainst(const std::string& dir, const std::string& path) {
+  const fs::path p(path);
+  if (dir.empty() || p.is_absolute()) return path;
+  return (fs::path(dir) / p).string();
+}
+
+Json ReadJsonFile(const std::string& path) { return ParseJsonText(ReadInputFile(path), path); }
 
 void ApplySetOverride(Json& j, const std::string& assignment) {
   const auto eq = assignment.find('=');

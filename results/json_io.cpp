@@ -2,6 +2,8 @@
 // json_files.cpp; typed readers shared by the three: json_detail.hpp.
 #include "results/json_io.hpp"
 
+#include <array>
+#include <cstdlib>
 #include <limits>
 #include <string>
 #include <system_error>
@@ -10,6 +12,7 @@
 #include <vector>
 
 #include "core/math.hpp"
+#include "results/csv.hpp"
 #include "results/json_detail.hpp"
 
 namespace smctune {
@@ -25,12 +28,143 @@ const std::vector<std::string> kScenarioKeys = {"name",  "plant",    "design_mod
 const std::vector<std::string> kPlantKeys = {"type", "mc", "mp", "l", "g"};
 const std::vector<std::string> kExpressionPlantKeys = {"type", "parameters", "f", "b", "valid"};
 const std::vector<std::string> kDisturbanceKeys = {"state_gain", "amplitude", "omega", "offset"};
-const std::vector<std::string> kReferenceKeys = {"type", "value"};
 const std::vector<std::string> kNoiseKeys = {"eta", "seed"};
 const std::vector<std::string> kMetricsKeys = {"t0", "arrival_band"};
 const std::vector<std::string> kActuatorKeys = {"u_limit", "rate_limit", "delay"};
 const std::vector<std::string> kSensorKeys = {"noise", "resolution"};
 const std::vector<std::string> kSensorNoiseKeys = {"type", "x1", "x2", "seed"};
+
+// ---- reference ---------------------------------------------------------------------------
+
+/// Reads a CSV of rows "t,x" (a first row that is not two numbers is a header).
+std::vector<std::array<double, 2>> ReadReferenceTable(const std::string& path,
+                                                      const std::string& field) {
+  std::string text;
+  try {
+    text = ReadInputFile(path);
+  } catch (const InputError& e) {
+    Throw(field + ": " + e.what());
+  }
+  CsvReader csv(std::move(text), path);
+  std::vector<std::array<double, 2>> points;
+  std::vector<std::string> row;
+  const auto number = [](const std::string& f, double* v) {
+    char* end = nullptr;
+    *v = std::strtod(f.c_str(), &end);
+    while (end && (*end == ' ' || *end == '\t')) ++end;
+    return !f.empty() && end && *end == '\0';
+  };
+  bool first = true;
+  while (csv.Next(&row)) {
+    double t = 0.0, x = 0.0;
+    const bool ok = row.size() == 2 && number(row[0], &t) && number(row[1], &x);
+    if (!ok && first) {  // a header
+      first = false;
+      continue;
+    }
+    first = false;
+    if (!ok)
+      Throw(path + " line " + std::to_string(csv.line()) +
+            ": a row of a reference table is two numbers \"t,x\"");
+    if (points.size() >= kMaxTablePoints)
+      Throw(path + ": more than " + std::to_string(kMaxTablePoints) + " rows");
+    points.push_back({t, x});
+  }
+  if (points.empty()) Throw(path + ": the reference table has no rows");
+  return points;
+}
+
+Json ReferenceToJson(const ReferenceSpec& r) {
+  Json j = {{"type", ToString(r.kind)}};
+  for (const ReferenceKey& k : kReferenceKeys) {
+    if (!ReferenceKeyApplies(k.key, r.kind) || k.key == "file") continue;
+    const std::string key(k.key);
+    if (key == "value") j[key] = r.value;
+    if (key == "time") j[key] = r.time;
+    if (key == "size") j[key] = r.size;
+    if (key == "slope") j[key] = r.slope;
+    if (key == "sines") {
+      j[key] = Json::array();
+      for (const SineTerm& t : r.sines)
+        j[key].push_back(
+            {{"amplitude", t.amplitude}, {"frequency", t.frequency}, {"phase", t.phase}});
+    }
+    if (key == "points") {
+      j[key] = Json::array();
+      for (const auto& p : r.points) j[key].push_back(Json::array({p[0], p[1]}));
+    }
+  }
+  return j;
+}
+
+ReferenceSpec ReferenceFromJson(const Json& j, const std::string& dir) {
+  const std::string path = "scenario.reference";
+  RequireObject(j, path);
+  std::vector<std::string> known = {"type"};
+  for (const ReferenceKey& k : kReferenceKeys) known.emplace_back(k.key);
+  CheckKnownKeys(j, path, known);
+  ReferenceSpec r;
+  if (auto t = j.find("type"); t != j.end()) {
+    const std::string type = GetString(*t, path + ".type");
+    try {
+      r.kind = ReferenceKindFromString(type);
+    } catch (const InputError& e) {
+      Throw("scenario." + std::string(e.what()));  // "scenario.reference.type = ... is not ..."
+    }
+  }
+  for (const ReferenceKey& k : kReferenceKeys)
+    if (j.contains(k.key) && !ReferenceKeyApplies(k.key, r.kind))
+      Throw(path + "." + std::string(k.key) + " does not apply to reference type " +
+            ToString(r.kind));
+  const auto need = [&](const char* key) {
+    if (!j.contains(key))
+      Throw(path + "." + key + " is missing (a " + ToString(r.kind) + " reference needs it)");
+  };
+  ReadNumber(j, path, "value", r.value);
+  ReadNumber(j, path, "time", r.time);
+  if (r.kind == ReferenceKind::kStep) need("size");
+  ReadNumber(j, path, "size", r.size);
+  if (r.kind == ReferenceKind::kRamp) need("slope");
+  ReadNumber(j, path, "slope", r.slope);
+  if (r.kind == ReferenceKind::kSine) need("sines");
+  if (auto it = j.find("sines"); it != j.end()) {
+    if (!it->is_array()) Throw(path + ".sines must be an array, got " + it->type_name());
+    if (it->size() > kMaxSineTerms)
+      Throw(path + ".sines has " + std::to_string(it->size()) + " terms, more than " +
+            std::to_string(kMaxSineTerms));
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const std::string at = Index(path + ".sines", i);
+      const Json& term = (*it)[i];
+      RequireObject(term, at);
+      CheckKnownKeys(term, at, {"amplitude", "frequency", "phase"});
+      SineTerm st;
+      if (!term.contains("amplitude")) Throw(at + ".amplitude is missing");
+      if (!term.contains("frequency")) Throw(at + ".frequency is missing (Hz)");
+      ReadNumber(term, at, "amplitude", st.amplitude);
+      ReadNumber(term, at, "frequency", st.frequency);
+      ReadNumber(term, at, "phase", st.phase);
+      r.sines.push_back(st);
+    }
+  }
+  if (r.kind == ReferenceKind::kTable) {
+    if (j.contains("points") == j.contains("file"))
+      Throw(path + ": a table reference takes points or file, exactly one of them");
+    if (auto it = j.find("points"); it != j.end()) {
+      if (!it->is_array()) Throw(path + ".points must be an array, got " + it->type_name());
+      if (it->size() > kMaxTablePoints)
+        Throw(path + ".points has " + std::to_string(it->size()) + " points, more than " +
+              std::to_string(kMaxTablePoints));
+      for (std::size_t i = 0; i < it->size(); ++i)
+        r.points.push_back(GetPair((*it)[i], Index(path + ".points", i)));
+    } else {
+      const std::string file = GetString(j["file"], path + ".file");
+      r.points = ReadReferenceTable(ResolveAgainst(dir, file), path + ".file");
+    }
+  }
+  std::string err;
+  if (!r.IsValid(&err)) Throw("scenario." + err);
+  return r;
+}
 
 }  // namespace
 
@@ -159,10 +293,7 @@ Json ScenarioToJson(const Scenario& s) {
   j["x0"] = Json::array({s.x0[0], s.x0[1]});
   j["duration"] = s.duration;
   j["sample_time"] = s.sample_time;
-  if (s.reference.kind == ReferenceKind::kConstant)
-    j["reference"] = {{"type", ToString(s.reference.kind)}, {"value", s.reference.value}};
-  else
-    j["reference"] = {{"type", ToString(s.reference.kind)}};
+  j["reference"] = ReferenceToJson(s.reference);
   j["noise"] = {{"eta", s.noise_eta}, {"seed", s.noise_seed}};
   j["metrics"] = {{"t0", s.metrics.t0}, {"arrival_band", s.metrics.arrival_band}};
   // Every field always (null: no limit), so every path exists for --set and the samplers.
@@ -178,7 +309,7 @@ Json ScenarioToJson(const Scenario& s) {
   return j;
 }
 
-Scenario ScenarioFromJson(const Json& j) {
+Scenario ScenarioFromJson(const Json& j, const std::string& dir) {
   const std::string root = "scenario";
   if (!j.is_object()) Throw(root + " must be a JSON object, got " + j.type_name());
   CheckKnownKeys(j, root, kScenarioKeys);
@@ -203,25 +334,7 @@ Scenario ScenarioFromJson(const Json& j) {
   if (auto it = j.find("x0"); it != j.end()) s.x0 = GetPair(*it, "scenario.x0");
   ReadNumber(j, root, "duration", s.duration);
   ReadNumber(j, root, "sample_time", s.sample_time);
-  if (auto it = j.find("reference"); it != j.end()) {
-    const std::string path = "scenario.reference";
-    RequireObject(*it, path);
-    CheckKnownKeys(*it, path, kReferenceKeys);
-    if (auto t = it->find("type"); t != it->end()) {
-      const std::string type = GetString(*t, path + ".type");
-      try {
-        s.reference.kind = ReferenceKindFromString(type);
-      } catch (const InputError& e) {
-        Throw(root + "." + e.what());  // "scenario.reference.type = ... is not one of: ..."
-      }
-    }
-    if (auto v = it->find("value"); v != it->end()) {
-      if (s.reference.kind != ReferenceKind::kConstant)
-        Throw(path + ".value does not apply to reference type " + ToString(s.reference.kind));
-      s.reference.value = GetNumber(*v, path + ".value");
-    }
-    if (s.reference.kind != ReferenceKind::kConstant) s.reference.value = 0.0;
-  }
+  if (auto it = j.find("reference"); it != j.end()) s.reference = ReferenceFromJson(*it, dir);
   if (auto it = j.find("noise"); it != j.end()) {
     const std::string path = "scenario.noise";
     RequireObject(*it, path);

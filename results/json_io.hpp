@@ -34,7 +34,11 @@
 //    "design_model": {same schema as "plant"},        // optional; absent: the plant itself
 //    "disturbance": {"state_gain", "amplitude", "omega", "offset"},
 //    "x0": [x1, x2], "duration", "sample_time",
-//    "reference": {"type": "constant", "value"} | {"type": "paper-eq58"},
+//    "reference": {"type": "constant", "value"} | {"type": "paper-eq58"}
+//               | {"type": "step", "value", "time", "size"} | {"type": "ramp", "value", "time",
+//               "slope"} | {"type": "sine", "value", "sines": [{"amplitude", "frequency", "phase"},
+//               ...]} | {"type": "table", "points": [[t, x], ...]} | {"type": "table", "file":
+//               "F.csv"},
 //    "noise": {"eta", "seed"}, "metrics": {"t0", "arrival_band"}}
 // A missing plant "type" keeps the type read so far (inverted_pendulum by default). For type
 // expression, f and b are required (valid is optional: empty means valid everywhere) and
@@ -43,8 +47,13 @@
 // different "type" starts from that type's defaults. ScenarioToJson writes design_model only
 // when the scenario has one, and writes every plant parameter (so each is addressable by path,
 // e.g. plant.l, design_model.mp).
-// A missing "name" reads as "custom" (a file is not the built-in paper-4.1). reference.value
-// applies only to type "constant"; noise.seed is an unsigned 64-bit integer. Messages of this
+// A missing "name" reads as "custom" (a file is not the built-in paper-4.1). Each reference key
+// applies to the types core/reference.hpp's kReferenceKeys lists (value: constant, step, ramp,
+// sine; missing keys are 0, a sine term's phase too); step needs size, ramp slope, sine sines,
+// table points or file (not both). reference.file is a CSV of rows "t,x" (a first row that is
+// not two numbers is a header), a relative path resolving against dir (the directory of the
+// scenario file; empty: the working directory); it is read into points, and the scenario is
+// written with the points. noise.seed is an unsigned 64-bit integer. Messages of this
 // reader name fields as "scenario.<path>"; the final Scenario::IsValid check names them its way.
 
 #include <nlohmann/json.hpp>
@@ -68,8 +77,9 @@ Json PlantSpecToJson(const PlantSpec& spec);
 PlantSpec PlantSpecFromJson(const Json& j, const std::string& path, const PlantSpec& base);
 
 Json ScenarioToJson(const Scenario& s);
-/// Throws InputError naming the offending field.
-Scenario ScenarioFromJson(const Json& j);
+/// Throws InputError naming the offending field. dir: where relative file paths inside j
+/// resolve (reference.file).
+Scenario ScenarioFromJson(const Json& j, const std::string& dir = {});
 
 /// Limits on JSON input: nesting depth (objects and arrays; every smctune file needs fewer than
 /// 10 levels, and a deeper document is rejected before anything recursive touches it) and the
@@ -86,6 +96,10 @@ Json ParseJsonText(const std::string& text, const std::string& what);
 /// kMaxInputFileBytes. Throws InputError ("cannot open FILE: reason", "cannot read FILE: ...",
 /// or ParseJsonText's message).
 Json ReadJsonFile(const std::string& path);
+/// The text of an input file under the same rules as ReadJsonFile.
+std::string ReadInputFile(const std::string& path);
+/// path itself if absolute or dir is empty, else dir/path.
+std::string ResolveAgainst(const std::string& dir, const std::string& path);
 
 /// Applies one "dotted.path=value" assignment to j. Every path component must already exist
 /// (so a typo is an error, not a silently added key). The value is read as a number (including

@@ -140,12 +140,13 @@ Scenario LoadScenario(const std::string& name_or_path) {
     throw InputError("scenario \"" + name_or_path +
                      "\" is neither a built-in (paper-4.1, paper-4.2) nor an existing file");
   Json j = ReadJsonFile(name_or_path);
+  const std::string dir = std::filesystem::path(name_or_path).parent_path().string();
   try {
     if (j.is_object() && j.contains("scenario") && j["scenario"].is_object()) {
       json_detail::CheckKnownKeys(j, "", RunSummaryKeys());  // a summary: no stray keys
-      return ScenarioFromJson(j["scenario"]);
+      return ScenarioFromJson(j["scenario"], dir);
     }
-    return ScenarioFromJson(j);
+    return ScenarioFromJson(j, dir);
   } catch (const InputError& e) {
     throw InputError(name_or_path + ": " + e.what());
   }

@@ -262,6 +262,36 @@ std::vector<LaneRun> ExpressionRuns(const std::string& file, const ControllerCon
   return runs;
 }
 
+// Every reference kind is shared by the lanes of a group (evaluated once per instant) and gives
+// the scalar run's bits; a group whose runs differ in the reference is refused.
+TEST(BatchSimulator, EveryReferenceKindBitIdentical) {
+  std::vector<ReferenceSpec> refs(4);
+  refs[0].kind = ReferenceKind::kStep;
+  refs[0].time = 1.0;
+  refs[0].size = 0.1;
+  refs[1].kind = ReferenceKind::kRamp;
+  refs[1].time = 0.5;
+  refs[1].slope = 0.03;
+  refs[2].kind = ReferenceKind::kSine;
+  refs[2].sines = {{0.1, 0.5, 0.0}, {0.02, 2.0, 1.0}};
+  refs[3].kind = ReferenceKind::kTable;
+  refs[3].points = {{0.0, 0.0}, {1.0, 0.1}, {3.0, -0.1}, {5.0, 0.0}};
+  for (const ReferenceSpec& ref : refs) {
+    SCOPED_TRACE(ToString(ref.kind));
+    std::vector<LaneRun> runs =
+        MakeRuns(PaperController::kRbfdospnftsm, "paper-4.1", ReferenceFilter::kAtd, 5);
+    for (LaneRun& r : runs) r.scenario.reference = ref;
+    ExpectBitIdentical(runs, SimOptions{});
+  }
+  std::vector<LaneRun> mixed =
+      MakeRuns(PaperController::kSpnftsm, "paper-4.1", ReferenceFilter::kFd, 2);
+  mixed[0].scenario.reference = refs[2];
+  mixed[1].scenario.reference = refs[2];
+  mixed[1].scenario.reference.sines[1].phase = 0.5;
+  EXPECT_EQ(LaneStructureError(mixed[0], mixed[1], SimOptions{}),
+            "scenario.reference differs from runs[0]");
+}
+
 TEST(BatchSimulator, ExpressionPlantsBitIdentical) {
   for (PaperController pc : AllPaperControllers()) {
     SCOPED_TRACE(ToString(pc));

@@ -45,7 +45,7 @@ TEST(CoreEnumNames, EveryTableRoundTrips) {
   ExpectTableRoundTrips<ReferenceFilter>(3);
   ExpectTableRoundTrips<PaperController>(5);
   ExpectTableRoundTrips<IntegratorKind>(2);
-  ExpectTableRoundTrips<ReferenceKind>(2);
+  ExpectTableRoundTrips<ReferenceKind>(6);
   ExpectTableRoundTrips<StageTermination>(5);
 }
 
@@ -82,9 +82,10 @@ TEST(CoreEnumNames, BadNameNamesFieldValueAndChoices) {
   EXPECT_THAT([] { ReferenceFilterFromString("kalman"); },
               ::testing::ThrowsMessage<InputError>(
                   HasSubstr("reference_filter = \"kalman\" is not one of: none, fd, atd")));
-  EXPECT_THAT([] { ReferenceKindFromString("ramp"); },
+  EXPECT_THAT([] { ReferenceKindFromString("square"); },
               ::testing::ThrowsMessage<InputError>(
-                  HasSubstr("reference.type = \"ramp\" is not one of: constant, paper-eq58")));
+                  HasSubstr("reference.type = \"square\" is not one of: constant, paper-eq58, "
+                            "step, ramp, sine, table")));
 }
 
 TEST(CoreEnumNames, PaperControllersInTableOrder) {

@@ -117,10 +117,15 @@ TEST(CoreDisturbance, PaperDisturbanceAndNone) {
 
 // ---- Eq. 58 reference -------------------------------------------------------------------------
 
-ReferenceSpec Eq58() { return ReferenceSpec{ReferenceKind::kPaperEq58, 0.0}; }
+ReferenceSpec Eq58() {
+  ReferenceSpec r;
+  r.kind = ReferenceKind::kPaperEq58;
+  return r;
+}
 
 TEST(CoreReference, ConstantReference) {
-  const ReferenceSpec r{ReferenceKind::kConstant, 0.25};
+  ReferenceSpec r;
+  r.value = 0.25;
   const RefSample a = r.Eval(3.0);
   EXPECT_EQ(a.r, 0.25);
   EXPECT_EQ(a.r_dot, 0.0);
@@ -184,6 +189,113 @@ TEST(CoreReference, Eq58DerivativesMatchCentralDifferences) {
   EXPECT_NEAR(ref.Eval(0.25).r_ddot, kPi, 2 * kEps * kPi);
   EXPECT_NEAR(ref.Eval(2.5).r_dot, -1.0, 2 * kEps);  // descending ramp
   EXPECT_NEAR(ref.Eval(6.25).r_ddot, kPi, 4 * kEps * kPi);
+}
+
+TEST(CoreReference, StepHoldsThenJumpsBySizeAtItsTime) {
+  ReferenceSpec r;
+  r.kind = ReferenceKind::kStep;
+  r.value = 0.2;
+  r.time = 0.5;
+  r.size = -1.5;
+  EXPECT_EQ(r.Eval(0.0).r, 0.2);
+  EXPECT_EQ(r.Eval(std::nextafter(0.5, 0.0)).r, 0.2);
+  EXPECT_EQ(r.Eval(0.5).r, 0.2 + -1.5);  // the step belongs to t >= time
+  EXPECT_EQ(r.Eval(9.0).r, 0.2 + -1.5);
+  EXPECT_EQ(r.Eval(0.5).r_dot, 0.0);
+  EXPECT_EQ(r.Eval(0.5).r_ddot, 0.0);
+}
+
+TEST(CoreReference, RampRisesBySlopeFromItsTime) {
+  ReferenceSpec r;
+  r.kind = ReferenceKind::kRamp;
+  r.value = 1.0;
+  r.time = 2.0;
+  r.slope = 0.25;
+  EXPECT_EQ(r.Eval(1.0).r, 1.0);
+  EXPECT_EQ(r.Eval(1.0).r_dot, 0.0);
+  EXPECT_EQ(r.Eval(2.0).r, 1.0);
+  EXPECT_EQ(r.Eval(2.0).r_dot, 0.25);
+  EXPECT_EQ(r.Eval(6.0).r, 2.0);  // 1 + 0.25 * 4, exact in binary
+  EXPECT_EQ(r.Eval(6.0).r_ddot, 0.0);
+}
+
+TEST(CoreReference, SumOfSinesAndItsDerivativesMatchCentralDifferences) {
+  ReferenceSpec r;
+  r.kind = ReferenceKind::kSine;
+  r.value = 0.1;
+  r.sines = {{0.3, 0.5, 0.2}, {0.05, 3.0, -1.0}};
+  const double t0 = 0.37;
+  const double expect =
+      0.1 + 0.3 * std::sin(2 * kPi * 0.5 * t0 + 0.2) + 0.05 * std::sin(2 * kPi * 3.0 * t0 - 1.0);
+  EXPECT_NEAR(r.Eval(t0).r, expect, 4 * kEps);
+  // Central differences: error h^2/6 max|r'''| with |r'''| <= sum a w^3 = 0.3 pi^3 +
+  // 0.05 (6 pi)^3 ~ 355, so 1e-8/6 * 355 = 5.9e-7 for r'; for r'' from r', the fourth
+  // derivative is <= 0.3 pi^4 + 0.05 (6 pi)^4 ~ 6.3e3 -> 1.1e-5. Rounding: eps |r| / h ~ 1e-12.
+  const double h = 1e-4;
+  for (double t = 0.0; t < 4.0; t += 0.173) {
+    const RefSample a = r.Eval(t), p = r.Eval(t + h), m = r.Eval(t - h);
+    EXPECT_NEAR(a.r_dot, (p.r - m.r) / (2 * h), 6.5e-7) << "t = " << t;
+    EXPECT_NEAR(a.r_ddot, (p.r_dot - m.r_dot) / (2 * h), 1.2e-5) << "t = " << t;
+  }
+}
+
+TEST(CoreReference, TableInterpolatesHoldsItsEndsAndGivesTheSegmentSlope) {
+  ReferenceSpec r;
+  r.kind = ReferenceKind::kTable;
+  r.points = {{1.0, 0.0}, {2.0, 1.0}, {4.0, 0.0}};
+  EXPECT_EQ(r.Eval(0.0).r, 0.0);  // before the first point: its value, no slope
+  EXPECT_EQ(r.Eval(0.0).r_dot, 0.0);
+  EXPECT_EQ(r.Eval(1.5).r, 0.5);
+  EXPECT_EQ(r.Eval(1.5).r_dot, 1.0);
+  EXPECT_EQ(r.Eval(2.0).r, 1.0);  // a knot takes the segment that starts there
+  EXPECT_EQ(r.Eval(2.0).r_dot, -0.5);
+  EXPECT_EQ(r.Eval(3.0).r, 0.5);
+  EXPECT_EQ(r.Eval(4.0).r, 0.0);  // the last point and after: held
+  EXPECT_EQ(r.Eval(4.0).r_dot, 0.0);
+  EXPECT_EQ(r.Eval(7.0).r, 0.0);
+  r.points = {{0.5, 3.0}};  // one point: a constant
+  EXPECT_EQ(r.Eval(0.0).r, 3.0);
+  EXPECT_EQ(r.Eval(1.0).r, 3.0);
+}
+
+TEST(CoreReference, IsValidNamesTheFieldAndTheRule) {
+  const auto message = [](const ReferenceSpec& r) {
+    std::string err;
+    EXPECT_FALSE(r.IsValid(&err));
+    return err;
+  };
+  ReferenceSpec r;
+  r.kind = ReferenceKind::kTable;
+  EXPECT_NE(message(r).find("reference.points is empty"), std::string::npos);
+  r.points = {{0.0, 0.0}, {1.0, 1.0}, {1.0, 2.0}};
+  EXPECT_NE(message(r).find("reference.points[2][0] = 1 violates strictly increasing time"),
+            std::string::npos)
+      << message(r);
+  r = {};
+  r.kind = ReferenceKind::kSine;
+  EXPECT_NE(message(r).find("reference.sines is empty"), std::string::npos);
+  r.sines = {{1.0, 0.0, 0.0}};
+  EXPECT_NE(message(r).find("reference.sines[0].frequency = 0 violates"), std::string::npos)
+      << message(r);
+  r = {};
+  r.kind = ReferenceKind::kStep;
+  r.time = -1.0;
+  EXPECT_NE(message(r).find("reference.time = -1 violates reference.time >= 0"), std::string::npos)
+      << message(r);
+  r.time = 0.0;
+  r.size = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(message(r).find("reference.size = nan violates must be finite"), std::string::npos)
+      << message(r);
+}
+
+TEST(CoreReference, EveryKeyAppliesToSomeKind) {
+  for (const ReferenceKey& k : kReferenceKeys) {
+    bool some = false;
+    for (const auto& n : kReferenceKindNames) some = some || ReferenceKeyApplies(k.key, n.value);
+    EXPECT_TRUE(some) << k.key;
+  }
+  EXPECT_FALSE(ReferenceKeyApplies("value", ReferenceKind::kTable));
+  EXPECT_FALSE(ReferenceKeyApplies("nonsense", ReferenceKind::kConstant));
 }
 
 TEST(CoreReference, KindStringsRoundTripAndRejectUnknown) {

@@ -10,8 +10,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <set>
@@ -247,6 +251,43 @@ TEST(ResultsEnsemble, InlineBaseAndFullPaths) {
   EXPECT_EQ(s.scenario.duration, 2.0);
   EXPECT_EQ(s.scenario.metrics.arrival_band, s.drawn["metrics.arrival_band"].get<double>());
   EXPECT_FALSE(e.base.contains("design_model"));  // no plant path: no copy
+}
+
+// A base file and a base's reference file resolve against the ensemble file's directory, not
+// the working directory; a draw can move a step reference's time.
+TEST(ResultsEnsemble, RelativePathsResolveAgainstTheEnsembleFile) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("smctune_ens_paths_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "studies");
+  std::ofstream(dir / "studies" / "base.json") << R"({"name": "stepped", "duration": 2,
+             "reference": {"type": "step", "time": 0.5, "size": 0.1}})";
+  std::ofstream(dir / "studies" / "ref.csv") << "0,0\n1,0.2\n";
+  std::ofstream(dir / "studies" / "e.json") << R"({"base": "base.json",
+             "uncertain": {"reference.time": {"dist": "uniform", "low": 0.2, "high": 0.8}}})";
+  std::ofstream(dir / "studies" / "inline.json")
+      << R"({"base": {"duration": 2, "reference": {"type": "table", "file": "ref.csv"}},
+             "uncertain": {"x0.0": {"dist": "uniform", "low": 0, "high": 0.01}}})";
+  const Ensemble e = LoadEnsembleFile((dir / "studies" / "e.json").string());
+  EXPECT_EQ(e.base_name, "stepped");
+  const EnsembleSample s = DrawSample(e, 1);
+  EXPECT_EQ(s.scenario.reference.kind, ReferenceKind::kStep);
+  EXPECT_EQ(s.scenario.reference.time, s.drawn["reference.time"].get<double>());
+  EXPECT_NE(s.scenario.reference.time, 0.5);
+  const Ensemble t = LoadEnsembleFile((dir / "studies" / "inline.json").string());
+  EXPECT_EQ(DrawSample(t, 0).scenario.reference.points.size(), 2u);
+  // The same base named from another directory is not found there, and the message says where
+  // it looked.
+  std::ofstream(dir / "e2.json") << R"({"base": "base.json", "uncertain": {}})";
+  try {
+    LoadEnsembleFile((dir / "e2.json").string());
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& err) {
+    EXPECT_THAT(err.what(),
+                ::testing::HasSubstr((dir / "base.json").string() + "\" is neither a built-in"));
+  }
+  fs::remove_all(dir);
 }
 
 TEST(ResultsEnsemble, PlantDrawsKeepTheDesignModelAtTheBase) {

@@ -25,6 +25,7 @@
 #include "core/math.hpp"
 #include "core/scenario.hpp"
 #include "results/json_io.hpp"
+#include "results/run_io.hpp"
 
 namespace smctune {
 namespace {
@@ -114,6 +115,7 @@ void ExpectSameScenario(const Scenario& a, const Scenario& b) {
   EXPECT_BITS_EQ(a.sample_time, b.sample_time);
   EXPECT_EQ(a.reference.kind, b.reference.kind);
   EXPECT_BITS_EQ(a.reference.value, b.reference.value);
+  EXPECT_TRUE(a.reference == b.reference);
   EXPECT_BITS_EQ(a.noise_eta, b.noise_eta);
   EXPECT_EQ(a.noise_seed, b.noise_seed);
   EXPECT_BITS_EQ(a.metrics.t0, b.metrics.t0);
@@ -498,6 +500,34 @@ TEST(GainSetJson, RejectsNonFiniteValuesSetThroughOverrides) {
 
 class ReadJsonFileTest : public TempDirTest {};
 
+// A table reference from a CSV file: read against the scenario file's directory whatever the
+// working directory, written back as points, and bad rows named by line.
+TEST_F(ReadJsonFileTest, TableReferenceFileResolvesAgainstTheScenarioFile) {
+  fs::create_directories(dir_ / "sub");
+  Spit(dir_ / "sub" / "ref.csv", "t,x\n0,0\n0.5,1\n2,1\n");
+  Spit(dir_ / "sub" / "s.json",
+       R"({"duration": 2, "reference": {"type": "table", "file": "ref.csv"}})");
+  const Scenario s = LoadScenario((dir_ / "sub" / "s.json").string());
+  ASSERT_EQ(s.reference.points.size(), 3u);
+  EXPECT_EQ(s.reference.points[1][0], 0.5);
+  EXPECT_EQ(s.reference.Eval(0.25).r, 0.5);
+  const Json j = ScenarioToJson(s);
+  EXPECT_FALSE(j["reference"].contains("file"));
+  EXPECT_EQ(j["reference"]["points"].dump(), "[[0.0,0.0],[0.5,1.0],[2.0,1.0]]");
+
+  Spit(dir_ / "sub" / "bad.csv", "t,x\n0,0\n0.5,one\n");
+  Spit(dir_ / "sub" / "b.json",
+       R"({"duration": 2, "reference": {"type": "table", "file": "bad.csv"}})");
+  EXPECT_THAT(InputErrorOf([&] { LoadScenario((dir_ / "sub" / "b.json").string()); }),
+              HasSubstr((dir_ / "sub" / "bad.csv").string() +
+                        " line 3: a row of a reference table is two numbers \"t,x\""));
+  Spit(dir_ / "sub" / "m.json",
+       R"({"duration": 2, "reference": {"type": "table", "file": "missing.csv"}})");
+  EXPECT_THAT(
+      InputErrorOf([&] { LoadScenario((dir_ / "sub" / "m.json").string()); }),
+      HasSubstr("scenario.reference.file: cannot open " + (dir_ / "sub" / "missing.csv").string()));
+}
+
 TEST_F(ReadJsonFileTest, ParsesAFileKeepingKeyOrder) {
   const fs::path p = dir_ / "gains.json";
   Spit(p, R"({"controller": "NTSM", "gains": {"w": 500, "beta": 2}})");
@@ -670,12 +700,86 @@ TEST(ScenarioJson, MissingKeysTakePaper41Values) {
   expected.name = "short";
   expected.duration = 4.0;
   std::get<InvertedPendulum::Params>(expected.plant).mp = 0.2;
-  expected.reference = {ReferenceKind::kPaperEq58, 0.0};
+  expected.reference = ReferenceSpec{};
+  expected.reference.kind = ReferenceKind::kPaperEq58;
   expected.noise_seed = 42;
   ExpectSameScenario(s, expected);
 
   EXPECT_EQ(ScenarioFromJson(Json::parse(R"({"reference": {"value": 0.25}})")).reference.value,
             0.25);
+}
+
+TEST(ScenarioJson, EveryReferenceKindRoundTripsBitExactly) {
+  const std::vector<std::string> refs = {
+      R"({"type": "constant", "value": 0.1})",
+      R"({"type": "paper-eq58"})",
+      R"({"type": "step", "value": -0.25, "time": 0.3, "size": 0.1})",
+      R"({"type": "ramp", "time": 1, "slope": 0.7})",
+      R"({"type": "sine", "value": 0.5, "sines": [{"amplitude": 0.3, "frequency": 0.5},
+          {"amplitude": 1e-3, "frequency": 12.5, "phase": -1.0471975511965976}]})",
+      R"({"type": "table", "points": [[0, 0], [0.1, 0.30000000000000004], [2, -1]]})"};
+  std::vector<ReferenceKind> seen;
+  for (const std::string& ref : refs) {
+    SCOPED_TRACE(ref);
+    const Scenario s =
+        ScenarioFromJson(Json::parse(R"({"duration": 2, "reference": )" + ref + "}"));
+    seen.push_back(s.reference.kind);
+    const std::string text = ScenarioToJson(s).dump();
+    const Scenario back = ScenarioFromJson(Json::parse(text));
+    ExpectSameScenario(back, s);
+    EXPECT_EQ(ScenarioToJson(back).dump(), text);
+    // Only the keys the kind uses are written.
+    for (const auto& item : Json::parse(text)["reference"].items())
+      if (item.key() != "type") EXPECT_TRUE(ReferenceKeyApplies(item.key(), s.reference.kind));
+  }
+  for (const auto& n : kReferenceKindNames)
+    EXPECT_NE(std::find(seen.begin(), seen.end(), n.value), seen.end()) << n.name;
+  const Scenario sine = ScenarioFromJson(Json::parse(
+      R"({"reference": {"type": "sine", "sines": [{"amplitude": 2, "frequency": 1}]}})"));
+  EXPECT_EQ(sine.reference.sines.at(0).phase, 0.0);  // a missing phase is 0
+  EXPECT_EQ(sine.reference.value, 0.0);
+}
+
+TEST(ScenarioJson, ReferenceKeysApplyToTheirKindsOnly) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"reference": {"type": "square"}})",
+       "scenario.reference.type = \"square\" is not one of: constant, paper-eq58, step, ramp, "
+       "sine, table"},
+      {R"({"reference": {"type": "step", "slope": 1, "size": 1}})",
+       "scenario.reference.slope does not apply to reference type step"},
+      {R"({"reference": {"type": "table", "value": 1, "points": [[0, 1]]}})",
+       "scenario.reference.value does not apply to reference type table"},
+      {R"({"reference": {"type": "step"}})",
+       "scenario.reference.size is missing (a step reference needs it)"},
+      {R"({"reference": {"type": "ramp"}})",
+       "scenario.reference.slope is missing (a ramp reference needs it)"},
+      {R"({"reference": {"type": "sine"}})",
+       "scenario.reference.sines is missing (a sine reference needs it)"},
+      {R"({"reference": {"type": "sine", "sines": []}})",
+       "scenario.reference.sines is empty: a sine reference needs one term"},
+      {R"({"reference": {"type": "sine", "sines": [{"amplitude": 1}]}})",
+       "scenario.reference.sines[0].frequency is missing (Hz)"},
+      {R"({"reference": {"type": "sine", "sines": [{"amplitude": 1, "frequency": -2}]}})",
+       "scenario.reference.sines[0].frequency = -2 violates"},
+      {R"({"reference": {"type": "sine", "sines": [{"amplitude": 1, "frequency": 2, "f": 1}]}})",
+       "scenario.reference.sines[0].f is not a known key"},
+      {R"({"reference": {"type": "table"}})",
+       "scenario.reference: a table reference takes points or file, exactly one of them"},
+      {R"({"reference": {"type": "table", "points": [[0, 1]], "file": "t.csv"}})",
+       "scenario.reference: a table reference takes points or file, exactly one of them"},
+      {R"({"reference": {"type": "table", "points": [[1, 0], [0, 1]]}})",
+       "scenario.reference.points[1][0] = 0 violates strictly increasing time"},
+      {R"({"reference": {"type": "table", "points": [[0, 1, 2]]}})",
+       "scenario.reference.points[0] must be an array of 2 numbers, got an array of 3"},
+      {R"({"reference": {"type": "table", "points": 3}})",
+       "scenario.reference.points must be an array, got number"},
+      {R"({"reference": {"type": "step", "size": 1, "time": -0.5}})",
+       "scenario.reference.time = -0.5 violates reference.time >= 0"},
+  };
+  for (const auto& [text, message] : cases) {
+    SCOPED_TRACE(text);
+    EXPECT_THAT(ScenarioError(text), HasSubstr(message));
+  }
 }
 
 TEST(ScenarioJson, RejectsBadInputNamingTheField) {
@@ -685,8 +789,6 @@ TEST(ScenarioJson, RejectsBadInputNamingTheField) {
       {R"({"sample_time": -1e-3})", "scenario.sample_time = -0.001 violates"},
       {R"({"duration": 8.0005})", "scenario.duration = 8.0005 violates duration must be a whole"},
       {R"({"duration": 0.0005})", "scenario.sample_time = 0.001 violates sample_time <= duration"},
-      {R"({"reference": {"type": "ramp"}})",
-       "scenario.reference.type = \"ramp\" is not one of: constant, paper-eq58"},
       {R"({"reference": {"type": 3}})", "scenario.reference.type must be a string, got number"},
       {R"({"reference": {"type": "paper-eq58", "value": 1}})",
        "scenario.reference.value does not apply to reference type paper-eq58"},
