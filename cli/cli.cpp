@@ -89,7 +89,8 @@ void PrintMetrics(std::ostream& out, const ControllerConfig& c, const Scenario& 
   for (const std::string& name : MetricNames()) {
     if (!ev.metrics.Has(name)) continue;
     if (name == "arrival_time" && !ev.metrics.arrival_time) {
-      out << "| arrival_time | never (band " << Num(sc.metrics.arrival_band) << " rad) |\n";
+      const std::string unit = sc.units.x1_unit.empty() ? "" : " " + sc.units.x1_unit;
+      out << "| arrival_time | never (band " << Num(sc.metrics.arrival_band) << unit << ") |\n";
       continue;
     }
     out << "| " << name << " | " << Num(ev.metrics.Get(name, sc.duration)) << " |\n";
@@ -99,7 +100,6 @@ void PrintMetrics(std::ostream& out, const ControllerConfig& c, const Scenario& 
   if (ev.sim.saturated_steps > 0)
     out << "\n|u| clipped to u_limit at " << ev.sim.saturated_steps << " instants\n";
 }
-
 
 }  // namespace
 
@@ -257,12 +257,15 @@ void AddTuneOptions(CLI::App* cmd, TuneArgs& t) {
   cmd->add_option("--objective", t.objective,
                   "weighted metrics, each normalised by the paper's value")
       ->capture_default_str();
-  cmd->add_option("--constraint", t.constraints,
-                  "METRIC<=LIMIT, METRIC>=LIMIT, or the same with FACTORx (x: times the "
-                  "paper's value); METRIC is a run metric (METRIC@AGG: its own aggregate over the "
-                  "training samples) or a design metric (" +
-                      DesignMetricNameList() +
-                      "); repeatable, replaces the default u_max<=50, tv_u<=1x, effort<=1x");
+  cmd->add_option(
+      "--constraint", t.constraints,
+      "METRIC<=LIMIT, METRIC>=LIMIT, or the same with FACTORx (x: times the "
+      "paper's value); METRIC is a run metric (METRIC@AGG: its own aggregate over the "
+      "training samples) or a design metric (" +
+          DesignMetricNameList() +
+          "); repeatable, replaces the defaults tv_u<=1x, effort<=1x and the input bound "
+          "(u_max<=50 for the pendulum, u_max<=U for an actuator limit U, else "
+          "none)");
   cmd->add_flag("--no-constraints", t.no_constraints, "drop the metric constraints");
   cmd->add_option("--algorithm", t.algorithm,
                   "pipeline of stages, e.g. GN_CRS2_LM,LN_BOBYQA, GN_ISRES@2000,ceres or "

@@ -17,7 +17,7 @@
 namespace CLI {
 class App;
 class Validator;
-}
+}  // namespace CLI
 
 namespace smctune {
 
@@ -96,10 +96,18 @@ struct TuneArgs {
   /// batch_threads with 0 resolved; throws InputError outside 0 .. 256.
   int ResolvedBatchThreads() const;
   static constexpr const char* kDefaultPipeline = "GN_CRS2_LM,AUGLAG:LN_BOBYQA";
-  static std::vector<std::string> DefaultConstraints() {
-    return {"u_max<=50", "tv_u<=1x", "effort<=1x"};
-  }
+  /// Constraints when none is given: which set (pareto: the input constraint alone).
+  bool input_constraint_only = false;
+  /// The default constraints of a problem on these scenarios: DefaultInputConstraint, then
+  /// tv_u<=1x and effort<=1x (unless input_constraint_only).
+  std::vector<std::string> DefaultConstraints(const std::vector<Scenario>& scenarios) const;
 };
+
+/// The default absolute bound on the input: u_max<=50 (the paper's bound on the pendulum's
+/// force) when every scenario's plant is the built-in pendulum; otherwise u_max<=U when every
+/// scenario's actuator clips at some U (U the largest); otherwise none - no pendulum constant
+/// is imposed on a user's plant.
+std::optional<std::string> DefaultInputConstraint(const std::vector<Scenario>& scenarios);
 
 /// The gain set a run uses: preset or file, then --reference-filter and --realisation, then
 /// --set. Validated.

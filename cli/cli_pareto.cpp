@@ -27,8 +27,9 @@ void AddParetoOptions(CLI::App* cmd, ParetoArgs& a) {
                   "comma-separated metrics to minimise, each normalised by the paper's (>= 2)")
       ->capture_default_str();
   cmd->add_option("--constraint", a.constraints,
-                  "METRIC<=LIMIT or METRIC<=FACTORx (repeatable; default u_max<=50); infeasible "
-                  "points never enter the front");
+                  "METRIC<=LIMIT or METRIC<=FACTORx (repeatable; default: the input bound, "
+                  "u_max<=50 for the pendulum, u_max<=U for an actuator limit U, else none); "
+                  "infeasible points never enter the front");
   cmd->add_flag("--no-constraints", a.no_constraints, "drop the metric constraints");
   cmd->add_option("--algorithm", a.algorithm, "pagmo:nsga2 | pagmo:moead | pagmo:nspso")
       ->capture_default_str();
@@ -74,7 +75,8 @@ SimulationTuningProblem MakeParetoProblem(const ParetoArgs& a) {
   const std::vector<std::string> objectives = ParseParetoObjectives(a.objectives);
   t.objective.clear();
   for (const std::string& o : objectives) t.objective += (t.objective.empty() ? "" : ",") + o;
-  t.constraints = a.constraints.empty() ? ParetoArgs::DefaultConstraints() : a.constraints;
+  t.constraints = a.constraints;
+  t.input_constraint_only = true;
   t.no_constraints = a.no_constraints;
   // Every (candidate, scenario) run of a batch is a work item of one evaluator: the threads
   // and the lanes (RunPareto hands whole populations to ParetoProblem::EvaluateBatch).

@@ -11,12 +11,12 @@
 //
 // The problem options are tune's (AddProblemOptions, MakeTuningProblem): one setup function for
 // both commands. The objectives become the tuning problem's cost terms (weight 1 each, so the
-// problem checks that each one is normalisable); default constraints: u_max<=50 only (effort and
-// tv_u are objectives by default; --constraint replaces the default, --no-constraints drops it).
-// A run writes DIR/front.json, front.csv, report.md and plots/ (results/pareto.hpp) through
-// DIR.partial renamed to DIR at the end (cli/study_dir.hpp); --pick writes DIR2/gains.json the
-// same way. Bad input (unknown objective, fewer than 2 objectives, a bad --pick, ...) throws
-// InputError before anything is created (exit code 2).
+// problem checks that each one is normalisable); default constraints: the input constraint only
+// (DefaultInputConstraint; effort and tv_u are objectives by default; --constraint replaces the
+// default, --no-constraints drops it). A run writes DIR/front.json, front.csv, report.md and plots/
+// (results/pareto.hpp) through DIR.partial renamed to DIR at the end (cli/study_dir.hpp); --pick
+// writes DIR2/gains.json the same way. Bad input (unknown objective, fewer than 2 objectives, a bad
+// --pick, ...) throws InputError before anything is created (exit code 2).
 
 #include <iosfwd>
 #include <optional>
@@ -49,7 +49,6 @@ struct ParetoArgs {
   bool force = false;
   std::optional<std::string> pick;  ///< "knee" or "index:I"
   std::optional<std::string> from;  ///< the front's folder, with --pick
-  static std::vector<std::string> DefaultConstraints() { return {"u_max<=50"}; }
 };
 
 /// Registers the `pareto` subcommand on app.

@@ -3,13 +3,16 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <variant>
 
 #include "cli/cli.hpp"
 #include "cli/cli_sample.hpp"
@@ -83,6 +86,33 @@ int TuneArgs::ResolvedBatchThreads() const {
   return std::max(1, t / std::min(t, s));
 }
 
+std::optional<std::string> DefaultInputConstraint(const std::vector<Scenario>& scenarios) {
+  if (scenarios.empty()) return std::nullopt;
+  const bool pendulum = std::all_of(scenarios.begin(), scenarios.end(), [](const Scenario& s) {
+    return std::holds_alternative<InvertedPendulum::Params>(s.plant);
+  });
+  if (pendulum) return "u_max<=50";
+  double limit = 0.0;
+  for (const Scenario& s : scenarios) {
+    if (!std::isfinite(s.actuator.u_limit)) return std::nullopt;
+    limit = std::max(limit, s.actuator.u_limit);
+  }
+  char buf[64];  // the shortest text that reads back as limit ("20", "12.5")
+  const auto end = std::to_chars(buf, buf + sizeof buf, limit).ptr;
+  return "u_max<=" + std::string(buf, end);
+}
+
+std::vector<std::string> TuneArgs::DefaultConstraints(
+    const std::vector<Scenario>& scenarios) const {
+  std::vector<std::string> out;
+  if (auto u = DefaultInputConstraint(scenarios)) out.push_back(*u);
+  if (!input_constraint_only) {
+    out.push_back("tv_u<=1x");
+    out.push_back("effort<=1x");
+  }
+  return out;
+}
+
 SimulationTuningProblem MakeTuningProblem(const TuneArgs& a,
                                           std::shared_ptr<const BatchEvaluator> evaluator) {
   RunArgs run = a.run;
@@ -154,7 +184,7 @@ SimulationTuningProblem MakeTuningProblem(const TuneArgs& a,
   CostSpec cost;
   cost.terms = ParseObjective(a.objective);
   if (!a.no_constraints) {
-    const auto cons = a.constraints.empty() ? TuneArgs::DefaultConstraints() : a.constraints;
+    const auto cons = a.constraints.empty() ? a.DefaultConstraints(scenarios) : a.constraints;
     for (const std::string& c : cons) cost.constraints.push_back(ParseConstraint(c));
   }
   TuningSetup setup{std::move(space),

@@ -93,6 +93,7 @@ ValidationData PrepareValidation(const ValidateArgs& a, std::vector<Scenario>* s
   }
   ValidationData d;
   d.ensemble_file = a.ensemble;
+  d.units = SignalUnitsOf(e.base);
   d.ensemble_hash = hash;
   d.user_constraints = a.constraints;
   d.first = a.first;

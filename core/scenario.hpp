@@ -28,6 +28,7 @@
 #include "core/plant_expression.hpp"
 #include "core/reference.hpp"
 #include "core/sensor.hpp"
+#include "core/units.hpp"
 
 namespace smctune {
 
@@ -62,6 +63,7 @@ struct Scenario {
   MetricWindow metrics;
   ActuatorSpec actuator;  ///< saturation, delay, rate limit (actuator.hpp); off by default
   SensorSpec sensor;      ///< measurement noise and angle quantisation (sensor.hpp); off by default
+  SignalUnits units;      ///< names and units of the signals, for labels only (units.hpp)
 
   /// Number of control periods: round(T / Ts).
   long Steps() const;

@@ -216,10 +216,12 @@ Json PlotsJson(const CompareData& d, const PlotOutput& plots) {
                        "minimum and the maximum of every column, and the last instant"}};
   pj["png_size"] = {1000, 600};
   Json cols = Json::array();
-  for (const PlotColumnDef& c : kPlotColumnTable) cols.push_back(PlotColumnHeader(c));
+  // The first variant's units (each data file's own header carries its variant's).
+  const SignalUnits units = d.variants.empty() ? SignalUnits() : d.variants[0].scenario.units;
+  for (const PlotColumnDef& c : kPlotColumnTable) cols.push_back(PlotColumnHeader(c, units));
   pj["columns"] = cols;
   Json dcols = Json::array();
-  for (const PlotColumnDef& c : kPlotDifferenceTable) dcols.push_back(PlotColumnHeader(c));
+  for (const PlotColumnDef& c : kPlotDifferenceTable) dcols.push_back(PlotColumnHeader(c, units));
   pj["difference_columns"] = dcols;
   Json files = Json::array();
   for (const auto& [name, text] : CompareDataFiles(d)) files.push_back("plots/" + name);

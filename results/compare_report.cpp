@@ -111,10 +111,12 @@ std::vector<std::pair<std::string, std::string>> CompareDataFiles(const CompareD
   std::vector<std::pair<std::string, std::string>> files;
   for (std::size_t v = 0; v < d.variants.size(); ++v) {
     for (std::size_t i = 0; i < d.sets.size(); ++i)
-      files.emplace_back(CompareDataFileName(d, v, i), PlotDataText(d.runs[v][i].trajectory));
+      files.emplace_back(CompareDataFileName(d, v, i),
+                         PlotDataText(d.runs[v][i].trajectory, d.variants[v].scenario.units));
     for (std::size_t i = 1; i < d.sets.size(); ++i)
       files.emplace_back(CompareDiffFileName(d, v, i),
-                         PlotDifferenceText(d.runs[v][i].trajectory, d.runs[v][0].trajectory));
+                         PlotDifferenceText(d.runs[v][i].trajectory, d.runs[v][0].trajectory,
+                                            d.variants[v].scenario.units));
   }
   for (std::size_t i = 1; i < d.sets.size(); ++i)
     if (d.sets[i].history)
@@ -143,7 +145,8 @@ PlotRun RunFor(const CompareData& d, std::size_t v, std::size_t i, const std::st
   std::string label = d.sets[i].label + suffix;
   if (!ev.sim.ok()) label += " (" + ToString(ev.sim.outcome) + ")";
   return PlotRun{label, CompareDataFileName(d, v, i),
-                 ConfigFor(d.sets[i], d.variants[v]).use_observer, std::move(color)};
+                 ConfigFor(d.sets[i], d.variants[v]).use_observer, std::move(color),
+                 d.variants[v].scenario.units};
 }
 
 }  // namespace

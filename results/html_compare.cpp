@@ -69,13 +69,13 @@ std::string Values(const std::vector<RunData>& runs, const char* metric) {
 void VariantFigures(const Json& v, const std::vector<RunData>& runs, const std::string& id,
                     ReportSection& s) {
   const std::string name = Str(v, "variant");
-  Json scenario;  // the built-in scenario or the file it names, for the signal labels
+  // The built-in scenario or the file it names gives the signal labels; a file that is gone
+  // claims no units rather than the pendulum's.
+  SignalLabels L = SignalUnits::Undeclared();
   try {
-    scenario = ScenarioToJson(LoadScenario(Str(v, "scenario")));
+    L = SignalLabelsOf(ScenarioToJson(LoadScenario(Str(v, "scenario"))));
   } catch (const std::exception&) {
-    scenario = nullptr;
   }
-  const SignalLabels L = SignalLabelsOf(scenario);
   const std::string t = SignalLabels::Axis("t", L.t_unit);
   auto figure = [&](const std::string& kind, const std::string& y_label, Json lines,
                     const std::string& caption) {
@@ -105,7 +105,7 @@ void VariantFigures(const Json& v, const std::vector<RunData>& runs, const std::
   figure("sliding", "sliding variable s", sv, "sliding variable s of each set");
   if (!obs.empty()) {
     obs.push_back(Reference(runs[0], "d", "true d"));
-    figure("observer", SignalLabels::Axis("disturbance d, estimate d_hat", L.d_unit), obs,
+    figure("observer", SignalLabels::Axis("disturbance d, estimate d_hat", L.DUnit()), obs,
            "disturbance observer estimate d_hat of each set with an observer against the true d "
            "(dashed); observer_ise " +
                Values(runs, "observer_ise"));

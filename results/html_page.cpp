@@ -56,20 +56,6 @@ StudyFolder DetectStudyFolder(const std::string& dir) {
                    "sensitivity.json, or gains.json with history.csv");
 }
 
-std::string SignalLabels::Axis(const std::string& name, const std::string& unit) {
-  return unit.empty() ? name : name + " (" + unit + ")";
-}
-
-SignalLabels SignalLabelsOf(const Json& scenario) {
-  SignalLabels l;
-  // The one place that names the signals: a scenario's units profile is read here once plants
-  // declare one. An expression plant's input has no declared unit yet.
-  if (scenario.is_object() && scenario.contains("plant") && scenario["plant"].is_object() &&
-      scenario["plant"].value("type", std::string()) == "expression")
-    l.u_unit.clear();
-  return l;
-}
-
 ReportPage BuildReportPage(const std::vector<std::string>& dirs) {
   if (dirs.empty()) throw InputError("report: give at least one study folder");
   std::vector<StudyFolder> folders;

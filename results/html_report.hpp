@@ -97,20 +97,11 @@ struct ReportPage {
   Json tables = Json::object();         ///< the shared data tables of "series" lines
 };
 
-/// Names and units of the signals a figure labels: x1, x2, u, t (and the disturbance d, which
-/// enters x2', in x2's unit per second). Today the inverted pendulum's (rad, rad/s, N, s) for
-/// every plant; an expression plant names no unit for its input yet.
-struct SignalLabels {
-  std::string x1_name = "angle x1", x1_unit = "rad";
-  std::string x2_name = "rate x2", x2_unit = "rad/s";
-  std::string u_name = "input u", u_unit = "N";
-  std::string t_unit = "s";
-  std::string d_unit = "rad/s^2";
-  /// "NAME (UNIT)", or NAME when unit is empty.
-  static std::string Axis(const std::string& name, const std::string& unit);
-};
-/// The labels of a scenario (its JSON as ScenarioToJson writes it; null: the built-in pendulum).
-SignalLabels SignalLabelsOf(const Json& scenario);
+/// Names and units of the signals a figure labels: the scenario's (core/units.hpp).
+using SignalLabels = SignalUnits;
+/// The labels of a scenario (its JSON as ScenarioToJson writes it; null: the built-in pendulum):
+/// SignalUnitsOf (results/json_io.hpp).
+inline SignalLabels SignalLabelsOf(const Json& scenario) { return SignalUnitsOf(scenario); }
 
 /// The sections of each folder. Each throws InputError naming the file for unreadable or
 /// malformed inputs. `n` numbers the folder in the page (ids and table names stay unique);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "results/csv.hpp"
+#include "results/ensemble.hpp"
 #include "results/html_report.hpp"
 #include "results/plots.hpp"
 #include "results/validation.hpp"
@@ -36,6 +37,7 @@ ValidationData ReadValidation(const std::string& dir, const Json& j) {
   ValidationData d;
   d.first = Field(j, "ensemble").value("first", 0LL);
   d.samples = Field(j, "ensemble").value("samples", 0LL);
+  d.ensemble_file = Field(j, "ensemble").value("file", std::string());
   for (const Json& s : Field(j, "sets")) {
     ValidationSet vs;
     vs.id = s.value("id", std::string());
@@ -279,7 +281,12 @@ ReportSection ValidateSection(const std::string& dir, int n, Json& tables) {
       !j.contains("sets") || !Field(j, "sets").is_array() || !j.contains("ensemble"))
     throw InputError("report: " + dir + "/validation.json is not the output of smctune validate");
   const ValidationData d = ReadValidation(dir, j);
-  const SignalLabels L = SignalLabelsOf(nullptr);
+  // The ensemble's base scenario gives the units; an ensemble file that is gone claims none.
+  SignalLabels L = SignalUnits::Undeclared();
+  try {
+    L = SignalLabelsOf(LoadEnsembleFile(d.ensemble_file).base);
+  } catch (const std::exception&) {
+  }
   ReportSection s;
   s.id = "validate-" + std::to_string(n);
   s.title = "Held-out validation";

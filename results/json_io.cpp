@@ -22,9 +22,9 @@ using namespace json_detail;
 
 // ---- scenario keys ---------------------------------------------------------------------------
 
-const std::vector<std::string> kScenarioKeys = {"name",  "plant",    "design_model", "disturbance",
-                                                "x0",    "duration", "sample_time",  "reference",
-                                                "noise", "metrics",  "actuator",     "sensor"};
+const std::vector<std::string> kScenarioKeys = {
+    "name",      "plant", "design_model", "disturbance", "x0",     "duration", "sample_time",
+    "reference", "noise", "metrics",      "actuator",    "sensor", "units"};
 const std::vector<std::string> kPlantKeys = {"type", "mc", "mp", "l", "g"};
 const std::vector<std::string> kExpressionPlantKeys = {"type", "parameters", "f", "b", "valid"};
 const std::vector<std::string> kDisturbanceKeys = {"state_gain", "amplitude", "omega", "offset"};
@@ -33,6 +33,52 @@ const std::vector<std::string> kMetricsKeys = {"t0", "arrival_band"};
 const std::vector<std::string> kActuatorKeys = {"u_limit", "rate_limit", "delay"};
 const std::vector<std::string> kSensorKeys = {"noise", "resolution"};
 const std::vector<std::string> kSensorNoiseKeys = {"type", "x1", "x2", "seed"};
+const std::vector<std::string> kUnitsKeys = {"x1", "x2", "u", "t", "x1_name", "x2_name", "u_name"};
+
+// ---- units ---------------------------------------------------------------------------------
+
+/// The fields of SignalUnits by key of the "units" object.
+std::string* UnitField(SignalUnits& u, const std::string& key) {
+  if (key == "x1") return &u.x1_unit;
+  if (key == "x2") return &u.x2_unit;
+  if (key == "u") return &u.u_unit;
+  if (key == "t") return &u.t_unit;
+  if (key == "x1_name") return &u.x1_name;
+  if (key == "x2_name") return &u.x2_name;
+  if (key == "u_name") return &u.u_name;
+  return nullptr;
+}
+
+/// Reads "units" over base; x2's unit, when not given, follows a given x1 or t as x1/t.
+SignalUnits UnitsFromJson(const Json& j, SignalUnits u) {
+  const std::string path = "scenario.units";
+  RequireObject(j, path);
+  CheckKnownKeys(j, path, kUnitsKeys);
+  for (const std::string& key : kUnitsKeys) {
+    auto it = j.find(key);
+    if (it == j.end()) continue;
+    const std::string v = GetString(*it, path + "." + key);
+    if (v.size() > kMaxUnitText)
+      Throw(path + "." + key + " is " + std::to_string(v.size()) + " bytes long, at most " +
+            std::to_string(kMaxUnitText));
+    for (unsigned char c : v)
+      if (c < 0x20 || c == 0x7f)
+        Throw(path + "." + key + " holds a control character (byte " + std::to_string(c) + ")");
+    if ((key == "x1_name" || key == "x2_name" || key == "u_name") && v.empty())
+      Throw(path + "." + key + " is empty (a signal needs a name)");
+    *UnitField(u, key) = v;
+  }
+  if (!j.contains("x2") && (j.contains("x1") || j.contains("t")))
+    u.x2_unit = u.x1_unit.empty() ? std::string() : u.x1_unit + "/" + u.t_unit;
+  return u;
+}
+
+Json UnitsToJson(const SignalUnits& u) {
+  Json j = Json::object();
+  SignalUnits copy = u;
+  for (const std::string& key : kUnitsKeys) j[key] = *UnitField(copy, key);
+  return j;
+}
 
 // ---- reference ---------------------------------------------------------------------------
 
@@ -306,7 +352,18 @@ Json ScenarioToJson(const Scenario& s) {
                    {"x2", s.sensor.noise.x2},
                    {"seed", s.sensor.noise.seed}}},
                  {"resolution", s.sensor.resolution}};
+  j["units"] = UnitsToJson(s.units);
   return j;
+}
+
+SignalUnits SignalUnitsOf(const Json& scenario) {
+  if (!scenario.is_object()) return SignalUnits::Pendulum();
+  SignalUnits u = SignalUnits::Pendulum();
+  if (auto p = scenario.find("plant");
+      p != scenario.end() && p->is_object() && p->value("type", std::string()) == "expression")
+    u = SignalUnits::Undeclared();
+  if (auto it = scenario.find("units"); it != scenario.end()) u = UnitsFromJson(*it, u);
+  return u;
 }
 
 Scenario ScenarioFromJson(const Json& j, const std::string& dir) {
@@ -322,6 +379,14 @@ Scenario ScenarioFromJson(const Json& j, const std::string& dir) {
     s.plant = PlantSpecFromJson(*it, "scenario.plant", s.plant);
   if (auto it = j.find("design_model"); it != j.end())
     s.design_model = PlantSpecFromJson(*it, "scenario.design_model", s.plant);
+  // An expression plant takes no pendulum default: no disturbance but the one given (read over
+  // zero), and x0 = 0 unless given.
+  if (std::holds_alternative<ExpressionPlantSpec>(s.plant)) {
+    s.disturbance = Disturbance::None();
+    s.x0 = {0.0, 0.0};
+    s.units = SignalUnits::Undeclared();
+  }
+  if (auto it = j.find("units"); it != j.end()) s.units = UnitsFromJson(*it, s.units);
   if (auto it = j.find("disturbance"); it != j.end()) {
     const std::string path = "scenario.disturbance";
     RequireObject(*it, path);

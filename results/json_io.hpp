@@ -27,7 +27,8 @@
 // nftsm, an "observer" block without the observer, ...) is an error, as is an unknown key.
 // Arrays (rbf.centres, rbf.widths) replace the preset's arrays as a whole.
 //
-// Scenario layout (missing keys take the paper-4.1 values):
+// Scenario layout (missing keys take the paper-4.1 values, except that with an expression plant
+// a missing disturbance is none - a given one is read over zero - and a missing x0 is [0, 0]):
 //   {"name", "plant": {"type": "inverted_pendulum", "mc", "mp", "l", "g"}
 //                   | {"type": "expression", "parameters": {"NAME": number, ...},
 //                      "f": "expr", "b": "expr", "valid": "expr"},  // core/plant_expression.hpp
@@ -35,11 +36,14 @@
 //    "disturbance": {"state_gain", "amplitude", "omega", "offset"},
 //    "x0": [x1, x2], "duration", "sample_time",
 //    "reference": {"type": "constant", "value"} | {"type": "paper-eq58"}
-//               | {"type": "step", "value", "time", "size"} | {"type": "ramp", "value", "time",
-//               "slope"} | {"type": "sine", "value", "sines": [{"amplitude", "frequency", "phase"},
-//               ...]} | {"type": "table", "points": [[t, x], ...]} | {"type": "table", "file":
-//               "F.csv"},
-//    "noise": {"eta", "seed"}, "metrics": {"t0", "arrival_band"}}
+//      | {"type": "step", "value", "time", "size"} | {"type": "ramp", "value", "time", "slope"}
+//      | {"type": "sine", "value", "sines": [{"amplitude", "frequency", "phase"}, ...]}
+//      | {"type": "table", "points": [[t, x], ...]} | {"type": "table", "file": "F.csv"},
+//    "noise": {"eta", "seed"}, "metrics": {"t0", "arrival_band"},
+//    "units": {"x1", "x2", "u", "t", "x1_name", "x2_name", "u_name"}}  // core/units.hpp
+// units: strings of at most 64 bytes without control characters, read over the plant type's
+// defaults (SignalUnits::Pendulum or ::Undeclared); a missing x2 follows a given x1 or t as
+// "x1/t". Names are not empty.
 // A missing plant "type" keeps the type read so far (inverted_pendulum by default). For type
 // expression, f and b are required (valid is optional: empty means valid everywhere) and
 // parameters overlay by name (a given name replaces that value or adds a parameter).
@@ -80,6 +84,10 @@ Json ScenarioToJson(const Scenario& s);
 /// Throws InputError naming the offending field. dir: where relative file paths inside j
 /// resolve (reference.file).
 Scenario ScenarioFromJson(const Json& j, const std::string& dir = {});
+/// The signal units of a scenario JSON (a scenario file or what ScenarioToJson writes): its
+/// "units" over its plant type's defaults; not an object (null): the pendulum's. Throws
+/// InputError for bad units.
+SignalUnits SignalUnitsOf(const Json& scenario);
 
 /// Limits on JSON input: nesting depth (objects and arrays; every smctune file needs fewer than
 /// 10 levels, and a deeper document is rejected before anything recursive touches it) and the

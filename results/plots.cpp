@@ -136,15 +136,18 @@ std::vector<PlotFigure> StandardFigures(const std::string& prefix, const std::st
   std::vector<PlotFigure> figs;
   if (runs.empty()) return figs;
   const std::string t = Col("t");
+  const SignalUnits& U = runs[0].units;
+  const std::string t_axis = PlotAxis("t", PlotQuantity::kTime, U);
   for (const std::string& kind : kinds) {
     PlotFigure f;
     f.name = prefix + "_" + kind;
     PlotPanel p;
-    p.xlabel = "t (s)";
+    p.xlabel = t_axis;
     if (kind == "angle" || kind == "rate") {
       const bool angle = kind == "angle";
-      f.title = title + (angle ? ": pendulum angle x1 and reference" : ": angular rate x2");
-      p.ylabel = angle ? "x_1 (rad)" : "x_2 (rad/s)";
+      f.title = title + ": " + (angle ? U.x1_name + " and reference" : U.x2_name);
+      p.ylabel =
+          angle ? PlotAxis("x_1", PlotQuantity::kX1, U) : PlotAxis("x_2", PlotQuantity::kX2, U);
       for (std::size_t i = 0; i < runs.size(); ++i)
         p.curves.push_back(Curve(runs[i], i, t, Col(angle ? "x1" : "x2"),
                                  (angle ? "x1 " : "x2 ") + runs[i].label));
@@ -163,13 +166,13 @@ std::vector<PlotFigure> StandardFigures(const std::string& prefix, const std::st
         p.curves.push_back(Curve(runs[i], i, t, Col("s"), runs[i].label));
     } else if (kind == "u") {
       f.title = title + ": control input u";
-      p.ylabel = "u (N)";
+      p.ylabel = PlotAxis("u", PlotQuantity::kU, U);
       for (std::size_t i = 0; i < runs.size(); ++i)
         p.curves.push_back(Curve(runs[i], i, t, Col("u"), runs[i].label));
     } else if (kind == "phase") {
       f.title = title + ": phase portrait of the tracking errors (e1, e2)";
-      p.xlabel = "e_1 (rad)";
-      p.ylabel = "e_2 (rad/s)";
+      p.xlabel = PlotAxis("e_1", PlotQuantity::kX1, U);
+      p.ylabel = PlotAxis("e_2", PlotQuantity::kX2, U);
       for (std::size_t i = 0; i < runs.size(); ++i)
         p.curves.push_back(Curve(runs[i], i, Col("e1"), Col("e2"), runs[i].label));
     } else if (kind == "dhat") {
@@ -177,10 +180,10 @@ std::vector<PlotFigure> StandardFigures(const std::string& prefix, const std::st
       // (the estimates nearly coincide, so the error is what tells them apart).
       f.title = title + ": disturbance observer estimate d_hat against the true d";
       p.xlabel = "";
-      p.ylabel = "d, d_{hat} (rad/s^2)";
+      p.ylabel = PlotAxis("d, d_{hat}", PlotQuantity::kD, U);
       PlotPanel err;
-      err.xlabel = "t (s)";
-      err.ylabel = "d_{hat} - d (rad/s^2)";
+      err.xlabel = t_axis;
+      err.ylabel = PlotAxis("d_{hat} - d", PlotQuantity::kD, U);
       const PlotRun* first = nullptr;
       for (std::size_t i = 0; i < runs.size(); ++i) {
         if (!runs[i].has_observer) continue;
@@ -211,9 +214,10 @@ PlotFigure TrackingFigure(const std::string& name, const std::string& title,
   f.title = title;
   PlotPanel top, bottom;
   top.xlabel = "";  // shares the time axis of the panel below
-  top.ylabel = "x_1 (rad)";
-  bottom.xlabel = "t (s)";
-  bottom.ylabel = "e_1 = x_1 - r (rad)";
+  const SignalUnits U = runs.empty() ? SignalUnits() : runs[0].units;
+  top.ylabel = PlotAxis("x_1", PlotQuantity::kX1, U);
+  bottom.xlabel = PlotAxis("t", PlotQuantity::kTime, U);
+  bottom.ylabel = PlotAxis("e_1 = x_1 - r", PlotQuantity::kX1, U);
   const std::string t = Col("t");
   for (std::size_t i = 0; i < runs.size(); ++i) {
     top.curves.push_back(Curve(runs[i], i, t, Col("x1"), runs[i].label));
@@ -328,10 +332,10 @@ PlotOutput WritePaperFigures(const std::string& dir, std::ostream& log) {
     const ControllerConfig c = PaperPreset(pc);
     const Evaluation ev = Evaluate(c, s41, opt, /*record=*/true);
     const std::string file = "paper-4.1_" + ToString(pc) + ".dat";
-    data.emplace_back(file, PlotDataText(ev.trajectory));
+    data.emplace_back(file, PlotDataText(ev.trajectory, s41.units));
     std::string label = ToString(pc);
     if (!ev.sim.ok()) label += " (" + ToString(ev.sim.outcome) + ")";
-    runs41.push_back({label, file, c.use_observer, ""});
+    runs41.push_back({label, file, c.use_observer, "", s41.units});
   }
   std::vector<PlotFigure> figs;
   const std::string t41 = "paper-4.1, Table 2 gains";
@@ -352,11 +356,11 @@ PlotOutput WritePaperFigures(const std::string& dir, std::ostream& log) {
     const bool is_fd = filt == ReferenceFilter::kFd;
     const std::string file =
         std::string("paper-4.2_RBFDOSPNFTSM_") + (is_fd ? "fd" : "atd") + ".dat";
-    data.emplace_back(file, PlotDataText(ev.trajectory));
+    data.emplace_back(file, PlotDataText(ev.trajectory, s42.units));
     std::string label =
         is_fd ? "RBFDOSPNFTSM without filter (fd)" : "RBFDOSPNFTSM with the differentiator (atd)";
     if (!ev.sim.ok()) label += " (" + ToString(ev.sim.outcome) + ")";
-    (is_fd ? fd : atd) = PlotRun{label, file, c.use_observer, PlotColor(is_fd ? 1 : 0)};
+    (is_fd ? fd : atd) = PlotRun{label, file, c.use_observer, PlotColor(is_fd ? 1 : 0), s42.units};
   }
   const std::string t42 = ": paper-4.2 (noisy reference)";
   for (const auto& [num, kind] :

@@ -15,9 +15,9 @@
 // kept samples, so the plotted envelope, and in particular the plotted peak of |u|, is the
 // simulated one (u_max of the metrics table). The metrics are computed from every instant.
 //
-// Units of the data columns are the built-in pendulum's (docs/spec.md section 1: x1 in rad, u a
-// force on the cart in N, d in rad/s^2 since it enters x2'); an expression plant reads its own
-// units for rad and N.
+// Units of the data columns and axis labels are the scenario's (core/units.hpp: the pendulum's
+// rad, rad/s, N, s; an expression plant's as its scenario's "units" declares them, none by
+// default). A column's unit is a quantity of kPlotColumnTable resolved against them.
 //
 // Everything that reaches a gnuplot script from outside (titles, legend entries, file names)
 // goes through one quoting function, GnuplotQuote. It emits a single-quoted gnuplot string,
@@ -34,32 +34,38 @@
 #include <vector>
 
 #include "core/simulator.hpp"
+#include "core/units.hpp"
 #include "results/plot_axes.hpp"
 
 namespace smctune {
 
+/// What a data column measures, in the scenario's units (none: a unitless column).
+enum class PlotQuantity { kTime, kX1, kX2, kU, kD };
+/// The unit of a quantity in units.
+std::string PlotUnit(PlotQuantity q, const SignalUnits& units);
+
 struct PlotColumnDef {
   const char* name;
-  const char* unit;
+  PlotQuantity unit;
   const char* meaning;
 };
 /// The columns of a run's data file, in order (gnuplot column i+1 is entry i).
 inline constexpr PlotColumnDef kPlotColumnTable[] = {
-    {"t", "s", "time of the control instant"},
-    {"x1", "rad", "angle (true state)"},
-    {"x2", "rad/s", "rate (true state)"},
-    {"r", "rad", "clean reference"},
-    {"v", "rad", "sampled (noisy) reference given to the controller"},
-    {"xd", "rad", "the controller's reference"},
-    {"e1", "rad", "measured x1 minus the controller's reference"},
-    {"e2", "rad/s", "measured x2 minus the controller's reference rate"},
-    {"u", "N", "applied input"},
-    {"s", "rad", "sliding variable"},
-    {"d", "rad/s^2", "true disturbance"},
-    {"d_hat", "rad/s^2", "observer estimate (0 without observer)"},
-    {"r_dot", "rad/s", "clean reference rate"},
-    {"e_r", "rad", "x1 - r, the tracking error the metrics use"},
-    {"d_err", "rad/s^2", "d_hat - d"},
+    {"t", PlotQuantity::kTime, "time of the control instant"},
+    {"x1", PlotQuantity::kX1, "angle (true state)"},
+    {"x2", PlotQuantity::kX2, "rate (true state)"},
+    {"r", PlotQuantity::kX1, "clean reference"},
+    {"v", PlotQuantity::kX1, "sampled (noisy) reference given to the controller"},
+    {"xd", PlotQuantity::kX1, "the controller's reference"},
+    {"e1", PlotQuantity::kX1, "measured x1 minus the controller's reference"},
+    {"e2", PlotQuantity::kX2, "measured x2 minus the controller's reference rate"},
+    {"u", PlotQuantity::kU, "applied input"},
+    {"s", PlotQuantity::kX1, "sliding variable"},
+    {"d", PlotQuantity::kD, "true disturbance"},
+    {"d_hat", PlotQuantity::kD, "observer estimate (0 without observer)"},
+    {"r_dot", PlotQuantity::kX2, "clean reference rate"},
+    {"e_r", PlotQuantity::kX1, "x1 - r, the tracking error the metrics use"},
+    {"d_err", PlotQuantity::kD, "d_hat - d"},
 };
 /// The column names of kPlotColumnTable, in order.
 inline const std::vector<std::string> kPlotColumns = [] {
@@ -69,8 +75,10 @@ inline const std::vector<std::string> kPlotColumns = [] {
 }();
 /// gnuplot column number of a name in kPlotColumns (1-based); throws std::logic_error if unknown.
 int PlotColumn(const std::string& name);
-/// "NAME[UNIT]", the header token of a column.
-std::string PlotColumnHeader(const PlotColumnDef& c);
+/// "NAME[UNIT]", the header token of a column in units ("NAME[]" for an undeclared unit).
+std::string PlotColumnHeader(const PlotColumnDef& c, const SignalUnits& units);
+/// A gnuplot axis label: "SYMBOL (UNIT)", or SYMBOL when the unit is undeclared.
+std::string PlotAxis(const std::string& symbol, PlotQuantity q, const SignalUnits& units);
 /// Every one of the first kPlotDenseHead control instants is kept (0.25 s at Ts = 1 ms).
 inline constexpr std::size_t kPlotDenseHead = 250;
 /// Bin of the min/max decimation after the dense head (16 ms at Ts = 1 ms, 2 pixels of an 8 s
@@ -97,7 +105,7 @@ std::vector<std::pair<std::string, std::vector<double>>> ParsePlotTable(const st
 /// The columns of kPlotColumnTable of a run, column-major.
 std::vector<std::vector<double>> PlotColumnsOf(const std::vector<Sample>& samples);
 /// A run's data file: the header NAME[UNIT] of kPlotColumnTable and the MinMaxRows of the run.
-std::string PlotDataText(const std::vector<Sample>& samples);
+std::string PlotDataText(const std::vector<Sample>& samples, const SignalUnits& units);
 /// Indices of the samples PlotDataText keeps.
 std::vector<std::size_t> PlotDataRows(const std::vector<Sample>& samples);
 
@@ -157,6 +165,7 @@ struct PlotRun {
   std::string data_file;  ///< relative to the plots directory
   bool has_observer = false;
   std::string color;  ///< empty: PlotColor(index)
+  SignalUnits units;  ///< of the run's scenario: the figures' axis labels (runs[0]'s)
 };
 
 /// The standard figures of a set of runs on one scenario, named PREFIX_KIND:
@@ -176,13 +185,14 @@ PlotFigure TransientFigure(const std::string& name, const std::string& title,
                            const std::vector<PlotRun>& runs, double t_end);
 /// Columns of a difference data file (PlotDifferenceText), with their units.
 inline constexpr PlotColumnDef kPlotDifferenceTable[] = {
-    {"t", "s", "time of the control instant"},
-    {"de_r", "rad", "(x1 - r) of the run minus (x1 - r) of the reference run"},
-    {"du", "N", "u of the run minus u of the reference run"},
+    {"t", PlotQuantity::kTime, "time of the control instant"},
+    {"de_r", PlotQuantity::kX1, "(x1 - r) of the run minus (x1 - r) of the reference run"},
+    {"du", PlotQuantity::kU, "u of the run minus u of the reference run"},
 };
 /// The difference data file of run a minus run b over the instants both reached (the same time
 /// grid: the same scenario), min/max decimated like PlotDataText.
-std::string PlotDifferenceText(const std::vector<Sample>& a, const std::vector<Sample>& b);
+std::string PlotDifferenceText(const std::vector<Sample>& a, const std::vector<Sample>& b,
+                               const SignalUnits& units);
 /// The difference figure: de_r (top) and du (bottom) of each difference file, with zero lines.
 /// runs[i].data_file names a PlotDifferenceText file.
 PlotFigure DifferenceFigure(const std::string& name, const std::string& title,

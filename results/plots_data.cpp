@@ -19,8 +19,29 @@ int PlotColumn(const std::string& name) {
   throw std::logic_error("unknown plot column " + name);
 }
 
-std::string PlotColumnHeader(const PlotColumnDef& c) {
-  return std::string(c.name) + "[" + c.unit + "]";
+std::string PlotUnit(PlotQuantity q, const SignalUnits& units) {
+  switch (q) {
+    case PlotQuantity::kTime:
+      return units.t_unit;
+    case PlotQuantity::kX1:
+      return units.x1_unit;
+    case PlotQuantity::kX2:
+      return units.x2_unit;
+    case PlotQuantity::kU:
+      return units.u_unit;
+    case PlotQuantity::kD:
+      return units.DUnit();
+  }
+  return {};  // unreachable: the switch names every quantity
+}
+
+std::string PlotColumnHeader(const PlotColumnDef& c, const SignalUnits& units) {
+  return std::string(c.name) + "[" + PlotUnit(c.unit, units) + "]";
+}
+
+std::string PlotAxis(const std::string& symbol, PlotQuantity q, const SignalUnits& units) {
+  const std::string u = PlotUnit(q, units);
+  return u.empty() ? symbol : symbol + " (" + u + ")";
 }
 
 std::vector<std::size_t> MinMaxRows(const std::vector<std::vector<double>>& columns,
@@ -117,9 +138,9 @@ std::vector<std::size_t> PlotDataRows(const std::vector<Sample>& samples) {
   return MinMaxRows(PlotColumnsOf(samples));
 }
 
-std::string PlotDataText(const std::vector<Sample>& samples) {
+std::string PlotDataText(const std::vector<Sample>& samples, const SignalUnits& units) {
   std::vector<std::string> header;
-  for (const PlotColumnDef& c : kPlotColumnTable) header.push_back(PlotColumnHeader(c));
+  for (const PlotColumnDef& c : kPlotColumnTable) header.push_back(PlotColumnHeader(c, units));
   const auto cols = PlotColumnsOf(samples);
   return PlotTableText(header, cols, MinMaxRows(cols));
 }

@@ -29,8 +29,9 @@ PlotFigure AbsErrorFigure(const std::string& name, const std::string& title,
   f.name = name;
   f.title = title;
   PlotPanel p;
-  p.xlabel = "t (s)";
-  p.ylabel = "|e| = |x_1 - r| (rad)";
+  const SignalUnits U = runs.empty() ? SignalUnits() : runs[0].units;
+  p.xlabel = PlotAxis("t", PlotQuantity::kTime, U);
+  p.ylabel = PlotAxis("|e| = |x_1 - r|", PlotQuantity::kX1, U);
   p.log_y = true;
   // Appended piecewise: `"literal" + std::string` trips GCC 12's false -Wrestrict (PR 105651).
   std::string e = "abs($";
@@ -52,9 +53,10 @@ PlotFigure TransientFigure(const std::string& name, const std::string& title,
   f.name = name;
   f.title = title;
   PlotPanel top, bottom;
-  top.ylabel = "e = x_1 - r (rad)";
-  bottom.xlabel = "t (s)";
-  bottom.ylabel = "u (N)";
+  const SignalUnits U = runs.empty() ? SignalUnits() : runs[0].units;
+  top.ylabel = PlotAxis("e = x_1 - r", PlotQuantity::kX1, U);
+  bottom.xlabel = PlotAxis("t", PlotQuantity::kTime, U);
+  bottom.ylabel = PlotAxis("u", PlotQuantity::kU, U);
   for (PlotPanel* p : {&top, &bottom}) {
     p->x_min = 0.0;
     p->x_max = t_end;
@@ -67,7 +69,8 @@ PlotFigure TransientFigure(const std::string& name, const std::string& title,
   return f;
 }
 
-std::string PlotDifferenceText(const std::vector<Sample>& a, const std::vector<Sample>& b) {
+std::string PlotDifferenceText(const std::vector<Sample>& a, const std::vector<Sample>& b,
+                               const SignalUnits& units) {
   const std::size_t n = std::min(a.size(), b.size());
   std::vector<std::vector<double>> cols(3);
   for (std::size_t k = 0; k < n; ++k) {
@@ -76,7 +79,7 @@ std::string PlotDifferenceText(const std::vector<Sample>& a, const std::vector<S
     cols[2].push_back(a[k].u - b[k].u);
   }
   std::vector<std::string> header;
-  for (const PlotColumnDef& c : kPlotDifferenceTable) header.push_back(PlotColumnHeader(c));
+  for (const PlotColumnDef& c : kPlotDifferenceTable) header.push_back(PlotColumnHeader(c, units));
   return PlotTableText(header, cols, MinMaxRows(cols));
 }
 
@@ -86,9 +89,10 @@ PlotFigure DifferenceFigure(const std::string& name, const std::string& title,
   f.name = name;
   f.title = title;
   PlotPanel top, bottom;
-  top.ylabel = "difference in e = x_1 - r (rad)";
-  bottom.xlabel = "t (s)";
-  bottom.ylabel = "difference in u (N)";
+  const SignalUnits U = runs.empty() ? SignalUnits() : runs[0].units;
+  top.ylabel = PlotAxis("difference in e = x_1 - r", PlotQuantity::kX1, U);
+  bottom.xlabel = PlotAxis("t", PlotQuantity::kTime, U);
+  bottom.ylabel = PlotAxis("difference in u", PlotQuantity::kU, U);
   // Colour and dash of the set (index i + 1: index 0 is the reference run's).
   auto curve = [&](std::size_t i, const char* y) {
     return PlotCurve{runs[i].data_file,

@@ -7,8 +7,8 @@
 #include "core/math.hpp"
 #include "objectives/cost.hpp"
 #include "results/compare_report.hpp"
-#include "results/ensemble.hpp"
 #include "results/csv.hpp"
+#include "results/ensemble.hpp"
 #include "results/run_io.hpp"
 #include "results/verdict_rule.hpp"
 

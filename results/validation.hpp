@@ -130,6 +130,7 @@ struct ValidationData {
   SimOptions options;
   std::string ensemble_file;
   std::string ensemble_hash;  ///< EnsembleContentHash of ensemble_file
+  SignalUnits units;          ///< the ensemble's base scenario's, for the figures' labels
   std::uint64_t seed = 1;
   long long first = 0, samples = 0;
   std::vector<ValidationSet> sets;  ///< paper sets first

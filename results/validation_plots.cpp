@@ -22,6 +22,10 @@ constexpr const char* kWhiskerRule =
 
 std::string Num(double v) { return FormatNumber("%.10g", v); }
 std::string Q(const std::string& s) { return GnuplotQuote(s); }
+/// "NAME (x1's unit t's unit)", or NAME when x1's unit is undeclared.
+std::string IaeAxis(const std::string& name, const SignalUnits& u) {
+  return SignalUnits::Axis(name, u.x1_unit.empty() ? "" : u.x1_unit + " " + u.t_unit);
+}
 
 std::string Legend(const ValidationSet& s) { return s.label == s.id ? s.id : s.label; }
 
@@ -52,7 +56,7 @@ void CdfFigure(const ValidationData& d, ValidationPlots& out) {
   std::string b = "set title " + Q(title) + " noenhanced\n";
   const AxisFit x = FitAxis(all);
   b += GnuplotAxis("x", x) + "set yrange [0:1]\n";
-  b += std::string("set xlabel \"IAE (rad s)") + (x.log ? ", log scale" : "") + "\"\n";
+  b += "set xlabel " + Q(IaeAxis("IAE", d.units) + (x.log ? ", log scale" : "")) + " noenhanced\n";
   b += "set ylabel \"fraction of samples with IAE <= x\"\n";
   b += kKeyAbove;
   b += "plot \\\n" + curves + "\n";
@@ -107,8 +111,8 @@ void PairedFigure(const ValidationData& d, std::size_t s, const std::string& fil
   b += GnuplotAxis("x", a) + GnuplotAxis("y", a);
   b += "set size ratio -1\n";
   b += kKeyAbove;
-  b += "set xlabel " + Q("IAE, " + ps.id + " (rad s)") + " noenhanced\n";
-  b += "set ylabel " + Q("IAE, " + vs.id + " (rad s)") + " noenhanced\n";
+  b += "set xlabel " + Q(IaeAxis("IAE, " + ps.id, d.units)) + " noenhanced\n";
+  b += "set ylabel " + Q(IaeAxis("IAE, " + vs.id, d.units)) + " noenhanced\n";
   b += "plot \\\n  " + Q(file) + " using 2:3 with points pt 7 ps 0.5 lc rgb " + Q(PlotColor(s)) +
        " title \"samples\", \\\n  x with lines dt 2 lw 1.2 lc rgb \"#000000\" title " +
        Q("y = x (below it " + vs.id + " is better)") + "\n";

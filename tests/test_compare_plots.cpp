@@ -81,7 +81,7 @@ TEST(ComparePlots, GnuplotRendersPngs) {
   const std::string md = Slurp(fs::path(f.args.out_dir) / "report.md");
   EXPECT_THAT(md, HasSubstr("](plots/short41_angle.png)"));
   EXPECT_THAT(md, HasSubstr("![short42.json: tracking with (atd) and without (fd)"));
-  EXPECT_THAT(md, HasSubstr("![short41.json: pendulum angle"));
+  EXPECT_THAT(md, HasSubstr("![short41.json: angle x1"));
 }
 
 TEST(ComparePlots, WithoutGnuplotWritesDataAndScripts) {
