@@ -324,8 +324,10 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
                                    ? ScenarioFromJson(ensemble->base)
                                    : problem.setup().scenarios.front();
   const ControllerConfig paper = PaperSetFor(r.best);
-  const RobustnessReport robust = CheckRobustness(r.best, paper, robust_base, problem.setup().sim);
-  gains[kGainSetAnnotationKey]["checks"]["robustness"] = RobustnessJson(robust);
+  const RobustnessOptions robust_options = RobustnessLimitsFrom(problem.setup().cost.constraints);
+  const RobustnessReport robust =
+      CheckRobustness(r.best, paper, robust_base, problem.setup().sim, robust_options);
+  gains[kGainSetAnnotationKey]["checks"]["robustness"] = RobustnessJson(robust, robust_options);
   gains[kGainSetAnnotationKey]["fragile"] = robust.fragile;
   err << (robust.fragile
               ? "[tune] FRAGILE: " + robust.reason

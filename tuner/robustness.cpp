@@ -1,5 +1,6 @@
 #include "tuner/robustness.hpp"
 
+#include <algorithm>
 #include <variant>
 
 #include "core/math.hpp"
@@ -81,12 +82,15 @@ RobustnessReport CheckRobustness(const ControllerConfig& tuned, const Controller
     why.push_back("fails on " + std::to_string(r.failures_where_paper_succeeds) +
                   " mismatched plant(s) where the paper's gains succeed");
   if (!t.iae.empty() && !p.iae.empty()) {
-    if (r.tuned_p90_iae > r.paper_p90_iae)
+    const auto limit = [](double f) {
+      return f == 1.0 ? std::string() : " (limit " + FormatNumber("%g", f) + "x)";
+    };
+    if (r.tuned_p90_iae > o.iae_limit * r.paper_p90_iae)
       why.push_back("p90 IAE " + FormatNumber("%.3g", r.tuned_p90_iae / r.paper_p90_iae) +
-                    "x the paper's");
-    if (r.tuned_p90_effort > r.paper_p90_effort)
+                    "x the paper's" + limit(o.iae_limit));
+    if (r.tuned_p90_effort > o.effort_limit * r.paper_p90_effort)
       why.push_back("p90 effort " + FormatNumber("%.3g", r.tuned_p90_effort / r.paper_p90_effort) +
-                    "x the paper's");
+                    "x the paper's" + limit(o.effort_limit));
   }
   r.fragile = !why.empty();
   for (const std::string& w : why) r.reason += (r.reason.empty() ? "" : "; ") + w;
@@ -94,11 +98,30 @@ RobustnessReport CheckRobustness(const ControllerConfig& tuned, const Controller
   return r;
 }
 
+RobustnessOptions RobustnessLimitsFrom(const std::vector<MetricConstraint>& constraints,
+                                       RobustnessOptions o) {
+  bool iae = false, effort = false;
+  for (const MetricConstraint& c : constraints) {
+    if (c.sense != ConstraintSense::kAtMost || !c.relative_to_paper) continue;
+    if (c.metric == "iae") {
+      o.iae_limit = iae ? std::min(o.iae_limit, c.limit) : c.limit;
+      iae = true;
+    }
+    if (c.metric == "effort") {
+      o.effort_limit = effort ? std::min(o.effort_limit, c.limit) : c.limit;
+      effort = true;
+    }
+  }
+  return o;
+}
+
 Json RobustnessJson(const RobustnessReport& r, const RobustnessOptions& o) {
   auto num = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
   return {{"ensemble", "plant parameters uniform within +-" + FormatNumber("%g", 100 * o.spread) +
                            "%, design model nominal, seed " + std::to_string(o.seed)},
           {"samples", r.samples},
+          {"iae_limit", o.iae_limit},
+          {"effort_limit", o.effort_limit},
           {"tuned_p90_iae", num(r.tuned_p90_iae)},
           {"paper_p90_iae", num(r.paper_p90_iae)},
           {"tuned_p90_effort", num(r.tuned_p90_effort)},
