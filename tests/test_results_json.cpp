@@ -729,7 +729,8 @@ TEST(ScenarioJson, EveryReferenceKindRoundTripsBitExactly) {
     ExpectSameScenario(back, s);
     EXPECT_EQ(ScenarioToJson(back).dump(), text);
     // Only the keys the kind uses are written.
-    for (const auto& item : Json::parse(text)["reference"].items())
+    const Json written = Json::parse(text);  // alive for the loop (items() holds a reference)
+    for (const auto& item : written["reference"].items())
       if (item.key() != "type") EXPECT_TRUE(ReferenceKeyApplies(item.key(), s.reference.kind));
   }
   for (const auto& n : kReferenceKindNames)
