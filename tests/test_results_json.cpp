@@ -730,8 +730,11 @@ TEST(ScenarioJson, EveryReferenceKindRoundTripsBitExactly) {
     EXPECT_EQ(ScenarioToJson(back).dump(), text);
     // Only the keys the kind uses are written.
     const Json written = Json::parse(text);  // alive for the loop (items() holds a reference)
-    for (const auto& item : written["reference"].items())
-      if (item.key() != "type") EXPECT_TRUE(ReferenceKeyApplies(item.key(), s.reference.kind));
+    for (const auto& item : written["reference"].items()) {
+      if (item.key() != "type") {
+        EXPECT_TRUE(ReferenceKeyApplies(item.key(), s.reference.kind)) << item.key();
+      }
+    }
   }
   for (const auto& n : kReferenceKindNames)
     EXPECT_NE(std::find(seen.begin(), seen.end(), n.value), seen.end()) << n.name;
