@@ -88,9 +88,14 @@ void PrintMetrics(std::ostream& out, const ControllerConfig& c, const Scenario& 
   out << "\n\n| metric | value |\n|---|---|\n";
   for (const std::string& name : MetricNames()) {
     if (!ev.metrics.Has(name)) continue;
-    if (name == "arrival_time" && !ev.metrics.arrival_time) {
+    const MetricDef& d = MetricByName(name);
+    if (MayNeverHappen(d.fold) && !ev.metrics.Value(d.id)) {
       const std::string unit = sc.units.x1_unit.empty() ? "" : " " + sc.units.x1_unit;
-      out << "| arrival_time | never (band " << Num(sc.metrics.arrival_band) << unit << ") |\n";
+      if (d.fold == MetricFold::kArrival)
+        out << "| " << name << " | never (band " << Num(sc.metrics.arrival_band) << unit << ") |\n";
+      else
+        out << "| " << name << " | never (90% of the move to " << Num(MetricTarget(sc)) << unit
+            << ") |\n";
       continue;
     }
     out << "| " << name << " | " << Num(ev.metrics.Get(name, sc.duration)) << " |\n";

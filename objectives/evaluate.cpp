@@ -10,7 +10,7 @@ namespace smctune {
 Evaluation Evaluate(const ControllerConfig& c, const Scenario& sc, const SimOptions& opt,
                     bool record) {
   Evaluation ev;
-  MetricAccumulator acc(sc.sample_time, sc.metrics, c.use_observer);
+  MetricAccumulator acc(sc, c.use_observer);
   if (record) {
     TrajectoryRecorder rec;
     rec.samples.reserve(static_cast<std::size_t>(sc.Steps()));

@@ -23,7 +23,8 @@ using Block = LaneMetricAccumulator::Block;
 template <std::size_t... I>
 inline void FoldLane(bool take, const MetricStep& x, Block* __restrict b, int j,
                      std::index_sequence<I...>) {
-  (metric_fold::Fold<I>(take, x, b->band[j], b->acc[I][j], b->last_outside_t[j]), ...);
+  (metric_fold::Fold<I>(take, x, b->band[j], b->acc[I][j], b->aux[I][j], b->last_outside_t[j]),
+   ...);
 }
 
 // MetricAccumulator::OnSample for every lane of the block, as selects (a lane that does not
@@ -37,8 +38,10 @@ void FoldInstant(Block* __restrict b, const Instant* __restrict in, int width) {
   for (int j = 0; j < width; ++j) {
     const bool take = (in->take[j] != 0.0) & InMetricWindow(in->t, b->t0[j], b->ts[j]);
     const bool first = b->samples[j] == 0.0;
-    const MetricStep x = MakeMetricStep(in->t, b->ts[j], in->x1[j], in->r, in->xd[j], in->u[j],
-                                        b->u_prev[j], first, in->d_hat[j], in->d[j]);
+    const MetricMove mv{b->x1_0[j], b->dir[j], b->scale[j], b->bias[j]};
+    const MetricStep x =
+        MakeMetricStep(in->t, b->ts[j], in->x1[j], in->r, in->xd[j], in->u[j], b->u_prev[j], first,
+                       in->d_hat[j], in->d[j], mv, b->target[j]);
     FoldLane(take, x, b, j, std::make_index_sequence<kNumMetrics>{});
     b->first_t[j] = take & first ? in->t : b->first_t[j];
     b->u_prev[j] = take ? in->u[j] : b->u_prev[j];
@@ -52,6 +55,7 @@ void FoldInstant(Block* __restrict b, const Instant* __restrict in, int width) {
 LaneMetricAccumulator::LaneMetricAccumulator(std::span<const LaneRun> runs) {
   for (const LaneRun& r : runs) {
     ts_.push_back(r.scenario.sample_time);
+    targets_.push_back(MetricTarget(r.scenario));
     windows_.push_back(r.scenario.metrics);
     observer_.push_back(r.controller.use_observer);
   }
@@ -68,7 +72,11 @@ void LaneMetricAccumulator::OnSamples(const LaneSamples& s) {
       Block& b = blocks_[i / w];
       const std::size_t j = i % w;
       b.ts[j] = ts_[i], b.t0[j] = windows_[i].t0, b.band[j] = windows_[i].arrival_band;
-      b.last_outside_t[j] = MetricFolds{}.last_outside_t;
+      b.target[j] = targets_[i];
+      const MetricFolds initial;
+      b.last_outside_t[j] = initial.last_outside_t;
+      for (std::size_t m = 0; m < kNumMetrics; ++m)
+        b.acc[m][j] = initial.acc[m], b.aux[m][j] = initial.aux[m];
     }
   }
   if (s.width != width_ || s.first % static_cast<std::size_t>(width_) != 0 || s.count < 0 ||
@@ -88,7 +96,15 @@ void LaneMetricAccumulator::OnSamples(const LaneSamples& s) {
     in.x1[j] = run ? s.x1[j] : 0.0, in.xd[j] = run ? s.xd[j] : 0.0, in.u[j] = run ? s.u[j] : 0.0;
     in.d_hat[j] = run ? s.d_hat[j] : 0.0, in.d[j] = run ? s.d[j] : 0.0;
   }
-  FoldInstant(&blocks_[s.first / static_cast<std::size_t>(width_)], &in, width_);
+  Block* b = &blocks_[s.first / static_cast<std::size_t>(width_)];
+  // A lane's move is fixed at its window's first instant (rare: a scalar branch, outside the
+  // vectorised fold).
+  for (int j = 0; j < width_; ++j)
+    if (in.take[j] != 0.0 && b->samples[j] == 0.0 && InMetricWindow(in.t, b->t0[j], b->ts[j])) {
+      const MetricMove mv = MakeMetricMove(in.x1[j], b->target[j]);
+      b->x1_0[j] = mv.x1_0, b->dir[j] = mv.dir, b->scale[j] = mv.scale, b->bias[j] = mv.bias;
+    }
+  FoldInstant(b, &in, width_);
 }
 
 Metrics LaneMetricAccumulator::Result(std::size_t i) const {
@@ -96,7 +112,7 @@ Metrics LaneMetricAccumulator::Result(std::size_t i) const {
   if (width_ > 0) {
     const Block& b = blocks_[i / static_cast<std::size_t>(width_)];
     const std::size_t j = i % static_cast<std::size_t>(width_);
-    for (std::size_t m = 0; m < kNumMetrics; ++m) f.acc[m] = b.acc[m][j];
+    for (std::size_t m = 0; m < kNumMetrics; ++m) f.acc[m] = b.acc[m][j], f.aux[m] = b.aux[m][j];
     f.last_outside_t = b.last_outside_t[j];
     f.first_t = b.first_t[j];
     f.samples = static_cast<long>(b.samples[j]);

@@ -29,14 +29,16 @@ class LaneMetricAccumulator final : public LaneSampleSink {
 
   /// The fold state of up to kMaxLaneWidth runs (one lane group), lane j at index j.
   struct alignas(64) Block {
-    double acc[kNumMetrics][kMaxLaneWidth];
+    double acc[kNumMetrics][kMaxLaneWidth], aux[kNumMetrics][kMaxLaneWidth];
     double last_outside_t[kMaxLaneWidth], first_t[kMaxLaneWidth], u_prev[kMaxLaneWidth];
+    double x1_0[kMaxLaneWidth], dir[kMaxLaneWidth], scale[kMaxLaneWidth], bias[kMaxLaneWidth];
+    double target[kMaxLaneWidth];   ///< MetricMove's fields, fixed at the window's first instant
     double samples[kMaxLaneWidth];  ///< a count (exact in a double up to 2^53)
     double ts[kMaxLaneWidth], t0[kMaxLaneWidth], band[kMaxLaneWidth];
   };
 
  private:
-  std::vector<double> ts_;
+  std::vector<double> ts_, targets_;
   std::vector<MetricWindow> windows_;
   std::vector<bool> observer_;
   int width_ = 0;              // the kernel's lanes, from the first OnSamples

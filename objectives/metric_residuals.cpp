@@ -22,7 +22,9 @@ double FoldResidual(double scale, double value) { return std::sqrt(scale * value
 
 MetricResidualSink::MetricResidualSink(std::vector<std::pair<MetricId, double>> terms,
                                        double sample_time, double t0, double* out)
-    : terms_(std::move(terms)), stepper_(sample_time, t0), out_(out) {
+    : terms_(std::move(terms)), stepper_(sample_time, t0, 0.0), out_(out) {
+  // kSum terms only, and no kSum contribution reads the step-response quantities, so the
+  // stepper's target does not matter here.
   for (const auto& [id, scale] : terms_)
     if (Metric(id).fold != MetricFold::kSum)
       throw InputError(std::string("metric ") + Metric(id).name +

@@ -57,6 +57,14 @@ std::optional<double> Metrics::Value(MetricId id) const {
       return arrival_time;
     case MetricId::kObserverIse:
       return observer_ise;
+    case MetricId::kOvershoot:
+      return overshoot;
+    case MetricId::kRiseTime:
+      return rise_time;
+    case MetricId::kSteadyStateError:
+      return ss_error;
+    case MetricId::kURms:
+      return u_rms;
   }
   return std::nullopt;
 }
@@ -93,6 +101,18 @@ void Metrics::Set(MetricId id, std::optional<double> v) {
     case MetricId::kObserverIse:
       observer_ise = v;
       break;
+    case MetricId::kOvershoot:
+      overshoot = v.value_or(0.0);
+      break;
+    case MetricId::kRiseTime:
+      rise_time = v;
+      break;
+    case MetricId::kSteadyStateError:
+      ss_error = v.value_or(0.0);
+      break;
+    case MetricId::kURms:
+      u_rms = v.value_or(0.0);
+      break;
   }
 }
 
@@ -104,7 +124,7 @@ bool Metrics::Has(const std::string& name) const {
 double Metrics::Get(MetricId id, double window_end) const {
   const MetricDef& d = Metric(id);
   const std::optional<double> v = Value(id);
-  if (d.fold == MetricFold::kArrival) return v.value_or(window_end);
+  if (MayNeverHappen(d.fold)) return v.value_or(window_end);
   if (!v)
     throw InputError(std::string("metric ") + d.name + " needs a controller with an observer");
   return *v;
@@ -114,13 +134,16 @@ double Metrics::Get(const std::string& name, double window_end) const {
   return Get(MetricByName(name).id, window_end);
 }
 
-MetricAccumulator::MetricAccumulator(double sample_time, const MetricWindow& window,
+MetricAccumulator::MetricAccumulator(const Scenario& sc, bool has_observer)
+    : MetricAccumulator(sc.sample_time, sc.metrics, MetricTarget(sc), has_observer) {}
+
+MetricAccumulator::MetricAccumulator(double sample_time, const MetricWindow& window, double target,
                                      bool has_observer)
-    : stepper_(sample_time, window.t0), w_(window), has_observer_(has_observer) {}
+    : stepper_(sample_time, window.t0, target), w_(window), has_observer_(has_observer) {}
 
 template <std::size_t... I>
 void MetricAccumulator::FoldAll(const MetricStep& x, std::index_sequence<I...>) {
-  (metric_fold::Fold<I>(true, x, w_.arrival_band, f_.acc[I], f_.last_outside_t), ...);
+  (metric_fold::Fold<I>(true, x, w_.arrival_band, f_.acc[I], f_.aux[I], f_.last_outside_t), ...);
 }
 
 void MetricAccumulator::OnSample(const Sample& s) {
@@ -141,16 +164,29 @@ Metrics ResolveMetrics(const MetricFolds& f, double ts, bool has_observer) {
   for (const MetricDef& d : kMetricTable) {
     const std::size_t i = static_cast<std::size_t>(d.id);
     if (d.needs_observer && !has_observer) continue;
-    if (d.fold != MetricFold::kArrival) {
-      out.Set(d.id, f.acc[i]);
-    } else if (f.samples > 0) {
-      if (f.last_outside_t < 0.0) {
-        out.Set(d.id, f.first_t);  // inside the band from the start of the window
-      } else {
-        const double t_next = f.last_outside_t + ts;
-        // Settled only if a sample after the last excursion exists.
-        if (t_next <= f.first_t + (f.samples - 1) * ts + 1e-9 * ts) out.Set(d.id, t_next);
-      }
+    switch (d.fold) {
+      case MetricFold::kSum:
+      case MetricFold::kMax:
+      case MetricFold::kLast:
+        out.Set(d.id, f.acc[i]);
+        break;
+      case MetricFold::kRms:
+        out.Set(d.id, f.samples > 0 ? std::sqrt(f.acc[i] / static_cast<double>(f.samples)) : 0.0);
+        break;
+      case MetricFold::kRise:
+        // t10 <= t90 (c >= 0.9 implies c >= 0.1); t90 infinite: 90% never reached.
+        if (std::isfinite(f.acc[i])) out.Set(d.id, f.acc[i] - f.aux[i]);
+        break;
+      case MetricFold::kArrival:
+        if (f.samples == 0) break;
+        if (f.last_outside_t < 0.0) {
+          out.Set(d.id, f.first_t);  // inside the band from the start of the window
+        } else {
+          const double t_next = f.last_outside_t + ts;
+          // Settled only if a sample after the last excursion exists.
+          if (t_next <= f.first_t + (f.samples - 1) * ts + 1e-9 * ts) out.Set(d.id, t_next);
+        }
+        break;
     }
   }
   return out;

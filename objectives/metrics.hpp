@@ -13,12 +13,17 @@
 //   tv_u         = sum_{k>k0} |u_k - u_{k-1}|            total variation (chattering)
 //   arrival_time = first t_k after which |e1| <= band holds for every later sample (null if never)
 //   observer_ise = sum (d_hat - d)^2 Ts                  only with an observer
+//   overshoot    = max (dir (x1 - r_T))^+                 beyond the target r_T
+//   rise_time    = t90 - t10 of the move x1_0 -> r_T      (null if 90% is never reached)
+//   ss_error     = |e1| at the window's last instant
+//   u_rms        = sqrt(sum u_k^2 / n)                    over the n window instants
 //
 // On paper-4.1 (x_d = 0, no noise) e1 and the given error coincide.
 
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,9 +40,13 @@ struct Metrics {
   double effort = 0.0, u_max = 0.0, tv_u = 0.0;
   std::optional<double> arrival_time;  ///< nullopt: never settled in the band
   std::optional<double> observer_ise;  ///< nullopt: no observer
+  double overshoot = 0.0;
+  std::optional<double> rise_time;  ///< nullopt: never reached 90% of the move
+  double ss_error = 0.0, u_rms = 0.0;
   long samples = 0;
 
-  /// Value by name; arrival_time of a run that never settled counts as the window's end.
+  /// Value by name; a time that never came (arrival_time, rise_time: MayNeverHappen) counts as
+  /// the window's end.
   /// Throws InputError naming the valid metrics for an unknown name.
   double Get(const std::string& name, double window_end) const;
   /// The same by id (observer_ise without observer throws InputError).
@@ -52,10 +61,20 @@ struct Metrics {
 /// All metric names, in the order reports use (the table's order).
 const std::vector<std::string>& MetricNames();
 
-/// The folds of one run so far: kSum and kMax values by table index, the kArrival state, the
-/// window's first instant and its sample count.
+/// The first value of a fold's accumulator: infinity (not yet) for kRise's first crossings,
+/// else 0.
+constexpr double InitialFold(MetricFold f) {
+  return f == MetricFold::kRise ? std::numeric_limits<double>::infinity() : 0.0;
+}
+
+/// The folds of one run so far by table index (acc: the kSum, kMax, kLast, kRms value, kRise's
+/// t90; aux: kRise's t10), the kArrival state, the window's first instant and its sample count.
 struct MetricFolds {
-  std::array<double, kNumMetrics> acc{};
+  MetricFolds() {
+    for (std::size_t i = 0; i < kNumMetrics; ++i)
+      acc[i] = aux[i] = InitialFold(kMetricTable[i].fold);
+  }
+  std::array<double, kNumMetrics> acc{}, aux{};
   double last_outside_t = -1.0;  ///< kArrival: latest t_k with c_k > band (-1: none)
   double first_t = 0.0;
   long samples = 0;
@@ -65,26 +84,38 @@ struct MetricFolds {
 Metrics ResolveMetrics(const MetricFolds& f, double sample_time, bool has_observer);
 
 namespace metric_fold {
-/// Folds table entry I's contribution at x into acc (kSum, kMax) or last_outside_t (kArrival)
-/// if take, else leaves both: the one fold every accumulator uses, written as selects so that a
-/// loop over lanes vectorises. The table is constexpr, so the contribution call and the fold
-/// branch resolve at compile time.
+/// Folds table entry I's contribution at x into acc and aux (MetricFolds) or last_outside_t
+/// (kArrival) if take, else leaves them: the one fold every accumulator uses, written as selects
+/// so that a loop over lanes vectorises. The table is constexpr, so the contribution call and
+/// the fold branch resolve at compile time.
 template <std::size_t I>
-inline void Fold(bool take, const MetricStep& x, double band, double& acc, double& last_outside_t) {
+inline void Fold(bool take, const MetricStep& x, double band, double& acc, double& aux,
+                 double& last_outside_t) {
   constexpr MetricDef d = kMetricTable[I];
   static_assert(static_cast<std::size_t>(d.id) == I, "kMetricTable is ordered by MetricId");
   // Every operation unconditional, then a select: a conditional floating-point operation may
   // trap, and the vectoriser does not speculate it.
   const double c = d.contribution(x);
-  if constexpr (d.fold == MetricFold::kSum) {
+  if constexpr (d.fold == MetricFold::kSum || d.fold == MetricFold::kRms) {
     const double sum = acc + c;
     acc = take ? sum : acc;
   } else if constexpr (d.fold == MetricFold::kMax) {
     const double most = std::max(acc, c);
     acc = take ? most : acc;
-  } else {
+  } else if constexpr (d.fold == MetricFold::kArrival) {
     const bool outside = c > band;
     last_outside_t = take & outside ? x.t : last_outside_t;
+  } else if constexpr (d.fold == MetricFold::kLast) {
+    acc = take ? c : acc;
+  } else {
+    static_assert(d.fold == MetricFold::kRise, "every fold is handled");
+    // The first crossing is the least crossing instant (a min, as kMax's max, vectorises).
+    constexpr double kNone = std::numeric_limits<double>::infinity();
+    const bool at10 = c >= 0.1, at90 = c >= 0.9;
+    const double t10 = at10 ? x.t : kNone, t90 = at90 ? x.t : kNone;
+    const double first10 = std::min(aux, t10), first90 = std::min(acc, t90);
+    aux = take ? first10 : aux;
+    acc = take ? first90 : acc;
   }
 }
 }  // namespace metric_fold
@@ -92,7 +123,11 @@ inline void Fold(bool take, const MetricStep& x, double band, double& acc, doubl
 /// Streams samples into Metrics: folds every table entry's contribution (kMetricTable).
 class MetricAccumulator final : public SampleSink {
  public:
-  MetricAccumulator(double sample_time, const MetricWindow& window, bool has_observer);
+  /// The scenario's sample time, metric window and target (MetricTarget).
+  MetricAccumulator(const Scenario& sc, bool has_observer);
+  /// target: r_T, the clean reference at the window's last instant.
+  MetricAccumulator(double sample_time, const MetricWindow& window, double target,
+                    bool has_observer);
   void OnSample(const Sample& s) override;
   /// The metrics so far (arrival_time is resolved here).
   Metrics Result() const;

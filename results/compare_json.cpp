@@ -28,7 +28,8 @@ Json RelPct(const Json& a, const Json& b) {
 
 Json MetricJson(const Metrics& m, const std::string& name, double window_end) {
   if (!m.Has(name)) return nullptr;
-  if (name == "arrival_time" && !m.arrival_time) return nullptr;
+  const MetricDef& d = MetricByName(name);
+  if (MayNeverHappen(d.fold) && !m.Value(d.id)) return nullptr;
   return JNum(m.Get(name, window_end));
 }
 

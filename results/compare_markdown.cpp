@@ -98,7 +98,8 @@ std::string Cell(const Json& v) {
 std::string TCell(const Json& v) { return v.is_number() ? FormatTableNumber(v) : Cell(v); }
 
 std::string MetricCell(const std::string& metric, const Json& v) {
-  if (v.is_null() && metric == "arrival_time") return "never";
+  if (v.is_null() && IsMetricName(metric) && MayNeverHappen(MetricByName(metric).fold))
+    return "never";
   return TCell(v);
 }
 

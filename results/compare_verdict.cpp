@@ -245,7 +245,7 @@ Json VariantVerdict(const CompareData& d, std::size_t v, std::size_t i, const Js
     if (!m.Has(name) || !p.Has(name)) continue;
     const MetricId id = MetricByName(name).id;
     const std::optional<double> a = m.Value(id), b = p.Value(id);
-    if (name == "arrival_time" && !a && b) {  // never settled where the paper does
+    if (MayNeverHappen(Metric(id).fold) && !a && b) {  // never came where the paper's does
       j["worse"].push_back(
           {{"metric", name}, {"value", nullptr}, {"paper", *b}, {"rel_change_pct", nullptr}});
       continue;

@@ -25,16 +25,11 @@ Json ProvenanceJson() {
 
 Json MetricsToJson(const Metrics& m) {
   Json j;
-  j["ise"] = m.ise;
-  j["iae"] = m.iae;
-  j["itae"] = m.itae;
-  j["ise_given"] = m.ise_given;
-  j["iae_given"] = m.iae_given;
-  j["effort"] = m.effort;
-  j["u_max"] = m.u_max;
-  j["tv_u"] = m.tv_u;
-  j["arrival_time"] = m.arrival_time ? Json(*m.arrival_time) : Json(nullptr);
-  if (m.observer_ise) j["observer_ise"] = *m.observer_ise;
+  for (const MetricDef& d : kMetricTable) {
+    const std::optional<double> v = m.Value(d.id);
+    if (d.needs_observer && !v) continue;      // no observer: no key
+    j[d.name] = v ? Json(*v) : Json(nullptr);  // a time that never came: null
+  }
   j["samples"] = m.samples;
   return j;
 }

@@ -69,7 +69,7 @@ void BM_Simulate(benchmark::State& state, PaperController pc, const char* scenar
   const SimOptions opt;
   long steps = 0;
   for (auto _ : state) {
-    MetricAccumulator acc(sc.sample_time, sc.metrics, c.use_observer);
+    MetricAccumulator acc(sc, c.use_observer);
     const SimResult r = Simulate(*plant, c, sc, opt, metrics ? &acc : nullptr);
     benchmark::DoNotOptimize(acc.Result().ise);
     steps += r.integrator.accepted;
@@ -185,7 +185,7 @@ void BM_Accumulate(benchmark::State& state) {
   TrajectoryRecorder rec;
   Simulate(c, sc, SimOptions{}, &rec);
   for (auto _ : state) {
-    MetricAccumulator acc(sc.sample_time, sc.metrics, c.use_observer);
+    MetricAccumulator acc(sc, c.use_observer);
     SampleSink* sink = &acc;  // called through the interface, as the simulator does
     for (const Sample& s : rec.samples) sink->OnSample(s);
     benchmark::DoNotOptimize(acc.Result().ise);

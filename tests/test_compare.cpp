@@ -123,7 +123,7 @@ TEST(CompareReport, EveryNumberInTheMarkdownComesFromTheJson) {
       const std::vector<std::string> cells = Cells(*r);
       ASSERT_EQ(cells.size(), 4u) << *r;
       auto value = [&](const Json& x) {
-        return x.is_null() ? std::string(m == "arrival_time" ? "never" : "n/a")
+        return x.is_null() ? std::string(MayNeverHappen(MetricByName(m).fold) ? "never" : "n/a")
                            : FormatTableNumber(x);
       };
       EXPECT_EQ(cells[1], value(row["paper"])) << *r;

@@ -32,7 +32,7 @@ std::vector<Sample> Record(const ControllerConfig& c, const Scenario& sc, SimRes
 
 Metrics RunMetrics(const Plant& plant, const Plant& design, const ControllerConfig& c,
                    const Scenario& sc) {
-  MetricAccumulator acc(sc.sample_time, sc.metrics, c.use_observer);
+  MetricAccumulator acc(sc, c.use_observer);
   const SimResult r = Simulate(plant, design, c, sc, SimOptions{}, &acc);
   EXPECT_TRUE(r.ok()) << r.message;
   return acc.Result();
@@ -276,7 +276,7 @@ TEST(CoreActuatorSensorLoop, ControllerSeesTheMeasuredStateMetricsTheTrueOne) {
     EXPECT_EQ(s.e1, s.x1_meas - s.xd);  // the law used the measurement
   }
   // Metrics are of the true state: ISE from the samples' x1.
-  MetricAccumulator acc(sc.sample_time, sc.metrics, false);
+  MetricAccumulator acc(sc, false);
   for (const Sample& s : S) acc.OnSample(s);
   double ise = 0;
   for (const Sample& s : S) ise += (s.x1 - s.r) * (s.x1 - s.r) * sc.sample_time;
@@ -317,7 +317,7 @@ TEST(CoreDesignPlant, MismatchChangesMetricsSameObjectIsBitIdentical) {
   const InvertedPendulum design(nominal), truth(pt), design_copy(nominal);
   for (PaperController pc : {PaperController::kSpnftsm, PaperController::kRbfdospnftsm}) {
     const ControllerConfig c = PaperPreset(pc);
-    MetricAccumulator acc(sc.sample_time, sc.metrics, c.use_observer);
+    MetricAccumulator acc(sc, c.use_observer);
     Simulate(design, c, sc, SimOptions{}, &acc);  // 5-argument overload: own design
     const Metrics same = acc.Result();
     ExpectSameMetrics(RunMetrics(design, design, c, sc), same, sc.duration);

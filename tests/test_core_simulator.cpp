@@ -20,7 +20,7 @@ namespace {
 
 Metrics RunMetrics(const ControllerConfig& c, const Scenario& sc, const SimOptions& o,
                    SimResult* res_out = nullptr) {
-  MetricAccumulator acc(sc.sample_time, sc.metrics, c.use_observer);
+  MetricAccumulator acc(sc, c.use_observer);
   const SimResult r = Simulate(c, sc, o, &acc);
   EXPECT_TRUE(r.ok()) << c.name << " on " << sc.name << ": " << ToString(r.outcome) << " "
                       << r.message;
@@ -134,8 +134,7 @@ TEST(CoreSimulator, SwappablePlantThroughInterfaceMatchesBuiltIn) {
   const WrappedPendulum wrapped(std::get<InvertedPendulum::Params>(sc.plant));
   for (PaperController pc : {PaperController::kSpnftsm, PaperController::kRbfdospnftsm}) {
     const ControllerConfig c = PaperPreset(pc);
-    MetricAccumulator a(sc.sample_time, sc.metrics, c.use_observer),
-        b(sc.sample_time, sc.metrics, c.use_observer);
+    MetricAccumulator a(sc, c.use_observer), b(sc, c.use_observer);
     Simulate(c, sc, SimOptions{}, &a);
     Simulate(wrapped, c, sc, SimOptions{}, &b);
     EXPECT_EQ(a.Result().ise, b.Result().ise) << ToString(pc);

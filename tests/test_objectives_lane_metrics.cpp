@@ -58,8 +58,7 @@ void ExpectSameMetrics(const Metrics& a, const Metrics& b, const std::string& wh
 // Returns how many runs stopped early (so that a caller can require some).
 int ExpectSameAsPerRun(const std::vector<LaneRun>& runs, const std::string& isa) {
   std::vector<MetricAccumulator> per;
-  for (const LaneRun& r : runs)
-    per.emplace_back(r.scenario.sample_time, r.scenario.metrics, r.controller.use_observer);
+  for (const LaneRun& r : runs) per.emplace_back(r.scenario, r.controller.use_observer);
   std::vector<SampleSink*> sinks;
   for (MetricAccumulator& a : per) sinks.push_back(&a);
   const std::vector<SimResult> ref = SimulateLanes(runs, Options(), sinks, isa);
@@ -92,11 +91,34 @@ TEST(LaneMetricAccumulator, EqualsPerRunAccumulatorsWithObserver) {
   for (const std::string& isa : LaneIsas()) ExpectSameAsPerRun(runs, isa);
 }
 
+TEST(LaneMetricAccumulator, EqualsPerRunAccumulatorsOnAStepResponse) {
+  // A step of 0.05 rad at 0 s (no jump for the filter to differentiate) from starts below, at and
+  // above the target: the step-response folds (overshoot, rise_time, ss_error, u_rms) take every
+  // direction of the move per lane.
+  std::vector<LaneRun> runs =
+      Runs(PaperController::kSpnftsm, "paper-4.1", ReferenceFilter::kFd, 11);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    ReferenceSpec& ref = runs[i].scenario.reference;
+    ref.kind = ReferenceKind::kStep;
+    ref.value = 0.0, ref.time = 0.0, ref.size = 0.05;
+    if (i % 5 != 0) runs[i].scenario.x0[0] = 0.01 * (static_cast<double>(i) - 3.0);
+  }
+  runs[8].scenario.x0[0] = 0.05;  // at the target: nothing to move
+  for (const std::string& isa : LaneIsas()) ExpectSameAsPerRun(runs, isa);
+  LaneMetricAccumulator lane(runs);
+  SimulateLanes(runs, Options(), &lane, LaneIsas().front());
+  EXPECT_GT(lane.Result(1).overshoot, 0.0);  // from -0.02 rad: past the target on the way up
+  EXPECT_TRUE(lane.Result(1).rise_time.has_value());
+  EXPECT_GT(lane.Result(9).overshoot, 0.0);  // from 0.06 rad: past the target on the way down
+  EXPECT_TRUE(lane.Result(9).rise_time.has_value());
+  EXPECT_EQ(lane.Result(8).rise_time, 0.0);
+}
+
 TEST(LaneMetricAccumulator, WithoutSamplesEqualsAnEmptyAccumulator) {
   const std::vector<LaneRun> runs =
       Runs(PaperController::kRbfdospnftsm, "paper-4.2", ReferenceFilter::kAtd, 2);
   const LaneMetricAccumulator lane(runs);
-  const MetricAccumulator empty(runs[1].scenario.sample_time, runs[1].scenario.metrics, true);
+  const MetricAccumulator empty(runs[1].scenario, true);
   ExpectSameMetrics(empty.Result(), lane.Result(1), "no samples");
   EXPECT_FALSE(lane.Result(1).arrival_time.has_value());
   EXPECT_TRUE(lane.Result(1).observer_ise.has_value());

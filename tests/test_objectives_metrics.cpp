@@ -2,8 +2,10 @@
 // sums have closed forms.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -28,8 +30,9 @@ Sample At(long k) {
 }
 
 template <class F>
-Metrics Feed(F fill, MetricWindow w = {}, bool has_observer = false, long n = kN) {
-  MetricAccumulator acc(kTs, w, has_observer);
+Metrics Feed(F fill, MetricWindow w = {}, bool has_observer = false, long n = kN,
+             double target = 0.0) {
+  MetricAccumulator acc(kTs, w, target, has_observer);
   for (long k = 0; k < n; ++k) {
     Sample s = At(k);
     fill(s);
@@ -180,9 +183,9 @@ TEST(ObjectivesMetrics, WindowStartExcludesEarlierSamples) {
 }
 
 TEST(ObjectivesMetrics, NamesAndUnknownMetric) {
-  const std::vector<std::string> expected = {"ise",          "iae",         "itae",  "ise_given",
-                                             "iae_given",    "effort",      "u_max", "tv_u",
-                                             "arrival_time", "observer_ise"};
+  const std::vector<std::string> expected = {
+      "ise",  "iae",          "itae",         "ise_given", "iae_given", "effort",   "u_max",
+      "tv_u", "arrival_time", "observer_ise", "overshoot", "rise_time", "ss_error", "u_rms"};
   EXPECT_EQ(MetricNames(), expected);
   const Metrics m = Feed([](Sample& s) {
     s.x1 = 0.5;
@@ -190,22 +193,90 @@ TEST(ObjectivesMetrics, NamesAndUnknownMetric) {
   });
   EXPECT_EQ(m.Get("u_max", 8.0), 2.0);
   EXPECT_EQ(m.Get("ise", 8.0), m.ise);
-  EXPECT_FALSE(m.Has("overshoot"));
+  EXPECT_FALSE(m.Has("overshot"));
   try {
-    m.Get("overshoot", 8.0);
+    m.Get("overshot", 8.0);
     ADD_FAILURE() << "no InputError";
   } catch (const InputError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("overshoot"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("overshot"), std::string::npos) << msg;
     for (const std::string& n : MetricNames())
       EXPECT_NE(msg.find(n), std::string::npos) << "missing " << n << " in: " << msg;
   }
   // No samples at all: zero sums and no arrival time.
-  MetricAccumulator empty(kTs, MetricWindow{}, false);
+  MetricAccumulator empty(kTs, MetricWindow{}, 1.0, false);
   const Metrics z = empty.Result();
   EXPECT_EQ(z.samples, 0);
   EXPECT_EQ(z.ise, 0.0);
   EXPECT_FALSE(z.arrival_time.has_value());
+  EXPECT_FALSE(z.rise_time.has_value());
+  EXPECT_EQ(z.u_rms, 0.0);
+  EXPECT_EQ(z.ss_error, 0.0);
+}
+
+// A piecewise-linear step response from x1_0 = 0.5 to the target 2 (move 1.5) whose crossings
+// fall on control instants: x1 = 0.5 + 0.15 k / 100 reaches 10% of the move (0.65) at k = 100,
+// 90% (1.85) at k = 900 and peaks at 2.3 (k = 1200) before it returns to 2 at k = 1500, where it
+// stays but for a final error of 0.01. Every quantity is a few additions of exact decimals, so
+// the tolerance is a few ulp of the value.
+double StepResponse(long k) {
+  if (k <= 1200) return 0.5 + 0.0015 * static_cast<double>(k);
+  if (k < 1500) return 2.3 - 0.001 * static_cast<double>(k - 1200);
+  return k == kN - 1 ? 2.01 : 2.0;
+}
+
+TEST(ObjectivesMetrics, StepResponseOvershootRiseTimeAndSteadyStateError) {
+  const Metrics m = Feed(
+      [](Sample& s) {
+        s.x1 = StepResponse(s.k);
+        s.r = 2.0;
+      },
+      {}, false, kN, 2.0);
+  EXPECT_NEAR(m.overshoot, 0.3, 1e-12);
+  ASSERT_TRUE(m.rise_time.has_value());
+  // c_k = 0.0015 k / 1.5 = k / 1000 crosses 0.1 at k = 100 and 0.9 at k = 900 (up to rounding
+  // of 0.0015 k: the neighbours are checked so an off-by-one shows).
+  EXPECT_NEAR(*m.rise_time, 0.8, 1.5 * kTs);
+  EXPECT_NEAR(m.ss_error, 0.01, 1e-12);
+  // A move downwards is measured the same way: the mirror image about 0.
+  const Metrics down = Feed(
+      [](Sample& s) {
+        s.x1 = -StepResponse(s.k);
+        s.r = -2.0;
+      },
+      {}, false, kN, -2.0);
+  EXPECT_EQ(down.overshoot, m.overshoot);
+  EXPECT_EQ(down.rise_time, m.rise_time);
+  EXPECT_EQ(down.ss_error, m.ss_error);
+  // A run that never reaches 90% of the move has no rise time; Get() counts it as the window end.
+  const Metrics slow = Feed([](Sample& s) { s.x1 = 0.5 + 1e-4 * static_cast<double>(s.k) / kN; },
+                            {}, false, kN, 2.0);
+  EXPECT_FALSE(slow.rise_time.has_value());
+  EXPECT_EQ(slow.Get(MetricId::kRiseTime, 8.0), 8.0);
+  EXPECT_EQ(slow.overshoot, 0.0);
+  // Nothing to move (x1_0 = target): no overshoot, rise time 0.
+  const Metrics still =
+      Feed([](Sample& s) { s.x1 = 2.0 + 0.1 * std::sin(s.t); }, {}, false, kN, 2.0);
+  EXPECT_EQ(still.overshoot, 0.0);
+  EXPECT_EQ(still.rise_time, 0.0);
+}
+
+TEST(ObjectivesMetrics, RiseTimeMeasuredFromTheWindowStart) {
+  // x1_0 is x1 at the window's first instant, t0 = 1 s: x1 = t there, target 3 (move 2): 10% at
+  // 1.2 s, 90% at 2.8 s.
+  MetricWindow w;
+  w.t0 = 1.0;
+  const Metrics m = Feed([](Sample& s) { s.x1 = std::min(s.t, 3.0); }, w, false, kN, 3.0);
+  ASSERT_TRUE(m.rise_time.has_value());
+  EXPECT_NEAR(*m.rise_time, 1.6, 1.5 * kTs);
+}
+
+TEST(ObjectivesMetrics, URmsOfSine) {
+  // u = 3 sin(2 pi t) over 8 whole periods: the mean of u^2 over the instants is 4.5 exactly up to
+  // rounding (the instants sample whole periods evenly), so u_rms = 3 / sqrt(2).
+  const Metrics m = Feed([](Sample& s) { s.u = 3.0 * std::sin(2.0 * std::numbers::pi * s.t); });
+  EXPECT_NEAR(m.u_rms, 3.0 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(m.u_rms * m.u_rms * 8.0, m.effort, 1e-9);
 }
 
 }  // namespace

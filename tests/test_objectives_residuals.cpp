@@ -49,7 +49,7 @@ struct SyntheticRun {
 
 SyntheticRun MakeRun(double phase) {
   SyntheticRun r;
-  MetricAccumulator acc(kTs, kWindow, true);
+  MetricAccumulator acc(kTs, kWindow, At(kN - 1, phase).r, true);  // target r_T (MetricTarget)
   for (long k = 0; k < kN; ++k) {
     r.samples.push_back(At(k, phase));
     acc.OnSample(r.samples.back());
@@ -62,7 +62,7 @@ constexpr double kWindowEnd = kN * kTs;
 
 std::string MessageOfUnknown() {
   try {
-    MetricByName("overshoot");
+    MetricByName("overshot");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -116,11 +116,12 @@ TEST(ObjectivesMetricTable, NamesUniqueOrderedAndDocumented) {
     EXPECT_EQ(&MetricByName(d.name), &d);
     EXPECT_EQ(MetricNames()[i], d.name);
   }
-  EXPECT_THAT(MessageOfUnknown(), HasSubstr("\"overshoot\" is not one of: ise, iae, itae"));
+  EXPECT_THAT(MessageOfUnknown(), HasSubstr("\"overshot\" is not one of: ise, iae, itae"));
 }
 
 TEST(ObjectivesMetricTable, ContributionsAreNonNegativeSoResidualsAreReal) {
-  // sqrt(a c_k) needs c_k >= 0 for every kSum and kMax metric, whatever the signs of the signals.
+  // sqrt(a c_k) needs c_k >= 0 for every kSum and kMax metric, whatever the signs of the signals
+  // (the other folds' residual is sqrt(a m) of the resolved value).
   for (long k = 0; k < kN; k += 7) {
     MetricStep x{k * kTs,
                  kTs,
@@ -128,8 +129,13 @@ TEST(ObjectivesMetricTable, ContributionsAreNonNegativeSoResidualsAreReal) {
                  -std::cos(0.02 * k),
                  std::sin(0.3 * k) - 0.5,
                  std::cos(0.7 * k),
-                 -0.3 + std::sin(0.05 * k)};
-    for (const MetricDef& d : kMetricTable) EXPECT_GE(d.contribution(x), 0.0) << d.name;
+                 -0.3 + std::sin(0.05 * k),
+                 std::sin(0.002 * k),  // rise: a fraction of the move, of either sign
+                 0.0};
+    x.past = std::max(0.0, std::cos(0.004 * k));
+    for (const MetricDef& d : kMetricTable)
+      if (d.fold == MetricFold::kSum || d.fold == MetricFold::kMax)
+        EXPECT_GE(d.contribution(x), 0.0) << d.name;
   }
 }
 
@@ -165,7 +171,8 @@ TEST(ObjectivesMetricResiduals, SquareSumEqualsTheCostWithEveryMetricAtOnce) {
       CompositeCost(spec, {runs[0].metrics, runs[1].metrics}, paper, {kWindowEnd, kWindowEnd});
   long n = 0;
   const double ss = ResidualSquareSum(spec.terms, runs, paper, &n);
-  EXPECT_EQ(n, 2 * (8 * kWindowSamples + 2));  // 8 sums, u_max and arrival_time
+  // 8 sums; u_max, arrival_time, overshoot, rise_time, ss_error and u_rms one residual each.
+  EXPECT_EQ(n, 2 * (8 * kWindowSamples + 6));
   EXPECT_NEAR(ss, cost, (2.0 * n + 8.0) * kEps * cost);
 }
 

@@ -222,7 +222,7 @@ TEST_F(ReportFolderTest, ValidateSectionReadsTheRunsBackAndUsesValidatesStatisti
 TEST_F(ReportFolderTest, ValidateSectionRefusesARowOfAnotherSet) {
   const ValidationData d = SmallValidation();
   Write("validation.json", ValidationJson(d).dump(2));
-  Write("samples.csv", ValidationSamplesCsv(d) + "10,set9,ok,0,1,0,0,0,2,0,0,,0,0\n");
+  Write("samples.csv", ValidationSamplesCsv(d) + "10,set9,ok,0,1,0,0,0,2,0,0,,0,,0,0,0,0\n");
   Json tables;
   try {
     (void)ValidateSection(dir_.string(), 1, tables);

@@ -122,9 +122,11 @@ TEST(ResultsValidation, JsonCsvAndReport) {
 
   const std::string csv = ValidationSamplesCsv(d);
   EXPECT_THAT(csv, HasSubstr("sample,set,outcome,ise,iae,itae,ise_given,iae_given,effort,u_max,"
-                             "tv_u,arrival_time,x0.0,noise.seed\n"));
-  EXPECT_THAT(csv, HasSubstr("\n10,paper,ok,0,1,0,0,0,2,0,0,,0,0\n"));
-  EXPECT_THAT(csv, HasSubstr("\n13,set1 (g.json),fell_over,,,,,,,,,,0.029999999999999999,3\n"));
+                             "tv_u,arrival_time,overshoot,rise_time,ss_error,u_rms,x0.0,"
+                             "noise.seed\n"));
+  // A time that never came (arrival_time, rise_time) is an empty cell.
+  EXPECT_THAT(csv, HasSubstr("\n10,paper,ok,0,1,0,0,0,2,0,0,,0,,0,0,0,0\n"));
+  EXPECT_THAT(csv, HasSubstr("\n13,set1 (g.json),fell_over,,,,,,,,,,,,,,0.029999999999999999,3\n"));
 
   const std::string md = ValidationReportMarkdown(j);
   EXPECT_EQ(md.find("## Verdict"), md.find("## "));  // the verdict comes first

@@ -464,7 +464,7 @@ bool SimulationTuningProblem::Residuals(const std::vector<double>& u,
         if (IsSumMetric(t.metric)) sum_terms.push_back({MetricByName(t.metric).id, scale(t)});
       const long n = window_samples_[s];
       MetricResidualSink rs(sum_terms, sc.sample_time, sc.metrics.t0, out);
-      MetricAccumulator acc(sc.sample_time, sc.metrics, c.use_observer);
+      MetricAccumulator acc(sc, c.use_observer);
       SinkList both({&rs, &acc});
       // The per-instant residuals are interleaved term-major within an instant.
       const SimResult sim = Simulate(c, sc, setup_.sim, &both);
