@@ -9,6 +9,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -283,6 +284,7 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   } const signal_guard;
   const bool tty = isatty(STDERR_FILENO);
   long last_logged = -1;
+  double last_best = std::numeric_limits<double>::quiet_NaN();
   const auto t0 = std::chrono::steady_clock::now();
   ProgressFn progress = [&](long done, long total, double best) {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -293,10 +295,14 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
         done, total, std::isnan(best) ? "-" : std::to_string(best).c_str(), el, std::max(0.0, eta));
     if (tty) {
       err << "\r" << line << "   " << std::flush;
-    } else if (done / std::max(1L, total / 10) != last_logged) {
+    } else if (done / std::max(1L, total / 10) != last_logged ||
+               (!std::isnan(best) && !(best == last_best))) {
+      // Every tenth of the budget, and every new best: the last line shows the best cost the
+      // summary reports.
       last_logged = done / std::max(1L, total / 10);
       err << line << "\n";
     }
+    last_best = best;
   };
   err << "[tune] " << problem.setup().space.base().name << " (reference filter "
       << ToString(problem.setup().space.base().reference_filter) << "), " << problem.dim()
@@ -346,10 +352,11 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   // history.csv is the export of the store's history table (one source of truth).
   store->SetHistory(HistoryOf(problem, r));
   WriteFileAtomic(dir.work + "/history.csv", HistoryCsv(store->GetHistory()));
+  WriteFileAtomic(dir.work + "/per-sample.csv", TunePerSampleCsv(problem, r));
   store.reset();  // closes the database (and checkpoints its WAL) before the rename
   dir.Commit();
   out << TuneResultMarkdown(problem, r);
-  out << "\nwrote " << dir.final << "/gains.json, history.csv and study.db\n";
+  out << "\nwrote " << dir.final << "/gains.json, history.csv, per-sample.csv and study.db\n";
   // A signal after the run ended (in the final checks) stops nothing: the outputs are whole,
   // and the exit code still says that a stop was asked for.
   if (!r.interrupted && g_signal.load() == 0) return 0;

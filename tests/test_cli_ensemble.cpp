@@ -204,6 +204,24 @@ TEST_F(CliEnsembleTest, RobustTuneIsDeterministicForAnyThreadCountAndRecordsItsT
   a["tuning"].erase("provenance");
   b["tuning"].erase("provenance");
   EXPECT_EQ(a.dump(), b.dump());
+  // The terminal shows the aggregate the cost read; the samples' rows go to per-sample.csv.
+  const cli_test::CmdResult r =
+      cli_test::Smctune(common + (tmp_ / "t3").string() + " --constraint 'effort<=2x'", tmp_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("| ensemble[0..2] (cvar:0.5 of 3 samples) | iae |"));
+  EXPECT_THAT(r.out, Not(HasSubstr("short#0")));
+  EXPECT_THAT(r.out, HasSubstr("per sample: per-sample.csv"));
+  const std::string per = cli_test::Slurp(tmp_ / "t3" / "per-sample.csv");
+  EXPECT_THAT(per,
+              HasSubstr("scenario,group,metric,paper_outcome,tuned_outcome,paper,tuned,ratio\n"));
+  EXPECT_THAT(per, HasSubstr("\nshort#2,ensemble[0..2],iae,ok,"));
+  // The last progress line names the best cost the summary reports.
+  const std::size_t at = r.out.find("\ncost ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const double cost = std::stod(r.out.substr(at + 6));
+  const std::size_t last = r.err.rfind("best cost ");
+  ASSERT_NE(last, std::string::npos) << r.err;
+  EXPECT_NEAR(std::stod(r.err.substr(last + 10)), cost, 5e-5 * cost) << r.err;
   // What it was tuned on, for validate's overlap check and for redrawing the samples.
   const Json& e = a["tuning"]["ensemble"];
   EXPECT_EQ(e["train"]["first"], 0);

@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "core/math.hpp"
 #include "core/parameters.hpp"
 #include "results/checks_json.hpp"
+#include "results/compare_report.hpp"
 #include "results/csv.hpp"
 #include "results/run_io.hpp"
 
@@ -199,6 +201,32 @@ std::string HistoryCsv(const StudyStore::History& table) {
   return out;
 }
 
+std::string TunePerSampleCsv(const SimulationTuningProblem& p, const TuneResult& r) {
+  std::string out;
+  AppendCsvRecord(&out, {"scenario", "group", "metric", "paper_outcome", "tuned_outcome", "paper",
+                         "tuned", "ratio"});
+  auto num = [](std::optional<double> v) {
+    return v && std::isfinite(*v) ? FormatNumber("%.17g", *v) : std::string();
+  };
+  for (std::size_t g = 0; g < p.groups().size(); ++g) {
+    const ScenarioGroup& grp = p.groups()[g];
+    for (std::size_t s = grp.first; s < grp.first + grp.count; ++s) {
+      if (s >= r.tuned.runs.size() || s >= r.paper.runs.size()) continue;
+      const Evaluation &a = r.paper.runs[s], &b = r.tuned.runs[s];
+      const double T = p.setup().scenarios[s].duration;
+      for (const std::string& m : p.objective_metrics()) {
+        std::optional<double> va, vb, ratio;
+        if (a.sim.ok()) va = a.metrics.Get(m, T);
+        if (b.sim.ok()) vb = b.metrics.Get(m, T);
+        if (va && vb && *va != 0.0) ratio = *vb / *va;
+        AppendCsvRecord(&out, {p.setup().scenarios[s].name, grp.name, m, ToString(a.sim.outcome),
+                               ToString(b.sim.outcome), num(va), num(vb), num(ratio)});
+      }
+    }
+  }
+  return out;
+}
+
 std::string TuneResultMarkdown(const SimulationTuningProblem& p, const TuneResult& r) {
   std::string md = "## Tuned " + r.best.name +
                    (!r.found               ? " (no valid set found)"
@@ -210,17 +238,30 @@ std::string TuneResultMarkdown(const SimulationTuningProblem& p, const TuneResul
         " evaluations, " + FormatNumber("%.1f", r.seconds) + " s; reference filter " +
         ToString(p.setup().space.base().reference_filter) +
         " for both the paper's and the tuned gains\n\n";
+  // One row per metric and group: a scenario of its own, or a sampled ensemble's aggregate
+  // (what the cost read); the samples' own rows are in per-sample.csv (TunePerSampleCsv).
   md += "| scenario | metric | paper | tuned | ratio |\n|---|---|---|---|---|\n";
-  for (std::size_t s = 0; s < p.setup().scenarios.size(); ++s) {
-    const Scenario& sc = p.setup().scenarios[s];
+  std::vector<long> failed;
+  const std::vector<Metrics> tuned_groups = r.tuned.runs.size() == p.setup().scenarios.size()
+                                                ? p.GroupMetrics(r.tuned.runs, &failed)
+                                                : std::vector<Metrics>{};
+  bool sampled = false;
+  for (std::size_t g = 0; g < tuned_groups.size() && g < p.paper_group_metrics().size(); ++g) {
+    const ScenarioGroup& grp = p.groups()[g];
+    const std::string label =
+        grp.count == 1
+            ? p.setup().scenarios[grp.first].name
+            : grp.name + " (" + grp.aggregate.ToString() + " of " +
+                  std::to_string(grp.count - static_cast<std::size_t>(failed[g])) + " samples)";
+    sampled = sampled || grp.count > 1;
     for (const std::string& m : p.objective_metrics()) {
-      if (s >= r.tuned.runs.size() || s >= r.paper.runs.size()) continue;
-      const double a = r.paper.runs[s].metrics.Get(m, sc.duration);
-      const double b = r.tuned.runs[s].metrics.Get(m, sc.duration);
-      md += "| " + sc.name + " | " + m + " | " + FormatNumber("%.5g", a) + " | " +
+      const double a = p.paper_group_metrics()[g].Get(m, p.group_durations()[g]);
+      const double b = tuned_groups[g].Get(m, p.group_durations()[g]);
+      md += "| " + MarkdownText(label) + " | " + m + " | " + FormatNumber("%.5g", a) + " | " +
             FormatNumber("%.5g", b) + " | " + FormatNumber("%.3f", b / a) + " |\n";
     }
   }
+  if (sampled) md += "\nper sample: per-sample.csv\n";
   const auto names = p.constraint_names();
   const auto tuned = Readings(p, r.tuned), paper = Readings(p, r.paper);
   if (!names.empty() && !tuned.empty() && !paper.empty()) {

@@ -13,6 +13,8 @@
 //                 study store's history table (tuner/study_store.hpp): the run's rows go into
 //                 the store (HistoryOf, StudyStore::SetHistory) and the file is
 //                 HistoryCsv(store.GetHistory()).
+//   per-sample.csv - the paper's and the tuned gains' metrics on every scenario
+//                 (TunePerSampleCsv); the terminal summary shows each group's aggregate.
 
 #include <string>
 
@@ -42,7 +44,11 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
 StudyStore::History HistoryOf(const SimulationTuningProblem& p, const TuneResult& r);
 /// history.csv from a history table (doubles with %.17g, non-finite values empty).
 std::string HistoryCsv(const StudyStore::History& h);
-/// A short human summary (Markdown) of the result for stdout.
+/// per-sample.csv: one row per scenario and objective or constraint metric (scenario, group,
+/// metric, both outcomes, the paper's and the tuned value, ratio; a failed run's value empty).
+std::string TunePerSampleCsv(const SimulationTuningProblem& p, const TuneResult& r);
+/// A short human summary (Markdown) of the result for stdout: one row per metric and group (a
+/// sampled ensemble's aggregate, as the cost read it).
 std::string TuneResultMarkdown(const SimulationTuningProblem& p, const TuneResult& r);
 
 }  // namespace smctune
