@@ -290,7 +290,11 @@ ReportSection ValidateSection(const std::string& dir, int n, Json& tables) {
   ReportSection s;
   s.id = "validate-" + std::to_string(n);
   s.title = "Held-out validation";
-  s.verdict_md = MarkdownSection(ValidationReportMarkdown(j), "Verdict");
+  const std::string md = ValidationReportMarkdown(j);
+  s.verdict_md = MarkdownSection(md, "Verdict");
+  // Three or more sets: every set against every other (absent otherwise).
+  if (const std::string pw = MarkdownSection(md, "Every set against every other"); !pw.empty())
+    s.body_md = "**Every set against every other**\n\n" + pw;
   for (const Json& set : Field(j, "sets")) {
     if (!Field(set, "paper").is_string() || !set.contains("win_rate") ||
         !Field(set, "win_rate").contains("iae"))

@@ -32,6 +32,13 @@ std::string Cell(const Json& v) {
   return v.dump();
 }
 
+Json WinRateJson(const WinRate& w) {
+  return {{"wins", w.wins},
+          {"n", w.n},
+          {"rate", w.n > 0 ? Json(static_cast<double>(w.wins) / w.n) : Json(nullptr)},
+          {"ci95", Json::array({w.ci95.low, w.ci95.high})}};
+}
+
 }  // namespace
 
 std::vector<double> OkMetricValues(std::span<const ValidationRun> runs, const std::string& metric) {
@@ -80,28 +87,53 @@ SetSummary SummariseSet(std::span<const ValidationRun> runs, std::span<const Val
   if (paper.empty()) return s;
   for (std::size_t i = 0; i < runs.size(); ++i)
     if (!Ok(runs[i]) && Ok(paper[i])) ++s.failures_where_paper_succeeds;
-  for (const std::string& m : metrics) {
-    WinRate w;
-    w.metric = m;
-    bool applies = true;
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const bool a = Ok(runs[i]), b = Ok(paper[i]);
-      if (!a && !b) continue;
-      if ((a && !runs[i].metrics.Has(m)) || (b && !paper[i].metrics.Has(m))) {
-        applies = false;
-        break;
-      }
-      ++w.n;
-      if (a && !b) ++w.wins;
-      if (a && b &&
-          runs[i].metrics.Get(m, runs[i].window_end) < paper[i].metrics.Get(m, paper[i].window_end))
-        ++w.wins;
-    }
-    if (!applies) continue;  // e.g. observer_ise when one of the two has no observer
-    w.ci95 = WilsonInterval(w.wins, w.n);
-    s.win_rates.push_back(w);
-  }
+  for (const std::string& m : metrics)
+    if (std::optional<WinRate> w = PairedWinRate(runs, paper, m)) s.win_rates.push_back(*w);
   return s;
+}
+
+std::optional<WinRate> PairedWinRate(std::span<const ValidationRun> runs,
+                                     std::span<const ValidationRun> other,
+                                     const std::string& metric) {
+  if (other.size() != runs.size())
+    throw InputError("PairedWinRate: " + std::to_string(runs.size()) + " runs but " +
+                     std::to_string(other.size()) + " runs to pair them with");
+  WinRate w;
+  w.metric = metric;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const bool a = Ok(runs[i]), b = Ok(other[i]);
+    if (!a && !b) continue;
+    // e.g. observer_ise when one of the two has no observer
+    if ((a && !runs[i].metrics.Has(metric)) || (b && !other[i].metrics.Has(metric)))
+      return std::nullopt;
+    ++w.n;
+    if (a && !b) ++w.wins;
+    if (a && b &&
+        runs[i].metrics.Get(metric, runs[i].window_end) <
+            other[i].metrics.Get(metric, other[i].window_end))
+      ++w.wins;
+  }
+  w.ci95 = WilsonInterval(w.wins, w.n);
+  return w;
+}
+
+Json PairwiseJson(const ValidationData& d, const std::string& metric) {
+  Json ids = Json::array(), rows = Json::array();
+  std::vector<std::vector<ValidationRun>> cols;
+  for (std::size_t s = 0; s < d.sets.size(); ++s) {
+    ids.push_back(d.sets[s].id);
+    cols.push_back(SetRuns(d, s));
+  }
+  for (std::size_t a = 0; a < cols.size(); ++a) {
+    Json row = Json::array();
+    for (std::size_t b = 0; b < cols.size(); ++b) {
+      const std::optional<WinRate> w =
+          a == b ? std::nullopt : PairedWinRate(cols[a], cols[b], metric);
+      row.push_back(w ? WinRateJson(*w) : Json(nullptr));
+    }
+    rows.push_back(std::move(row));
+  }
+  return {{"metric", metric}, {"sets", ids}, {"win_rate", rows}};
 }
 
 WinRate ObjectiveWinRate(std::span<const ValidationRun> runs, std::span<const ValidationRun> paper,
@@ -266,11 +298,7 @@ Json ValidationJson(const ValidationData& d, const Json& plots) {
     }
     js["metrics"] = std::move(jm);
     Json jw = Json::object();
-    for (const WinRate& w : sum.win_rates)
-      jw[w.metric] = {{"wins", w.wins},
-                      {"n", w.n},
-                      {"rate", w.n > 0 ? Json(static_cast<double>(w.wins) / w.n) : Json(nullptr)},
-                      {"ci95", Json::array({w.ci95.low, w.ci95.high})}};
+    for (const WinRate& w : sum.win_rates) jw[w.metric] = WinRateJson(w);
     js["win_rate"] = std::move(jw);
     if (p >= 0 && !vs.objective.empty()) {
       const WinRate w =
@@ -290,6 +318,7 @@ Json ValidationJson(const ValidationData& d, const Json& plots) {
     sets.push_back(std::move(js));
   }
   j["sets"] = std::move(sets);
+  j["pairwise"] = PairwiseJson(d, "iae");
   j["plots"] = plots;
   return j;
 }

@@ -109,6 +109,15 @@ std::vector<double> OkMetricValues(std::span<const ValidationRun> runs, const st
 SetSummary SummariseSet(std::span<const ValidationRun> runs, std::span<const ValidationRun> paper,
                         const std::vector<std::string>& metrics);
 
+/// The paired win rate of runs against other (same samples, same order) on metric: a sample
+/// is won when runs succeeds and other fails, or both succeed and the metric is strictly
+/// smaller; lost when runs fails and other succeeds; left out when both fail. nullopt when the
+/// metric does not exist for one of them (observer_ise without an observer). Throws InputError
+/// if the sizes differ.
+std::optional<WinRate> PairedWinRate(std::span<const ValidationRun> runs,
+                                     std::span<const ValidationRun> other,
+                                     const std::string& metric);
+
 /// A set in a validation. Paper sets have no file and paper_index = -1.
 struct ValidationSet {
   std::string id, label, file;
@@ -192,6 +201,10 @@ inline constexpr const char* kInfluenceRule =
     "the most influential parameter has the largest abs(rho) of either form, the first in ensemble "
     "order on a tie; rho is null with fewer than 3 samples, no spread, or a non-numeric value";
 
+/// validation.json's "pairwise": every set against every other on metric,
+/// {"metric", "sets": [ids], "win_rate": [[row a: a's PairedWinRate against b, null on the
+/// diagonal or where the metric does not apply]]}.
+Json PairwiseJson(const ValidationData& d, const std::string& metric);
 /// plots: the "plots" block (ValidationPlotsJson), null when no plots were written.
 Json ValidationJson(const ValidationData& d, const Json& plots = nullptr);
 std::string ValidationSamplesCsv(const ValidationData& d);

@@ -130,6 +130,43 @@ std::string PlotsMarkdown(const Json& p) {
   return md;
 }
 
+// "## Every set against every other": the pairwise IAE win rates, rows ranked by their mean
+// win rate against the others (the earlier set first on a tie); only for three or more sets
+// (with two, the verdict table says it all).
+std::string PairwiseMarkdown(const Json& v) {
+  const Json& pw = v.contains("pairwise") ? v["pairwise"] : Json();
+  if (!pw.is_object() || pw["sets"].size() < 3) return "";
+  const std::size_t n = pw["sets"].size();
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t a = 0; a < n; ++a) {
+    double sum = 0.0;
+    long k = 0;
+    for (const Json& w : pw["win_rate"][a])
+      if (w.is_object() && w["rate"].is_number()) sum += w["rate"].get<double>(), ++k;
+    order.push_back({k > 0 ? sum / static_cast<double>(k) : -1.0, a});
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& x, const auto& y) { return x.first > y.first; });
+  std::string md = "## Every set against every other\n\n";
+  md += "Row against column: the share of samples on which the row's set has the smaller " +
+        MarkdownText(pw["metric"].get<std::string>()) +
+        " (a sample where only one succeeds is the successful one's), ranked by the mean of "
+        "the row.\n\n| set | mean |";
+  for (std::size_t b = 0; b < n; ++b)
+    md += " vs " + MarkdownText(pw["sets"][b].get<std::string>()) + " |";
+  md += "\n|---|---|";
+  for (std::size_t b = 0; b < n; ++b) md += "---|";
+  md += "\n";
+  for (const auto& [mean, a] : order) {
+    md += "| " + MarkdownText(pw["sets"][a].get<std::string>()) + " | " +
+          (mean >= 0.0 ? Pct(mean) : std::string("n/a")) + " |";
+    for (std::size_t b = 0; b < n; ++b)
+      md += " " + (a == b ? std::string("-") : WinRateCell(pw["win_rate"][a][b])) + " |";
+    md += "\n";
+  }
+  return md + "\n";
+}
+
 }  // namespace
 
 const char* const kVerdictRuleMarkdown =
@@ -225,7 +262,7 @@ std::string ValidationReportMarkdown(const Json& v) {
         ". Ratios compare each set's p90 with its paper set's "
         "p90, each over its own successful samples.\n";
 
-  md += "\n" + InfluenceMarkdown(v) + PlotsMarkdown(Get(v, "plots"));
+  md += "\n" + PairwiseMarkdown(v) + InfluenceMarkdown(v) + PlotsMarkdown(Get(v, "plots"));
   md +=
       "## Outcomes\n\n| set | controller | reference filter | realisation | samples | ok | "
       "failures |\n|---|---|---|---|---|---|---|\n";

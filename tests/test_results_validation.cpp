@@ -88,6 +88,59 @@ TEST(ResultsValidation, PaperSetHasNoPairedStatistics) {
   EXPECT_THROW((void)SummariseSet(kSet, std::vector<ValidationRun>(2), {"iae"}), InputError);
 }
 
+TEST(ResultsValidation, EverySetAgainstEveryOther) {
+  // A third set: sample  0    1    2    3    4          5
+  //              set2     0.7  1    6    2    diverged   0.1
+  // set2 vs set: loss, win, loss, win (set fails), loss (set2 fails), win (set fails) -> 3/6;
+  // set vs set2: 3/6 as well (each sample where one succeeds is one's win, ties are nobody's).
+  const std::vector<ValidationRun> set2 = {smctune::Run(0.7),
+                                           smctune::Run(1),
+                                           smctune::Run(6),
+                                           smctune::Run(2),
+                                           smctune::Run(9, Outcome::kDiverged),
+                                           smctune::Run(0.1)};
+  ValidationData d;
+  d.samples = 6;
+  for (const char* id : {"paper", "set1", "set2"}) {
+    ValidationSet v;
+    v.id = v.label = id;
+    v.config = PaperPreset(PaperController::kSpnftsm);
+    v.paper_index = std::string(id) == "paper" ? -1 : 0;
+    d.sets.push_back(v);
+  }
+  for (std::size_t k = 0; k < kSet.size(); ++k) d.runs.push_back({kPaper[k], kSet[k], set2[k]});
+  const Json pw = PairwiseJson(d, "iae");
+  EXPECT_EQ(pw["sets"], (Json{"paper", "set1", "set2"}));
+  EXPECT_TRUE(pw["win_rate"][1][1].is_null());
+  // Row set1 against the paper is the verdict's win rate: 2 of 5.
+  EXPECT_EQ(pw["win_rate"][1][0]["wins"], 2);
+  EXPECT_EQ(pw["win_rate"][1][0]["n"], 5);
+  EXPECT_EQ(pw["win_rate"][2][1]["wins"], 3);
+  EXPECT_EQ(pw["win_rate"][2][1]["n"], 6);
+  EXPECT_EQ(pw["win_rate"][1][2]["wins"], 3);
+  // Paper vs set2: 1 < 0.7 no, 2 > 1 no, 3 < 6 yes, 4 > 2 no, set2 fails but so does the paper
+  // (left out), paper fails at 5: 1 of 5.
+  EXPECT_EQ(pw["win_rate"][0][2]["wins"], 1);
+  EXPECT_EQ(pw["win_rate"][0][2]["n"], 5);
+  // The report ranks the rows by their mean win rate: set2 first (4/5 against the paper: wins
+  // at 0, 1, 3 and 5, where the paper fails; 3/6 against set1).
+  const std::string md = ValidationReportMarkdown(ValidationJson(d));
+  const std::size_t at = md.find("## Every set against every other");
+  ASSERT_NE(at, std::string::npos) << md;
+  const std::size_t row2 = md.find("\n| set2 | ", at), row1 = md.find("\n| set1 | ", at),
+                    row0 = md.find("\n| paper | ", at);
+  ASSERT_NE(row2, std::string::npos);
+  EXPECT_LT(row2, row1);
+  EXPECT_LT(row1, row0);
+  EXPECT_THAT(md.substr(row2, 80), HasSubstr("| 65.0% |"));  // (4/5 + 3/6) / 2
+  // Two sets: the verdict table says it all, no matrix.
+  d.sets.pop_back();
+  for (auto& row : d.runs) row.pop_back();
+  EXPECT_EQ(ValidationReportMarkdown(ValidationJson(d)).find("## Every set against every other"),
+            std::string::npos);
+  EXPECT_THROW((void)PairedWinRate(kSet, std::vector<ValidationRun>(2), "iae"), InputError);
+}
+
 TEST(ResultsValidation, JsonCsvAndReport) {
   ValidationData d;
   d.ensemble_file = "e.json";
