@@ -11,6 +11,8 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
+#include <unordered_set>
 #include <vector>
 
 #include "core/math.hpp"
@@ -408,6 +410,8 @@ bool CheckFields(const ExpressionPlantSpec& s, std::string* error, const std::st
     if (error) *error = msg;
     return false;
   };
+  std::unordered_set<std::string_view> seen;  // linear in the number of parameters
+  seen.reserve(s.parameters.size());
   for (std::size_t i = 0; i < s.parameters.size(); ++i) {
     const auto& [name, value] = s.parameters[i];
     const std::string field = path + ".parameters." + name;
@@ -419,8 +423,7 @@ bool CheckFields(const ExpressionPlantSpec& s, std::string* error, const std::st
     if (IsBuiltInName(name))
       return fail(field + ": \"" + name +
                   "\" is a built-in function or constant of the expressions");
-    for (std::size_t k = 0; k < i; ++k)
-      if (s.parameters[k].first == name) return fail(field + " is given twice");
+    if (!seen.insert(name).second) return fail(field + " is given twice");
     if (!CheckFinite(error, field, value)) return false;
   }
   if (s.f.empty()) return fail(path + ".f is required for a plant of type expression");

@@ -7,6 +7,7 @@
 #include <string>
 #include <system_error>
 #include <type_traits>
+#include <unordered_map>
 #include <variant>
 #include <vector>
 
@@ -45,8 +46,12 @@ Json PlantSpecToJson(const PlantSpec& spec) {
           return {
               {"type", "inverted_pendulum"}, {"mc", p.mc}, {"mp", p.mp}, {"l", p.l}, {"g", p.g}};
         } else {
+          // Appended in order without a lookup per name (an ordered object's operator[]
+          // searches linearly); a spec's names are distinct (ExpressionPlantSpec::IsValid).
           Json params = Json::object();
-          for (const auto& [name, value] : p.parameters) params[name] = value;
+          auto& items = params.get_ref<Json::object_t&>();
+          items.reserve(p.parameters.size());
+          for (const auto& [name, value] : p.parameters) items.Container::emplace_back(name, value);
           Json j = {{"type", "expression"}, {"parameters", params}, {"f", p.f}, {"b", p.b}};
           if (!p.valid.empty()) j["valid"] = p.valid;
           return j;
@@ -63,14 +68,17 @@ ExpressionPlantSpec ExpressionPlantFromJson(const Json& j, const std::string& pa
   if (auto it = j.find("parameters"); it != j.end()) {
     const std::string ppath = path + ".parameters";
     RequireObject(*it, ppath);
-    for (const auto& item : it->items()) {  // overlay by name: replace a value or add one
+    // Overlay by name: replace a value or add one (indexed: linear in the number of names).
+    std::unordered_map<std::string, std::size_t> at;
+    for (std::size_t i = 0; i < e.parameters.size(); ++i) at.emplace(e.parameters[i].first, i);
+    for (const auto& item : it->items()) {
       const double v = GetNumber(item.value(), Child(ppath, item.key()));
-      auto same = [&](const auto& kv) { return kv.first == item.key(); };
-      if (auto p = std::find_if(e.parameters.begin(), e.parameters.end(), same);
-          p != e.parameters.end())
-        p->second = v;
-      else
+      if (auto p = at.find(item.key()); p != at.end()) {
+        e.parameters[p->second].second = v;
+      } else {
+        at.emplace(item.key(), e.parameters.size());
         e.parameters.emplace_back(item.key(), v);
+      }
     }
   }
   if (auto it = j.find("f"); it != j.end()) e.f = GetString(*it, path + ".f");

@@ -1,6 +1,8 @@
 // JSON text: the depth limit and parse errors that name the field (results/json_io.hpp).
 #include <set>
 #include <string>
+#include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "core/excerpt.hpp"
@@ -87,6 +89,81 @@ class PathTracker final : public nlohmann::json_sax<Json> {
   std::string duplicate_;
 };
 
+// Builds the document as nlohmann's DOM parser does, but appends each key of an object without
+// looking it up (an ordered object's insertion searches its keys linearly, so an object of n
+// keys cost n^2 / 2 string comparisons) and stops at the first key given twice in one object
+// (found by a hash set per open object): linear in the size of the text.
+class DomBuilder final : public nlohmann::json_sax<Json> {
+ public:
+  bool null() override { return Put(nullptr); }
+  bool boolean(bool v) override { return Put(v); }
+  bool number_integer(number_integer_t v) override { return Put(v); }
+  bool number_unsigned(number_unsigned_t v) override { return Put(v); }
+  bool number_float(number_float_t v, const string_t&) override { return Put(v); }
+  bool string(string_t& v) override { return Put(std::move(v)); }
+  bool binary(binary_t& v) override { return Put(Json::binary(std::move(v))); }
+  bool start_object(std::size_t) override { return Open(Json::object()); }
+  bool key(string_t& k) override {
+    if (!keys_.back().insert(k).second) {
+      duplicate_ = true;
+      return false;
+    }
+    key_ = std::move(k);
+    return true;
+  }
+  bool end_object() override { return Close(); }
+  bool start_array(std::size_t) override { return Open(Json::array()); }
+  bool end_array() override { return Close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override {
+    error_ = e.what();
+    return false;
+  }
+  Json Take() { return std::move(root_); }
+  bool duplicate() const { return duplicate_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  // Adds v where the parser is (the root, the end of the open array, or under the last key of
+  // the open object); returns its address. Elements of an open container do not move while a
+  // child of it is open: only the innermost container grows.
+  template <class V>
+  Json* Add(V&& v) {
+    if (open_.empty()) {
+      root_ = Json(std::forward<V>(v));
+      return &root_;
+    }
+    Json& top = *open_.back();
+    if (top.is_array()) {
+      auto& a = top.get_ref<Json::array_t&>();
+      a.emplace_back(std::forward<V>(v));
+      return &a.back();
+    }
+    auto& o = top.get_ref<Json::object_t&>();
+    o.Container::emplace_back(std::move(key_), Json(std::forward<V>(v)));
+    return &o.Container::back().second;
+  }
+  template <class V>
+  bool Put(V&& v) {
+    Add(std::forward<V>(v));
+    return true;
+  }
+  bool Open(Json container) {
+    open_.push_back(Add(std::move(container)));
+    keys_.emplace_back();
+    return true;
+  }
+  bool Close() {
+    open_.pop_back();
+    keys_.pop_back();
+    return true;
+  }
+  Json root_;
+  std::vector<Json*> open_;
+  std::vector<std::unordered_set<std::string>> keys_;  // per open container (arrays: unused)
+  std::string key_, error_;
+  bool duplicate_ = false;
+};
+
 }  // namespace
 
 void CheckJsonDepth(const std::string& text, const std::string& what) {
@@ -117,26 +194,24 @@ Json ParseJsonText(const std::string& text, const std::string& what) {
   // text holds no NUL anywhere (in a string it must be written \u0000).
   if (const auto nul = text.find('\0'); nul != std::string::npos)
     Throw(what + ": a NUL byte at offset " + std::to_string(nul) + " (JSON text holds none)");
-  Json j;
-  try {
-    j = Json::parse(text);  // strict: anything after the document is an error
-  } catch (const nlohmann::json::exception& e) {
-    // Drop nlohmann's "[json.exception.parse_error.101] " prefix; name the field if the
-    // document got that far (e.g. a number that overflows a double).
-    std::string why = e.what();
-    if (!why.empty() && why.front() == '[') {
-      if (auto close = why.find("] "); close != std::string::npos) why.erase(0, close + 2);
-    }
-    PathTracker tracker;
-    Json::sax_parse(text, &tracker);
-    const std::string at = Excerpt(tracker.Path());
-    Throw(what + ": malformed JSON" + (at.empty() ? "" : " at " + at) + ": " + Excerpt(why, 200));
+  DomBuilder builder;
+  if (Json::sax_parse(text, &builder)) return builder.Take();  // strict: nothing may follow
+  if (builder.duplicate()) {
+    // A key given twice in one object would silently keep its last value.
+    PathTracker keys(true);
+    Json::sax_parse(text, &keys);
+    Throw(what + ": duplicate key " + Excerpt(keys.duplicate()));
   }
-  // A key given twice in one object would silently keep its last value.
-  PathTracker keys(true);
-  Json::sax_parse(text, &keys);
-  if (!keys.duplicate().empty()) Throw(what + ": duplicate key " + Excerpt(keys.duplicate()));
-  return j;
+  // Drop nlohmann's "[json.exception.parse_error.101] " prefix; name the field if the
+  // document got that far (e.g. a number that overflows a double).
+  std::string why = builder.error();
+  if (!why.empty() && why.front() == '[') {
+    if (auto close = why.find("] "); close != std::string::npos) why.erase(0, close + 2);
+  }
+  PathTracker tracker;
+  Json::sax_parse(text, &tracker);
+  const std::string at = Excerpt(tracker.Path());
+  Throw(what + ": malformed JSON" + (at.empty() ? "" : " at " + at) + ": " + Excerpt(why, 200));
 }
 
 }  // namespace smctune

@@ -559,6 +559,33 @@ TEST_F(ReadJsonFileTest, ReportsMalformedJsonWithThePath) {
               StartsWith(p.string() + ": malformed JSON at rbf.centres[1][1]: number overflow"));
 }
 
+// The reader builds the document itself (appending keys without a lookup, ParseJsonText): the
+// same document as nlohmann's parser, key order, value types and nesting included, and an object
+// of many keys reads whole.
+TEST_F(ReadJsonFileTest, BuildsTheSameDocumentAsNlohmannsParser) {
+  const std::string text = R"({"z": 1, "a": -2, "u": 18446744073709551615, "f": 0.1,
+    "s": "x\u00e9\"", "t": true, "n": null, "e": [], "o": {},
+    "deep": [[1, {"b": [2.5e-300, "c"], "a": false}], {"k": {"j": [null]}}]})";
+  const fs::path p = dir_ / "doc.json";
+  Spit(p, text);
+  const Json got = ReadJsonFile(p.string()), want = Json::parse(text);
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(got.dump(), want.dump());  // the same order of keys
+  EXPECT_TRUE(got["u"].is_number_unsigned());
+  EXPECT_TRUE(got["a"].is_number_integer());
+  EXPECT_TRUE(got["f"].is_number_float());
+  std::string many = "{";
+  for (int i = 0; i < 50000; ++i)
+    many += (i ? ", \"p" : "\"p") + std::to_string(i) + "\": " + std::to_string(i);
+  Spit(p, many + "}");
+  const Json big = ReadJsonFile(p.string());
+  ASSERT_EQ(big.size(), 50000u);
+  EXPECT_EQ(big.begin().key(), "p0");
+  EXPECT_EQ(big["p49999"], 49999);
+  Spit(p, many + ", \"p123\": 0}");
+  EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(p.string()); }), p.string() + ": duplicate key p123");
+}
+
 // A key given twice in one object is refused with its path (nlohmann would keep the last), and
 // nothing may follow the document: garbage, or a NUL (which nlohmann's lexer takes for the end).
 TEST_F(ReadJsonFileTest, RejectsDuplicateKeysAndTrailingBytes) {
