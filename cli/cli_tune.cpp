@@ -6,18 +6,24 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
+#include <string_view>
+#include <thread>
+#include <unordered_set>
 #include <variant>
 
 #include "cli/cli.hpp"
 #include "cli/cli_sample.hpp"
 #include "cli/mpi.hpp"
+#include "cli/slow_phase.hpp"
 #include "cli/study_dir.hpp"
 #include "core/math.hpp"
 #include "results/compare_report.hpp"
@@ -176,10 +182,9 @@ SimulationTuningProblem MakeTuningProblem(const TuneArgs& a,
     groups.push_back(g);
   }
   if (scenarios.empty()) throw InputError("--scenario names no scenario");
-  for (std::size_t i = 0; i < scenarios.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (scenarios[i].name == scenarios[j].name)
-        throw InputError("scenario " + scenarios[i].name + " is given twice");
+  std::unordered_set<std::string_view> seen;  // linear in the number of scenarios
+  for (const Scenario& sc : scenarios)
+    if (!seen.insert(sc.name).second) throw InputError("scenario " + sc.name + " is given twice");
   SimOptions sim = ResolveSimOptions(run);
   sim.fail_on_b_floor = true;  // a tuned set must not lean on the b_hat floor
   CostSpec cost;
@@ -229,6 +234,11 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
     args.emplace(given.resume ? ResumedTuneArgs(*given.resume) : given);
     options.emplace(MakeTuneOptions(*args));
     evaluator = MakeCommandEvaluator(args->ResolvedBatchThreads(), LaneCount(args->lanes));
+    // The set-up simulates the paper's gains on every scenario before the header can name the
+    // paper's cost (a large --train takes minutes): a set-up past 2 s says so, every 10 s.
+    const SlowPhaseNotice notice(MpiRank() == 0 ? &err : nullptr,
+                                 "[tune] set-up: drawing the scenarios and simulating the "
+                                 "paper's gains on them");
     made.emplace(MakeTuningProblem(*args, evaluator));  // validates all input
   });
   const TuneArgs& a = *args;
