@@ -15,11 +15,16 @@
 #include <unordered_set>
 #include <vector>
 
+#include "core/excerpt.hpp"
 #include "core/math.hpp"
 
 namespace smctune {
 
 namespace {
+
+// The longest expression text an error message quotes (the position says where the error is).
+constexpr std::size_t kQuotedExpressionBytes = 120;
+
 // muParser's MathImpl<double> definitions (muParserTemplateMagic.h), each one an out-of-line
 // function called by the scalar program and lane by lane by the kernels.
 double MuTan(double v) { return std::tan(v); }
@@ -138,7 +143,8 @@ class Translator {
 
  private:
   [[noreturn]] void Fail(const std::string& why) const {
-    throw InputError(field_ + " = \"" + text_ + "\" cannot be evaluated: " + why);
+    throw InputError(field_ + " = \"" + Excerpt(text_, kQuotedExpressionBytes) +
+                     "\" cannot be evaluated: " + why);
   }
   std::uint32_t Const(double v) {
     out_->consts.push_back(v);
@@ -347,16 +353,18 @@ void Compile(const ExpressionPlantSpec& spec, const std::string& path, const cha
     p.SetExpr(text);
     p.Eval();  // muParser parses lazily: the first Eval reports what SetExpr did not
     if (p.GetNumResults() != 1)
-      throw InputError(field + " = \"" + text + "\" must be one expression, got " +
-                       std::to_string(p.GetNumResults()) + " separated by commas");
+      throw InputError(field + " = \"" + Excerpt(text, kQuotedExpressionBytes) +
+                       "\" must be one expression, got " + std::to_string(p.GetNumResults()) +
+                       " separated by commas");
   } catch (const mu::ParserError& e) {
-    std::string msg = field + " = \"" + text + "\" does not parse: ";
+    std::string msg =
+        field + " = \"" + Excerpt(text, kQuotedExpressionBytes) + "\" does not parse: ";
     if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN && IsIdentifier(e.GetToken()))
-      msg += "unknown variable \"" + e.GetToken() + "\" at position " + std::to_string(e.GetPos()) +
-             " (known: x1, x2" + names + ")";
+      msg += "unknown variable \"" + Excerpt(e.GetToken()) + "\" at position " +
+             std::to_string(e.GetPos()) + " (known: " + Excerpt("x1, x2" + names, 200) + ")";
     else
-      msg += e.GetMsg() + " (position " + std::to_string(e.GetPos()) + ", token \"" + e.GetToken() +
-             "\")";
+      msg += Excerpt(e.GetMsg(), 200) + " (position " + std::to_string(e.GetPos()) + ", token \"" +
+             Excerpt(e.GetToken()) + "\")";
     throw InputError(msg);
   }
   Translator(p.GetByteCode().GetBase(), &x1, &x2, field, text).Run(out);

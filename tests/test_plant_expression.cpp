@@ -139,6 +139,16 @@ TEST(ExpressionPlant, BadInputIsNamedWithPositionTokenOrVariable) {
   s = good;
   s.f = "x1, x2";
   EXPECT_THAT(ErrorOf(s), HasSubstr("scenario.plant.f = \"x1, x2\" must be one expression"));
+  // A huge expression (muParser: "Expression too long") and its token are quoted as excerpts:
+  // the message stays short.
+  s = good;
+  s.f = "-x1";
+  for (int i = 0; i < 100000; ++i) s.f += "+x1";
+  s.f += "+";
+  const std::string huge = ErrorOf(s);
+  EXPECT_LT(huge.size(), 600u) << huge.size();
+  EXPECT_THAT(huge, HasSubstr("scenario.plant.f = \"-x1+x1+x1"));
+  EXPECT_THAT(huge, HasSubstr("...\" does not parse: "));
   s = good;
   s.parameters[2].second = std::numeric_limits<double>::infinity();
   EXPECT_THAT(ErrorOf(s), HasSubstr("scenario.plant.parameters.l = inf violates must be finite"));
