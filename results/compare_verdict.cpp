@@ -17,14 +17,19 @@
 //                  "constraints": [{"constraint", "evaluated", "note", "value", "limit", "g",
 //                                   "satisfied", "g_paper" (the paper's gains' own g),
 //                                   "scope" (scenario|ensemble|design, ConstraintsJson)}],
-//                  "worse": [{"metric", "value", "paper", "rel_change_pct"}]}],
+//                  "worse": [{"metric", "value", "paper", "rel_change_pct"}]: every metric
+//                  more than kCompareWorseThresholdPct above the paper's, but a metric in
+//                  x1's unit while both values lie within the scenario's arrival band}],
 //    "counts": {"better", "trades", "worse", "equal", "failed", "paper_failed"}}]}
 // The cost is objectives/cost.hpp's CompositeCost on the one variant (the paper's gains cost
 // the weight sum) and a constraint's g its ConstraintValues (g <= 0: met; the margin is -g of
 // the limit), so any constraint form cost.hpp reads (METRIC<=L, METRIC<=Fx, and whatever it
 // learns later) is judged by its own formula. A constraint on something that is not a metric
 // of the runs (e.g. a design metric) is listed as not evaluated here.
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <string_view>
 
 #include "core/math.hpp"
 #include "objectives/cost.hpp"
@@ -251,6 +256,12 @@ Json VariantVerdict(const CompareData& d, std::size_t v, std::size_t i, const Js
       continue;
     }
     if (!a || !b) continue;
+    // A metric in x1's unit (overshoot, ss_error) differs by nothing worth naming while both
+    // values lie within the arrival band, the |e1| the user calls settled: rounding noise of
+    // 1e-12 must not read "+529%".
+    if (std::string_view(Metric(id).unit) == "x1 unit" &&
+        std::max(*a, *b) <= var.scenario.metrics.arrival_band)
+      continue;
     const double r = Rel(*a, *b);
     if (std::isfinite(r) && r > kCompareWorseThresholdPct)
       j["worse"].push_back({{"metric", name}, {"value", *a}, {"paper", *b}, {"rel_change_pct", r}});

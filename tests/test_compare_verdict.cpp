@@ -1,7 +1,11 @@
 // `smctune compare`: the verdict that opens report.md (a tuned set, a set that falls over), the
 // number formats, and the convergence figure from a tune's history.csv.
+#include <algorithm>
+#include <string_view>
+
 #include "compare_test_util.hpp"
 #include "objectives/cost.hpp"
+#include "objectives/metrics.hpp"
 
 namespace smctune {
 namespace {
@@ -105,10 +109,16 @@ TEST(CompareVerdict, FirstTwentyLinesSayBetterByHowMuchAtWhatCostAndWhatGotWorse
     EXPECT_NEAR(vv["constraints"][3]["value"].get<double>(), 0.5, 1e-12);
     EXPECT_NEAR(vv["constraints"][3]["g"].get<double>(), 1.0 - 0.5 / 0.3, 1e-12);
     EXPECT_THAT(head, HasSubstr("observer_damping>=0.3 met (margin 66.7%)"));
-    // Worse: exactly the metrics more than 0.1% above the paper's.
+    // Worse: exactly the metrics more than 0.1% above the paper's, but for a metric in x1's
+    // unit while both values lie within the arrival band (1e-3 rad on the paper's scenarios).
     std::string worse;
     for (const Json& row : var["metrics_table"]) {
       const Json& r = row["sets"][0]["rel_change_pct"];
+      const std::string name = row["metric"].get<std::string>();
+      const Json &a = row["sets"][0]["value"], &b = row["paper"];
+      if (std::string_view(MetricByName(name).unit) == "x1 unit" && a.is_number() &&
+          b.is_number() && std::max(a.get<double>(), b.get<double>()) <= 1e-3)
+        continue;
       if (r.is_number() && r.get<double>() > 0.1)
         worse += (worse.empty() ? "" : ", ") + row["metric"].get<std::string>() + " " +
                  FormatPercent(r.get<double>());
