@@ -2,6 +2,7 @@ add_library(smctune_core
   plant.cpp disturbance.cpp reference.cpp surface.cpp reaching_law.cpp rbf.cpp observer.cpp
   differentiator.cpp integrator.cpp controller.cpp parameters.cpp parameters_doc.cpp scenario.cpp
   simulator.cpp sim_parts.cpp actuator.cpp sensor.cpp limits.cpp plant_expression.cpp
+  expression_compile.cpp
   batch_simulator.cpp)
 add_library(smctune::core ALIAS smctune_core)
 smctune_export_library(smctune_core core)
@@ -50,4 +51,5 @@ endif()
 
 # The expression plant's program (core/law_expression.hpp) is instantiated for double here and
 # for the lane vectors in the kernels: no multiply-add fusion here either, at any -march.
-set_source_files_properties(plant_expression.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(plant_expression.cpp expression_compile.cpp PROPERTIES COMPILE_OPTIONS
+                            "-ffp-contract=off")
