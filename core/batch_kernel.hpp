@@ -52,6 +52,7 @@ struct GroupSetup {
   LaneArray g{}, mp{}, l{}, inv_m{};      // true pendulum
   LaneArray dg{}, dmp{}, dl{}, dinv_m{};  // design pendulum
   ExprSetup plant_expr, design_expr;      ///< expression plants instead of the pendulums
+  ExprSetup dist_expr;  ///< the disturbance's expression part (code: null if none)
   LaneArray dist_gain{}, dist_offset{};
   LaneArray amp{}, omega{}, rot_c{}, rot_s{};  ///< disturbance time part and its rotation
   LaneArray u_limit{};

@@ -30,6 +30,7 @@ namespace {
 // constants derived from them, the RBF nodes, the plant, the design model and the disturbance.
 struct Params {
   PlantLaw plant, design;
+  ExprLaw dist_expr;  // the disturbance's expression part (core/disturbance.hpp)
   B dist_gain, dist_offset, amp, omega, rot_c, rot_s, u_limit;
   B g[kNumGains];
   law::Derived<B> derived;
@@ -39,6 +40,7 @@ struct Params {
   explicit Params(const GroupSetup& s) {
     plant = PlantLaw({Load(s.g), Load(s.mp), Load(s.l), Load(s.inv_m)}, s.plant_expr);
     design = PlantLaw({Load(s.dg), Load(s.dmp), Load(s.dl), Load(s.dinv_m)}, s.design_expr);
+    dist_expr = ExprLaw(s.dist_expr);
     dist_gain = Load(s.dist_gain);
     dist_offset = Load(s.dist_offset);
     amp = Load(s.amp), omega = Load(s.omega), rot_c = Load(s.rot_c), rot_s = Load(s.rot_s);
@@ -76,7 +78,8 @@ class Group {
     y_init_ = y_;
     for (auto* v : {&k1_, &k2_, &k3_, &k4_, &yt_}) v->assign(n_, B(0.0));
     h_.assign(m, B(0.0));
-    stack_.assign(static_cast<std::size_t>(std::max({2, s.plant_expr.depth, s.design_expr.depth})),
+    stack_.assign(static_cast<std::size_t>(
+                      std::max({2, s.plant_expr.depth, s.design_expr.depth, s.dist_expr.depth})),
                   B(0.0));
   }
 
@@ -142,7 +145,7 @@ class Group {
   void Control(long k, const InstantIn& in, InstantOut* out);
   void BeginPeriod(double t0, double t1);
   B TimePart(double t, int stage);
-  void Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state);
+  void Rhs(double t, const B& time_part, const B* y, B* dy, bool at_instant_state);
   void Advance(double t0, double t1);
 
   const GroupSetup& s_;
@@ -197,7 +200,8 @@ void Group::Control(long k, const InstantIn& in, InstantOut* out) {
       break;
     case ModelKind::kExact:
       if (s_.any_sensed) law::SinCosSmall(x1, &sn, &cs);
-      p_.design.Eval(x1, x2, sn, cs, stack_.data(), &ci.f_hat, &ci.b_hat);
+      p_.design.Eval(x1, x2, B(static_cast<double>(k) * s_.ts), sn, cs, stack_.data(), &ci.f_hat,
+                     &ci.b_hat);
       break;
   }
   if (st_.observer) ci.d_hat = y_[obs_at_ + 1];
@@ -244,14 +248,19 @@ B Group::TimePart(double t, int stage) {
 }
 
 // ClosedLoop::operator() (core/simulator.cpp): the plant, then each part's law::*Derivative.
-void Group::Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state) {
+void Group::Rhs(double t, const B& time_part, const B* y, B* dy, bool at_instant_state) {
   const B x1 = y[0], x2 = y[1];
   B sn = sin0_, cs = cos0_, f, b;
   if (!at_instant_state) law::SinCosSmall(x1, &sn, &cs);
-  p_.plant.Eval(x1, x2, sn, cs, stack_.data(), &f, &b);
+  const B tb(t);
+  p_.plant.Eval(x1, x2, tb, sn, cs, stack_.data(), &f, &b);
   const B d_state = p_.dist_gain * sn + p_.dist_offset;
   dy[0] = x2;
   dy[1] = f + b * u_plant_ + d_state + time_part;
+  if (p_.dist_expr.code) {
+    p_.dist_expr.Run(x1, x2, tb, sn, cs, stack_.data());
+    dy[1] = dy[1] + stack_[0];
+  }
   B x1s = x1, x2s = x2;
   if (s_.any_sensed) {
     x1s = Select(p_.sensed, x1 + err1_, x1);
@@ -270,7 +279,7 @@ void Group::Rhs(const B& time_part, const B* y, B* dy, bool at_instant_state) {
     } else {
       B sd = sn, cd = cs;
       if (s_.any_sensed) law::SinCosSmall(x1s, &sd, &cd);
-      p_.design.Eval(x1s, x2s, sd, cd, stack_.data(), &mf, &mb);
+      p_.design.Eval(x1s, x2s, tb, sd, cd, stack_.data(), &mf, &mb);
     }
     const std::size_t o = obs_at_;
     law::ObserverDerivative(p_.g, p_.derived, y[o], y[o + 1], x2s, mf, mb, u_, &dy[o], &dy[o + 1]);
@@ -288,7 +297,7 @@ void Group::Advance(double t0, double t1) {
     law::Rk4Step(
         [&](int stage, const B* y, B* dy) {
           const double ts = stage == 0 ? t : stage == 3 ? t_end : t + 0.5 * h;
-          Rhs(TimePart(ts, stage), y, dy, stage == 0 && i == 0);
+          Rhs(ts, TimePart(ts, stage), y, dy, stage == 0 && i == 0);
         },
         n_, h, y_.data(), k1_.data(), k2_.data(), k3_.data(), k4_.data(), yt_.data());
   }

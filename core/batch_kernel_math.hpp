@@ -48,28 +48,41 @@ SMCTUNE_LANE_INLINE B CallEach(law::ExprFn2 f, const B& x, const B& y) {
   return Load(a);
 }
 
-// A plant's f and b per lane: the built-in pendulum or an expression program (its constants per
-// lane, the instructions shared).
-struct PlantLaw {
-  Pendulum pendulum;
-  const law::ExprInstr* code = nullptr;  // null: the pendulum
+// An expression program per lane (law::RunExpression): the instructions shared, the constants per
+// lane.
+struct ExprLaw {
+  const law::ExprInstr* code = nullptr;  // null: no program
   int size = 0;
   bool sincos_x2 = false;
   std::vector<B> consts;
 
-  PlantLaw() = default;
-  PlantLaw(const Pendulum& p, const ExprSetup& e) : pendulum(p), code(e.code), size(e.size) {
-    sincos_x2 = e.sincos_x2;
+  ExprLaw() = default;
+  explicit ExprLaw(const ExprSetup& e) : code(e.code), size(e.size), sincos_x2(e.sincos_x2) {
     for (int j = 0; j < (code ? e.slots : 0); ++j) consts.push_back(Load(e.consts + j * kMaxLanes));
   }
-  /// f, b at (x1, x2), given sin and cos of x1; stack: the program's depth.
-  SMCTUNE_LANE_INLINE void Eval(const B& x1, const B& x2, const B& s, const B& c, B* stack, B* f,
-                                B* b) const {
-    if (!code) return pendulum.Eval(x2, s, c, f, b);
-    const B x[2] = {x1, x2};
+  /// Runs the program at (x1, x2, t), given sin and cos of x1; its results are left at
+  /// stack[0, outputs) (stack: the program's depth).
+  SMCTUNE_LANE_INLINE void Run(const B& x1, const B& x2, const B& t, const B& s, const B& c,
+                               B* stack) const {
+    const B x[3] = {x1, x2, t};
     B sc[2] = {s, B(0.0)}, cc[2] = {c, B(1.0)};
     if (sincos_x2) law::SinCosSmall(x2, &sc[1], &cc[1]);
     law::RunExpression(code, size, consts.data(), x, sc, cc, stack);
+  }
+};
+
+// A plant's f and b per lane: the built-in pendulum or an expression program.
+struct PlantLaw {
+  Pendulum pendulum;
+  ExprLaw expr;
+
+  PlantLaw() = default;
+  PlantLaw(const Pendulum& p, const ExprSetup& e) : pendulum(p), expr(e) {}
+  /// f, b at (x1, x2) and time t, given sin and cos of x1; stack: the program's depth.
+  SMCTUNE_LANE_INLINE void Eval(const B& x1, const B& x2, const B& t, const B& s, const B& c,
+                                B* stack, B* f, B* b) const {
+    if (!expr.code) return pendulum.Eval(x2, s, c, f, b);
+    expr.Run(x1, x2, t, s, c, stack);
     *f = stack[0];
     *b = stack[1];
   }

@@ -212,6 +212,7 @@ void GroupHost::Emit(long k, double t, const lanes::InstantOut& out, const doubl
     const Disturbance& dist = lanes_[i].run->scenario.disturbance;
     d[i] = dist.StatePartFromSin(out.sin_x1[i]) +
            (clock_in_kernel_ ? out.d_time[i] : lanes_[i].clock.TimePart(t));
+    if (dist.program) d[i] += dist.ExpressionPart(t, out.x1[i], out.x2[i]);
   }
   LaneSamples s;
   s.first = first_;
@@ -321,7 +322,8 @@ void SetLane(lanes::GroupSetup& s, int i, const LaneRun& r, std::vector<double>&
 // An expression plant or design model of a group (ExprSetup): the program of runs[0], whose
 // instructions every run shares (LaneStructureError), and each lane's constants.
 struct ExprLanes {
-  std::shared_ptr<const ExpressionPlant> first;  // keeps the instructions alive
+  std::shared_ptr<const ExpressionPlant> first;             // keeps the instructions alive
+  std::vector<std::shared_ptr<const ExpressionPlant>> all;  // every lane's, while it is read
   std::vector<double> consts;
 };
 const PlantSpec& SpecOf(const Scenario& sc, bool design) {
@@ -331,25 +333,46 @@ std::shared_ptr<const ExpressionPlant> Compiled(const Scenario& sc, bool design)
   return SharedExpressionPlant(std::get<ExpressionPlantSpec>(SpecOf(sc, design)),
                                design ? "scenario.design_model" : "scenario.plant");
 }
-void SetExpression(std::span<const LaneRun> runs, bool design, ExprLanes* keep,
-                   lanes::ExprSetup* e) {
-  if (!std::holds_alternative<ExpressionPlantSpec>(SpecOf(runs[0].scenario, design))) return;
-  keep->first = Compiled(runs[0].scenario, design);
-  const ExpressionProgram& p0 = keep->first->terms_program();
+// The shared instructions of program p0 and each lane's constants (program_of(run)).
+template <class ProgramOf>
+void SetProgram(std::span<const LaneRun> runs, const ExpressionProgram& p0, ProgramOf program_of,
+                std::vector<double>* consts, lanes::ExprSetup* e) {
   const std::size_t slots = p0.consts.size();
-  keep->consts.assign(slots * kMaxLanes, 0.0);
+  consts->assign(slots * kMaxLanes, 0.0);
   for (std::size_t i = 0; i < static_cast<std::size_t>(kMaxLanes); ++i) {
     const LaneRun& r = runs[i < runs.size() ? i : 0];  // padding: lane 0
-    const auto plant = Compiled(r.scenario, design);
-    for (std::size_t j = 0; j < slots; ++j)
-      keep->consts[j * kMaxLanes + i] = plant->terms_program().consts[j];
+    const ExpressionProgram& p = program_of(r);
+    for (std::size_t j = 0; j < slots; ++j) (*consts)[j * kMaxLanes + i] = p.consts[j];
   }
   e->code = p0.code.data();
   e->size = static_cast<int>(p0.code.size());
   e->depth = p0.depth;
   e->slots = static_cast<int>(slots);
-  e->consts = keep->consts.data();
+  e->consts = consts->data();
   e->sincos_x2 = p0.sincos_var[1];
+}
+void SetExpression(std::span<const LaneRun> runs, bool design, ExprLanes* keep,
+                   lanes::ExprSetup* e) {
+  if (!std::holds_alternative<ExpressionPlantSpec>(SpecOf(runs[0].scenario, design))) return;
+  keep->first = Compiled(runs[0].scenario, design);
+  SetProgram(
+      runs, keep->first->terms_program(),
+      [&](const LaneRun& r) -> const ExpressionProgram& {
+        // SharedExpressionPlant's cache keeps the plant alive while the group runs
+        keep->all.push_back(Compiled(r.scenario, design));
+        return keep->all.back()->terms_program();
+      },
+      &keep->consts, e);
+}
+// The disturbance's expression part (one text per group: LaneStructureError).
+void SetDisturbanceExpression(std::span<const LaneRun> runs, std::vector<double>* consts,
+                              lanes::ExprSetup* e) {
+  const auto& p0 = runs[0].scenario.disturbance.program;
+  if (!p0) return;
+  SetProgram(
+      runs, *p0,
+      [](const LaneRun& r) -> const ExpressionProgram& { return *r.scenario.disturbance.program; },
+      consts, e);
 }
 
 // One group of at most width runs through the kernel.
@@ -380,6 +403,8 @@ void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOption
   ExprLanes plant_expr, design_expr;
   SetExpression(runs, false, &plant_expr, &s.plant_expr);
   SetExpression(runs, true, &design_expr, &s.design_expr);
+  std::vector<double> dist_consts;
+  SetDisturbanceExpression(runs, &dist_consts, &s.dist_expr);
   s.cx1 = nodes.data();
   s.cx2 = nodes.data() + m * kMaxLanes;
   s.rbf_width = nodes.data() + 2 * m * kMaxLanes;
@@ -443,6 +468,8 @@ std::string LaneStructureError(const LaneRun& first, const LaneRun& r, const Sim
       return e.what();
     }
   }
+  if (a.disturbance.expression != b.disturbance.expression)
+    return "scenario.disturbance.expression: differs from runs[0]'s (lanes share one program)";
   const ControllerConfig &ca = first.controller, &cb = r.controller;
   if (cb.realisation != Realisation::kContinuous)
     return "realisation: lane-batched runs simulate the continuous realisation only";
@@ -455,8 +482,7 @@ std::string LaneStructureError(const LaneRun& first, const LaneRun& r, const Sim
   if (ca.use_observer && ca.observer.model != cb.observer.model)
     return "observer.model differs from runs[0]";
   if (ca.reference_filter != cb.reference_filter) return "reference_filter differs from runs[0]";
-  if (a.reference != b.reference)
-    return "scenario.reference differs from runs[0]";
+  if (a.reference != b.reference) return "scenario.reference differs from runs[0]";
   if (a.sample_time != b.sample_time) return "scenario.sample_time differs from runs[0]";
   if (a.duration != b.duration) return "scenario.duration differs from runs[0]";
   return {};

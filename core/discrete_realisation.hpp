@@ -59,21 +59,22 @@ void HeldControllerDerivative(Loop& loop, const Stage& st, const double* y, doub
   loop.filter.Derivative(loop.hold, y, dy);
 }
 
-/// Advances the controller block of y (entries 2 .. y.size()) from t_k to t_k + ts by the one
+/// Advances the controller block of y (entries 2 .. y.size()) from t_k = t to t_k + ts by the one
 /// RK4 step above, with the measurement xm of t_k and loop.hold (u_k, v_k, G_k s_k) held; the
 /// plant's entries y[0], y[1] are left as they are.
 template <class Loop>
-void AdvanceControllerDiscrete(Loop& loop, const Measurement& xm, double ts, std::vector<double>& y,
-                               DiscreteScratch& w) {
+void AdvanceControllerDiscrete(Loop& loop, const Measurement& xm, double t, double ts,
+                               std::vector<double>& y, DiscreteScratch& w) {
   const std::size_t n = y.size();
   if (n == 2) return;  // no controller state (exact model, no observer, sampled filter)
   if (w.yt.size() != n) w.k1 = w.k2 = w.k3 = w.k4 = w.yt = std::vector<double>(n, 0.0);
   // The stage: the measurement as both the state and the seen state, and the design plant's
   // terms there (the parts read the true terms only where the design plant is the true plant).
   Stage st;
+  st.t = t;
   st.x1 = st.x1s = xm.x1;
   st.x2 = st.x2s = xm.x2;
-  st.pt = loop.plants.Design(xm.x1, xm.x2);
+  st.pt = loop.plants.Design(xm.x1, xm.x2, t);
   // law::Rk4Step on the block [2, n): the stage pointers it passes are offset by 2, the parts
   // index the whole state vector.
   law::Rk4Step([&](int, const double* ys,

@@ -1,18 +1,24 @@
 #pragma once
 // External disturbance entering the x2 channel (docs/spec.md section 2, paper section 4.1):
 //
-//   d(t, x) = state_gain * sin(x1) + amplitude * sin(omega * t) + offset
+//   d(t, x) = state_gain * sin(x1) + amplitude * sin(omega * t) + offset + e(t, x1, x2)
 //
-// Units rad/s^2. The paper's value is state_gain = 1, amplitude = 5, omega = pi rad/s, offset = 0.
+// Units rad/s^2 (the plant's x2 unit per second). The paper's value is state_gain = 1,
+// amplitude = 5, omega = pi rad/s, offset = 0, no expression. e is an optional expression over
+// t, x1 and x2 in the vocabulary of expression plants (core/plant_expression.hpp), compiled once
+// by SetExpression; the simulator and every lane kernel run the same program.
 // A value type: parameters are data, evaluation is const and thread-safe.
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <string>
 
 #include "core/law_math.hpp"
 
 namespace smctune {
+
+struct ExpressionProgram;
 
 struct Disturbance {
   double state_gain = 1.0;          ///< coefficient of sin(x1), rad/s^2
@@ -38,7 +44,16 @@ struct Disturbance {
   }
   bool IsValid(std::string* error) const;
   /// No disturbance at all.
-  static Disturbance None() { return {0.0, 0.0, 0.0, 0.0}; }
+  static Disturbance None() { return {0.0, 0.0, 0.0, 0.0, {}, {}}; }
+
+  /// The expression part's text (empty: none) and its compiled program (one result).
+  std::string expression;
+  std::shared_ptr<const ExpressionProgram> program;
+  /// Compiles text as the expression part (empty: none); throws InputError naming
+  /// "<path>.expression" and quoting an excerpt of the text.
+  void SetExpression(std::string text, const std::string& path = "scenario.disturbance");
+  /// e(t, x1, x2); 0 without an expression.
+  double ExpressionPart(double t, double x1, double x2) const;
 };
 
 }  // namespace smctune

@@ -17,10 +17,9 @@
 
 namespace smctune {
 
-namespace {
+using expression_detail::kQuotedExpressionBytes;
 
-// The longest expression text an error message quotes (the position says where the error is).
-constexpr std::size_t kQuotedExpressionBytes = 120;
+namespace {
 
 // muParser's MathImpl<double> definitions (muParserTemplateMagic.h), each one an out-of-line
 // function called by the scalar program and lane by lane by the kernels.
@@ -123,9 +122,9 @@ void DefineFunctions(mu::Parser& p) {
 // muParser's bytecode (ParserByteCode, evaluated by ParserBase::ParseCmdCodeBulk) as a program.
 class Translator {
  public:
-  Translator(const mu::SToken* tok, const double* x1, const double* x2, const std::string& field,
-             const std::string& text)
-      : tok_(tok), x1_(x1), x2_(x2), field_(field), text_(text) {}
+  Translator(const mu::SToken* tok, const double* x1, const double* x2, const double* t,
+             const std::string& field, const std::string& text)
+      : tok_(tok), x1_(x1), x2_(x2), t_(t), field_(field), text_(text) {}
 
   void Run(ExpressionProgram* out) {
     out_ = out;
@@ -147,10 +146,16 @@ class Translator {
     out_->consts.push_back(v);
     return static_cast<std::uint32_t>(out_->consts.size() - 1);
   }
-  std::uint8_t Var(const double* ptr) const {
-    if (ptr == x1_) return 0;
-    if (ptr == x2_) return 1;
-    Fail("a variable other than x1, x2");
+  std::uint8_t Var(const double* ptr) {
+    if (ptr == x1_ || ptr == x2_) {
+      out_->reads_state = true;
+      return ptr == x1_ ? 0 : 1;
+    }
+    if (ptr == t_) {
+      out_->reads_t = true;
+      return 2;
+    }
+    Fail("a variable other than x1, x2, t");
   }
   void Emit(ExprInstr in, int pops, int pushes) {
     depth_ -= pops;
@@ -165,7 +170,8 @@ class Translator {
     if (f == RawOf(&MuSin) || f == RawOf(&MuCos)) {
       const bool sin = f == RawOf(&MuSin);
       // sin(x1): from the caller's sin/cos of the state
-      if (!out_->code.empty() && out_->code.back().op == ExprOp::kVar) {
+      if (!out_->code.empty() && out_->code.back().op == ExprOp::kVar &&
+          out_->code.back().var < 2) {
         ExprInstr& last = out_->code.back();
         last.op = sin ? ExprOp::kSinVar : ExprOp::kCosVar;
         out_->sincos_var[last.var] = true;
@@ -308,7 +314,7 @@ class Translator {
   }
 
   const mu::SToken* tok_;
-  const double *x1_, *x2_;
+  const double *x1_, *x2_, *t_;
   const std::string& field_;
   const std::string& text_;
   ExpressionProgram* out_ = nullptr;
@@ -332,10 +338,11 @@ bool IsBuiltInName(const std::string& name) {
 
 void Compile(const ExpressionPlantSpec& spec, const std::string& path, const char* key,
              const std::string& text, ExpressionProgram* out) {
-  double x1 = 0.0, x2 = 0.0;
+  double x1 = 0.0, x2 = 0.0, t = 0.0;
   mu::Parser p;
   p.DefineVar("x1", &x1);
   p.DefineVar("x2", &x2);
+  p.DefineVar("t", &t);
   DefineFunctions(p);
   std::string names;
   for (const auto& [name, value] : spec.parameters) {
@@ -359,13 +366,13 @@ void Compile(const ExpressionPlantSpec& spec, const std::string& path, const cha
         field + " = \"" + Excerpt(text, kQuotedExpressionBytes) + "\" does not parse: ";
     if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN && IsIdentifier(e.GetToken()))
       msg += "unknown variable \"" + Excerpt(e.GetToken()) + "\" at position " +
-             std::to_string(e.GetPos()) + " (known: " + Excerpt("x1, x2" + names, 200) + ")";
+             std::to_string(e.GetPos()) + " (known: " + Excerpt("x1, x2, t" + names, 200) + ")";
     else
       msg += Excerpt(e.GetMsg(), 200) + " (position " + std::to_string(e.GetPos()) + ", token \"" +
              Excerpt(e.GetToken()) + "\")";
     throw InputError(msg);
   }
-  Translator(p.GetByteCode().GetBase(), &x1, &x2, field, text).Run(out);
+  Translator(p.GetByteCode().GetBase(), &x1, &x2, &t, field, text).Run(out);
 }
 
 }  // namespace expression_detail

@@ -3,11 +3,15 @@
 // expression of an expression plant into its postfix program, and the name rules of its
 // parameters.
 
+#include <cstddef>
 #include <string>
 
 #include "core/plant_expression.hpp"
 
 namespace smctune::expression_detail {
+
+/// The longest expression text an error message quotes (the position says where the error is).
+inline constexpr std::size_t kQuotedExpressionBytes = 120;
 
 /// Letters, digits and _, not starting with a digit.
 bool IsIdentifier(const std::string& s);

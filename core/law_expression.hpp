@@ -64,7 +64,7 @@ enum class ExprOp : std::uint8_t {
 
 struct ExprInstr {
   ExprOp op = ExprOp::kConst;
-  std::uint8_t var = 0;        ///< 0: x1, 1: x2
+  std::uint8_t var = 0;        ///< 0: x1, 1: x2, 2: t
   std::uint8_t fn = 0;         ///< kCall1, kCall2: index into kExprFn1 / kExprFn2
   std::uint16_t argc = 0;      ///< kSum, kAvg, kMin, kMax
   std::uint32_t a = 0, b = 0;  ///< constant slots
@@ -86,10 +86,10 @@ namespace {
 [[maybe_unused]] inline double CallEach(ExprFn2 f, double x, double y) { return f(x, y); }
 }  // namespace
 
-/// Runs code[0, n) with the constants c (one V per slot), the state x[2] and sin/cos of it
-/// (sc[0], cc[0] of x1, sc[1], cc[1] of x2; only read where the program has kSinVar/kCosVar of
-/// that variable) on the caller's stack (at least the program's depth); the program's results
-/// are left at stack[0, outputs).
+/// Runs code[0, n) with the constants c (one V per slot), the variables x[3] (x1, x2, t) and
+/// sin/cos of the state (sc[0], cc[0] of x1, sc[1], cc[1] of x2; only read where the program has
+/// kSinVar/kCosVar of that variable; sin t is a kSin) on the caller's stack (at least the program's
+/// depth); the program's results are left at stack[0, outputs).
 template <class V>
 SMCTUNE_LAW_INLINE void RunExpression(const ExprInstr* code, int n, const V* c, const V* x,
                                       const V* sc, const V* cc, V* stack) {

@@ -28,16 +28,19 @@ struct PlantTerms {
 class Plant {
  public:
   virtual ~Plant() = default;
-  /// f(x), b(x) at x = [x1, x2].
-  virtual PlantTerms Eval(double x1, double x2) const = 0;
+  /// f(x, t), b(x, t) at x = [x1, x2] and time t (s).
+  virtual PlantTerms Eval(double x1, double x2, double t) const = 0;
+  /// True if Eval or IsInValidRegion depends on t (a time-varying plant).
+  virtual bool ReadsTime() const { return false; }
   /// Stable identifier used in JSON ("inverted_pendulum", "expression").
   virtual std::string type() const = 0;
   /// True if x lies in the region where the model holds; outside it the simulator stops with
   /// Outcome::kLeftValidRegion. Default: valid everywhere. (The built-in pendulum keeps its own
   /// check, |x1| >= SimOptions::fall_angle -> kFellOver.)
-  virtual bool IsInValidRegion(double x1, double x2) const {
+  virtual bool IsInValidRegion(double x1, double x2, double t) const {
     (void)x1;
     (void)x2;
+    (void)t;
     return true;
   }
   /// The region as text for messages ("abs(x1) < 1.5"); empty when valid everywhere.
@@ -67,7 +70,7 @@ class InvertedPendulum final : public Plant {
 
   explicit InvertedPendulum(const Params& p);
   /// Inline so that the simulator's devirtualised path can fuse sin/cos with the disturbance.
-  PlantTerms Eval(double x1, double x2) const override {
+  PlantTerms Eval(double x1, double x2, double) const override {
     double sn, cs;
     law::SinCosSmall(x1, &sn, &cs);
     return EvalWithSin(x1, x2, sn, cs);

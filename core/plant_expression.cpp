@@ -47,8 +47,8 @@ bool ExpressionProgram::SameShape(const ExpressionProgram& o) const {
   return true;
 }
 
-void ExpressionProgram::Run(double x1, double x2, double* out) const {
-  const double x[2] = {x1, x2};
+void ExpressionProgram::Run(double x1, double x2, double t, double* out) const {
+  const double x[3] = {x1, x2, t};
   double sc[2] = {0.0, 0.0}, cc[2] = {1.0, 1.0};
   for (int v = 0; v < 2; ++v)
     if (sincos_var[v]) law::SinCosSmall(x[v], &sc[v], &cc[v]);
@@ -80,8 +80,8 @@ bool CheckFields(const ExpressionPlantSpec& s, std::string* error, const std::st
     if (!IsIdentifier(name))
       return fail(path + ".parameters: name \"" + name +
                   "\" is not an identifier (letters, digits, _; not starting with a digit)");
-    if (name == "x1" || name == "x2")
-      return fail(field + ": x1 and x2 are the state, not parameters");
+    if (name == "x1" || name == "x2" || name == "t")
+      return fail(field + ": x1, x2 and t are the state and the time, not parameters");
     if (IsBuiltInName(name))
       return fail(field + ": \"" + name +
                   "\" is a built-in function or constant of the expressions");
@@ -122,17 +122,17 @@ ExpressionPlant::ExpressionPlant(ExpressionPlantSpec spec, const std::string& pa
   CompileAll(spec_, path, &terms_, &valid_);
 }
 
-PlantTerms ExpressionPlant::Eval(double x1, double x2) const {
+PlantTerms ExpressionPlant::Eval(double x1, double x2, double t) const {
   double fb[2];
-  terms_.Run(x1, x2, fb);
+  terms_.Run(x1, x2, t, fb);
   return {fb[0], fb[1]};
 }
 
 // Inside the valid region: its expression is non-zero and not NaN.
-bool ExpressionPlant::IsInValidRegion(double x1, double x2) const {
+bool ExpressionPlant::IsInValidRegion(double x1, double x2, double t) const {
   if (valid_.code.empty()) return true;
   double v;
-  valid_.Run(x1, x2, &v);
+  valid_.Run(x1, x2, t, &v);
   return v != 0.0 && !std::isnan(v);
 }
 

@@ -5,8 +5,9 @@
 //   x1' = x2
 //   x2' = f(x) + b(x) u + d(t, x)
 //
-// f and b are muParser expressions over x1 (rad, or the plant's position unit), x2 (its rate) and
-// named parameters, e.g. the paper's pendulum (docs/spec.md, section "Plant and disturbance"):
+// f and b are muParser expressions over x1 (rad, or the plant's position unit), x2 (its rate), the
+// time t (s; a time-varying plant) and named parameters, e.g. the paper's pendulum (docs/spec.md,
+// section "Plant and disturbance"):
 //
 //   parameters {mc: 1, mp: 0.1, l: 0.5, g: 9.8}
 //   f = (g*sin(x1) - mp*l*x2^2*cos(x1)*sin(x1)/(mc+mp)) / (l*(4/3 - mp*cos(x1)^2/(mc+mp)))
@@ -39,7 +40,7 @@
 namespace smctune {
 
 struct ExpressionPlantSpec {
-  /// Named constants, in file order; names are identifiers, distinct, not x1 or x2.
+  /// Named constants, in file order; names are identifiers, distinct, not x1, x2 or t.
   std::vector<std::pair<std::string, double>> parameters;
   std::string f;      ///< drift expression (required)
   std::string b;      ///< input-gain expression (required)
@@ -59,18 +60,21 @@ struct ExpressionProgram {
   int depth = 0;                        ///< stack entries needed
   int outputs = 0;                      ///< results left at stack[0, outputs)
   bool sincos_var[2] = {false, false};  ///< reads sin/cos of x1 (x2): kSinVar, kCosVar
+  bool reads_t = false;                 ///< reads the time t
+  bool reads_state = false;             ///< reads x1 or x2
   /// The same instructions (the constants may differ): lanes may run both in one group.
   bool SameShape(const ExpressionProgram& o) const;
-  /// Runs the program at (x1, x2); out receives its `outputs` results.
-  void Run(double x1, double x2, double* out) const;
+  /// Runs the program at (x1, x2, t); out receives its `outputs` results.
+  void Run(double x1, double x2, double t, double* out) const;
 };
 
 class ExpressionPlant final : public Plant {
  public:
   /// Compiles the spec; throws InputError naming fields under path.
   explicit ExpressionPlant(ExpressionPlantSpec spec, const std::string& path = "plant");
-  PlantTerms Eval(double x1, double x2) const override;
-  bool IsInValidRegion(double x1, double x2) const override;
+  PlantTerms Eval(double x1, double x2, double t) const override;
+  bool IsInValidRegion(double x1, double x2, double t) const override;
+  bool ReadsTime() const override { return terms_.reads_t || valid_.reads_t; }
   std::string ValidRegionText() const override { return spec_.valid; }
   std::string type() const override { return "expression"; }
   const ExpressionPlantSpec& spec() const { return spec_; }

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/excerpt.hpp"
+#include "core/expression_compile.hpp"
 #include "core/math.hpp"
+#include "core/plant_expression.hpp"
 
 namespace smctune {
 
@@ -50,6 +53,53 @@ bool ReferenceKeyApplies(std::string_view key, ReferenceKind kind) {
   return false;
 }
 
+void ReferenceSpec::SetExpression(std::string x, std::string x_dot, std::string x_ddot,
+                                  const std::string& path) {
+  auto p = std::make_shared<ExpressionProgram>();
+  const ExpressionPlantSpec no_parameters;
+  for (const auto& [key, text] : {std::pair<const char*, const std::string*>{"expression", &x},
+                                  {"dot", &x_dot},
+                                  {"ddot", &x_ddot}}) {
+    if (text->empty()) {
+      if (p->outputs == 0) throw InputError(path + ".expression is empty");
+      continue;
+    }
+    expression_detail::Compile(no_parameters, path, key, *text, p.get());
+    if (p->reads_state)
+      throw InputError(path + "." + key + " = \"" +
+                       Excerpt(*text, expression_detail::kQuotedExpressionBytes) +
+                       "\" reads the state: a reference is a function of t alone");
+  }
+  kind = ReferenceKind::kExpression;
+  expression = std::move(x);
+  dot = std::move(x_dot);
+  ddot = std::move(x_ddot);
+  compiled.program = std::move(p);
+}
+
+namespace {
+
+// A kExpression reference: its program's results at t, the missing derivatives by central
+// differences.
+RefSample EvalExpression(const ReferenceSpec& r, double t) {
+  const ExpressionProgram& p = *r.compiled.program;
+  double out[3] = {0.0, 0.0, 0.0};
+  p.Run(0.0, 0.0, t, out);
+  RefSample s{out[0], 0.0, 0.0};
+  int next = 1;
+  constexpr double h = kReferenceDiffStep;
+  double before[3] = {0.0, 0.0, 0.0}, after[3] = {0.0, 0.0, 0.0};
+  if (r.dot.empty() || r.ddot.empty()) {
+    p.Run(0.0, 0.0, t - h, before);
+    p.Run(0.0, 0.0, t + h, after);
+  }
+  s.r_dot = r.dot.empty() ? (after[0] - before[0]) / (2.0 * h) : out[next++];
+  s.r_ddot = r.ddot.empty() ? (after[0] - 2.0 * s.r + before[0]) / (h * h) : out[next];
+  return s;
+}
+
+}  // namespace
+
 RefSample ReferenceSpec::Eval(double t) const {
   switch (kind) {
     case ReferenceKind::kConstant:
@@ -74,6 +124,8 @@ RefSample ReferenceSpec::Eval(double t) const {
     }
     case ReferenceKind::kTable:
       return Table(points, t);
+    case ReferenceKind::kExpression:
+      return EvalExpression(*this, t);
   }
   return {};  // unreachable: the switch names every kind
 }
@@ -106,6 +158,8 @@ bool ReferenceSpec::IsValid(std::string* error) const {
       return fail("reference.points has " + std::to_string(points.size()) + " points, more than " +
                   std::to_string(kMaxTablePoints));
   }
+  if (kind == ReferenceKind::kExpression && (expression.empty() || !compiled.program))
+    return fail("reference.expression: an expression reference is made by SetExpression");
   for (std::size_t i = 0; i < points.size(); ++i) {
     const std::string at = "reference.points[" + std::to_string(i) + "]";
     if (!CheckFinite(error, at + "[0]", points[i][0]) ||

@@ -19,6 +19,11 @@
 //         and last value outside [t_0, t_n]; x_d' = the slope of the segment [t_j, t_j+1) that
 //         holds t, x_d'' = 0. A table may come from a CSV file (results/json_io.hpp); the
 //         scenario always carries the points themselves, so a summary replays without the file.
+// kExpression: x_d = an expression in t (the vocabulary of expression plants,
+//         core/plant_expression.hpp); x_d' and x_d'' are the expressions `dot` and `ddot` where
+//         given, otherwise central differences of x_d with the step kReferenceDiffStep
+//         (truncation error h^2/6 |x_d'''| and h^2/12 |x_d''''|, rounding about 1e-12 |x_d| and
+//         1e-8 |x_d| per unit of x1).
 //
 // Measurement noise (paper section 4.2): the controller is given v_k = x_d(t_k) + eta n_k with
 // n_k uniform in [-1, 1], one draw per control step from a seeded generator (NoiseSource), held
@@ -27,6 +32,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -42,11 +48,15 @@ struct RefSample {
   double r_ddot = 0.0;
 };
 
-enum class ReferenceKind { kConstant, kPaperEq58, kStep, kRamp, kSine, kTable };
+enum class ReferenceKind { kConstant, kPaperEq58, kStep, kRamp, kSine, kTable, kExpression };
 inline constexpr EnumName<ReferenceKind> kReferenceKindNames[] = {
-    {ReferenceKind::kConstant, "constant"}, {ReferenceKind::kPaperEq58, "paper-eq58"},
-    {ReferenceKind::kStep, "step"},         {ReferenceKind::kRamp, "ramp"},
-    {ReferenceKind::kSine, "sine"},         {ReferenceKind::kTable, "table"}};
+    {ReferenceKind::kConstant, "constant"},
+    {ReferenceKind::kPaperEq58, "paper-eq58"},
+    {ReferenceKind::kStep, "step"},
+    {ReferenceKind::kRamp, "ramp"},
+    {ReferenceKind::kSine, "sine"},
+    {ReferenceKind::kTable, "table"},
+    {ReferenceKind::kExpression, "expression"}};
 constexpr EnumTable<ReferenceKind> EnumNames(ReferenceKind) { return kReferenceKindNames; }
 
 /// One sine term of a kSine reference.
@@ -60,6 +70,16 @@ struct SineTerm {
 /// Largest number of sine terms and table points a reference may hold.
 inline constexpr std::size_t kMaxSineTerms = 64;
 inline constexpr std::size_t kMaxTablePoints = 1000000;
+/// The central-difference step of a kExpression reference without `dot` or `ddot`, s (2^-13).
+inline constexpr double kReferenceDiffStep = 1.0 / 8192.0;
+
+struct ExpressionProgram;
+/// The compiled program of a kExpression reference's texts: a function of them, so it takes no
+/// part in a reference's equality (two compilations of the same texts compare equal).
+struct ReferenceProgram {
+  std::shared_ptr<const ExpressionProgram> program;
+  bool operator==(const ReferenceProgram&) const { return true; }
+};
 
 struct ReferenceSpec {
   ReferenceKind kind = ReferenceKind::kConstant;
@@ -69,6 +89,13 @@ struct ReferenceSpec {
   double slope = 0.0;           ///< the ramp's slope, per s
   std::vector<SineTerm> sines;  ///< kSine: at least one
   std::vector<std::array<double, 2>> points;  ///< kTable: (t, x), at least one
+  std::string expression, dot, ddot;  ///< kExpression: x_d(t) and, optionally, its derivatives
+  ReferenceProgram compiled;          ///< kExpression: the three texts' program (SetExpression)
+  /// Makes this a kExpression reference and compiles its texts (dot, ddot: empty for central
+  /// differences); throws InputError naming "<path>.expression" (".dot", ".ddot"), also for an
+  /// expression that reads x1 or x2.
+  void SetExpression(std::string x, std::string x_dot = "", std::string x_ddot = "",
+                     const std::string& path = "scenario.reference");
   RefSample Eval(double t) const;
   bool IsValid(std::string* error) const;
   bool operator==(const ReferenceSpec&) const = default;
@@ -90,6 +117,9 @@ inline constexpr ReferenceKey kReferenceKeys[] = {
     {"sines", KindBit(ReferenceKind::kSine)},
     {"points", KindBit(ReferenceKind::kTable)},
     {"file", KindBit(ReferenceKind::kTable)},
+    {"expression", KindBit(ReferenceKind::kExpression)},
+    {"dot", KindBit(ReferenceKind::kExpression)},
+    {"ddot", KindBit(ReferenceKind::kExpression)},
 };
 /// True if the reference key applies to kind.
 bool ReferenceKeyApplies(std::string_view key, ReferenceKind kind);

@@ -64,7 +64,8 @@ bool CheckPlantAtX0(const PlantSpec& spec, const std::string& path, bool true_pl
   }
   std::string x0_text = "[";  // appended, not "[" + ...: GCC 12 warns falsely (PR 105329)
   x0_text += FormatValue(x0[0]) + ", " + FormatValue(x0[1]) + "]";
-  const PlantTerms pt = plant->Eval(x0[0], x0[1]);
+  if (plant->ReadsTime()) x0_text += " and t = 0";
+  const PlantTerms pt = plant->Eval(x0[0], x0[1], 0.0);
   const auto& e = std::get<ExpressionPlantSpec>(spec);
   for (const auto& [key, text, value] : {std::tuple{"f", e.f, pt.f}, std::tuple{"b", e.b, pt.b}})
     if (!std::isfinite(value)) {
@@ -81,7 +82,7 @@ bool CheckPlantAtX0(const PlantSpec& spec, const std::string& path, bool true_pl
                ": the plant is uncontrollable there (b must be non-zero)";
     return false;
   }
-  if (true_plant && !plant->IsInValidRegion(x0[0], x0[1])) {
+  if (true_plant && !plant->IsInValidRegion(x0[0], x0[1], 0.0)) {
     if (error)
       *error = "scenario.x0 = " + x0_text + " is outside " + path + ".valid = \"" + e.valid + "\"";
     return false;

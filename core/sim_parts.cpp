@@ -93,7 +93,7 @@ bool CheckPeriodEnd(bool finite, double x1, double x2, const Plant* region, cons
            "|x1| = " + FormatValue(std::abs(x1)) + " rad >= fall angle");
       return false;
     }
-  } else if (!region->IsInValidRegion(x1, x2)) {
+  } else if (!region->IsInValidRegion(x1, x2, t_next)) {
     Stop(res, Outcome::kLeftValidRegion, t_next,
          "x = [" + FormatValue(x1) + ", " + FormatValue(x2) + "] left the plant's valid region " +
              region->ValidRegionText());

@@ -55,6 +55,7 @@ struct Held {
 
 /// The state at one integrator stage.
 struct Stage {
+  double t = 0.0;               ///< the stage's time
   double x1 = 0.0, x2 = 0.0;    ///< true plant state
   double x1s = 0.0, x2s = 0.0;  ///< as the controller sees it
   PlantTerms pt;                ///< the true plant's f, b at (x1, x2)
@@ -71,13 +72,13 @@ class PlantPair {
       : plant_(plant), design_(design), same_(SamePlant(plant, design)) {}
   static constexpr bool kSharesSin = std::is_same_v<P, InvertedPendulum>;
 
-  PlantTerms True(double x1, double x2) { return Eval(plant_, x1, x2); }
+  PlantTerms True(double x1, double x2, double t) { return Eval(plant_, x1, x2, t); }
   const P& true_plant() const { return plant_; }
-  PlantTerms Design(double x1, double x2) { return Eval(design_, x1, x2); }
+  PlantTerms Design(double x1, double x2, double t) { return Eval(design_, x1, x2, t); }
   /// Design terms at the stage's seen state.
   PlantTerms DesignAt(const Stage& st) {
     if (same_ && st.x1s == st.x1 && st.x2s == st.x2) return st.pt;
-    return Design(st.x1s, st.x2s);
+    return Design(st.x1s, st.x2s, st.t);
   }
   /// sin x1 through the cache (built-in pendulum only).
   double Sin(double x1) {
@@ -100,12 +101,12 @@ class PlantPair {
       law::SinCosSmall(x1, &sin_x1_, &cos_x1_);
     }
   }
-  PlantTerms Eval(const P& p, double x1, double x2) {
+  PlantTerms Eval(const P& p, double x1, double x2, double t) {
     if constexpr (kSharesSin) {
       SinCos(x1);  // RK4's first stage sees the sampled state again
       return p.EvalWithSin(x1, x2, sin_x1_, cos_x1_);
     } else {
-      return p.Eval(x1, x2);
+      return p.Eval(x1, x2, t);
     }
   }
 
@@ -196,8 +197,8 @@ class ExactModel {
   std::size_t Size() const { return 0; }
   void Init(double*) const {}
   template <class PP>
-  ModelEstimate AtInstant(PP& plants, const double*, double x1, double x2) {
-    const PlantTerms d = plants.Design(x1, x2);
+  ModelEstimate AtInstant(PP& plants, const double*, double x1, double x2, double t) {
+    const PlantTerms d = plants.Design(x1, x2, t);
     return {d.f, d.b, false};
   }
   template <class PP>
@@ -224,7 +225,7 @@ class RbfModel {
     std::fill(y + v_, y + v_ + (v_ - w_), law_.gains[GainIndex("v0")]);
   }
   template <class PP>
-  ModelEstimate AtInstant(PP&, const double* y, double x1, double x2) {
+  ModelEstimate AtInstant(PP&, const double* y, double x1, double x2, double) {
     Basis(x1, x2);
     ModelEstimate e;
     law::RbfEstimate(m_, law_.g(), y + w_, y + v_, h_.data(), &e.f_hat, &e.b_hat, &e.floor_active);

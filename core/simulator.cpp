@@ -74,9 +74,10 @@ struct ClosedLoop {
   // loop runs ~15% slower.
   [[gnu::flatten, gnu::noinline]] void operator()(double t, const double* y, double* dy) {
     Stage st;
+    st.t = t;
     st.x1 = y[0];
     st.x2 = y[1];
-    st.pt = plants.True(st.x1, st.x2);
+    st.pt = plants.True(st.x1, st.x2, t);
     double d_state;
     if constexpr (PlantPair<P>::kSharesSin)
       d_state = dist.StatePartFromSin(plants.Sin(st.x1));  // one sincos for plant and d
@@ -84,6 +85,7 @@ struct ClosedLoop {
       d_state = dist.StatePart(st.x1);
     dy[0] = st.x2;
     dy[1] = st.pt.f + st.pt.b * hold.u_plant + d_state + clock.TimePart(t);
+    if (dist.program) dy[1] += dist.ExpressionPart(t, st.x1, st.x2);
     if (discrete)
       return sim::HoldControllerBlock(dy, 2 + model.Size() + obs.Size() + filter.Size());
     st.x1s = sensed ? st.x1 + err1 : st.x1;
@@ -176,7 +178,7 @@ class Runner {
       rhs_.err2 = in.xm.x2 - y_[1];
       rhs_.hold.gs = in.co.g * in.co.s;
       if (opt_.jacobian_probe_every > 0 && k % opt_.jacobian_probe_every == 0) Probe(t);
-      if (rhs_.discrete) sim::AdvanceControllerDiscrete(rhs_, in.xm, sc_.sample_time, y_, disc_);
+      if (rhs_.discrete) sim::AdvanceControllerDiscrete(rhs_, in.xm, t, sc_.sample_time, y_, disc_);
       if (!Advance(t, t_next)) break;
       res_.t_end = t_next;
     }
@@ -211,7 +213,7 @@ class Runner {
     it.in.e1 = x1 - it.xd.xd;
     it.in.e2 = x2 - it.xd.xd_dot;
     it.in.xd_ddot = it.xd.xd_ddot;
-    const sim::ModelEstimate est = rhs_.model.AtInstant(rhs_.plants, y_.data(), x1, x2);
+    const sim::ModelEstimate est = rhs_.model.AtInstant(rhs_.plants, y_.data(), x1, x2, t);
     it.in.f_hat = est.f_hat;
     it.in.b_hat = est.b_hat;
     it.floor_active = est.floor_active;
@@ -225,11 +227,14 @@ class Runner {
 
   // The true disturbance at t_k (with the exact model on the built-in plant, sin x1 is already
   // in the cache from the model evaluation at the sampled state).
-  double DisturbanceAt(double t, double x1) {
+  double DisturbanceAt(double t, double x1, double x2) {
+    const Disturbance& d = sc_.disturbance;
+    double v;
     if constexpr (PlantPair<P>::kSharesSin && std::is_same_v<Model, sim::ExactModel>)
-      return sc_.disturbance.StatePartFromSin(rhs_.plants.Sin(x1)) + rhs_.clock.TimePart(t);
+      v = d.StatePartFromSin(rhs_.plants.Sin(x1)) + rhs_.clock.TimePart(t);
     else
-      return sc_.disturbance.StatePart(x1) + rhs_.clock.TimePart(t);
+      v = d.StatePart(x1) + rhs_.clock.TimePart(t);
+    return d.program ? v + d.ExpressionPart(t, x1, x2) : v;
   }
 
   void Emit(long k, double t, const Instant& it, SampleSink* sink) {
@@ -250,7 +255,7 @@ class Runner {
     smp_.u = it.u_plant;
     smp_.u_cmd = it.co.u;
     smp_.s = it.co.s;
-    smp_.d = DisturbanceAt(t, y_[0]);
+    smp_.d = DisturbanceAt(t, y_[0], y_[1]);
     smp_.d_hat = it.in.d_hat;
     smp_.f_hat = it.in.f_hat;
     smp_.b_hat = it.in.b_hat;

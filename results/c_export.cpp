@@ -11,6 +11,7 @@
 
 #include "core/law_parts.hpp"
 #include "core/parameters.hpp"
+#include "core/plant_expression.hpp"
 #include "results/c_export_text.hpp"
 #include "results/c_expression.hpp"
 #include "results/run_io.hpp"
@@ -144,6 +145,11 @@ void Generator::TranslateDesign() {
     return;
   }
   const auto& e = std::get<ExpressionPlantSpec>(spec);
+  // The exported step function is called with the measurement and the reference only: a model
+  // that reads the time has no value of t there.
+  if (SharedExpressionPlant(e, path)->terms_program().reads_t)
+    throw InputError(path + " reads the time t; the exported controller has no clock: give the " +
+                     "scenario a design_model over x1 and x2 only");
   CExpressionNames names;
   for (const auto& [name, value] : e.parameters)
     names.parameters.push_back({name, "plant_" + name});

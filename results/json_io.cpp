@@ -27,7 +27,8 @@ const std::vector<std::string> kScenarioKeys = {
     "reference", "noise", "metrics",      "actuator",    "sensor", "units"};
 const std::vector<std::string> kPlantKeys = {"type", "mc", "mp", "l", "g"};
 const std::vector<std::string> kExpressionPlantKeys = {"type", "parameters", "f", "b", "valid"};
-const std::vector<std::string> kDisturbanceKeys = {"state_gain", "amplitude", "omega", "offset"};
+const std::vector<std::string> kDisturbanceKeys = {"state_gain", "amplitude", "omega", "offset",
+                                                   "expression"};
 const std::vector<std::string> kNoiseKeys = {"eta", "seed"};
 const std::vector<std::string> kMetricsKeys = {"t0", "arrival_band"};
 const std::vector<std::string> kActuatorKeys = {"u_limit", "rate_limit", "delay"};
@@ -165,6 +166,7 @@ Json ScenarioToJson(const Scenario& s) {
                       {"amplitude", s.disturbance.amplitude},
                       {"omega", s.disturbance.omega},
                       {"offset", s.disturbance.offset}};
+  if (s.disturbance.program) j["disturbance"]["expression"] = s.disturbance.expression;
   j["x0"] = Json::array({s.x0[0], s.x0[1]});
   j["duration"] = s.duration;
   j["sample_time"] = s.sample_time;
@@ -220,10 +222,15 @@ Scenario ScenarioFromJson(const Json& j, const std::string& dir) {
     const std::string path = "scenario.disturbance";
     RequireObject(*it, path);
     CheckKnownKeys(*it, path, kDisturbanceKeys);
+    // With an expression, the parametric parts are what the file gives (zero otherwise): the
+    // expression is the disturbance, not an addition to a default the user never wrote.
+    const auto e = it->find("expression");
+    if (e != it->end()) s.disturbance = Disturbance::None();
     ReadNumber(*it, path, "state_gain", s.disturbance.state_gain);
     ReadNumber(*it, path, "amplitude", s.disturbance.amplitude);
     ReadNumber(*it, path, "omega", s.disturbance.omega);
     ReadNumber(*it, path, "offset", s.disturbance.offset);
+    if (e != it->end()) s.disturbance.SetExpression(GetString(*e, path + ".expression"), path);
   }
   if (auto it = j.find("x0"); it != j.end()) s.x0 = GetPair(*it, "scenario.x0");
   ReadNumber(j, root, "duration", s.duration);

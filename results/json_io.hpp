@@ -33,7 +33,7 @@
 //                   | {"type": "expression", "parameters": {"NAME": number, ...},
 //                      "f": "expr", "b": "expr", "valid": "expr"},  // core/plant_expression.hpp
 //    "design_model": {same schema as "plant"},        // optional; absent: the plant itself
-//    "disturbance": {"state_gain", "amplitude", "omega", "offset"},
+//    "disturbance": {"state_gain", "amplitude", "omega", "offset", "expression"},
 //    "x0": [x1, x2], "duration", "sample_time",
 //    "reference": {"type": "constant", "value"} | {"type": "paper-eq58"}
 //      | {"type": "step", "value", "time", "size"} | {"type": "ramp", "value", "time", "slope"}

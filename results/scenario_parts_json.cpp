@@ -118,6 +118,9 @@ Json ReferenceToJson(const ReferenceSpec& r) {
       j[key] = Json::array();
       for (const auto& p : r.points) j[key].push_back(Json::array({p[0], p[1]}));
     }
+    if (key == "expression") j[key] = r.expression;
+    if (key == "dot" && !r.dot.empty()) j[key] = r.dot;
+    if (key == "ddot" && !r.ddot.empty()) j[key] = r.ddot;
   }
   return j;
 }
@@ -185,6 +188,14 @@ ReferenceSpec ReferenceFromJson(const Json& j, const std::string& dir) {
       const std::string file = GetString(j["file"], path + ".file");
       r.points = ReadReferenceTable(ResolveAgainst(dir, file), path + ".file");
     }
+  }
+  if (r.kind == ReferenceKind::kExpression) {
+    need("expression");
+    const auto text = [&](const char* key) {
+      auto it = j.find(key);
+      return it == j.end() ? std::string() : GetString(*it, path + "." + key);
+    };
+    r.SetExpression(text("expression"), text("dot"), text("ddot"), path);
   }
   std::string err;
   if (!r.IsValid(&err)) Throw("scenario." + err);

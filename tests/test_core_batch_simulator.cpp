@@ -342,6 +342,36 @@ TEST(BatchSimulator, ExpressionPlantsBitIdentical) {
   ExpectBitIdentical(falling, SimOptions{});
 }
 
+// A time-varying plant (f, b and valid read t; the design model of some runs too) with a
+// disturbance expression over t, x1 and x2: the lanes give the scalar run's bits for every paper
+// controller; runs whose disturbance expressions differ cannot share a group.
+TEST(BatchSimulator, TimeVaryingPlantAndDisturbanceExpressionBitIdentical) {
+  for (PaperController pc : AllPaperControllers()) {
+    SCOPED_TRACE(ToString(pc));
+    const ReferenceFilter rf =
+        pc == PaperController::kRbfdospnftsm ? ReferenceFilter::kAtd : ReferenceFilter::kFd;
+    std::vector<LaneRun> runs = ExpressionRuns("pendulum-scenario.json", PaperPreset(pc), rf, 6);
+    for (LaneRun& r : runs) {
+      auto& spec = std::get<ExpressionPlantSpec>(r.scenario.plant);
+      spec.f = "(" + spec.f + ") * (1 + 0.2*sin(3*t)) - (t > 2 ? 0.5*x2 : 0)";
+      spec.b = "(" + spec.b + ") * (1 + 0.1*t)";
+      spec.valid = "abs(x1) < 1.5 + 0.01*t";
+      if (r.scenario.design_model) r.scenario.design_model = spec;
+      r.scenario.disturbance.SetExpression("0.3*sin(2*t) + 0.1*x2*cos(x1) + (t > 1 ? 0.5 : 0)");
+    }
+    std::vector<TrajectoryRecorder> rec;
+    const std::vector<SimResult> res = Scalar(runs, SimOptions{}, &rec);
+    EXPECT_GT(res[0].control_steps, 1000) << res[0].message;
+    ExpectBitIdentical(runs, SimOptions{});
+  }
+  std::vector<LaneRun> mixed =
+      MakeRuns(PaperController::kSpnftsm, "paper-4.1", ReferenceFilter::kFd, 2);
+  mixed[0].scenario.disturbance.SetExpression("sin(t)");
+  mixed[1].scenario.disturbance.SetExpression("sin(2*t)");
+  EXPECT_EQ(LaneStructureError(mixed[0], mixed[1], SimOptions{}),
+            "scenario.disturbance.expression: differs from runs[0]'s (lanes share one program)");
+}
+
 // From rest on a zero reference the law's bracket is exactly 0 and u = -0 / b_hat = -0: the
 // lanes' negation flips the sign bit as the scalar one does (xsimd's AVX-512 0 - x gave +0).
 TEST(BatchSimulator, FromRestTheZerosSignsBitIdentical) {

@@ -90,7 +90,7 @@ TEST(DiscreteRealisation, ObserverStatesFollowFromTheSampledDataAlone) {
   for (const Sample& smp : s) {
     worst = std::max(worst, std::abs(smp.d_hat - z[1]));
     scale = std::max(scale, std::abs(smp.d_hat));
-    const PlantTerms m = design->Eval(smp.x1_meas, smp.x2_meas);
+    const PlantTerms m = design->Eval(smp.x1_meas, smp.x2_meas, 0.0);
     z = Rk4(z, sc.sample_time, [&](const double* y, double* dy) {
       dy[0] = m.f + m.b * smp.u_cmd + y[1];
       dy[1] = ObserverDhatDot(c.observer, y[0] - smp.x2_meas, y[1]);

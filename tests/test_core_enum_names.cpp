@@ -45,7 +45,7 @@ TEST(CoreEnumNames, EveryTableRoundTrips) {
   ExpectTableRoundTrips<ReferenceFilter>(3);
   ExpectTableRoundTrips<PaperController>(5);
   ExpectTableRoundTrips<IntegratorKind>(2);
-  ExpectTableRoundTrips<ReferenceKind>(6);
+  ExpectTableRoundTrips<ReferenceKind>(7);
   ExpectTableRoundTrips<StageTermination>(5);
 }
 

@@ -28,7 +28,7 @@ struct ObserverLoop {
   const ObserverParams& p;
   D d;
   void operator()(double t, const double* y, double* dy) const {
-    const PlantTerms pt = plant.Eval(y[0], y[1]);
+    const PlantTerms pt = plant.Eval(y[0], y[1], 0.0);
     const double u = (-pt.f - 100.0 * y[0] - 20.0 * y[1]) / pt.b;
     dy[0] = y[1];
     dy[1] = pt.f + pt.b * u + d(t);

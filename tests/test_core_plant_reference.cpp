@@ -22,7 +22,7 @@ constexpr double kPi = std::numbers::pi;
 
 TEST(CorePlant, UprightAtRestHasZeroDriftAndKnownGain) {
   const InvertedPendulum plant(InvertedPendulum::Params{});
-  const PlantTerms pt = plant.Eval(0.0, 0.0);
+  const PlantTerms pt = plant.Eval(0.0, 0.0, 0.0);
   EXPECT_EQ(pt.f, 0.0);  // sin 0 = 0 exactly, so both terms of f vanish exactly
   const double expected_b = (1.0 / 1.1) / (0.5 * (4.0 / 3.0 - 0.1 / 1.1));
   // Same operations in a different order: a handful of roundings, each 0.5 ulp.
@@ -40,7 +40,7 @@ TEST(CorePlant, NonzeroStateMatchesSpecFormula) {
     const double den = l * (4.0 / 3.0 - mp * c * c / M);
     const double f = (g * s - mp * l * x2 * x2 * c * s / M) / den;
     const double b = (c / M) / den;
-    const PlantTerms pt = plant.Eval(x1, x2);
+    const PlantTerms pt = plant.Eval(x1, x2, 0.0);
     // ~10 roundings in each expression, evaluated in a different order (1/M vs /M): 16 ulp of
     // the largest term (|g s / den| bounds the cancellation in f).
     EXPECT_NEAR(pt.f, f, 16 * kEps * std::abs(g * s / den)) << x1 << "," << x2;
@@ -52,9 +52,9 @@ TEST(CorePlant, NonzeroStateMatchesSpecFormula) {
   }
   // f is odd in x1 and even in x2; b is even in x1 (cos), independent of x2. Exact symmetry:
   // sin(-x) = -sin(x) and cos(-x) = cos(x) bit for bit in glibc.
-  EXPECT_EQ(plant.Eval(-0.4, 1.0).f, -plant.Eval(0.4, 1.0).f);
-  EXPECT_EQ(plant.Eval(0.4, -1.0).f, plant.Eval(0.4, 1.0).f);
-  EXPECT_EQ(plant.Eval(-0.4, 3.0).b, plant.Eval(0.4, 0.0).b);
+  EXPECT_EQ(plant.Eval(-0.4, 1.0, 0.0).f, -plant.Eval(0.4, 1.0, 0.0).f);
+  EXPECT_EQ(plant.Eval(0.4, -1.0, 0.0).f, plant.Eval(0.4, 1.0, 0.0).f);
+  EXPECT_EQ(plant.Eval(-0.4, 3.0, 0.0).b, plant.Eval(0.4, 0.0, 0.0).b);
 }
 
 TEST(CorePlant, CustomParamsEnterTheFormula) {
@@ -62,7 +62,7 @@ TEST(CorePlant, CustomParamsEnterTheFormula) {
   p.mc = 2.0, p.mp = 0.5, p.l = 1.0, p.g = 10.0;
   const InvertedPendulum plant(p);
   // x = (pi/2, 0): cos = 6e-17 ~ 0, so den = l*4/3 and f = g/den, b ~ 0.
-  const PlantTerms pt = plant.Eval(kPi / 2, 0.0);
+  const PlantTerms pt = plant.Eval(kPi / 2, 0.0, 0.0);
   EXPECT_NEAR(pt.f, 10.0 / (4.0 / 3.0), 1e-14);  // cos^2(pi/2) ~ 4e-33: only rounding remains
   EXPECT_NEAR(pt.b, 0.0, 1e-15);                 // b ~ cos(pi/2)/M/den ~ 2e-17
   EXPECT_EQ(plant.params().mc, 2.0);

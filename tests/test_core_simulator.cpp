@@ -122,7 +122,7 @@ TEST(CoreSimulator, SameSeedIsBitIdenticalDifferentSeedDiffers) {
 class WrappedPendulum final : public Plant {
  public:
   explicit WrappedPendulum(const InvertedPendulum::Params& p) : inner_(p) {}
-  PlantTerms Eval(double x1, double x2) const override { return inner_.Eval(x1, x2); }
+  PlantTerms Eval(double x1, double x2, double t) const override { return inner_.Eval(x1, x2, t); }
   std::string type() const override { return "wrapped"; }
 
  private:
@@ -345,13 +345,13 @@ TEST(CoreSimulator, ExactModelFollowsReachingLawToHoldAccuracy) {
 
   auto phi = [&](double x1, double x2, double u) {
     const SurfaceEval se = EvalSurface(c.surface, x1, x2, true);  // x_d = 0: e = x
-    const PlantTerms pt = plant.Eval(x1, x2);
+    const PlantTerms pt = plant.Eval(x1, x2, 0.0);
     return se.g * (pt.f + pt.b * u + se.n);
   };
   std::vector<double> second(S.size(), 0.0);  // (Ts^2/2) s''(t_k+)
   for (std::size_t k = 0; k < S.size(); ++k) {
     const double x1 = S[k].x1, x2 = S[k].x2, u = S[k].u;
-    const PlantTerms pt = plant.Eval(x1, x2);
+    const PlantTerms pt = plant.Eval(x1, x2, 0.0);
     const double v1 = x2, v2 = pt.f + pt.b * u, eps = 1e-7;
     second[k] = 0.5 * ts * ts *
                 (phi(x1 + eps * v1, x2 + eps * v2, u) - phi(x1 - eps * v1, x2 - eps * v2, u)) /
@@ -363,7 +363,8 @@ TEST(CoreSimulator, ExactModelFollowsReachingLawToHoldAccuracy) {
   }
   int checked = 0;
   for (std::size_t k = 1; k + 2 < S.size(); ++k) {
-    const double x2dot = plant.Eval(S[k].x1, S[k].x2).f + plant.Eval(S[k].x1, S[k].x2).b * S[k].u;
+    const double x2dot =
+        plant.Eval(S[k].x1, S[k].x2, 0.0).f + plant.Eval(S[k].x1, S[k].x2, 0.0).b * S[k].u;
     // Expansion valid where G ~ |e2|^{q/p-1} is smooth over the step: e2 changes by < 5% in Ts.
     // Then the Ts^3 remainder is < ~5% of the Ts^2 term (its ratio is Ts times the relative rate
     // of change of s'', <= (2 - q/p)/20 from G plus Ts * closed-loop rates <= ~0.1/s * Ts).

@@ -216,7 +216,7 @@ TEST(CoreControlLaw, ExactModelGivesReachingLawAtTheInstant) {
       for (const auto& [x1, x2] :
            std::vector<std::pair<double, double>>{{0.05, -0.2}, {-0.3, 1.1}, {0.6, 0.01}}) {
         const RefSample r = ref.Eval(t);
-        const PlantTerms pt = plant.Eval(x1, x2);
+        const PlantTerms pt = plant.Eval(x1, x2, 0.0);
         ControlInputs in;
         in.e1 = x1 - r.r;
         in.e2 = x2 - r.r_dot;

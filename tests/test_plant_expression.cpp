@@ -63,16 +63,16 @@ TEST(ExpressionPlant, PendulumExpressionMatchesBuiltInPointwise) {
   const InvertedPendulum builtin(InvertedPendulum::Params{});
   for (double x1 = -1.5; x1 <= 1.5; x1 += 0.0625)
     for (double x2 = -4.0; x2 <= 4.0; x2 += 0.5) {
-      const PlantTerms a = expr.Eval(x1, x2), b = builtin.Eval(x1, x2);
+      const PlantTerms a = expr.Eval(x1, x2, 0.0), b = builtin.Eval(x1, x2, 0.0);
       EXPECT_EQ(a.f, b.f) << x1 << " " << x2;
       EXPECT_EQ(a.b, b.b) << x1 << " " << x2;
-      const PlantTerms n = paper_form.Eval(x1, x2);
+      const PlantTerms n = paper_form.Eval(x1, x2, 0.0);
       EXPECT_LE(std::abs(n.f - b.f), 1e-14 * (1.0 + std::abs(b.f))) << x1 << " " << x2;
       EXPECT_LE(Rel(n.b, b.b), 1e-14) << x1 << " " << x2;
     }
   EXPECT_EQ(expr.type(), "expression");
-  EXPECT_TRUE(expr.IsInValidRegion(1.5, 0.0));
-  EXPECT_FALSE(expr.IsInValidRegion(1.6, 0.0));
+  EXPECT_TRUE(expr.IsInValidRegion(1.5, 0.0, 0.0));
+  EXPECT_FALSE(expr.IsInValidRegion(1.6, 0.0, 0.0));
 }
 
 // The shipped scenario embeds pendulum.json verbatim (so the two files cannot drift apart).
@@ -131,7 +131,7 @@ TEST(ExpressionPlant, BadInputIsNamedWithPositionTokenOrVariable) {
   s.b = "1/(mc + mass)";
   EXPECT_THAT(ErrorOf(s), HasSubstr("scenario.plant.b = \"1/(mc + mass)\" does not parse: "
                                     "unknown variable \"mass\" at position 8 "
-                                    "(known: x1, x2, mc, mp, l, g)"));
+                                    "(known: x1, x2, t, mc, mp, l, g)"));
   s = good;
   s.valid = "abs(x3) < 1";
   EXPECT_THAT(ErrorOf(s), HasSubstr("scenario.plant.valid = \"abs(x3) < 1\" does not parse: "
@@ -156,7 +156,10 @@ TEST(ExpressionPlant, BadInputIsNamedWithPositionTokenOrVariable) {
   EXPECT_THAT(ErrorOf(s), HasSubstr("scenario.plant.parameters.l = nan violates must be finite"));
   s = good;
   s.parameters.emplace_back("x1", 1.0);
-  EXPECT_THAT(ErrorOf(s), HasSubstr("scenario.plant.parameters.x1: x1 and x2 are the state"));
+  EXPECT_THAT(
+      ErrorOf(s),
+      HasSubstr(
+          "scenario.plant.parameters.x1: x1, x2 and t are the state and the time, not parameters"));
   s = good;
   s.parameters.emplace_back("g", 9.81);
   EXPECT_THAT(ErrorOf(s), HasSubstr("scenario.plant.parameters.g is given twice"));
@@ -242,7 +245,8 @@ TEST(ExpressionPlant, JsonWritesEveryParameterAndOverridesByPath) {
   EXPECT_EQ(d.f, p.f);
   InvertedPendulum::Params ip;
   ip.l = 0.6;
-  EXPECT_LE(Rel(o.MakePlant()->Eval(0.3, 1.0).f, InvertedPendulum(ip).Eval(0.3, 1.0).f), 1e-14);
+  EXPECT_LE(Rel(o.MakePlant()->Eval(0.3, 1.0, 0.0).f, InvertedPendulum(ip).Eval(0.3, 1.0, 0.0).f),
+            1e-14);
   EXPECT_EQ(ScenarioFromJson(ScenarioToJson(o)).design_model.has_value(), true);
 }
 
@@ -279,7 +283,7 @@ TEST(ExpressionPlant, ManyPlantsInTurnEachEvaluateTheirOwn) {
     plants.emplace_back(ExpressionPlantSpec{{{"k", double(i)}}, "k*x1 + x2", "k + 1", ""});
   for (int round = 0; round < 3; ++round)
     for (int i = 0; i < 7; ++i) {
-      const PlantTerms t = plants[i].Eval(2.0, 0.5);
+      const PlantTerms t = plants[i].Eval(2.0, 0.5, 0.0);
       EXPECT_EQ(t.f, 2.0 * i + 0.5);
       EXPECT_EQ(t.b, i + 1.0);
     }
@@ -292,6 +296,7 @@ struct MuReference {
     for (mu::Parser* p : {&terms, &valid}) {
       p->DefineVar("x1", &x1);
       p->DefineVar("x2", &x2);
+      p->DefineVar("t", &t);
       p->DefineFun("sin", &Sin);
       p->DefineFun("cos", &Cos);
       for (const auto& [name, value] : s.parameters) p->DefineConst(name, value);
@@ -310,9 +315,10 @@ struct MuReference {
     law::SinCosSmall(v, &s, &c);
     return c;
   }
-  void At(double a, double b, double* f, double* g, bool* inside) {
+  void At(double a, double b, double at, double* f, double* g, bool* inside) {
     x1 = a;
     x2 = b;
+    t = at;
     int n = 0;
     const double* v = terms.Eval(n);
     *f = v[0];
@@ -321,7 +327,7 @@ struct MuReference {
     *inside = r != 0.0 && !std::isnan(r);
   }
   mu::Parser terms, valid;
-  double x1 = 0.0, x2 = 0.0;
+  double x1 = 0.0, x2 = 0.0, t = 0.0;
   bool has_valid = false;
 };
 
@@ -349,12 +355,13 @@ TEST(ExpressionPlant, ProgramGivesMuParsersBitsEverywhere) {
        "avg(x1, x2) + sin(2*x1) + cos(x2) + sin(x2)*cos(x1)",
        "x1 < x2 ? (x1 > 0 ? x1 : -x1) : x2 >= 1 ? 3 : x1 <= 0 && x2 != 0 || x1 == 1"},
       {"sin(1) + cos(_pi/3) + _e^2 + 1/(mc+mp) + sqrt(2) + (x1 > 0) * x2", "0*x1 + 1/x1 - x2/0"},
+      {"x1*t + sin(t) + t^2 - (t > 1 ? x2 : 0) + 2*t + t*mc", "1 + cos(t)*x1 + t*t*mc - exp(-t)"},
   };
   for (const auto& [f, b] : exprs) {
     ExpressionPlantSpec s = PendulumSpec();
     s.f = f;
     s.b = b;
-    s.valid = "abs(x1) < _pi/2 && x2*x2 < 1e6";
+    s.valid = "abs(x1) < _pi/2 && x2*x2 < 1e6 && t < 2";
     specs.push_back(s);
   }
   const double inf = std::numeric_limits<double>::infinity();
@@ -365,18 +372,19 @@ TEST(ExpressionPlant, ProgramGivesMuParsersBitsEverywhere) {
   for (std::size_t k = 0; k < specs.size(); ++k) {
     const ExpressionPlant plant(specs[k]);
     MuReference mu(specs[k]);
-    for (double x1 : values)
-      for (double x2 : values) {
-        double f, b;
-        bool inside;
-        mu.At(x1, x2, &f, &b, &inside);
-        const PlantTerms t = plant.Eval(x1, x2);
-        ASSERT_TRUE(SameBits(t.f, f))
-            << "spec " << k << " f at (" << x1 << ", " << x2 << "): " << t.f << " vs " << f;
-        ASSERT_TRUE(SameBits(t.b, b))
-            << "spec " << k << " b at (" << x1 << ", " << x2 << "): " << t.b << " vs " << b;
-        ASSERT_EQ(plant.IsInValidRegion(x1, x2), inside) << k << " " << x1 << " " << x2;
-      }
+    for (double time : {0.0, 0.7, 2.5})
+      for (double x1 : values)
+        for (double x2 : values) {
+          double f, b;
+          bool inside;
+          mu.At(x1, x2, time, &f, &b, &inside);
+          const PlantTerms t = plant.Eval(x1, x2, time);
+          ASSERT_TRUE(SameBits(t.f, f)) << "spec " << k << " f at (" << x1 << ", " << x2 << ", "
+                                        << time << "): " << t.f << " vs " << f;
+          ASSERT_TRUE(SameBits(t.b, b)) << "spec " << k << " b at (" << x1 << ", " << x2 << ", "
+                                        << time << "): " << t.b << " vs " << b;
+          ASSERT_EQ(plant.IsInValidRegion(x1, x2, time), inside) << k << " " << x1 << " " << x2;
+        }
   }
 }
 

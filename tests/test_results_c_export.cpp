@@ -188,7 +188,7 @@ double HarnessIae(const ControllerConfig& c, const Scenario& sc, CReal real,
   const double ts = sc.sample_time;
   double x[2] = {sc.x0[0], sc.x0[1]}, iae = 0.0;
   auto rhs = [&](double t, const double* y, double a, double* dy) {
-    const PlantTerms pt = plant->Eval(y[0], y[1]);
+    const PlantTerms pt = plant->Eval(y[0], y[1], 0.0);
     dy[0] = y[1];
     dy[1] = pt.f + pt.b * a + sc.disturbance(t, y[0]);
   };
@@ -265,6 +265,17 @@ TEST(CExport, RefusesWhatItCannotTranslateNamingTheField) {
     FAIL();
   } catch (const InputError& err) {
     EXPECT_THAT(err.what(), ::testing::StartsWith("scenario.design_model.f = \"x1 = 2\""));
+  }
+  // The exported controller has no clock: a model that reads t is refused, naming it.
+  e.f = "-x1 + sin(t)";
+  sc.design_model = e;
+  try {
+    ExportController(c, sc, CExportOptions{});
+    FAIL();
+  } catch (const InputError& err) {
+    EXPECT_THAT(err.what(),
+                ::testing::StartsWith("scenario.design_model reads the time t; the exported "
+                                      "controller has no clock"));
   }
   CExportOptions bad;
   bad.prefix = "9lives";

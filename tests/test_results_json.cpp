@@ -109,6 +109,7 @@ void ExpectSameScenario(const Scenario& a, const Scenario& b) {
   EXPECT_BITS_EQ(a.disturbance.amplitude, b.disturbance.amplitude);
   EXPECT_BITS_EQ(a.disturbance.omega, b.disturbance.omega);
   EXPECT_BITS_EQ(a.disturbance.offset, b.disturbance.offset);
+  EXPECT_EQ(a.disturbance.expression, b.disturbance.expression);
   EXPECT_BITS_EQ(a.x0[0], b.x0[0]);
   EXPECT_BITS_EQ(a.x0[1], b.x0[1]);
   EXPECT_BITS_EQ(a.duration, b.duration);
@@ -744,7 +745,8 @@ TEST(ScenarioJson, EveryReferenceKindRoundTripsBitExactly) {
       R"({"type": "ramp", "time": 1, "slope": 0.7})",
       R"({"type": "sine", "value": 0.5, "sines": [{"amplitude": 0.3, "frequency": 0.5},
           {"amplitude": 1e-3, "frequency": 12.5, "phase": -1.0471975511965976}]})",
-      R"({"type": "table", "points": [[0, 0], [0.1, 0.30000000000000004], [2, -1]]})"};
+      R"({"type": "table", "points": [[0, 0], [0.1, 0.30000000000000004], [2, -1]]})",
+      R"js({"type": "expression", "expression": "0.1*sin(t)", "dot": "0.1*cos(t)"})js"};
   std::vector<ReferenceKind> seen;
   for (const std::string& ref : refs) {
     SCOPED_TRACE(ref);
@@ -884,12 +886,12 @@ TEST(ScenarioJson, DesignModelIsReadOverThePlantAndRoundTrips) {
   EXPECT_FALSE(ScenarioToJson(p).contains("design_model"));
   EXPECT_FALSE(ScenarioFromJson(ScenarioToJson(p)).design_model.has_value());
   const auto plant = p.MakePlant(), design = p.MakeDesignPlant();
-  EXPECT_EQ(design->Eval(0.3, -0.7).f, plant->Eval(0.3, -0.7).f);
-  EXPECT_EQ(design->Eval(0.3, -0.7).b, plant->Eval(0.3, -0.7).b);
+  EXPECT_EQ(design->Eval(0.3, -0.7, 0.0).f, plant->Eval(0.3, -0.7, 0.0).f);
+  EXPECT_EQ(design->Eval(0.3, -0.7, 0.0).b, plant->Eval(0.3, -0.7, 0.0).b);
   const auto mismatched = s.MakeDesignPlant();
-  EXPECT_EQ(mismatched->Eval(0.3, -0.7).f,
-            InvertedPendulum(dm).Eval(0.3, -0.7).f);  // the design model, not the plant
-  EXPECT_NE(mismatched->Eval(0.3, -0.7).f, s.MakePlant()->Eval(0.3, -0.7).f);
+  EXPECT_EQ(mismatched->Eval(0.3, -0.7, 0.0).f,
+            InvertedPendulum(dm).Eval(0.3, -0.7, 0.0).f);  // the design model, not the plant
+  EXPECT_NE(mismatched->Eval(0.3, -0.7, 0.0).f, s.MakePlant()->Eval(0.3, -0.7, 0.0).f);
 
   // Every parameter can be overridden by path (the ensemble sampler's way in).
   Json o = j;
