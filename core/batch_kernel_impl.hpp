@@ -146,6 +146,12 @@ class Group {
   void BeginPeriod(double t0, double t1);
   B TimePart(double t, int stage);
   void Rhs(double t, const B& time_part, const B* y, B* dy, bool at_instant_state);
+  // Out of line: the program's interpreter inlined into Rhs slows every run without one (3%).
+  [[gnu::noinline]] B DisturbanceExpression(const B& x1, const B& x2, const B& t, const B& s,
+                                            const B& c) {
+    p_.dist_expr.Run(x1, x2, t, s, c, stack_.data());
+    return stack_[0];
+  }
   void Advance(double t0, double t1);
 
   const GroupSetup& s_;
@@ -257,10 +263,7 @@ void Group::Rhs(double t, const B& time_part, const B* y, B* dy, bool at_instant
   const B d_state = p_.dist_gain * sn + p_.dist_offset;
   dy[0] = x2;
   dy[1] = f + b * u_plant_ + d_state + time_part;
-  if (p_.dist_expr.code) {
-    p_.dist_expr.Run(x1, x2, tb, sn, cs, stack_.data());
-    dy[1] = dy[1] + stack_[0];
-  }
+  if (p_.dist_expr.code) dy[1] = dy[1] + DisturbanceExpression(x1, x2, tb, sn, cs);
   B x1s = x1, x2s = x2;
   if (s_.any_sensed) {
     x1s = Select(p_.sensed, x1 + err1_, x1);
