@@ -64,8 +64,8 @@ struct GroupSetup {
 
 /// What the host gives at control instant k.
 struct InstantIn {
-  LaneArray v, x1m, x2m;  ///< sampled reference and measured state
-  double r_dot, r_ddot;   ///< clean reference derivatives (filter kNone)
+  LaneArray v, x1m, x2m;    ///< sampled reference and measured state
+  LaneArray r_dot, r_ddot;  ///< clean reference derivatives (filter kNone)
 };
 
 /// What the kernel computed at instant k (true state, controller's values). Both structs are

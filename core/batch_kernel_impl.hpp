@@ -176,8 +176,8 @@ void Group::Control(long k, const InstantIn& in, InstantOut* out) {
   B xd = v, xd_dot(0.0), xd_ddot(0.0);
   switch (st_.filter) {
     case ReferenceFilter::kNone:
-      xd_dot = B(in.r_dot);
-      xd_ddot = B(in.r_ddot);
+      xd_dot = Load(in.r_dot);
+      xd_ddot = Load(in.r_ddot);
       break;
     case ReferenceFilter::kFd:
       law::FdDerivatives(k, v, v1_, v2_, s_.ts, &xd_dot, &xd_ddot);

@@ -119,6 +119,9 @@ class GroupHost final : public lanes::Host {
         sink_(sink),
         first_(first) {
     plain_in_ = clock_in_kernel;
+    for (const Lane& ln : lanes)
+      shared_ref_ =
+          shared_ref_ && ln.run->scenario.reference == lanes.front().run->scenario.reference;
     for (const Lane& ln : lanes) {
       plain_in_ = plain_in_ && !ln.sensed && !(ln.run->scenario.noise_eta > 0.0);
       any_actuated_ = any_actuated_ || ln.actuated;
@@ -167,7 +170,8 @@ class GroupHost final : public lanes::Host {
   bool plain_in_ = true;
   bool any_actuated_ = false;  ///< some lane has a delay line or a rate limit
   bool any_region_ = false;    ///< some lane checks its plant's region every period
-  RefSample ref_;
+  bool shared_ref_ = true;     ///< every lane tracks the same reference: one Eval an instant
+  alignas(64) double r_[kMaxLanes] = {};  ///< each lane's clean reference at this instant
   long advanced_ = 0, control_steps_ = 0;
   double h_smallest_ = std::numeric_limits<double>::infinity(), h_largest_ = 0.0;
   double t_end_ = 0.0;
@@ -175,17 +179,18 @@ class GroupHost final : public lanes::Host {
 
 void GroupHost::Instant(long k, double t, double t_next, const double* x1, const double* x2,
                         lanes::InstantIn* in) {
-  ref_ = lanes_.front().run->scenario.reference.Eval(t);  // equal across lanes
   in_ = in;
-  in->r_dot = ref_.r_dot;
-  in->r_ddot = ref_.r_ddot;
+  RefSample ref = lanes_.front().run->scenario.reference.Eval(t);
   for (int i = 0; i < width_; ++i) {
+    if (!shared_ref_ && i > 0 && Live(i)) ref = lanes_[i].run->scenario.reference.Eval(t);
+    r_[i] = ref.r;  // a dead or padding lane repeats a live one's values (never read)
+    in->r_dot[i] = ref.r_dot;
+    in->r_ddot[i] = ref.r_ddot;
     in->x1m[i] = x1[i];
     in->x2m[i] = x2[i];
   }
-  if (plain_in_) {                  // the branches below, resolved for every lane at once
-    const double v = ref_.r + 0.0;  // as below: -0 becomes +0
-    for (int i = 0; i < width_; ++i) in->v[i] = Live(i) ? v : 0.0;
+  if (plain_in_) {  // the branches below, resolved for every lane at once
+    for (int i = 0; i < width_; ++i) in->v[i] = Live(i) ? r_[i] + 0.0 : 0.0;  // -0 becomes +0
     return;
   }
   for (int i = 0; i < width_; ++i) {
@@ -194,7 +199,7 @@ void GroupHost::Instant(long k, double t, double t_next, const double* x1, const
     Lane& ln = lanes_[i];
     const Scenario& sc = ln.run->scenario;
     if (!clock_in_kernel_) ln.clock.BeginPeriod(t, t_next);
-    in->v[i] = ref_.r + (sc.noise_eta > 0.0 ? sc.noise_eta * ln.noise.Next() : 0.0);
+    in->v[i] = r_[i] + (sc.noise_eta > 0.0 ? sc.noise_eta * ln.noise.Next() : 0.0);
     if (ln.sensed) {
       const Measurement xm = ln.sensor.Measure(k, x1[i], x2[i]);
       in->x1m[i] = xm.x1;
@@ -221,8 +226,8 @@ void GroupHost::Emit(long k, double t, const lanes::InstantOut& out, const doubl
   s.live = alive_;
   s.k = k;
   s.t = t;
-  s.r = ref_.r;
-  s.r_dot = ref_.r_dot;
+  s.r = r_;
+  s.r_dot = in_->r_dot;
   s.x1 = out.x1, s.x2 = out.x2, s.x1_meas = in_->x1m, s.x2_meas = in_->x2m, s.v = in_->v;
   s.xd = out.xd, s.xd_dot = out.xd_dot, s.xd_ddot = out.xd_ddot, s.e1 = out.e1, s.e2 = out.e2;
   s.u = u_plant, s.u_cmd = out.u, s.s = out.s, s.d = d, s.d_hat = out.d_hat;
@@ -439,7 +444,7 @@ Sample LaneSamples::At(int i) const {
   o.k = k;
   o.t = t;
   o.x1 = x1[i], o.x2 = x2[i], o.x1_meas = x1_meas[i], o.x2_meas = x2_meas[i];
-  o.r = r, o.r_dot = r_dot, o.v = v[i];
+  o.r = r[i], o.r_dot = r_dot[i], o.v = v[i];
   o.xd = xd[i], o.xd_dot = xd_dot[i], o.xd_ddot = xd_ddot[i], o.e1 = e1[i], o.e2 = e2[i];
   o.u = u[i], o.u_cmd = u_cmd[i], o.s = s[i];
   o.d = d[i], o.d_hat = d_hat[i], o.f_hat = f_hat[i], o.b_hat = b_hat[i];
@@ -482,7 +487,6 @@ std::string LaneStructureError(const LaneRun& first, const LaneRun& r, const Sim
   if (ca.use_observer && ca.observer.model != cb.observer.model)
     return "observer.model differs from runs[0]";
   if (ca.reference_filter != cb.reference_filter) return "reference_filter differs from runs[0]";
-  if (a.reference != b.reference) return "scenario.reference differs from runs[0]";
   if (a.sample_time != b.sample_time) return "scenario.sample_time differs from runs[0]";
   if (a.duration != b.duration) return "scenario.duration differs from runs[0]";
   return {};

@@ -64,7 +64,8 @@ struct LaneSamples {
   int count = 0;               ///< runs in this group (<= width)
   const bool* live = nullptr;  ///< lane i has a sample at this instant (its run has not stopped)
   long k = 0;
-  double t = 0.0, r = 0.0, r_dot = 0.0;  ///< equal across the lanes
+  double t = 0.0;                               ///< equal across the lanes
+  const double *r = nullptr, *r_dot = nullptr;  ///< the clean reference of each lane
   const double *x1 = nullptr, *x2 = nullptr, *x1_meas = nullptr, *x2_meas = nullptr;
   const double *v = nullptr, *xd = nullptr, *xd_dot = nullptr, *xd_ddot = nullptr;
   const double *e1 = nullptr, *e2 = nullptr, *u = nullptr, *u_cmd = nullptr, *s = nullptr;

@@ -12,9 +12,9 @@ namespace {
 // memory that nothing it writes can alias; lanes from the group's count to the kernel's width
 // are zeros, not taken (and those past the width are not read).
 struct Instant {
-  double t, r;
+  double t;
   double take[kMaxLaneWidth];  // 1: live (a double: bool lanes kept GCC 12 from vectorising)
-  double x1[kMaxLaneWidth], xd[kMaxLaneWidth], u[kMaxLaneWidth];
+  double x1[kMaxLaneWidth], r[kMaxLaneWidth], xd[kMaxLaneWidth], u[kMaxLaneWidth];
   double d_hat[kMaxLaneWidth], d[kMaxLaneWidth];
 };
 
@@ -40,8 +40,8 @@ void FoldInstant(Block* __restrict b, const Instant* __restrict in, int width) {
     const bool first = b->samples[j] == 0.0;
     const MetricMove mv{b->x1_0[j], b->dir[j], b->scale[j], b->bias[j]};
     const MetricStep x =
-        MakeMetricStep(in->t, b->ts[j], in->x1[j], in->r, in->xd[j], in->u[j], b->u_prev[j], first,
-                       in->d_hat[j], in->d[j], mv, b->target[j]);
+        MakeMetricStep(in->t, b->ts[j], in->x1[j], in->r[j], in->xd[j], in->u[j], b->u_prev[j],
+                       first, in->d_hat[j], in->d[j], mv, b->target[j]);
     FoldLane(take, x, b, j, std::make_index_sequence<kNumMetrics>{});
     b->first_t[j] = take & first ? in->t : b->first_t[j];
     b->u_prev[j] = take ? in->u[j] : b->u_prev[j];
@@ -87,13 +87,13 @@ void LaneMetricAccumulator::OnSamples(const LaneSamples& s) {
                            " runs in groups of " + std::to_string(width_));
   Instant in;
   in.t = s.t;
-  in.r = s.r;
   // One loop, not memcpy calls (GCC turns copy loops into them, which cost more than the
   // fold for the 2- and 4-lane kernels of the tuner's libm lanes).
   for (int j = 0; j < width_; ++j) {
     const bool run = j < s.count;
     in.take[j] = run && s.live[j] ? 1.0 : 0.0;
-    in.x1[j] = run ? s.x1[j] : 0.0, in.xd[j] = run ? s.xd[j] : 0.0, in.u[j] = run ? s.u[j] : 0.0;
+    in.x1[j] = run ? s.x1[j] : 0.0, in.r[j] = run ? s.r[j] : 0.0, in.xd[j] = run ? s.xd[j] : 0.0,
+    in.u[j] = run ? s.u[j] : 0.0;
     in.d_hat[j] = run ? s.d_hat[j] : 0.0, in.d[j] = run ? s.d[j] : 0.0;
   }
   Block* b = &blocks_[s.first / static_cast<std::size_t>(width_)];

@@ -262,10 +262,10 @@ std::vector<LaneRun> ExpressionRuns(const std::string& file, const ControllerCon
   return runs;
 }
 
-// Every reference kind is shared by the lanes of a group (evaluated once per instant) and gives
-// the scalar run's bits; a group whose runs differ in the reference is refused.
+// Every reference kind, shared by the lanes of a group (evaluated once per instant) or one per
+// lane, gives the scalar run's bits.
 TEST(BatchSimulator, EveryReferenceKindBitIdentical) {
-  std::vector<ReferenceSpec> refs(4);
+  std::vector<ReferenceSpec> refs(6);
   refs[0].kind = ReferenceKind::kStep;
   refs[0].time = 1.0;
   refs[0].size = 0.1;
@@ -276,6 +276,8 @@ TEST(BatchSimulator, EveryReferenceKindBitIdentical) {
   refs[2].sines = {{0.1, 0.5, 0.0}, {0.02, 2.0, 1.0}};
   refs[3].kind = ReferenceKind::kTable;
   refs[3].points = {{0.0, 0.0}, {1.0, 0.1}, {3.0, -0.1}, {5.0, 0.0}};
+  refs[4].SetExpression("0.1*(1 - exp(-2*t)) + 0.02*sin(3*t)");  // central differences
+  refs[5].SetExpression("0.1*sin(t)", "0.1*cos(t)", "-0.1*sin(t)");
   for (const ReferenceSpec& ref : refs) {
     SCOPED_TRACE(ToString(ref.kind));
     std::vector<LaneRun> runs =
@@ -283,13 +285,16 @@ TEST(BatchSimulator, EveryReferenceKindBitIdentical) {
     for (LaneRun& r : runs) r.scenario.reference = ref;
     ExpectBitIdentical(runs, SimOptions{});
   }
-  std::vector<LaneRun> mixed =
-      MakeRuns(PaperController::kSpnftsm, "paper-4.1", ReferenceFilter::kFd, 2);
-  mixed[0].scenario.reference = refs[2];
-  mixed[1].scenario.reference = refs[2];
-  mixed[1].scenario.reference.sines[1].phase = 0.5;
-  EXPECT_EQ(LaneStructureError(mixed[0], mixed[1], SimOptions{}),
-            "scenario.reference differs from runs[0]");
+  // Runs whose references differ share a group too: each lane evaluates its own, with the
+  // filter that takes the clean derivatives (none) and the ones that filter the samples.
+  for (ReferenceFilter f : {ReferenceFilter::kNone, ReferenceFilter::kFd, ReferenceFilter::kAtd}) {
+    SCOPED_TRACE(ToString(f));
+    std::vector<LaneRun> mixed = MakeRuns(PaperController::kRbfdospnftsm, "paper-4.1", f, 7);
+    for (std::size_t i = 0; i < mixed.size(); ++i) mixed[i].scenario.reference = refs[i % 6];
+    mixed[6].scenario.reference.size = 0.05;  // two steps of different sizes
+    EXPECT_EQ(LaneStructureError(mixed[0], mixed[6], SimOptions{}), "");
+    ExpectBitIdentical(mixed, SimOptions{});
+  }
 }
 
 TEST(BatchSimulator, ExpressionPlantsBitIdentical) {

@@ -132,7 +132,7 @@ TEST(LaneMetricAccumulator, SamplesThatDoNotFitTheRunsAreALogicError) {
   const bool live[kMaxLaneWidth] = {true, true, true, true};
   LaneSamples s;
   s.width = 2, s.count = 2, s.live = live;
-  s.x1 = s.xd = s.u = s.d_hat = s.d = zero;
+  s.x1 = s.r = s.xd = s.u = s.d_hat = s.d = zero;
   lane.OnSamples(s);  // runs 0 and 1
   s.first = 2, s.count = 2;
   try {
