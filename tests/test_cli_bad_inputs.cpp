@@ -441,6 +441,12 @@ std::vector<Row> FlagRows() {
   rows.push_back(Cmd(tune + "--constraint 'u_max<='", "u_max<="));
   rows.push_back(Cmd(tune + "--constraint 'bogus<=1'", "bogus"));
   rows.push_back(Cmd(tune + "--constraint 'u_max<=nan'", "u_max<=nan"));
+  // A relative limit on a settled step response's overshoot (the paper's is rounding, 1e-12 m).
+  rows.push_back(Cmd(tune + "--scenario " + std::string(SMCTUNE_SOURCE_DIR) +
+                         "/examples/plants/mass-spring-scenario.json --controller SPNFTSM "
+                         "--reference-filter none --constraint 'overshoot<=1x'",
+                     "inside the arrival band 0.001 (rounding, not a response): give an absolute "
+                     "limit, e.g. overshoot<=0.001"));
   rows.push_back(Cmd(tune + "--stiffness-margin nan",
                      "stiffness_margin = nan violates 0 < stiffness_margin <= 1"));
   rows.push_back(Cmd(tune + "--stiffness-margin 2", "stiffness_margin = 2 violates"));

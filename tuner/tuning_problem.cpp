@@ -90,14 +90,33 @@ void SimulationTuningProblem::SetUpConstraints(const std::vector<Evaluation>& pa
       throw InputError(where + " needs a controller with an observer");
     for (std::size_t g = 0; g < setup_.groups.size(); ++g) {
       const ScenarioGroup& grp = setup_.groups[g];
-      if (c.relative_to_paper && !(paper_group_[g].Get(c.metric, group_durations_[g]) > 0.0))
-        throw InputError(where + " is relative to a zero paper value on " + grp.name);
+      if (c.relative_to_paper) CheckRelativeLimit(c, g, where);
       // The paper's side of the slot is fixed: with its own aggregate, re-aggregated once here.
       slots_.push_back(
           {i, g, 0.0, grp.name + ": " + c.ToString(),
            c.aggregate ? OwnAggregate(c, g, paper_runs, paper_group_[g]) : paper_group_[g]});
     }
   }
+}
+
+// A relative limit needs a paper value that means something: above zero, and for a metric in
+// x1's unit (overshoot, ss_error) above the arrival band, inside which a value is what the
+// reports call settled (rounding noise, as a 1e-12 m overshoot): F times it holds the set to
+// noise.
+void SimulationTuningProblem::CheckRelativeLimit(const MetricConstraint& c, std::size_t g,
+                                                 const std::string& where) const {
+  const ScenarioGroup& grp = setup_.groups[g];
+  const double paper = paper_group_[g].Get(c.metric, group_durations_[g]);
+  if (!(paper > 0.0)) throw InputError(where + " is relative to a zero paper value on " + grp.name);
+  if (std::string_view(MetricByName(c.metric).unit) != "x1 unit") return;
+  double band = 0.0;
+  for (std::size_t s = grp.first; s < grp.first + grp.count; ++s)
+    band = std::max(band, setup_.scenarios[s].metrics.arrival_band);
+  if (paper <= band)
+    throw InputError(where + " is relative to the paper's " + c.metric + " of " +
+                     FormatValue(paper) + " on " + grp.name + ", inside the arrival band " +
+                     FormatValue(band) + " (rounding, not a response): give an absolute limit, " +
+                     "e.g. " + c.metric + "<=" + FormatValue(band));
 }
 
 Metrics SimulationTuningProblem::OwnAggregate(const MetricConstraint& mc, std::size_t g,

@@ -168,6 +168,8 @@ class SimulationTuningProblem final : public Problem {
                        const std::vector<Evaluation>& runs, Metrics mg) const;
   /// Checks the constraints against the structure and the paper's values; fills slots_.
   void SetUpConstraints(const std::vector<Evaluation>& paper_runs);
+  /// Throws InputError where the relative limit c on group g has no meaningful paper value.
+  void CheckRelativeLimit(const MetricConstraint& c, std::size_t g, const std::string& where) const;
   const ScenarioGroup& GroupOf(std::size_t scenario) const;
   /// One run per scenario, through the evaluator's Run() (results independent of it).
   std::vector<Evaluation> RunAll(const ControllerConfig& c) const;
