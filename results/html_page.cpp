@@ -120,14 +120,17 @@ std::string FigureHtml(const ReportFigure& f) {
          "<div class=\"smc-plot-notes\"></div>\n</figure>\n";
 }
 
-// JSON inside <script>: "</" would end the element, "<\/" is the same JSON string.
+// JSON inside <script>: "</" would end the element and "<!--" change how it is parsed; every
+// "<" (only ever inside a JSON string) becomes its escape \u003c, the same string to JSON.parse.
 std::string ScriptJson(const Json& j) {
   std::string s = j.dump(-1, ' ', false, Json::error_handler_t::replace);
   std::string out;
   out.reserve(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    out += s[i];
-    if (s[i] == '<' && i + 1 < s.size() && s[i + 1] == '/') out += '\\';
+  for (char ch : s) {  // no markup in the script element: every < as its JSON escape
+    if (ch == '<')
+      out += "\\u003c";
+    else
+      out += ch;
   }
   return out;
 }

@@ -1,6 +1,7 @@
 // Plot data: the column table, min/max decimation, the table text, and the one gnuplot quoting
 // function (results/plots.hpp).
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -35,8 +36,13 @@ std::string PlotUnit(PlotQuantity q, const SignalUnits& units) {
   return {};  // unreachable: the switch names every quantity
 }
 
+// One whitespace-free token (the table's columns are split at whitespace): a space or a
+// newline in a unit ("N m") becomes '_'.
 std::string PlotColumnHeader(const PlotColumnDef& c, const SignalUnits& units) {
-  return std::string(c.name) + "[" + PlotUnit(c.unit, units) + "]";
+  std::string unit = PlotUnit(c.unit, units);
+  for (char& ch : unit)
+    if (std::isspace(static_cast<unsigned char>(ch))) ch = '_';
+  return std::string(c.name) + "[" + unit + "]";
 }
 
 std::string PlotAxis(const std::string& symbol, PlotQuantity q, const SignalUnits& units) {

@@ -68,7 +68,9 @@ class TempDirTest : public ::testing::Test {
     fs::remove_all(tmp_);
     fs::create_directories(tmp_);
   }
-  void TearDown() override { fs::remove_all(tmp_); }
+  void TearDown() override {
+    if (!std::getenv("KEEP_TMP")) fs::remove_all(tmp_);
+  }
   void Write(const std::string& name, const std::string& text) {
     std::ofstream(tmp_ / name) << text;
   }

@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "cli_test_util.hpp"
 #include "core/math.hpp"
@@ -59,6 +61,112 @@ TEST_F(FaultCampaign, SeededKillsAnywhereResumeToTheUninterruptedResult) {
     EXPECT_EQ(WithoutProvenance(dir / "gains.json"), ref);
     EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
   }
+}
+
+// One argument for the test's own shell, quoted so that the shell runs nothing in it.
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+// The records of a CSV file (RFC 4180: quoted fields may hold commas, quotes and newlines), as
+// field counts.
+std::vector<std::size_t> CsvFieldCounts(const std::string& text) {
+  std::vector<std::size_t> counts;
+  std::size_t fields = 1;
+  bool quoted = false, any = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    any = true;
+    if (quoted) {
+      if (ch == '"' && i + 1 < text.size() && text[i + 1] == '"')
+        ++i;
+      else if (ch == '"')
+        quoted = false;
+    } else if (ch == '"') {
+      quoted = true;
+    } else if (ch == ',') {
+      ++fields;
+    } else if (ch == '\n') {
+      counts.push_back(fields);
+      fields = 1;
+      any = false;
+    }
+  }
+  if (any) counts.push_back(fields);
+  return counts;
+}
+
+// File and scenario names with backquotes, $(), quotes, |, commas, a newline and HTML through
+// every command that writes them (simulate, tune, compare, validate, report): each ends with
+// exit 0, or 2 and one line; nothing is executed, also when every gnuplot script they leave is
+// run again; no HTML page holds the markup raw; every CSV parses to its header's width.
+TEST_F(FaultCampaign, HostileNamesRunNothingInAnyOutput) {
+  const std::vector<std::string> names = {"a`touch PWNED_bq`.json",
+                                          "b$(touch PWNED_sub).json",
+                                          "c'q\"d.json",
+                                          "d|e,f.json",
+                                          "e\nf.json",
+                                          "<img src=x onerror=alert(1)>.json"};
+  Write("sc.json",
+        R"({"name": "s`touch PWNED_sc`$(touch PWNED_sc2)|,\"<b>x</b>", "duration": 0.1})");
+  Write("e.json", R"({"base": {"name": "s`touch PWNED_e`|<i>", "duration": 0.05},
+    "uncertain": {"x0.0": {"dist": "uniform", "low": -0.1, "high": 0.1}}, "seed": 3})");
+  const std::string sc = Quote((tmp_ / "sc.json").string());
+  int i = 0, ok = 0;
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    Write(name, R"({"controller": "SPNFTSM", "gains": {"k3": 80}})");
+    const std::string g = Quote((tmp_ / name).string());
+    const std::string n = std::to_string(i++);
+    const std::vector<std::string> cmds = {
+        "simulate --gains " + g + " --scenario " + sc + " --out " +
+            Quote((tmp_ / ("s" + n)).string()),
+        "tune --gains " + g + " --scenario " + sc + " --budget 12 --starts 1 --out " +
+            Quote((tmp_ / ("t" + n)).string()),
+        "compare --gains " + g + " --scenario " + sc + " --out " +
+            Quote((tmp_ / ("c" + n)).string()),
+        "validate --gains " + g + " --ensemble " + Quote((tmp_ / "e.json").string()) +
+            " --samples 2 --out " + Quote((tmp_ / ("v" + n)).string()),
+        "report --out " + Quote((tmp_ / ("r" + n)).string()) + " " +
+            Quote((tmp_ / ("t" + n)).string()) + " " + Quote((tmp_ / ("c" + n)).string()) + " " +
+            Quote((tmp_ / ("v" + n)).string())};
+    for (const std::string& cmd : cmds) {
+      const CmdResult r = Smctune(cmd, tmp_);
+      ok += r.code == 0;
+      EXPECT_TRUE(r.code == 0 || (r.code == 2 && std::count(r.err.begin(), r.err.end(), '\n') == 1))
+          << cmd << "\n"
+          << r.code << " " << r.err;
+    }
+  }
+  EXPECT_EQ(ok, 30);  // every command ran: the names reached every output
+  std::vector<fs::path> scripts;
+  for (const auto& e : fs::recursive_directory_iterator(tmp_)) {
+    const fs::path& p = e.path();
+    if (!e.is_regular_file()) continue;
+    if (p.extension() == ".gp") scripts.push_back(p);
+    if (p.extension() == ".html") {
+      const std::string html = cli_test::Slurp(p);
+      EXPECT_EQ(html.find("<img src=x"), std::string::npos) << p;
+      EXPECT_EQ(html.find("<b>x</b>"), std::string::npos) << p;
+    }
+    if (p.extension() == ".csv") {
+      const std::vector<std::size_t> counts = CsvFieldCounts(cli_test::Slurp(p));
+      for (std::size_t k = 1; k < counts.size(); ++k)
+        ASSERT_EQ(counts[k], counts[0]) << p << " record " << k;
+    }
+  }
+  EXPECT_FALSE(scripts.empty());
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0)
+    for (const fs::path& gp : scripts)
+      std::system(("cd " + Quote(gp.parent_path().string()) + " && gnuplot " +
+                   Quote(gp.filename().string()) + " >/dev/null 2>&1")
+                      .c_str());
+  for (const auto& e : fs::recursive_directory_iterator(tmp_))
+    EXPECT_NE(e.path().filename().string().rfind("PWNED", 0), 0u) << e.path();
+  for (const auto& e : fs::directory_iterator(fs::current_path()))  // where smctune ran
+    if (e.path().filename().string().rfind("PWNED", 0) == 0) ADD_FAILURE() << e.path();
 }
 
 }  // namespace

@@ -166,5 +166,62 @@ TEST_F(ReportBrowser, PageOpensOfflineAndDrawsEveryFigure) {
   EXPECT_GE(requests, 6);
 }
 
+// Names and unit labels are text on the page, never markup: a gains file and scenario units
+// carrying elements with handlers and a script-closing tag are drawn without one of them ever
+// entering the DOM or running (dygraphs puts axis labels in as HTML; the page escapes them).
+TEST_F(ReportBrowser, HostileLabelsStayText) {
+  const std::optional<std::string> chromium = FindChromium();
+  if (!chromium) GTEST_SKIP() << "no chromium on PATH (Debian: apt-get install chromium)";
+  try {
+    CheckReportLibraries();
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << e.what();
+  }
+  const std::string hostile = "<img src=x onerror=window.__pwned=1><b class=pwn>b</b>";
+  const std::string gains = "<img src=x onerror=window.__pwned=3><b class=pwn>g.json";  // no '/'
+
+  std::ofstream(tmp_ / gains) << R"({"controller": "SPNFTSM", "gains": {"k3": 80}})";
+  std::ofstream(tmp_ / "sc.json") << R"({"name": "x<\/script><b class=pwn>s</b>", "duration": 0.2,
+      "units": {"x1": ")" << hostile
+                                  << R"(", "u": "<svg onload=window.__pwned=2>"}})";
+  const std::string t = tmp_.string();
+  ASSERT_NO_FATAL_FAILURE(Run("compare --gains '" + t + "/" + gains + "' --scenario " + t +
+                              "/sc.json --out " + t + "/compare"));
+  ASSERT_NO_FATAL_FAILURE(Run("report " + t + "/compare --out " + t + "/page"));
+  Json state;
+  {
+    HeadlessBrowser b(*chromium, tmp_ / "profile", tmp_ / "chromium.log");
+    const std::string target =
+        b.Call("Target.createTarget", {{"url", "about:blank"}})["targetId"].get<std::string>();
+    const std::string s =
+        b.Call("Target.attachToTarget", {{"targetId", target}, {"flatten", true}})["sessionId"]
+            .get<std::string>();
+    b.Call("Runtime.enable", Json::object(), s);
+    b.Call("Page.navigate",
+           {{"url", "file://" + fs::absolute(tmp_ / "page" / "index.html").string()}}, s);
+    const char* check = R"js(JSON.stringify({done: !!window.smctuneReport,
+        pwned: window.__pwned || 0, elements: document.querySelectorAll('img, .pwn').length,
+        text: document.body.textContent.indexOf('onerror=window.__pwned=1') >= 0}))js";
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < end) {
+      const Json r =
+          b.Call("Runtime.evaluate", {{"expression", check}, {"returnByValue", true}}, s);
+      state = Json::parse(r["result"].value("value", std::string("{}")));
+      if (state.value("done", false)) break;
+      ::usleep(200000);
+    }
+    // Hover over a dygraph so that its legend draws the series names.
+    b.Call("Input.dispatchMouseEvent", {{"type", "mouseMoved"}, {"x", 300}, {"y", 300}}, s);
+    ::usleep(300000);
+    state = Json::parse(
+        b.Call("Runtime.evaluate", {{"expression", check}, {"returnByValue", true}}, s)["result"]
+            .value("value", std::string("{}")));
+  }
+  EXPECT_TRUE(state.value("done", false)) << state.dump();
+  EXPECT_EQ(state.value("pwned", -1), 0) << state.dump();
+  EXPECT_EQ(state.value("elements", -1), 0) << state.dump();
+  EXPECT_TRUE(state.value("text", false)) << "the names are shown as text: " << state.dump();
+}
+
 }  // namespace
 }  // namespace smctune

@@ -115,7 +115,8 @@ TEST(ReportPage, HtmlPutsTheVerdictsFirstAndEscapesWhatItEmbeds) {
   // The data block cannot be ended by a string inside it.
   const std::size_t data = h.find("id=\"smctune-data\">");
   const std::size_t end = h.find("</script>", data);
-  EXPECT_THAT(h.substr(data, end - data), HasSubstr("<\\/script><b>"));
+  EXPECT_THAT(h.substr(data, end - data), HasSubstr("\\u003c/script>\\u003cb>"));
+  EXPECT_EQ(h.substr(data + 1, end - data - 1).find('<'), std::string::npos);  // no markup at all
   EXPECT_EQ(Json::parse(h.substr(h.find('>', data) + 1,
                                  end - h.find('>', data) - 1))["figures"]["tune-1-x"]["note"],
             "</script><b>");

@@ -108,6 +108,13 @@
     });
   }
 
+  // dygraphs inserts xlabel and ylabel as HTML: they are names and units, shown as text.
+  function escapeHtml(text) {
+    return String(text).replace(/[&<>"']/g, function (c) {
+      return {'&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;'}[c];
+    });
+  }
+
   function series(plot, spec, fig, tables) {
     var rows = mergeLines(tables, spec.lines);
     if (rows.length === 0) {  // dygraphs refuses an empty table; say so instead
@@ -131,8 +138,8 @@
       labels: labels,
       colors: spec.lines.map(function (l) { return l.color; }),
       series: per,
-      xlabel: spec.x_label,
-      ylabel: spec.y_label,
+      xlabel: escapeHtml(spec.x_label),
+      ylabel: escapeHtml(spec.y_label),
       width: W,
       height: spec.height || H,
       connectSeparatedPoints: true,
