@@ -3,7 +3,9 @@ add_library(smctune_core
   differentiator.cpp integrator.cpp controller.cpp parameters.cpp parameters_doc.cpp scenario.cpp
   simulator.cpp sim_parts.cpp actuator.cpp sensor.cpp limits.cpp plant_expression.cpp
   expression_compile.cpp
-  batch_simulator.cpp)
+  batch_simulator.cpp
+  batch_setup.cpp
+  lane_kernels.cpp)
 add_library(smctune::core ALIAS smctune_core)
 smctune_export_library(smctune_core core)
 target_link_libraries(smctune_core PUBLIC Eigen3::Eigen PRIVATE muparser::muparser)

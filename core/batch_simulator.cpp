@@ -1,7 +1,6 @@
-// The host side of the lane-batched simulator (batch_simulator.hpp): validation, grouping, the
-// per-lane scalar parts of core/simulator.cpp's Runner and the kernel dispatch. Over the ~400-line
-// guide because it mirrors Runner's per-run logic in one place (messages, checks, counts) that
-// the bit-identity tests compare field by field; every function is below 80 lines.
+// The host side of the lane-batched simulator (batch_simulator.hpp): grouping, the per-lane
+// scalar parts of core/simulator.cpp's Runner and the kernel dispatch. The group's set-up and
+// the structure check are in core/batch_setup.cpp.
 #include "core/batch_simulator.hpp"
 
 #include <algorithm>
@@ -11,6 +10,8 @@
 #include <variant>
 
 #include "core/batch_kernel.hpp"
+#include "core/batch_setup.hpp"
+#include "core/lane_kernels.hpp"
 #include "core/law_parts.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
@@ -26,57 +27,16 @@ Host::~Host() = default;
 
 namespace {
 
+using batch_detail::ChooseKernel;
+using batch_detail::ExprLanes;
+using batch_detail::Kernel;
+using batch_detail::Pendulum;
+using batch_detail::SetDisturbanceExpression;
+using batch_detail::SetExpression;
+using batch_detail::SetLane;
+
 using lanes::kMaxLanes;
-using KernelFn = void (*)(const lanes::GroupSetup&, lanes::Host&, bool*);
-using MathFn = void (*)(int, const double*, double*, long);
 
-struct Kernel {
-  const char* name;
-  int width;
-  int regs;  ///< registers per value (SMCTUNE_LANE_REGS)
-  KernelFn fn;
-  MathFn math;
-};
-
-// The kernels this build holds, widest first, and whether the running CPU can execute them.
-std::vector<Kernel> AvailableKernels() {
-  std::vector<Kernel> out;
-#if defined(SMCTUNE_LANES_X86)
-  __builtin_cpu_init();
-#if defined(SMCTUNE_LANES_AVX512)
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd") &&
-      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
-    out.push_back({"avx512x2", 16, 2, lanes::avx512x2::RunGroup, lanes::avx512x2::MathValues});
-    out.push_back({"avx512", 8, 1, lanes::avx512::RunGroup, lanes::avx512::MathValues});
-  }
-#endif
-#if defined(SMCTUNE_LANES_AVX2)
-  if (__builtin_cpu_supports("avx2")) {
-    out.push_back({"avx2x2", 8, 2, lanes::avx2x2::RunGroup, lanes::avx2x2::MathValues});
-    out.push_back({"avx2", 4, 1, lanes::avx2::RunGroup, lanes::avx2::MathValues});
-  }
-#endif
-  out.push_back({"sse2", 2, 1, lanes::sse2::RunGroup, lanes::sse2::MathValues});
-#else
-  out.push_back({"portable", SMCTUNE_LANES_PORTABLE_WIDTH, 1, lanes::portable::RunGroup,
-                 lanes::portable::MathValues});
-#endif
-  return out;
-}
-
-const Kernel& ChooseKernel(const std::string& isa) {
-  static const std::vector<Kernel> all = AvailableKernels();
-  if (isa.empty()) return all.front();
-  for (const Kernel& k : all)
-    if (isa == k.name) return k;
-  std::string names;
-  for (const Kernel& k : all) names += (names.empty() ? "" : ", ") + std::string(k.name);
-  throw InputError("lane instruction set \"" + isa + "\" is not one of this CPU's: " + names);
-}
-
-const InvertedPendulum::Params* Pendulum(const PlantSpec& spec) {
-  return std::get_if<InvertedPendulum::Params>(&spec);
-}
 /// The scalar simulator checks the true plant's region (not the fall angle) unless both plants
 /// are the built-in pendulum (Simulate's devirtualised path).
 bool ChecksRegion(const Scenario& sc) {
@@ -288,98 +248,6 @@ void GroupHost::Finish() {
     }
 }
 
-void SetPendulum(const InvertedPendulum::Params& p, int i, double* g, double* mp, double* l,
-                 double* inv_m) {
-  g[i] = p.g;
-  mp[i] = p.mp;
-  l[i] = p.l;
-  inv_m[i] = 1.0 / (p.mc + p.mp);  // as InvertedPendulum's constructor
-}
-
-// Lane i of the setup from run r (RBF node arrays into nodes, [j * kMaxLanes + i]).
-void SetLane(lanes::GroupSetup& s, int i, const LaneRun& r, std::vector<double>& nodes) {
-  const ControllerConfig& c = r.controller;
-  const Scenario& sc = r.scenario;
-  s.sensed[i] = sc.sensor.Active();
-  s.x0_1[i] = sc.x0[0];
-  s.x0_2[i] = sc.x0[1];
-  if (const auto* p = Pendulum(sc.plant)) SetPendulum(*p, i, s.g, s.mp, s.l, s.inv_m);
-  if (const auto* p = Pendulum(sc.DesignModelSpec()))
-    SetPendulum(*p, i, s.dg, s.dmp, s.dl, s.dinv_m);
-  s.dist_gain[i] = sc.disturbance.state_gain;
-  s.dist_offset[i] = sc.disturbance.offset;
-  const Disturbance& d = sc.disturbance;  // sim::DisturbanceClock's constructor
-  s.amp[i] = d.amplitude;
-  s.omega[i] = d.omega;
-  s.rot_c[i] = std::cos(0.5 * d.omega * sc.sample_time);
-  s.rot_s[i] = std::sin(0.5 * d.omega * sc.sample_time);
-  s.u_limit[i] = sc.actuator.u_limit;
-  for (std::size_t row = 0; row < kNumGains; ++row) s.gains[row][i] = kParameterTable[row].Get(c);
-  const RbfParams& rb = c.rbf;
-  const std::size_t m = static_cast<std::size_t>(s.structure.nodes);
-  for (std::size_t j = 0; j < m; ++j) {
-    nodes[(0 * m + j) * kMaxLanes + i] = rb.centres[j][0];
-    nodes[(1 * m + j) * kMaxLanes + i] = rb.centres[j][1];
-    nodes[(2 * m + j) * kMaxLanes + i] = rb.widths[j];
-  }
-}
-
-// An expression plant or design model of a group (ExprSetup): the program of runs[0], whose
-// instructions every run shares (LaneStructureError), and each lane's constants.
-struct ExprLanes {
-  std::shared_ptr<const ExpressionPlant> first;             // keeps the instructions alive
-  std::vector<std::shared_ptr<const ExpressionPlant>> all;  // every lane's, while it is read
-  std::vector<double> consts;
-};
-const PlantSpec& SpecOf(const Scenario& sc, bool design) {
-  return design ? sc.DesignModelSpec() : sc.plant;
-}
-std::shared_ptr<const ExpressionPlant> Compiled(const Scenario& sc, bool design) {
-  return SharedExpressionPlant(std::get<ExpressionPlantSpec>(SpecOf(sc, design)),
-                               design ? "scenario.design_model" : "scenario.plant");
-}
-// The shared instructions of program p0 and each lane's constants (program_of(run)).
-template <class ProgramOf>
-void SetProgram(std::span<const LaneRun> runs, const ExpressionProgram& p0, ProgramOf program_of,
-                std::vector<double>* consts, lanes::ExprSetup* e) {
-  const std::size_t slots = p0.consts.size();
-  consts->assign(slots * kMaxLanes, 0.0);
-  for (std::size_t i = 0; i < static_cast<std::size_t>(kMaxLanes); ++i) {
-    const LaneRun& r = runs[i < runs.size() ? i : 0];  // padding: lane 0
-    const ExpressionProgram& p = program_of(r);
-    for (std::size_t j = 0; j < slots; ++j) (*consts)[j * kMaxLanes + i] = p.consts[j];
-  }
-  e->code = p0.code.data();
-  e->size = static_cast<int>(p0.code.size());
-  e->depth = p0.depth;
-  e->slots = static_cast<int>(slots);
-  e->consts = consts->data();
-  e->sincos_x2 = p0.sincos_var[1];
-}
-void SetExpression(std::span<const LaneRun> runs, bool design, ExprLanes* keep,
-                   lanes::ExprSetup* e) {
-  if (!std::holds_alternative<ExpressionPlantSpec>(SpecOf(runs[0].scenario, design))) return;
-  keep->first = Compiled(runs[0].scenario, design);
-  SetProgram(
-      runs, keep->first->terms_program(),
-      [&](const LaneRun& r) -> const ExpressionProgram& {
-        // SharedExpressionPlant's cache keeps the plant alive while the group runs
-        keep->all.push_back(Compiled(r.scenario, design));
-        return keep->all.back()->terms_program();
-      },
-      &keep->consts, e);
-}
-// The disturbance's expression part (one text per group: LaneStructureError).
-void SetDisturbanceExpression(std::span<const LaneRun> runs, std::vector<double>* consts,
-                              lanes::ExprSetup* e) {
-  const auto& p0 = runs[0].scenario.disturbance.program;
-  if (!p0) return;
-  SetProgram(
-      runs, *p0,
-      [](const LaneRun& r) -> const ExpressionProgram& { return *r.scenario.disturbance.program; },
-      consts, e);
-}
-
 // One group of at most width runs through the kernel.
 void RunGroup(const Kernel& kern, std::span<const LaneRun> runs, const SimOptions& opt,
               LaneSampleSink* sink, std::size_t first_run, std::span<SimResult> out) {
@@ -453,45 +321,6 @@ Sample LaneSamples::At(int i) const {
   return o;
 }
 
-std::string LaneStructureError(const LaneRun& first, const LaneRun& r, const SimOptions& opt) {
-  if (opt.integrator.kind != IntegratorKind::kRk4)
-    return "options.integrator.kind: lane-batched runs integrate with rk4 only";
-  if (opt.jacobian_probe_every != 0)
-    return "options.jacobian_probe_every: lane-batched runs have no Jacobian probe (must be 0)";
-  const Scenario &a = first.scenario, &b = r.scenario;
-  for (bool design : {false, true}) {
-    const std::string field = design ? "scenario.design_model" : "scenario.plant";
-    const PlantSpec &pa = SpecOf(a, design), &pb = SpecOf(b, design);
-    if (pa.index() != pb.index()) return field + ": the plant type differs from runs[0]";
-    if (!std::holds_alternative<ExpressionPlantSpec>(pb)) continue;
-    try {  // the same instructions, constants per lane
-      if (!Compiled(a, design)->terms_program().SameShape(Compiled(b, design)->terms_program()))
-        return field +
-               ": the compiled f and b differ from runs[0]'s (lanes share one program: the same "
-               "expressions, folded alike)";
-    } catch (const InputError& e) {
-      return e.what();
-    }
-  }
-  if (a.disturbance.expression != b.disturbance.expression)
-    return "scenario.disturbance.expression: differs from runs[0]'s (lanes share one program)";
-  const ControllerConfig &ca = first.controller, &cb = r.controller;
-  if (cb.realisation != Realisation::kContinuous)
-    return "realisation: lane-batched runs simulate the continuous realisation only";
-  if (ca.surface.kind != cb.surface.kind) return "surface: the kind differs from runs[0]";
-  if (ca.reaching.kind != cb.reaching.kind) return "reaching_law: the kind differs from runs[0]";
-  if (ca.model != cb.model) return "structure.model differs from runs[0]";
-  if (ca.model == ModelKind::kRbf && ca.rbf.nodes() != cb.rbf.nodes())
-    return "rbf.centres: the node count differs from runs[0]";
-  if (ca.use_observer != cb.use_observer) return "structure.observer differs from runs[0]";
-  if (ca.use_observer && ca.observer.model != cb.observer.model)
-    return "observer.model differs from runs[0]";
-  if (ca.reference_filter != cb.reference_filter) return "reference_filter differs from runs[0]";
-  if (a.sample_time != b.sample_time) return "scenario.sample_time differs from runs[0]";
-  if (a.duration != b.duration) return "scenario.duration differs from runs[0]";
-  return {};
-}
-
 std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOptions& options,
                                      std::span<SampleSink* const> sinks, const std::string& isa) {
   if (!sinks.empty() && sinks.size() != runs.size())
@@ -522,34 +351,6 @@ std::vector<SimResult> SimulateLanes(std::span<const LaneRun> runs, const SimOpt
              std::span<SimResult>(out).subspan(at, n));
   }
   return out;
-}
-
-int LaneWidth(const std::string& isa) { return ChooseKernel(isa).width; }
-std::string LaneIsaName(const std::string& isa) { return ChooseKernel(isa).name; }
-
-std::vector<double> LaneMathValues(LaneMathFn fn, std::span<const double> x,
-                                   const std::string& isa) {
-  const Kernel& k = ChooseKernel(isa);
-  std::vector<double> in(x.begin(), x.end()), out;
-  in.resize((in.size() + kMaxLanes - 1) / kMaxLanes * kMaxLanes, 0.0);
-  out.resize(in.size());
-  k.math(static_cast<int>(fn), in.data(), out.data(), static_cast<long>(in.size()));
-  out.resize(x.size());
-  return out;
-}
-
-std::vector<std::string> LaneIsas() {
-  std::vector<std::string> out;
-  for (const Kernel& k : AvailableKernels()) out.emplace_back(k.name);
-  return out;
-}
-
-std::string LaneIsaFor(std::size_t runs) {
-  static const std::vector<Kernel> all = AvailableKernels();  // widest first
-  const Kernel* pick = &all.front();
-  for (const Kernel& k : all)
-    if (static_cast<std::size_t>(k.width) >= runs) pick = &k;
-  return pick->name;
 }
 
 }  // namespace smctune
