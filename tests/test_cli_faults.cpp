@@ -99,7 +99,8 @@ std::vector<std::size_t> CsvFieldCounts(const std::string& text) {
 }
 
 // File and scenario names with backquotes, $(), quotes, |, commas, a newline and HTML through
-// every command that writes them (simulate, tune, compare, validate, report): each ends with
+// every command that writes them (simulate, tune, compare, validate, pareto, sensitivity,
+// report): each ends with
 // exit 0, or 2 and one line; nothing is executed, also when every gnuplot script they leave is
 // run again; no HTML page holds the markup raw; every CSV parses to its header's width.
 TEST_F(FaultCampaign, HostileNamesRunNothingInAnyOutput) {
@@ -129,6 +130,10 @@ TEST_F(FaultCampaign, HostileNamesRunNothingInAnyOutput) {
             Quote((tmp_ / ("c" + n)).string()),
         "validate --gains " + g + " --ensemble " + Quote((tmp_ / "e.json").string()) +
             " --samples 2 --out " + Quote((tmp_ / ("v" + n)).string()),
+        "pareto --gains " + g + " --scenario " + sc + " --budget 16 --out " +
+            Quote((tmp_ / ("p" + n)).string()),
+        "sensitivity --gains " + g + " --scenario " + sc + " --morris-trajectories 2 --out " +
+            Quote((tmp_ / ("n" + n)).string()),
         "report --out " + Quote((tmp_ / ("r" + n)).string()) + " " +
             Quote((tmp_ / ("t" + n)).string()) + " " + Quote((tmp_ / ("c" + n)).string()) + " " +
             Quote((tmp_ / ("v" + n)).string())};
@@ -140,7 +145,7 @@ TEST_F(FaultCampaign, HostileNamesRunNothingInAnyOutput) {
           << r.code << " " << r.err;
     }
   }
-  EXPECT_EQ(ok, 30);  // every command ran: the names reached every output
+  EXPECT_EQ(ok, 42);  // every command ran: the names reached every output
   std::vector<fs::path> scripts;
   for (const auto& e : fs::recursive_directory_iterator(tmp_)) {
     const fs::path& p = e.path();
