@@ -100,9 +100,9 @@ std::vector<std::size_t> CsvFieldCounts(const std::string& text) {
 
 // File and scenario names with backquotes, $(), quotes, |, commas, a newline and HTML through
 // every command that writes them (simulate, tune, compare, validate, pareto, sensitivity,
-// report): each ends with
-// exit 0, or 2 and one line; nothing is executed, also when every gnuplot script they leave is
-// run again; no HTML page holds the markup raw; every CSV parses to its header's width.
+// report): each ends with exit 0, or 2 and one line; nothing is executed, also when every
+// gnuplot script they leave is run again; no HTML page holds the markup raw; every CSV parses
+// to its header's width.
 TEST_F(FaultCampaign, HostileNamesRunNothingInAnyOutput) {
   const std::vector<std::string> names = {"a`touch PWNED_bq`.json",
                                           "b$(touch PWNED_sub).json",
