@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -255,12 +256,24 @@ int RunTuneCommand(const TuneArgs& given, std::ostream& out, std::ostream& err) 
   // until it ends, then DIR.partial becomes DIR in one rename.
   StudyDir dir =
       given.resume ? ResumeStudyDir(*given.resume, inputs) : CreateStudyDir(a.out_dir, a.force);
-  auto store = std::make_unique<StudyStore>(dir.store_path());
-  if (!given.resume) {
-    store->SetMeta("command", Json(RecordedCommand(a.command)).dump());
-    store->SetMeta("inputs", inputs);
+  std::unique_ptr<StudyStore> store;
+  try {
+    store = std::make_unique<StudyStore>(dir.store_path());
+    if (!given.resume) {
+      store->SetMeta("command", Json(RecordedCommand(a.command)).dump());
+      store->SetMeta("inputs", inputs);
+    }
+    store->SetMeta("status", "running");
+  } catch (const InputError& e) {
+    if (given.resume) throw;
+    // A new study whose first records could not be written (the disk full) holds nothing a
+    // resume could use: DIR.partial goes, and the line says the study can simply be run again.
+    store.reset();
+    std::error_code ec;
+    std::filesystem::remove_all(dir.work, ec);
+    throw InputError(std::string(e.what()) + "; nothing was recorded (" + dir.work +
+                     " removed): run the study again once the store can be written");
   }
-  store->SetMeta("status", "running");
   // A failed write stops the run (the evaluations are sound; only their record failed): it
   // ends below with exit 2, leaving DIR.partial to be resumed.
   store->SetOnWriteFailure([] { g_interrupted.store(true); });

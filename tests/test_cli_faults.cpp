@@ -5,6 +5,7 @@
 // names) are in test_cli.cpp and test_tuner_study_store.cpp; this campaign draws its points.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <cstdlib>
@@ -61,6 +62,62 @@ TEST_F(FaultCampaign, SeededKillsAnywhereResumeToTheUninterruptedResult) {
     EXPECT_EQ(WithoutProvenance(dir / "gains.json"), ref);
     EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
   }
+}
+
+// A real full disk: a 1 MB tmpfs in a private mount namespace (root only: skipped elsewhere;
+// test_cli.cpp's AStoreWriteFailureStopsTheRunAndTheStudyResumes injects the failure instead),
+// filled to leave 48 KB to 192 KB, so the store, the history or gains.json runs out of room. Each
+// run ends with exit 2 and either leaves nothing (its first records could not be written) or a
+// folder whose resume, with the space back, gives the uninterrupted gains.
+TEST_F(FaultCampaign, AFullDiskEndsWithExitTwoAndNothingOrAResumableStudy) {
+  if (::geteuid() != 0 ||
+      std::system("unshare -m sh -c 'mount -t tmpfs -o size=64k tmpfs /mnt' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "needs root and a private mount namespace (unshare -m, mount -t tmpfs)";
+  Write("s.json", R"({"name": "short-4.1", "duration": 1.0})");
+  const std::string args = "tune --scenario " + (tmp_ / "s.json").string() +
+                           " --free alpha1,k3,k4 --budget 120 --seed 5 --starts 2"
+                           " --algorithm GN_CRS2_LM,LN_BOBYQA --threads 2";
+  ASSERT_EQ(Smctune(args + " --out " + (tmp_ / "ref").string(), tmp_).code, 0);
+  const std::string ref = WithoutProvenance(tmp_ / "ref" / "gains.json");
+  // mount, fill, tune, free the space, resume, copy out what is left; the namespace (and its
+  // mount) ends with the script.
+  Write("full.sh", R"(M=$1; O=$2; KEEP=$3; shift 3
+mount -t tmpfs -o size=1m tmpfs "$M" || exit 77
+free=$(df --output=avail -B1 "$M" | tail -1)
+head -c $((free - KEEP)) /dev/zero > "$M/filler" 2>/dev/null
+"$@" --out "$M/d" > "$O/full.out" 2> "$O/full.err"; echo $? > "$O/full.code"
+rm -f "$M/filler"
+ls "$M" > "$O/left.txt"
+if [ -e "$M/d" ] || [ -e "$M/d.partial" ]; then
+  )" + std::string(SMCTUNE_EXE) +
+                       R"( tune --resume "$M/d" > "$O/resume.out" 2> "$O/resume.err"
+  echo $? > "$O/resume.code"; cp -r "$M/d" "$O/d" 2>/dev/null
+fi
+exit 0
+)");
+  int resumed = 0, nothing = 0;
+  for (long keep : {49152L, 98304L, 131072L, 196608L}) {
+    SCOPED_TRACE(keep);
+    const fs::path m = tmp_ / ("m" + std::to_string(keep)), o = tmp_ / ("o" + std::to_string(keep));
+    fs::create_directories(m);
+    fs::create_directories(o);
+    const std::string cmd = "unshare -m sh " + (tmp_ / "full.sh").string() + " " + m.string() +
+                            " " + o.string() + " " + std::to_string(keep) + " " +
+                            std::string(SMCTUNE_EXE) + " " + args;
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    EXPECT_EQ(cli_test::Slurp(o / "full.code"), "2\n") << cli_test::Slurp(o / "full.err");
+    const std::string left = cli_test::Slurp(o / "left.txt");
+    if (left.empty()) {  // nothing recorded, nothing left
+      ++nothing;
+      EXPECT_THAT(cli_test::Slurp(o / "full.err"), HasSubstr("nothing was recorded"));
+      continue;
+    }
+    ++resumed;
+    EXPECT_EQ(cli_test::Slurp(o / "resume.code"), "0\n") << cli_test::Slurp(o / "resume.err");
+    EXPECT_EQ(WithoutProvenance(o / "d" / "gains.json"), ref);
+  }
+  EXPECT_GT(nothing, 0);  // the cases each kind of ending was drawn for
+  EXPECT_GT(resumed, 0);
 }
 
 // One argument for the test's own shell, quoted so that the shell runs nothing in it.
