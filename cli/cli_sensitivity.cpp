@@ -4,10 +4,12 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
 #include "cli/cli.hpp"
+#include "cli/slow_phase.hpp"
 #include "cli/study_dir.hpp"
 #include "core/math.hpp"
 #include "results/run_io.hpp"
@@ -49,7 +51,6 @@ void FreeFromAnnotation(const std::string& file, TuneArgs* t) {
 }
 
 }  // namespace
-
 
 void AddSensitivityOptions(CLI::App* cmd, SensitivityArgs& a) {
   cmd->add_option("--gains", a.gains_file, "gain-set JSON file")->required();
@@ -146,8 +147,12 @@ int RunSensitivityCommand(const SensitivityArgs& a, std::ostream& out, std::ostr
       << " free parameters, " << problem.setup().scenarios.size() << " scenario(s), " << a.threads
       << " thread(s)\n";
   const auto t0 = std::chrono::steady_clock::now();
-  const SensitivityStudy st =
-      RunSensitivity(problem, o, *MakeBatchEvaluator(a.threads, LaneCount(a.lanes)));
+  std::optional<SensitivityStudy> study;
+  {
+    const SlowPhaseNotice notice(&err, "[sensitivity] simulating the local and Morris designs");
+    study.emplace(RunSensitivity(problem, o, *MakeBatchEvaluator(a.threads, LaneCount(a.lanes))));
+  }
+  const SensitivityStudy& st = *study;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Json j = SensitivityJson(st);
   Json groups = Json::array();

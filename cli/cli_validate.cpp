@@ -10,6 +10,7 @@
 #include "cli/cli_compare.hpp"
 #include "cli/cli_sample.hpp"
 #include "cli/mpi.hpp"
+#include "cli/slow_phase.hpp"
 #include "cli/study_dir.hpp"
 #include "core/limits.hpp"
 #include "core/math.hpp"
@@ -205,7 +206,12 @@ int RunValidateCommand(const ValidateArgs& a, std::ostream& out, std::ostream& e
       err << "[validate] " << s.label << " was tuned on another ensemble (" << s.tuned_ensemble_file
           << ", fnv1a64 " << s.tuned_ensemble_hash << ") than " << d.ensemble_file << " (fnv1a64 "
           << d.ensemble_hash << ")\n";
-  RunValidationSimulations(d, scenarios, *evaluator);
+  {
+    const SlowPhaseNotice notice(&err, "[validate] simulating " + std::to_string(d.sets.size()) +
+                                           " set(s) on " + std::to_string(a.samples) +
+                                           " sample(s)");
+    RunValidationSimulations(d, scenarios, *evaluator);
+  }
   const ValidationPlots plots = MakeValidationPlots(d);
   const PlotOutput rendered = WriteValidationPlots(plots_dir, plots, err);
   for (const std::string& f : rendered.failures) err << "[validate] " << f << "\n";
