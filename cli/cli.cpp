@@ -139,6 +139,7 @@ void RunSimulate(const SimulateArgs& a, std::ostream& out) {
   const Scenario sc = a.ensemble ? ResolveEnsembleSample(*a.ensemble, *a.sample, a.run, &drawn)
                                  : ResolveScenario(a.scenario.value_or("paper-4.1"), a.run);
   const SimOptions o = ResolveSimOptions(a.run);
+  if (a.plots && !a.out_dir) throw InputError("--plots needs --out DIR");
   std::string err;
   if (!CheckRunSize(sc.duration, sc.sample_time, o.integrator, a.out_dir.has_value(), &err))
     throw InputError(err);
@@ -152,9 +153,22 @@ void RunSimulate(const SimulateArgs& a, std::ostream& out) {
     if (a.ensemble) summary["ensemble_sample"] = drawn;
     WriteFileAtomic(dir->work() + "/summary.json", summary.dump(2) + "\n");
     WriteFileAtomic(dir->work() + "/trajectory.csv", TrajectoryCsv(ev.trajectory));
+    PlotOutput po;
+    if (a.plots) {  // the standard figures of compare, for this one run, in the scenario's units
+      const std::string plots = dir->work() + "/plots";
+      EnsureOutputDir(plots);
+      const std::string title = c.name + " on " + sc.name;
+      const PlotRun run{title, "run.dat", c.use_observer, "", sc.units};
+      po = WritePlots(plots, {{"run.dat", PlotDataText(ev.trajectory, sc.units)}},
+                      StandardFigures("run", title, {run}), out);
+      for (const std::string& f : po.failures) out << "[simulate] plot failed: " << f << "\n";
+    }
     dir->Commit();
-    out << "\nwrote " << dir->final() << "/summary.json and " << dir->final()
-        << "/trajectory.csv\n";
+    out << "\nwrote " << dir->final() << "/summary.json and " << dir->final() << "/trajectory.csv";
+    if (a.plots)
+      out << " and " << po.scripts.size() << " figure script(s) in " << dir->final() << "/plots ("
+          << po.pngs.size() << " PNG rendered)";
+    out << "\n";
   }
 }
 

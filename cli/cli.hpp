@@ -45,6 +45,7 @@ struct SimulateArgs {
   std::optional<long long> sample;      ///< the index of its sample
   std::optional<std::string> out_dir;
   bool force = false;  ///< replace a non-empty --out (cli/study_dir.hpp)
+  bool plots = false;  ///< the run's figures into DIR/plots (needs out_dir)
 };
 
 struct PaperArgs {

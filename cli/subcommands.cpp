@@ -51,6 +51,9 @@ void AddSimulateOptions(CLI::App* cmd, SimulateArgs& a) {
   AddRunOptions(cmd, a.run);
   cmd->add_option("--out", a.out_dir, "write DIR/summary.json and DIR/trajectory.csv");
   AddForceFlag(cmd, a.force);
+  cmd->add_flag("--plots", a.plots,
+                "also draw the run (x1 with r, x2, s, u, phase, d_hat) with gnuplot into "
+                "DIR/plots (needs --out)");
 }
 
 void AddPaperOptions(CLI::App* cmd, PaperArgs& a) {

@@ -417,6 +417,7 @@ std::vector<Row> FlagRows() {
   rows.push_back(Cmd("paper --substeps 0 --out {OUT}", "integrator.substeps = 0"));
   rows.push_back(Cmd("paper --integrator rk5 --out {OUT}", "integrator = \"rk5\""));
   // tune
+  rows.push_back(Cmd("simulate --plots", "--plots needs --out DIR"));
   const std::string tune = "tune --out {OUT} ";
   rows.push_back(Cmd(tune + "--budget 0", "budget"));
   rows.push_back(Cmd(tune + "--budget -5", "budget"));
