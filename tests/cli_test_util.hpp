@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "results/json_io.hpp"
+
 #ifndef SMCTUNE_EXE
 #error "SMCTUNE_EXE must name the smctune executable"
 #endif
@@ -48,6 +50,13 @@ inline CmdResult Smctune(const std::string& args, const fs::path& tmp, const std
   r.out = Slurp(o);
   r.err = Slurp(e);
   return r;
+}
+
+/// gains.json without its provenance block (wall times, thread count, resumed evaluations).
+inline std::string WithoutProvenance(const fs::path& p) {
+  Json j = ReadJsonFile(p.string());
+  j["tuning"].erase("provenance");
+  return j.dump();
 }
 
 /// Exit code 2 and one line on stderr that contains needle.

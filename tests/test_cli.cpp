@@ -33,6 +33,7 @@ namespace fs = std::filesystem;
 using cli_test::CmdResult;
 using cli_test::ExpectBadInput;
 using cli_test::Smctune;
+using cli_test::WithoutProvenance;
 using ::testing::HasSubstr;
 
 class CliTest : public cli_test::TempDirTest {
@@ -229,13 +230,6 @@ TEST_F(CliTest, TunedGainsReplayExactlyAndThreadsDoNotChangeTheResult) {
 }
 
 // ---- study store: interrupt, resume, output folders ------------------------------------------
-
-// gains.json without its provenance block (wall times, thread count, resumed evaluations).
-std::string WithoutProvenance(const fs::path& p) {
-  Json j = ReadJsonFile(p.string());
-  j["tuning"].erase("provenance");
-  return j.dump();
-}
 
 TEST_F(CliTest, InterruptedStudiesResumeToTheUninterruptedResult) {
   WriteShortScenarios();

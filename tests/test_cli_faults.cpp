@@ -23,19 +23,13 @@ namespace {
 namespace fs = std::filesystem;
 using cli_test::CmdResult;
 using cli_test::Smctune;
+using cli_test::WithoutProvenance;
 using ::testing::HasSubstr;
 
 class FaultCampaign : public cli_test::TempDirTest {
  protected:
   FaultCampaign() : TempDirTest("smctune_faults_") {}
 };
-
-// gains.json without its provenance block (wall times, thread count, resumed evaluations).
-std::string WithoutProvenance(const fs::path& p) {
-  Json j = ReadJsonFile(p.string());
-  j["tuning"].erase("provenance");
-  return j.dump();
-}
 
 // Eight kill points drawn from a fixed seed over the run's 120 evaluations, half of them inside
 // a store flush: every killed run leaves no DIR, and its resume gives the uninterrupted gains.

@@ -56,6 +56,26 @@ class ReportBrowser : public TempDirTest {
  protected:
   ReportBrowser() : TempDirTest("smctune_browser_") {}
 
+  // The browser and the report's libraries, or why the test cannot run here.
+  static std::string FindBrowser(std::string* chromium) {
+    const std::optional<std::string> found = FindChromium();
+    if (!found) return "no chromium on PATH (Debian: apt-get install chromium)";
+    *chromium = *found;
+    try {
+      CheckReportLibraries();
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "";
+  }
+  // A blank page of b, attached: its session id.
+  static std::string NewPage(HeadlessBrowser& b) {
+    const std::string target =
+        b.Call("Target.createTarget", {{"url", "about:blank"}})["targetId"].get<std::string>();
+    return b.Call("Target.attachToTarget", {{"targetId", target}, {"flatten", true}})["sessionId"]
+        .get<std::string>();
+  }
+
   void Run(const std::string& args) {
     const CmdResult r = Smctune(args, tmp_);
     ASSERT_EQ(r.code, 0) << "smctune " << args << "\n" << r.err;
@@ -63,13 +83,8 @@ class ReportBrowser : public TempDirTest {
 };
 
 TEST_F(ReportBrowser, PageOpensOfflineAndDrawsEveryFigure) {
-  const std::optional<std::string> chromium = FindChromium();
-  if (!chromium) GTEST_SKIP() << "no chromium on PATH (Debian: apt-get install chromium)";
-  try {
-    CheckReportLibraries();
-  } catch (const std::exception& e) {
-    GTEST_SKIP() << e.what();
-  }
+  std::string chromium;
+  if (const std::string why = FindBrowser(&chromium); !why.empty()) GTEST_SKIP() << why;
   const std::string t = tmp_.string(), src = SMCTUNE_SOURCE_DIR;
   // One small study of each kind (a few seconds each).
   const std::string study[] = {
@@ -107,12 +122,8 @@ TEST_F(ReportBrowser, PageOpensOfflineAndDrawsEveryFigure) {
   Json state;
   std::vector<Json> events;
   {
-    HeadlessBrowser b(*chromium, tmp_ / "profile", tmp_ / "chromium.log");
-    const std::string target =
-        b.Call("Target.createTarget", {{"url", "about:blank"}})["targetId"].get<std::string>();
-    const std::string s =
-        b.Call("Target.attachToTarget", {{"targetId", target}, {"flatten", true}})["sessionId"]
-            .get<std::string>();
+    HeadlessBrowser b(chromium, tmp_ / "profile", tmp_ / "chromium.log");
+    const std::string s = NewPage(b);
     for (const char* domain : {"Runtime.enable", "Log.enable", "Network.enable", "Page.enable"})
       b.Call(domain, Json::object(), s);
     b.Call("Emulation.setDeviceMetricsOverride",
@@ -170,13 +181,8 @@ TEST_F(ReportBrowser, PageOpensOfflineAndDrawsEveryFigure) {
 // carrying elements with handlers and a script-closing tag are drawn without one of them ever
 // entering the DOM or running (dygraphs puts axis labels in as HTML; the page escapes them).
 TEST_F(ReportBrowser, HostileLabelsStayText) {
-  const std::optional<std::string> chromium = FindChromium();
-  if (!chromium) GTEST_SKIP() << "no chromium on PATH (Debian: apt-get install chromium)";
-  try {
-    CheckReportLibraries();
-  } catch (const std::exception& e) {
-    GTEST_SKIP() << e.what();
-  }
+  std::string chromium;
+  if (const std::string why = FindBrowser(&chromium); !why.empty()) GTEST_SKIP() << why;
   const std::string hostile = "<img src=x onerror=window.__pwned=1><b class=pwn>b</b>";
   const std::string gains = "<img src=x onerror=window.__pwned=3><b class=pwn>g.json";  // no '/'
 
@@ -190,12 +196,8 @@ TEST_F(ReportBrowser, HostileLabelsStayText) {
   ASSERT_NO_FATAL_FAILURE(Run("report " + t + "/compare --out " + t + "/page"));
   Json state;
   {
-    HeadlessBrowser b(*chromium, tmp_ / "profile", tmp_ / "chromium.log");
-    const std::string target =
-        b.Call("Target.createTarget", {{"url", "about:blank"}})["targetId"].get<std::string>();
-    const std::string s =
-        b.Call("Target.attachToTarget", {{"targetId", target}, {"flatten", true}})["sessionId"]
-            .get<std::string>();
+    HeadlessBrowser b(chromium, tmp_ / "profile", tmp_ / "chromium.log");
+    const std::string s = NewPage(b);
     b.Call("Runtime.enable", Json::object(), s);
     b.Call("Page.navigate",
            {{"url", "file://" + fs::absolute(tmp_ / "page" / "index.html").string()}}, s);
