@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
 #include "core/math.hpp"
@@ -35,90 +36,23 @@ const std::vector<std::string>& MetricNames() {
   return names;
 }
 
-std::optional<double> Metrics::Value(MetricId id) const {
-  switch (id) {
-    case MetricId::kIse:
-      return ise;
-    case MetricId::kIae:
-      return iae;
-    case MetricId::kItae:
-      return itae;
-    case MetricId::kIseGiven:
-      return ise_given;
-    case MetricId::kIaeGiven:
-      return iae_given;
-    case MetricId::kEffort:
-      return effort;
-    case MetricId::kUMax:
-      return u_max;
-    case MetricId::kTvU:
-      return tv_u;
-    case MetricId::kArrivalTime:
-      return arrival_time;
-    case MetricId::kObserverIse:
-      return observer_ise;
-    case MetricId::kOvershoot:
-      return overshoot;
-    case MetricId::kRiseTime:
-      return rise_time;
-    case MetricId::kSteadyStateError:
-      return ss_error;
-    case MetricId::kURms:
-      return u_rms;
-  }
-  return std::nullopt;
+double Metrics::operator[](MetricId id) const {
+  const std::optional<double>& v = values[static_cast<std::size_t>(id)];
+  if (!v)
+    throw std::logic_error(std::string("metric ") + Metric(id).name +
+                           " has no value in this run (read it with Metrics::Value)");
+  return *v;
 }
 
 void Metrics::Set(MetricId id, std::optional<double> v) {
-  switch (id) {
-    case MetricId::kIse:
-      ise = v.value_or(0.0);
-      break;
-    case MetricId::kIae:
-      iae = v.value_or(0.0);
-      break;
-    case MetricId::kItae:
-      itae = v.value_or(0.0);
-      break;
-    case MetricId::kIseGiven:
-      ise_given = v.value_or(0.0);
-      break;
-    case MetricId::kIaeGiven:
-      iae_given = v.value_or(0.0);
-      break;
-    case MetricId::kEffort:
-      effort = v.value_or(0.0);
-      break;
-    case MetricId::kUMax:
-      u_max = v.value_or(0.0);
-      break;
-    case MetricId::kTvU:
-      tv_u = v.value_or(0.0);
-      break;
-    case MetricId::kArrivalTime:
-      arrival_time = v;
-      break;
-    case MetricId::kObserverIse:
-      observer_ise = v;
-      break;
-    case MetricId::kOvershoot:
-      overshoot = v.value_or(0.0);
-      break;
-    case MetricId::kRiseTime:
-      rise_time = v;
-      break;
-    case MetricId::kSteadyStateError:
-      ss_error = v.value_or(0.0);
-      break;
-    case MetricId::kURms:
-      u_rms = v.value_or(0.0);
-      break;
-  }
+  const std::size_t i = static_cast<std::size_t>(id);
+  values[i] = AlwaysPresent(kMetricTable[i]) ? v.value_or(0.0) : v;
 }
 
 bool Metrics::Has(const std::string& name) const {
   if (!IsMetricName(name)) return false;
-  return !MetricByName(name).needs_observer || observer_ise.has_value();
+  const MetricDef& d = MetricByName(name);
+  return !d.needs_observer || Value(d.id).has_value();
 }
 
 double Metrics::Get(MetricId id, double window_end) const {

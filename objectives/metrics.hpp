@@ -34,28 +34,44 @@
 
 namespace smctune {
 
+/// The metrics of one run, by the table's index (MetricId): one value per kMetricTable entry,
+/// so readers, writers and reports loop over the table instead of naming fields.
 struct Metrics {
-  double ise = 0.0, iae = 0.0, itae = 0.0;
-  double ise_given = 0.0, iae_given = 0.0;
-  double effort = 0.0, u_max = 0.0, tv_u = 0.0;
-  std::optional<double> arrival_time;  ///< nullopt: never settled in the band
-  std::optional<double> observer_ise;  ///< nullopt: no observer
-  double overshoot = 0.0;
-  std::optional<double> rise_time;  ///< nullopt: never reached 90% of the move
-  double ss_error = 0.0, u_rms = 0.0;
+  /// nullopt for a time that never came (MayNeverHappen: never settled in the band, never
+  /// reached 90% of the move) and for a metric without its part (observer_ise without an
+  /// observer); every other entry starts at 0.
+  std::array<std::optional<double>, kNumMetrics> values = Initial();
   long samples = 0;
 
+  /// The stored value of a metric that exists in every run (its fold cannot miss and it needs
+  /// no part), or of an optional one that has a value. Throws std::logic_error for a missing
+  /// value: read those through Value().
+  double operator[](MetricId id) const;
+  /// The stored value (nullopt: never happened / no observer).
+  std::optional<double> Value(MetricId id) const { return values[static_cast<std::size_t>(id)]; }
+  /// Stores v; a metric that exists in every run stores v.value_or(0).
+  void Set(MetricId id, std::optional<double> v);
   /// Value by name; a time that never came (arrival_time, rise_time: MayNeverHappen) counts as
   /// the window's end.
   /// Throws InputError naming the valid metrics for an unknown name.
   double Get(const std::string& name, double window_end) const;
   /// The same by id (observer_ise without observer throws InputError).
   double Get(MetricId id, double window_end) const;
-  /// The stored value (nullopt: never settled / no observer).
-  std::optional<double> Value(MetricId id) const;
-  void Set(MetricId id, std::optional<double> v);
   /// True if the metric exists for this run (observer_ise needs an observer).
   bool Has(const std::string& name) const;
+
+  /// True for a metric every run has: its fold cannot miss and it needs no part.
+  static constexpr bool AlwaysPresent(const MetricDef& d) {
+    return !MayNeverHappen(d.fold) && !d.needs_observer;
+  }
+
+ private:
+  static constexpr std::array<std::optional<double>, kNumMetrics> Initial() {
+    std::array<std::optional<double>, kNumMetrics> v{};
+    for (std::size_t i = 0; i < kNumMetrics; ++i)
+      if (AlwaysPresent(kMetricTable[i])) v[i] = 0.0;
+    return v;
+  }
 };
 
 /// All metric names, in the order reports use (the table's order).

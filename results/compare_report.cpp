@@ -128,11 +128,13 @@ std::vector<std::pair<std::string, std::string>> CompareDataFiles(const CompareD
 double TransientEnd(const CompareData& d, std::size_t v) {
   double latest = 0.0;
   bool any = false;
-  for (const Evaluation& ev : d.runs[v])
-    if (ev.sim.ok() && ev.metrics.arrival_time) {
-      latest = std::max(latest, *ev.metrics.arrival_time);
+  for (const Evaluation& ev : d.runs[v]) {
+    const std::optional<double> arrival = ev.metrics.Value(MetricId::kArrivalTime);
+    if (ev.sim.ok() && arrival) {
+      latest = std::max(latest, *arrival);
       any = true;
     }
+  }
   const double end = any ? std::clamp(1.5 * latest, 0.1, 1.0) : 1.0;
   return std::min(end, d.variants[v].scenario.duration);
 }

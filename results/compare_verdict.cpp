@@ -241,8 +241,8 @@ Json VariantVerdict(const CompareData& d, std::size_t v, std::size_t i, const Js
   const SetVerdict verdict = JudgeSet(primary, VerdictLimits(tuned, {}, read), "", "equal");
   j["status"] = verdict.word;
   j["verdict"] = SetVerdictJson(verdict);
-  j["effort_rel_pct"] = JNum(Rel(m.effort, p.effort));
-  j["tv_u_rel_pct"] = JNum(Rel(m.tv_u, p.tv_u));
+  j["effort_rel_pct"] = JNum(Rel(m[MetricId::kEffort], p[MetricId::kEffort]));
+  j["tv_u_rel_pct"] = JNum(Rel(m[MetricId::kTvU], p[MetricId::kTvU]));
   j["constraints"] =
       ConstraintsJson(tuning["constraints"], m, p, T, d.sets[i].config, d.sets[0].config,
                       var.scenario.sample_time, tuning["ensemble_tuned"].get<bool>());

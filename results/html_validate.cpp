@@ -146,7 +146,7 @@ ReportFigure Paired(const std::string& id, const ValidationData& d, std::size_t 
   std::vector<double> both;
   long wins = 0;
   for (std::size_t k : pairs) {
-    const double a = d.runs[k][p].metrics.iae, b = d.runs[k][s].metrics.iae;
+    const double a = d.runs[k][p].metrics[MetricId::kIae], b = d.runs[k][s].metrics[MetricId::kIae];
     pts.push_back({PlotValue(a), PlotValue(b)});
     both.push_back(a);
     both.push_back(b);
@@ -222,7 +222,8 @@ ReportFigure Influence(const std::string& id, const ValidationData& d, std::size
   const std::size_t p = static_cast<std::size_t>(d.sets[s].paper_index);
   const std::vector<std::size_t> pairs = PairedSamples(d, s);
   std::vector<double> ratios;
-  for (std::size_t k : pairs) ratios.push_back(d.runs[k][s].metrics.iae / d.runs[k][p].metrics.iae);
+  for (std::size_t k : pairs)
+    ratios.push_back(d.runs[k][s].metrics[MetricId::kIae] / d.runs[k][p].metrics[MetricId::kIae]);
   const AxisFit y = FitAxis(ratios);
   Json views = Json::array();
   int initial = 0;

@@ -43,8 +43,9 @@ PaperReport RunPaperReport(const SimOptions& options) {
     const ControllerConfig c = PaperPreset(e.controller);
     const Evaluation ev = Evaluate(c, s41, options);
     const Evaluation half = Evaluate(c, s41_half, options);
-    rep.table3.push_back({e.controller, ev.sim.outcome, ev.metrics.ise, ev.metrics.iae, e.ise,
-                          e.iae, half.metrics.ise, half.metrics.iae});
+    rep.table3.push_back({e.controller, ev.sim.outcome, ev.metrics[MetricId::kIse],
+                          ev.metrics[MetricId::kIae], e.ise, e.iae, half.metrics[MetricId::kIse],
+                          half.metrics[MetricId::kIae]});
     rep.realisations.push_back(BothRealisations(c, s41, options, ev));
   }
   const Scenario s42 = BuiltinScenario("paper-4.2");
@@ -87,13 +88,12 @@ std::string RealisationMarkdown(const PaperReport& r) {
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RealisationRow& w : r.realisations) {
     const Metrics &c = w.continuous, &d = w.discrete;
-    md += "| " + w.controller + " | " + w.scenario + " | " + ToString(w.filter) + " | " +
-          FormatNumber("%.6e", c.ise) + " | " + FormatNumber("%.6e", d.ise) + " | " +
-          FormatNumber("%+.2e", Rel(d.ise, c.ise)) + " | " + FormatNumber("%.6e", c.iae) + " | " +
-          FormatNumber("%.6e", d.iae) + " | " + FormatNumber("%+.2e", Rel(d.iae, c.iae)) + " | " +
-          FormatNumber("%.6g", c.tv_u) + " | " + FormatNumber("%.6g", d.tv_u) + " | " +
-          FormatNumber("%+.2e", Rel(d.tv_u, c.tv_u)) + " | " + ToString(w.continuous_outcome) +
-          ", " + ToString(w.discrete_outcome) + " |\n";
+    md += "| " + w.controller + " | " + w.scenario + " | " + ToString(w.filter) + " | ";
+    for (const auto& [id, format] :
+         {std::pair{MetricId::kIse, "%.6e"}, {MetricId::kIae, "%.6e"}, {MetricId::kTvU, "%.6g"}})
+      md += FormatNumber(format, c[id]) + " | " + FormatNumber(format, d[id]) + " | " +
+            FormatNumber("%+.2e", Rel(d[id], c[id])) + " | ";
+    md += ToString(w.continuous_outcome) + ", " + ToString(w.discrete_outcome) + " |\n";
   }
   return md;
 }
@@ -123,11 +123,15 @@ std::string PaperReportMarkdown(const PaperReport& r) {
       "tv_u | outcome |\n";
   md += "|---|---|---|---|---|---|---|---|\n";
   for (const TrackingRow& t : r.tracking) {
-    md += "| " + FilterLabel(t.filter) + " | " + FormatNumber("%.4e", t.metrics.ise) + " | " +
-          FormatNumber("%.4e", t.metrics.iae) + " | " + FormatNumber("%.4e", t.metrics.ise_given) +
-          " | " + FormatNumber("%.4e", t.metrics.iae_given) + " | " +
-          FormatNumber("%.4g", t.metrics.u_max) + " | " + FormatNumber("%.4g", t.metrics.tv_u) +
-          " | " + ToString(t.outcome) + " |\n";
+    md += "| " + FilterLabel(t.filter) + " | ";
+    for (const auto& [id, format] : {std::pair{MetricId::kIse, "%.4e"},
+                                     {MetricId::kIae, "%.4e"},
+                                     {MetricId::kIseGiven, "%.4e"},
+                                     {MetricId::kIaeGiven, "%.4e"},
+                                     {MetricId::kUMax, "%.4g"},
+                                     {MetricId::kTvU, "%.4g"}})
+      md += FormatNumber(format, t.metrics[id]) + " | ";
+    md += ToString(t.outcome) + " |\n";
   }
   md +=
       "\n\"vs clean\" is against eq. 58 without noise (what the user wants tracked); \"vs given\" "

@@ -60,8 +60,8 @@ std::vector<std::size_t> PairedSamples(const ValidationData& d, std::size_t s) {
   for (std::size_t k = 0; k < d.runs.size(); ++k) {
     const ValidationRun& a = d.runs[k][s];
     const ValidationRun& b = d.runs[k][static_cast<std::size_t>(p)];
-    if (a.outcome == Outcome::kOk && b.outcome == Outcome::kOk && a.metrics.iae > 0.0 &&
-        b.metrics.iae > 0.0)
+    if (a.outcome == Outcome::kOk && b.outcome == Outcome::kOk && a.metrics[MetricId::kIae] > 0.0 &&
+        b.metrics[MetricId::kIae] > 0.0)
       out.push_back(k);
   }
   return out;
@@ -86,7 +86,8 @@ SetInfluence InfluenceOf(const ValidationData& d, std::size_t s) {
   const std::size_t p = static_cast<std::size_t>(d.sets[s].paper_index);
   std::vector<double> y;
   for (std::size_t k : pairs)
-    y.push_back(std::log(d.runs[k][s].metrics.iae / d.runs[k][p].metrics.iae));
+    y.push_back(
+        std::log(d.runs[k][s].metrics[MetricId::kIae] / d.runs[k][p].metrics[MetricId::kIae]));
   for (const auto& item : d.drawn.front().items()) {
     ParameterInfluence pi;
     pi.path = item.key();

@@ -76,7 +76,7 @@ std::string PairedFile(const ValidationData& d, std::size_t s, ValidationPlots& 
   for (const std::string& path : paths) text += " " + path;
   text += "\n";
   for (std::size_t k : pairs) {
-    const double a = d.runs[k][p].metrics.iae, b = d.runs[k][s].metrics.iae;
+    const double a = d.runs[k][p].metrics[MetricId::kIae], b = d.runs[k][s].metrics[MetricId::kIae];
     text += std::to_string(d.first + static_cast<long long>(k)) + " " + Num(a) + " " + Num(b) +
             " " + Num(b / a);
     for (const std::string& path : paths) {
@@ -99,7 +99,7 @@ void PairedFigure(const ValidationData& d, std::size_t s, const std::string& fil
   std::vector<double> both;
   for (std::size_t k : pairs)
     for (std::size_t i : {s, static_cast<std::size_t>(vs.paper_index)})
-      both.push_back(d.runs[k][i].metrics.iae);
+      both.push_back(d.runs[k][i].metrics[MetricId::kIae]);
   // Log-log whatever the span (IAE > 0 on every paired sample): the distance from y = x is then
   // the ratio, the same on every part of the plot. Both axes share the range.
   const AxisFit a = FitAxis(both, AxisScale::kLog);
@@ -138,8 +138,8 @@ void InfluenceFigure(const ValidationData& d, std::size_t s, const std::string& 
   for (std::size_t k : PairedSamples(d, s)) {
     const Json& v = d.drawn[k][pi.path];
     xs.push_back(v.is_number() ? (abs ? std::abs(v.get<double>()) : v.get<double>()) : NAN);
-    ratios.push_back(d.runs[k][s].metrics.iae /
-                     d.runs[k][static_cast<std::size_t>(vs.paper_index)].metrics.iae);
+    ratios.push_back(d.runs[k][s].metrics[MetricId::kIae] /
+                     d.runs[k][static_cast<std::size_t>(vs.paper_index)].metrics[MetricId::kIae]);
   }
   const AxisFit y = FitAxis(ratios);
   std::string b = "set title " + Q(title) + " noenhanced\n";

@@ -71,7 +71,7 @@ void BM_Simulate(benchmark::State& state, PaperController pc, const char* scenar
   for (auto _ : state) {
     MetricAccumulator acc(sc, c.use_observer);
     const SimResult r = Simulate(*plant, c, sc, opt, metrics ? &acc : nullptr);
-    benchmark::DoNotOptimize(acc.Result().ise);
+    benchmark::DoNotOptimize(acc.Result()[MetricId::kIse]);
     steps += r.integrator.accepted;
     if (!r.ok()) state.SkipWithError(r.message.c_str());
   }
@@ -169,7 +169,7 @@ void BM_BatchSimulate(benchmark::State& state, PaperController pc, const char* s
     LaneMetricAccumulator acc(runs);  // as EvaluateRuns streams a lane group's metrics
     const std::vector<SimResult> res = SimulateLanes(runs, opt, metrics ? &acc : nullptr, isa);
     for (std::size_t i = 0; i < res.size(); ++i) {
-      benchmark::DoNotOptimize(acc.Result(i).ise);
+      benchmark::DoNotOptimize(acc.Result(i)[MetricId::kIse]);
       if (!res[i].ok()) state.SkipWithError(res[i].message.c_str());
     }
   }
@@ -188,7 +188,7 @@ void BM_Accumulate(benchmark::State& state) {
     MetricAccumulator acc(sc, c.use_observer);
     SampleSink* sink = &acc;  // called through the interface, as the simulator does
     for (const Sample& s : rec.samples) sink->OnSample(s);
-    benchmark::DoNotOptimize(acc.Result().ise);
+    benchmark::DoNotOptimize(acc.Result()[MetricId::kIse]);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<long>(rec.samples.size()));
 }

@@ -280,7 +280,7 @@ TEST(CoreActuatorSensorLoop, ControllerSeesTheMeasuredStateMetricsTheTrueOne) {
   for (const Sample& s : S) acc.OnSample(s);
   double ise = 0;
   for (const Sample& s : S) ise += (s.x1 - s.r) * (s.x1 - s.r) * sc.sample_time;
-  EXPECT_EQ(acc.Result().ise, ise);
+  EXPECT_EQ(acc.Result()[MetricId::kIse], ise);
 }
 
 TEST(CoreActuatorSensorLoop, SensorNoiseSameSeedBitIdenticalAndItMatters) {
@@ -291,8 +291,9 @@ TEST(CoreActuatorSensorLoop, SensorNoiseSameSeedBitIdenticalAndItMatters) {
   const Metrics a = RunMetrics(*plant, *plant, c, sc);
   ExpectSameMetrics(a, RunMetrics(*plant, *plant, c, sc), sc.duration);
   const Metrics clean = RunMetrics(*plant, *plant, c, BuiltinScenario("paper-4.2"));
-  EXPECT_NE(a.ise, clean.ise);
-  EXPECT_GT(a.tv_u, clean.tv_u);  // noise in the law shows in the input's variation
+  EXPECT_NE(a[MetricId::kIse], clean[MetricId::kIse]);
+  EXPECT_GT(a[MetricId::kTvU],
+            clean[MetricId::kTvU]);  // noise in the law shows in the input's variation
 }
 
 TEST(CoreActuatorSensorLoop, ExplicitlyOffIsBitIdenticalToDefault) {
@@ -324,9 +325,9 @@ TEST(CoreDesignPlant, MismatchChangesMetricsSameObjectIsBitIdentical) {
     ExpectSameMetrics(RunMetrics(design, design_copy, c, sc), same, sc.duration);
     const Metrics mismatch = RunMetrics(truth, design, c, sc);
     const Metrics matched_truth = RunMetrics(truth, truth, c, sc);
-    EXPECT_NE(mismatch.ise, same.ise) << ToString(pc);
-    EXPECT_NE(mismatch.ise, matched_truth.ise) << ToString(pc);
-    EXPECT_NE(mismatch.effort, matched_truth.effort) << ToString(pc);
+    EXPECT_NE(mismatch[MetricId::kIse], same[MetricId::kIse]) << ToString(pc);
+    EXPECT_NE(mismatch[MetricId::kIse], matched_truth[MetricId::kIse]) << ToString(pc);
+    EXPECT_NE(mismatch[MetricId::kEffort], matched_truth[MetricId::kEffort]) << ToString(pc);
   }
 }
 

@@ -146,7 +146,7 @@ TEST(DiscreteRealisation, LaneKernelRefusesItAndBatchesFallBackToTheScalarPath) 
   EXPECT_EQ(laned, 0);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const Evaluation one = Evaluate(runs[i].controller, runs[i].scenario, opt);
-    EXPECT_EQ(ev[i].metrics.iae, one.metrics.iae) << i;
+    EXPECT_EQ(ev[i].metrics[MetricId::kIae], one.metrics[MetricId::kIae]) << i;
   }
 }
 

@@ -10,7 +10,6 @@
 namespace smctune {
 namespace {
 
-
 TEST(CoreMath, SgnAtKnownPoints) {
   EXPECT_EQ(Sgn(3.5), 1.0);
   EXPECT_EQ(Sgn(-1e-300), -1.0);

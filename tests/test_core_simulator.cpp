@@ -46,8 +46,8 @@ TEST(CoreSimulator, ReproducesTable3OnPaper41) {
     const Metrics m = RunMetrics(PaperPreset(row.c), sc, SimOptions{});
     // 2%: the paper prints IAE to 2 significant digits (0.0050 is +-1% by rounding alone) and
     // leaves simulation settings unstated (docs/spec.md section 15 lists the reconstructed ones).
-    EXPECT_NEAR(m.ise, row.ise, 0.02 * row.ise) << ToString(row.c);
-    EXPECT_NEAR(m.iae, row.iae, 0.02 * row.iae) << ToString(row.c);
+    EXPECT_NEAR(m[MetricId::kIse], row.ise, 0.02 * row.ise) << ToString(row.c);
+    EXPECT_NEAR(m[MetricId::kIae], row.iae, 0.02 * row.iae) << ToString(row.c);
     EXPECT_EQ(m.samples, 8000);  // T / Ts control instants, all in the window t0 = 0
   }
 }
@@ -75,7 +75,8 @@ TEST(CoreSimulator, EveryMetricIsIndependentOfTheIntegrator) {
           for (const std::string& metric : MetricNames()) {
             if (!base.Has(metric)) continue;
             ASSERT_EQ(m.Has(metric), base.Has(metric)) << metric;
-            EXPECT_EQ(m.arrival_time.has_value(), base.arrival_time.has_value());
+            EXPECT_EQ(m.Value(MetricId::kArrivalTime).has_value(),
+                      base.Value(MetricId::kArrivalTime).has_value());
             const double a = base.Get(metric, sc.duration), b = m.Get(metric, sc.duration);
             // 0.1% relative: the bound of docs/spec.md section 10 for "a property of the
             // controller, not of the integrator" (RK4 at h = Ts already has local error
@@ -110,10 +111,10 @@ TEST(CoreSimulator, SameSeedIsBitIdenticalDifferentSeedDiffers) {
     const Metrics d = RunMetrics(c, other, SimOptions{});
     // The noise enters every control step (and is differentiated by fd): any metric built from
     // u or e1 changes in its low-order digits at least.
-    EXPECT_NE(d.ise, a.ise) << ToString(f);
-    EXPECT_NE(d.ise_given, a.ise_given) << ToString(f);
-    EXPECT_NE(d.tv_u, a.tv_u) << ToString(f);
-    EXPECT_NE(d.effort, a.effort) << ToString(f);
+    EXPECT_NE(d[MetricId::kIse], a[MetricId::kIse]) << ToString(f);
+    EXPECT_NE(d[MetricId::kIseGiven], a[MetricId::kIseGiven]) << ToString(f);
+    EXPECT_NE(d[MetricId::kTvU], a[MetricId::kTvU]) << ToString(f);
+    EXPECT_NE(d[MetricId::kEffort], a[MetricId::kEffort]) << ToString(f);
   }
 }
 
@@ -137,8 +138,8 @@ TEST(CoreSimulator, SwappablePlantThroughInterfaceMatchesBuiltIn) {
     MetricAccumulator a(sc, c.use_observer), b(sc, c.use_observer);
     Simulate(c, sc, SimOptions{}, &a);
     Simulate(wrapped, c, sc, SimOptions{}, &b);
-    EXPECT_EQ(a.Result().ise, b.Result().ise) << ToString(pc);
-    EXPECT_EQ(a.Result().tv_u, b.Result().tv_u) << ToString(pc);
+    EXPECT_EQ(a.Result()[MetricId::kIse], b.Result()[MetricId::kIse]) << ToString(pc);
+    EXPECT_EQ(a.Result()[MetricId::kTvU], b.Result()[MetricId::kTvU]) << ToString(pc);
   }
 }
 

@@ -146,8 +146,8 @@ TEST(DesignConstraints, GValuesOfThePaperObserverByHand) {
 
 TEST(DesignConstraints, RunMetricConstraintsInBothSenses) {
   Metrics m, paper;
-  m.iae = 2.0;
-  paper.iae = 4.0;
+  m.Set(MetricId::kIae, 2.0);
+  paper.Set(MetricId::kIae, 4.0);
   // iae >= 1x: L = 4, g = 1 - 2/4 = 1/2; iae <= 1x: g = 2/4 - 1 = -1/2; iae >= 1: 1 - 2 = -1.
   EXPECT_DOUBLE_EQ(ReadConstraint(ParseConstraint("iae>=1x"), m, paper, 8.0).g, 0.5);
   EXPECT_DOUBLE_EQ(ReadConstraint(ParseConstraint("iae<=1x"), m, paper, 8.0).g, -0.5);

@@ -107,11 +107,13 @@ TEST(LaneMetricAccumulator, EqualsPerRunAccumulatorsOnAStepResponse) {
   for (const std::string& isa : LaneIsas()) ExpectSameAsPerRun(runs, isa);
   LaneMetricAccumulator lane(runs);
   SimulateLanes(runs, Options(), &lane, LaneIsas().front());
-  EXPECT_GT(lane.Result(1).overshoot, 0.0);  // from -0.02 rad: past the target on the way up
-  EXPECT_TRUE(lane.Result(1).rise_time.has_value());
-  EXPECT_GT(lane.Result(9).overshoot, 0.0);  // from 0.06 rad: past the target on the way down
-  EXPECT_TRUE(lane.Result(9).rise_time.has_value());
-  EXPECT_EQ(lane.Result(8).rise_time, 0.0);
+  EXPECT_GT(lane.Result(1)[MetricId::kOvershoot],
+            0.0);  // from -0.02 rad: past the target on the way up
+  EXPECT_TRUE(lane.Result(1).Value(MetricId::kRiseTime).has_value());
+  EXPECT_GT(lane.Result(9)[MetricId::kOvershoot],
+            0.0);  // from 0.06 rad: past the target on the way down
+  EXPECT_TRUE(lane.Result(9).Value(MetricId::kRiseTime).has_value());
+  EXPECT_EQ(lane.Result(8).Value(MetricId::kRiseTime), 0.0);
 }
 
 TEST(LaneMetricAccumulator, WithoutSamplesEqualsAnEmptyAccumulator) {
@@ -120,8 +122,8 @@ TEST(LaneMetricAccumulator, WithoutSamplesEqualsAnEmptyAccumulator) {
   const LaneMetricAccumulator lane(runs);
   const MetricAccumulator empty(runs[1].scenario, true);
   ExpectSameMetrics(empty.Result(), lane.Result(1), "no samples");
-  EXPECT_FALSE(lane.Result(1).arrival_time.has_value());
-  EXPECT_TRUE(lane.Result(1).observer_ise.has_value());
+  EXPECT_FALSE(lane.Result(1).Value(MetricId::kArrivalTime).has_value());
+  EXPECT_TRUE(lane.Result(1).Value(MetricId::kObserverIse).has_value());
 }
 
 TEST(LaneMetricAccumulator, SamplesThatDoNotFitTheRunsAreALogicError) {

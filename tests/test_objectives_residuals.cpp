@@ -143,7 +143,7 @@ TEST(ObjectivesMetricResiduals, SquareSumEqualsTheCostForEveryMetricAndWeight) {
   const std::vector<SyntheticRun> runs = {MakeRun(0.3), MakeRun(1.1)};
   const std::vector<Metrics> paper = {MakeRun(2.0).metrics, MakeRun(-0.7).metrics};
   const std::vector<double> durations = {kWindowEnd, kWindowEnd};
-  ASSERT_TRUE(runs[0].metrics.arrival_time.has_value());
+  ASSERT_TRUE(runs[0].metrics.Value(MetricId::kArrivalTime).has_value());
   for (const MetricDef& d : kMetricTable) {
     for (double w : {0.25, 1.0, 3.0}) {
       CostSpec spec;

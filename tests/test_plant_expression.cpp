@@ -100,20 +100,10 @@ TEST(ExpressionPlant, PendulumReproducesBuiltInMetricsOnAllPaperControllers) {
     ASSERT_TRUE(a.sim.ok()) << a.sim.message;
     ASSERT_TRUE(b.sim.ok()) << b.sim.message;
     EXPECT_EQ(a.metrics.samples, b.metrics.samples);
-    for (auto [x, y] : {std::pair{a.metrics.ise, b.metrics.ise},
-                        {a.metrics.iae, b.metrics.iae},
-                        {a.metrics.itae, b.metrics.itae},
-                        {a.metrics.effort, b.metrics.effort},
-                        {a.metrics.u_max, b.metrics.u_max},
-                        {a.metrics.tv_u, b.metrics.tv_u}})
-      EXPECT_EQ(x, y);
-    ASSERT_EQ(a.metrics.arrival_time.has_value(), b.metrics.arrival_time.has_value());
-    if (a.metrics.arrival_time) {
-      EXPECT_EQ(*a.metrics.arrival_time, *b.metrics.arrival_time);
-    }
-    ASSERT_EQ(a.metrics.observer_ise.has_value(), b.metrics.observer_ise.has_value());
-    if (a.metrics.observer_ise) {
-      EXPECT_LE(Rel(*a.metrics.observer_ise, *b.metrics.observer_ise), 1e-9);
+    for (const MetricDef& def : kMetricTable) {
+      const std::optional<double> x = a.metrics.Value(def.id), y = b.metrics.Value(def.id);
+      ASSERT_EQ(x.has_value(), y.has_value()) << def.name;
+      if (x) EXPECT_EQ(*x, *y) << def.name;
     }
   }
 }

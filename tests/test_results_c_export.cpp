@@ -241,7 +241,7 @@ TEST(CExport, FloatControllerInTheLoopAgainstTheDoubleOne) {
     const Evaluation sim = Evaluate(c, sc, SimOptions{});
     const double iae_d = HarnessIae(c, sc, CReal::kDouble, tag + "_d");
     const double iae_f = HarnessIae(c, sc, CReal::kFloat, tag + "_f");
-    EXPECT_NEAR(iae_d / sim.metrics.iae, 1.0, 1e-9) << tag;
+    EXPECT_NEAR(iae_d / sim.metrics[MetricId::kIae], 1.0, 1e-9) << tag;
     ASSERT_TRUE(std::isfinite(iae_f)) << tag << ": the float controller let the pendulum fall";
     const double rel = iae_f / iae_d - 1.0;
     std::printf("[ float ] %s: IAE double %.6e, float %.6e, relative difference %+.3e\n",

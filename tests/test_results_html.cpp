@@ -145,9 +145,9 @@ class ReportFolderTest : public ::testing::Test {
 ValidationRun Run(double iae, Outcome o = Outcome::kOk) {
   ValidationRun r;
   r.outcome = o;
-  r.metrics.iae = iae;
-  r.metrics.effort = 2.0 * iae;
-  r.metrics.tv_u = 100.0 + iae;
+  r.metrics.Set(MetricId::kIae, iae);
+  r.metrics.Set(MetricId::kEffort, 2.0 * iae);
+  r.metrics.Set(MetricId::kTvU, 100.0 + iae);
   r.window_end = 8.0;
   return r;
 }

@@ -24,8 +24,8 @@ using ::testing::HasSubstr;
 ValidationRun Run(double iae, Outcome o = Outcome::kOk) {
   ValidationRun r;
   r.outcome = o;
-  r.metrics.iae = iae;
-  r.metrics.effort = 2.0 * iae;
+  r.metrics.Set(MetricId::kIae, iae);
+  r.metrics.Set(MetricId::kEffort, 2.0 * iae);
   r.window_end = 8.0;
   return r;
 }
@@ -71,7 +71,7 @@ TEST(ResultsValidation, StatisticsOverSuccessfulSamples) {
 
 TEST(ResultsValidation, MetricsOneSideLacksHaveNoWinRate) {
   std::vector<ValidationRun> with = kSet;
-  for (ValidationRun& r : with) r.metrics.observer_ise = 1.0;
+  for (ValidationRun& r : with) r.metrics.Set(MetricId::kObserverIse, 1.0);
   const SetSummary s = SummariseSet(with, kPaper, {"iae", "observer_ise"});
   ASSERT_EQ(s.win_rates.size(), 1u);
   EXPECT_EQ(s.win_rates[0].metric, "iae");
@@ -305,7 +305,8 @@ TEST(ResultsValidation, InfluencePicksTheParameterThatDrivesTheRatio) {
   std::vector<double> x, y;
   for (std::size_t k : PairedSamples(d, 1)) {
     x.push_back(d.drawn[k]["driver"].get<double>());
-    y.push_back(std::log(d.runs[k][1].metrics.iae / d.runs[k][0].metrics.iae));
+    y.push_back(
+        std::log(d.runs[k][1].metrics[MetricId::kIae] / d.runs[k][0].metrics[MetricId::kIae]));
   }
   EXPECT_EQ(*top.spearman, *SpearmanRho(x, y));
   const Json j = ValidationJson(d);

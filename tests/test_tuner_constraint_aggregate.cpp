@@ -70,8 +70,8 @@ TEST(ConstraintAggregate, ReadsItsOwnAggregateOfTheGroupRuns) {
   const CandidateResult paper = p.EvaluateConfig(base);
   std::vector<double> e, ep;
   for (std::size_t s = 0; s < 3; ++s) {
-    e.push_back(r.runs[s].metrics.effort);
-    ep.push_back(paper.runs[s].metrics.effort);
+    e.push_back(r.runs[s].metrics[MetricId::kEffort]);
+    ep.push_back(paper.runs[s].metrics[MetricId::kEffort]);
   }
   const double max_e = *std::max_element(e.begin(), e.end());
   const double max_p = *std::max_element(ep.begin(), ep.end());

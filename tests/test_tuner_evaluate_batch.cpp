@@ -182,20 +182,20 @@ TEST(TunerEvaluateBatch, OneSerialisedBatchPerCallInAnyItemOrder) {
 
 TEST(TunerEvaluateBatch, RunCodecRoundTripsExactlyAndRejectsTruncatedBytes) {
   Metrics m;
-  m.ise = 1.0 / 3.0;
-  m.iae = 5e-324;  // a denormal survives
-  m.itae = -0.0;
-  m.u_max = 48.357;
-  m.tv_u = 1e300;
+  m.Set(MetricId::kIse, 1.0 / 3.0);
+  m.Set(MetricId::kIae, 5e-324);  // a denormal survives
+  m.Set(MetricId::kItae, -0.0);
+  m.Set(MetricId::kUMax, 48.357);
+  m.Set(MetricId::kTvU, 1e300);
   m.samples = 8001;
-  m.observer_ise = 2.5e-7;  // arrival_time stays absent
+  m.Set(MetricId::kObserverIse, 2.5e-7);  // arrival_time stays absent
   Outcome o = Outcome::kOk;
   Metrics back;
   const std::string bytes = EncodeRun(Outcome::kDiverged, m);
   DecodeRun(bytes, &o, &back);
   EXPECT_EQ(o, Outcome::kDiverged);
   EXPECT_EQ(back.samples, 8001);
-  EXPECT_FALSE(back.arrival_time.has_value());
+  EXPECT_FALSE(back.Value(MetricId::kArrivalTime).has_value());
   for (const MetricDef& def : kMetricTable) {
     ASSERT_EQ(back.Value(def.id).has_value(), m.Value(def.id).has_value()) << def.name;
     if (m.Value(def.id)) {

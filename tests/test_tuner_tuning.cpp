@@ -245,7 +245,8 @@ TEST(TunerChecks, CoarseIntegratorArtefactFailsTheValidityCheck) {
   SimOptions two;
   two.integrator.substeps = 2;
   const Evaluation fine = Evaluate(c, BuiltinScenario("paper-4.2"), two);
-  EXPECT_LT(coarse.metrics.tv_u, 0.97 * fine.metrics.tv_u);  // looks better than it is
+  EXPECT_LT(coarse.metrics[MetricId::kTvU],
+            0.97 * fine.metrics[MetricId::kTvU]);  // looks better than it is
   const ValidityReport v = CheckIntegratorValidity(c, {BuiltinScenario("paper-4.2")}, SimOptions{},
                                                    {"iae", "tv_u"}, 0.01);
   EXPECT_FALSE(v.pass);

@@ -108,8 +108,8 @@ TEST(VerdictRule, ALimitWithoutAReadingIsListedNotExceeded) {
 
 ValidationRun R(double iae) {
   ValidationRun r;
-  r.metrics.iae = iae;
-  r.metrics.effort = 2.0 * iae;
+  r.metrics.Set(MetricId::kIae, iae);
+  r.metrics.Set(MetricId::kEffort, 2.0 * iae);
   r.window_end = 8.0;
   return r;
 }
@@ -153,7 +153,7 @@ TEST(VerdictRule, ValidateReportNamesTheTrade) {
 
 ValidationRun RI(double iae, double ise, Outcome o = Outcome::kOk) {
   ValidationRun r = R(iae);
-  r.metrics.ise = ise;
+  r.metrics.Set(MetricId::kIse, ise);
   r.outcome = o;
   return r;
 }
