@@ -14,6 +14,7 @@
 #include <string>
 
 #include "results/json_io.hpp"
+#include "temp_dir.hpp"
 
 #ifndef SMCTUNE_EXE
 #error "SMCTUNE_EXE must name the smctune executable"
@@ -67,26 +68,6 @@ inline void ExpectBadInput(const CmdResult& r, const std::string& needle) {
 }
 
 /// A fresh temporary folder named after the running test, removed at the end.
-class TempDirTest : public ::testing::Test {
- protected:
-  explicit TempDirTest(const std::string& prefix) : prefix_(prefix) {}
-  void SetUp() override {
-    tmp_ = fs::temp_directory_path() /
-           (prefix_ + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
-  }
-  void TearDown() override {
-    if (!std::getenv("KEEP_TMP")) fs::remove_all(tmp_);
-  }
-  void Write(const std::string& name, const std::string& text) {
-    std::ofstream(tmp_ / name) << text;
-  }
-  fs::path tmp_;
-
- private:
-  std::string prefix_;
-};
+using test_util::TempDirTest;
 
 }  // namespace smctune::cli_test

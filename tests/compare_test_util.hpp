@@ -22,22 +22,13 @@
 #include "results/json_io.hpp"
 #include "results/plots.hpp"
 #include "results/run_io.hpp"
+#include "temp_dir.hpp"
 
 namespace smctune {
 namespace compare_test {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-inline fs::path MakeTempDir(const std::string& tag) {
-  static int counter = 0;
-  const fs::path p =
-      fs::temp_directory_path() / ("smctune_compare_" + tag + "_" + std::to_string(::getpid()) +
-                                   "_" + std::to_string(counter++));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
 
 inline std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -60,11 +51,12 @@ inline std::string Fmt(const char* f, double v) {
 // A temporary directory with two short scenarios (0.5 s; one with the noisy paper-4.2
 // reference) and a modified gain set carrying a "tuning" annotation.
 struct Fixture {
+  test_util::TempDir tmp;
   fs::path dir;
   std::string s41, s42, gains;
   CompareArgs args;
 
-  explicit Fixture(const std::string& tag) : dir(MakeTempDir(tag)) {
+  explicit Fixture(const std::string& tag) : tmp("smctune_compare_" + tag + "_"), dir(tmp.path()) {
     s41 = (dir / "short41.json").string();
     s42 = (dir / "short42.json").string();
     gains = (dir / "tuned.json").string();
@@ -82,7 +74,6 @@ struct Fixture {
     args.scenarios = {s41, s42 + ":atd", s42 + ":fd"};
     args.out_dir = (dir / "out").string();
   }
-  ~Fixture() { fs::remove_all(dir); }
 };
 
 // Every string the report may print for a JSON number under j.

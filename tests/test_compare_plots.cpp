@@ -85,7 +85,8 @@ TEST(ComparePlots, GnuplotRendersPngs) {
 }
 
 TEST(ComparePlots, WithoutGnuplotWritesDataAndScripts) {
-  const fs::path dir = MakeTempDir("nognuplot");
+  const test_util::TempDir tmp("smctune_compare_nognuplot_");
+  const fs::path& dir = tmp.path();
   const std::string old_path = std::getenv("PATH") ? std::getenv("PATH") : "";
   ::setenv("PATH", (dir / "empty").string().c_str(), 1);
   std::ostringstream log;
@@ -106,7 +107,6 @@ TEST(ComparePlots, WithoutGnuplotWritesDataAndScripts) {
   EXPECT_THAT(gp, HasSubstr("set output 'fig.png'"));
   EXPECT_THAT(gp, HasSubstr("'run.dat' using 1:2 with lines"));
   EXPECT_THAT(gp, HasSubstr("set ylabel 'x_1 (rad)'"));
-  fs::remove_all(dir);
 }
 
 TEST(ComparePlots, MinMaxDecimationKeepsEveryExtremeInTimeOrder) {
@@ -207,7 +207,8 @@ TEST(ComparePlots, ControlCharactersNeverReachAScriptRaw) {
   EXPECT_EQ(GnuplotQuote("a\"b\\c'd"), "'a\"b\\c''d'");
   EXPECT_EQ(GnuplotQuote("x\ny\tz\x01\x7f"), "'x\\ny\\tz\\x01\\x7f'");
   EXPECT_EQ(GnuplotQuote("`touch p` $(touch q) @m"), "'`touch p` $(touch q) @m'");
-  const fs::path dir = MakeTempDir("inject");
+  const test_util::TempDir tmp("smctune_compare_inject_");
+  const fs::path& dir = tmp.path();
   const std::string pwned = (dir / "pwned").string();
   PlotFigure fig;
   fig.name = "fig";
@@ -225,7 +226,6 @@ TEST(ComparePlots, ControlCharactersNeverReachAScriptRaw) {
     EXPECT_TRUE(o.failures.empty()) << o.failures[0];
     EXPECT_FALSE(fs::exists(pwned)) << "the title was executed";
   }
-  fs::remove_all(dir);
 }
 
 TEST(ComparePlots, AGainsFileNameWithANewlineIsEscapedEverywhere) {
@@ -270,7 +270,8 @@ TEST(ComparePlots, BackquotesAndDollarsInAFileNameRunNothing) {
 }
 
 TEST(ComparePaperFigures, WritesFigures3To15) {
-  const fs::path dir = MakeTempDir("paperfigs");
+  const test_util::TempDir tmp("smctune_compare_paperfigs_");
+  const fs::path& dir = tmp.path();
   std::ostringstream log;
   const PlotOutput o = WritePaperFigures(dir.string(), log);
   EXPECT_TRUE(o.failures.empty()) << log.str();
@@ -287,7 +288,6 @@ TEST(ComparePaperFigures, WritesFigures3To15) {
   const std::string gp = Slurp(dir / "plots" / "fig03_angle.gp");
   for (PaperController pc : AllPaperControllers())
     EXPECT_THAT(gp, HasSubstr("paper-4.1_" + ToString(pc) + ".dat"));
-  fs::remove_all(dir);
 }
 
 }  // namespace

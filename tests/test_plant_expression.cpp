@@ -24,6 +24,7 @@
 #include "core/simulator.hpp"
 #include "objectives/evaluate.hpp"
 #include "results/json_io.hpp"
+#include "temp_dir.hpp"
 
 namespace smctune {
 namespace {
@@ -422,9 +423,8 @@ TEST(ExpressionPlant, LeavingTheValidRegionStopsTheRun) {
 // that records the expression plant and the resolved design model, and replays to the same
 // metrics.
 TEST(ExpressionPlant, SimulateSummaryRecordsThePlantAndReplays) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("smctune_expr_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
+  const test_util::TempDir tmp("smctune_expr_");
+  const std::filesystem::path& dir = tmp.path();
   const std::string exe = SMCTUNE_EXE;
   const std::string a = (dir / "a").string(), b = (dir / "b").string();
   ASSERT_EQ(std::system((exe + " simulate --controller spnftsm --scenario " + kExamples +
@@ -439,7 +439,6 @@ TEST(ExpressionPlant, SimulateSummaryRecordsThePlantAndReplays) {
                             .c_str()),
             0);
   EXPECT_EQ(ReadJsonFile(b + "/summary.json")["metrics"], s["metrics"]);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -27,19 +27,12 @@
 #include "results/c_export.hpp"
 #include "results/c_expression.hpp"
 #include "results/run_io.hpp"
+#include "temp_dir.hpp"
 
 namespace smctune {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path TempDir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("smctune_cexport_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
 
 void WriteText(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
@@ -69,7 +62,8 @@ ReplayResult ExportAndReplay(ControllerConfig c, const Scenario& sc, const std::
   TrajectoryRecorder rec;
   const SimResult res = Simulate(c, sc, SimOptions{}, &rec);
   EXPECT_TRUE(res.ok()) << tag << ": " << res.message;
-  const fs::path dir = TempDir(tag);
+  const test_util::TempDir tmp("smctune_cexport_" + tag + "_");
+  const fs::path& dir = tmp.path();
   WriteText(dir / "trajectory.csv", TrajectoryCsv(rec.samples));
   CExportOptions o;
   o.prefix = "ctl";
@@ -102,7 +96,6 @@ ReplayResult ExportAndReplay(ControllerConfig c, const Scenario& sc, const std::
     ++out.rows;
   }
   EXPECT_EQ(out.rows, static_cast<long>(rec.samples.size())) << tag;
-  fs::remove_all(dir);
   return out;
 }
 
@@ -159,7 +152,8 @@ struct LoadedController {
 
 double HarnessIae(const ControllerConfig& c, const Scenario& sc, CReal real,
                   const std::string& tag) {
-  const fs::path dir = TempDir(tag);
+  const test_util::TempDir tmp("smctune_cexport_" + tag + "_");
+  const fs::path& dir = tmp.path();
   CExportOptions o;
   o.prefix = "ctl";
   o.real = real;
@@ -216,7 +210,6 @@ double HarnessIae(const ControllerConfig& c, const Scenario& sc, CReal real,
     for (int i = 0; i < 2; ++i) x[i] += ts / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
     if (!(std::abs(x[0]) < std::numbers::pi / 2)) return std::nan("");
   }
-  fs::remove_all(dir);
   return iae;
 }
 

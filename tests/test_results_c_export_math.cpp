@@ -20,6 +20,7 @@
 
 #include "core/law_math.hpp"
 #include "results/c_export_text.hpp"
+#include "temp_dir.hpp"
 
 namespace smctune {
 namespace {
@@ -33,9 +34,6 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 class CMath {
  public:
   CMath() {
-    dir_ = fs::temp_directory_path() / ("smctune_cmath_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     c_export::Dialect d;
     d.prefix = "t";
     const std::string src =
@@ -64,7 +62,6 @@ class CMath {
   }
   ~CMath() {
     if (handle_) dlclose(handle_);
-    fs::remove_all(dir_);
   }
   bool ok() const { return handle_ && exp && log && tanh && sincos; }
   std::string Diagnostics() const {
@@ -78,7 +75,8 @@ class CMath {
   void (*sincos)(double, double*, double*) = nullptr;
 
  private:
-  fs::path dir_;
+  test_util::TempDir tmp_{"smctune_cmath_"};
+  const fs::path dir_ = tmp_.path();
   bool compiled_ = false;
   void* handle_ = nullptr;
 };

@@ -10,6 +10,7 @@
 #include "core/math.hpp"
 #include "results/compare_history.hpp"
 #include "results/csv.hpp"
+#include "temp_dir.hpp"
 #include "tuner/tune_report.hpp"
 
 namespace smctune {
@@ -82,11 +83,10 @@ TEST(Csv, HistoryWithCommasInNamesReadsBack) {
   bad.eval.ok = false;
   bad.eval.failure = "exception: bad \"x\", y\nz";
   h.rows = {ok, bad};
-  const std::filesystem::path p =
-      std::filesystem::temp_directory_path() / ("smctune_csv_" + std::to_string(::getpid()));
+  const test_util::TempDir tmp("smctune_csv_");
+  const std::filesystem::path p = tmp / "history.csv";
   std::ofstream(p) << HistoryCsv(h);
   const TuneHistory back = ReadTuneHistory(p.string(), {"pend,ulum.iae", "pend,ulum.effort"});
-  std::filesystem::remove(p);
   ASSERT_EQ(back.rows.size(), 2u);
   EXPECT_EQ(back.rows[0].cost, 0.25);
   EXPECT_TRUE(back.rows[0].ok);

@@ -23,6 +23,7 @@
 
 #include "core/math.hpp"
 #include "results/ensemble.hpp"
+#include "temp_dir.hpp"
 
 namespace smctune {
 namespace {
@@ -257,9 +258,8 @@ TEST(ResultsEnsemble, InlineBaseAndFullPaths) {
 // the working directory; a draw can move a step reference's time.
 TEST(ResultsEnsemble, RelativePathsResolveAgainstTheEnsembleFile) {
   namespace fs = std::filesystem;
-  const fs::path dir =
-      fs::temp_directory_path() / ("smctune_ens_paths_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const test_util::TempDir tmp("smctune_ens_paths_");
+  const fs::path& dir = tmp.path();
   fs::create_directories(dir / "studies");
   std::ofstream(dir / "studies" / "base.json") << R"({"name": "stepped", "duration": 2,
              "reference": {"type": "step", "time": 0.5, "size": 0.1}})";
@@ -287,7 +287,6 @@ TEST(ResultsEnsemble, RelativePathsResolveAgainstTheEnsembleFile) {
     EXPECT_THAT(err.what(),
                 ::testing::HasSubstr((dir / "base.json").string() + "\" is neither a built-in"));
   }
-  fs::remove_all(dir);
 }
 
 TEST(ResultsEnsemble, PlantDrawsKeepTheDesignModelAtTheBase) {

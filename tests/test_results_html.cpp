@@ -12,6 +12,7 @@
 #include "results/plots.hpp"
 #include "results/validation.hpp"
 #include "results/validation_plots.hpp"
+#include "temp_dir.hpp"
 
 namespace smctune {
 namespace {
@@ -126,20 +127,9 @@ TEST(ReportPage, HtmlPutsTheVerdictsFirstAndEscapesWhatItEmbeds) {
 }
 
 // A folder removed at the end of the test.
-class ReportFolderTest : public ::testing::Test {
+class ReportFolderTest : public test_util::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("smctune_html_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  void Write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-  }
-  fs::path dir_;
+  ReportFolderTest() : TempDirTest("smctune_html_") {}
 };
 
 ValidationRun Run(double iae, Outcome o = Outcome::kOk) {
@@ -181,9 +171,9 @@ TEST_F(ReportFolderTest, ValidateSectionReadsTheRunsBackAndUsesValidatesStatisti
   const ValidationData d = SmallValidation();
   Write("validation.json", ValidationJson(d).dump(2));
   Write("samples.csv", ValidationSamplesCsv(d));
-  EXPECT_EQ(DetectStudyFolder(dir_.string()).kind, StudyKind::kValidate);
+  EXPECT_EQ(DetectStudyFolder(tmp_.string()).kind, StudyKind::kValidate);
   Json tables = Json::object();
-  const ReportSection s = ValidateSection(dir_.string(), 3, tables);
+  const ReportSection s = ValidateSection(tmp_.string(), 3, tables);
   EXPECT_EQ(s.id, "validate-3");
   std::vector<std::string> ids;
   for (const ReportFigure& f : s.figures) ids.push_back(f.id);
@@ -226,7 +216,7 @@ TEST_F(ReportFolderTest, ValidateSectionRefusesARowOfAnotherSet) {
   Write("samples.csv", ValidationSamplesCsv(d) + "10,set9,ok,0,1,0,0,0,2,0,0,,0,,0,0,0,0\n");
   Json tables;
   try {
-    (void)ValidateSection(dir_.string(), 1, tables);
+    (void)ValidateSection(tmp_.string(), 1, tables);
     ADD_FAILURE() << "a row of an unknown set must be refused";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("samples.csv line 12: sample 10 of set \"set9\""));
@@ -247,9 +237,9 @@ TEST_F(ReportFolderTest, TuneSectionConvergesPerStartAndRanksTheHistory) {
         "0,0,0,100,0.5,1,1,ok,1,0,0\n0,0,1,110,0.5,0.8,0,ok,0,0,0\n0,0,2,120,0.6,0.7,1,ok,1,0,0\n"
         "1,0,0,5,0.1,,0,diverged,0,0,0\n1,0,1,50,0.3,0.9,1,ok,1,0,0\n"
         "1,0,2,120,0.6,0.5,1,ok,1,0,0\n");
-  EXPECT_EQ(DetectStudyFolder(dir_.string()).kind, StudyKind::kTune);
+  EXPECT_EQ(DetectStudyFolder(tmp_.string()).kind, StudyKind::kTune);
   Json tables = Json::object();
-  const ReportSection s = TuneSection(dir_.string(), 1, tables);
+  const ReportSection s = TuneSection(tmp_.string(), 1, tables);
   EXPECT_THAT(s.verdict_md, HasSubstr("**SPNFTSM tuned: cost 0.5 against the paper's 1 (-50.0%)"));
   EXPECT_EQ(tables["tune-1-convergence-start0"]["best"], (Json{1.0, 1.0, 0.7}));
   EXPECT_EQ(tables["tune-1-convergence-start0"]["cost"], (Json{1.0, nullptr, 0.7}));
@@ -277,22 +267,22 @@ TEST_F(ReportFolderTest, TuneSectionConvergesPerStartAndRanksTheHistory) {
 
 TEST_F(ReportFolderTest, FoldersThatAreNoStudyAreNamed) {
   try {
-    (void)DetectStudyFolder(dir_.string());
+    (void)DetectStudyFolder(tmp_.string());
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("holds none of comparison.json, validation.json"));
   }
-  EXPECT_THROW((void)DetectStudyFolder((dir_ / "missing").string()), InputError);
+  EXPECT_THROW((void)DetectStudyFolder((tmp_ / "missing").string()), InputError);
   Write("gains.json", "{}");
   Write("history.csv", "start\n");
   Json tables;
   try {
-    (void)TuneSection(dir_.string(), 1, tables);
+    (void)TuneSection(tmp_.string(), 1, tables);
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("gains.json has no \"tuning\" annotation"));
   }
-  EXPECT_THROW((void)BuildReportPage({dir_.string(), dir_.string() + "/."}), InputError);
+  EXPECT_THROW((void)BuildReportPage({tmp_.string(), tmp_.string() + "/."}), InputError);
 }
 
 TEST(ReportLabels, ThePendulumsUnitsAndAnExpressionPlantsUndeclaredInput) {

@@ -26,6 +26,7 @@
 #include "core/scenario.hpp"
 #include "results/json_io.hpp"
 #include "results/run_io.hpp"
+#include "temp_dir.hpp"
 
 namespace smctune {
 namespace {
@@ -146,19 +147,9 @@ std::string ScenarioError(const std::string& text) {
 }
 
 /// A fresh, empty directory under the system temp directory, removed afterwards.
-class TempDirTest : public ::testing::Test {
+class JsonFilesTest : public test_util::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("smctune-json-" + std::to_string(::getpid()) + "-" +
-                                        info->test_suite_name() + "-" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
+  JsonFilesTest() : TempDirTest("smctune_json_") {}
   std::vector<std::string> Entries(const fs::path& d) const {
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(d)) names.push_back(e.path().filename().string());
@@ -175,7 +166,6 @@ class TempDirTest : public ::testing::Test {
     std::ofstream out(p, std::ios::binary);
     out << text;
   }
-  fs::path dir_;
 };
 
 /// Every preset, with the atd differentiator, and with an estimated-model observer added.
@@ -499,16 +489,16 @@ TEST(GainSetJson, RejectsNonFiniteValuesSetThroughOverrides) {
 
 // ---- files -----------------------------------------------------------------------------------
 
-class ReadJsonFileTest : public TempDirTest {};
+class ReadJsonFileTest : public JsonFilesTest {};
 
 // A table reference from a CSV file: read against the scenario file's directory whatever the
 // working directory, written back as points, and bad rows named by line.
 TEST_F(ReadJsonFileTest, TableReferenceFileResolvesAgainstTheScenarioFile) {
-  fs::create_directories(dir_ / "sub");
-  Spit(dir_ / "sub" / "ref.csv", "t,x\n0,0\n0.5,1\n2,1\n");
-  Spit(dir_ / "sub" / "s.json",
+  fs::create_directories(tmp_ / "sub");
+  Spit(tmp_ / "sub" / "ref.csv", "t,x\n0,0\n0.5,1\n2,1\n");
+  Spit(tmp_ / "sub" / "s.json",
        R"({"duration": 2, "reference": {"type": "table", "file": "ref.csv"}})");
-  const Scenario s = LoadScenario((dir_ / "sub" / "s.json").string());
+  const Scenario s = LoadScenario((tmp_ / "sub" / "s.json").string());
   ASSERT_EQ(s.reference.points.size(), 3u);
   EXPECT_EQ(s.reference.points[1][0], 0.5);
   EXPECT_EQ(s.reference.Eval(0.25).r, 0.5);
@@ -516,21 +506,21 @@ TEST_F(ReadJsonFileTest, TableReferenceFileResolvesAgainstTheScenarioFile) {
   EXPECT_FALSE(j["reference"].contains("file"));
   EXPECT_EQ(j["reference"]["points"].dump(), "[[0.0,0.0],[0.5,1.0],[2.0,1.0]]");
 
-  Spit(dir_ / "sub" / "bad.csv", "t,x\n0,0\n0.5,one\n");
-  Spit(dir_ / "sub" / "b.json",
+  Spit(tmp_ / "sub" / "bad.csv", "t,x\n0,0\n0.5,one\n");
+  Spit(tmp_ / "sub" / "b.json",
        R"({"duration": 2, "reference": {"type": "table", "file": "bad.csv"}})");
-  EXPECT_THAT(InputErrorOf([&] { LoadScenario((dir_ / "sub" / "b.json").string()); }),
-              HasSubstr((dir_ / "sub" / "bad.csv").string() +
+  EXPECT_THAT(InputErrorOf([&] { LoadScenario((tmp_ / "sub" / "b.json").string()); }),
+              HasSubstr((tmp_ / "sub" / "bad.csv").string() +
                         " line 3: a row of a reference table is two numbers \"t,x\""));
-  Spit(dir_ / "sub" / "m.json",
+  Spit(tmp_ / "sub" / "m.json",
        R"({"duration": 2, "reference": {"type": "table", "file": "missing.csv"}})");
   EXPECT_THAT(
-      InputErrorOf([&] { LoadScenario((dir_ / "sub" / "m.json").string()); }),
-      HasSubstr("scenario.reference.file: cannot open " + (dir_ / "sub" / "missing.csv").string()));
+      InputErrorOf([&] { LoadScenario((tmp_ / "sub" / "m.json").string()); }),
+      HasSubstr("scenario.reference.file: cannot open " + (tmp_ / "sub" / "missing.csv").string()));
 }
 
 TEST_F(ReadJsonFileTest, ParsesAFileKeepingKeyOrder) {
-  const fs::path p = dir_ / "gains.json";
+  const fs::path p = tmp_ / "gains.json";
   Spit(p, R"({"controller": "NTSM", "gains": {"w": 500, "beta": 2}})");
   const Json j = ReadJsonFile(p.string());
   EXPECT_EQ(j.dump(), R"({"controller":"NTSM","gains":{"w":500,"beta":2}})");
@@ -540,7 +530,7 @@ TEST_F(ReadJsonFileTest, ParsesAFileKeepingKeyOrder) {
 }
 
 TEST_F(ReadJsonFileTest, ReportsMalformedJsonWithThePath) {
-  const fs::path p = dir_ / "bad.json";
+  const fs::path p = tmp_ / "bad.json";
   Spit(p, "{\"controller\": \"NTSM\",\n \"gains\": {\"w\": }\n}");
   const std::string msg = InputErrorOf([&] { ReadJsonFile(p.string()); });
   // The message names the field the parser was reading, and the line.
@@ -567,7 +557,7 @@ TEST_F(ReadJsonFileTest, BuildsTheSameDocumentAsNlohmannsParser) {
   const std::string text = R"({"z": 1, "a": -2, "u": 18446744073709551615, "f": 0.1,
     "s": "x\u00e9\"", "t": true, "n": null, "e": [], "o": {},
     "deep": [[1, {"b": [2.5e-300, "c"], "a": false}], {"k": {"j": [null]}}]})";
-  const fs::path p = dir_ / "doc.json";
+  const fs::path p = tmp_ / "doc.json";
   Spit(p, text);
   const Json got = ReadJsonFile(p.string()), want = Json::parse(text);
   EXPECT_EQ(got, want);
@@ -590,7 +580,7 @@ TEST_F(ReadJsonFileTest, BuildsTheSameDocumentAsNlohmannsParser) {
 // A key given twice in one object is refused with its path (nlohmann would keep the last), and
 // nothing may follow the document: garbage, or a NUL (which nlohmann's lexer takes for the end).
 TEST_F(ReadJsonFileTest, RejectsDuplicateKeysAndTrailingBytes) {
-  const fs::path p = dir_ / "gains.json";
+  const fs::path p = tmp_ / "gains.json";
   Spit(p, R"({"controller": "NTSM", "gains": {"k3": 1, "w": 500, "k3": 2}})");
   EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(p.string()); }),
             p.string() + ": duplicate key gains.k3");
@@ -625,7 +615,7 @@ TEST_F(ReadJsonFileTest, NamesAreBoundedAndMessagesQuoteAnExcerpt) {
   // An unknown key of 1 MB, and a malformed document with a 1 MB key.
   Json k = {{std::string(1 << 20, 'k'), 1}};
   EXPECT_LT(InputErrorOf([&] { ScenarioFromJson(k); }).size(), 2000u);
-  const fs::path p = dir_ / "long.json";
+  const fs::path p = tmp_ / "long.json";
   Spit(p, "{\"" + std::string(1 << 20, 'k') + "\": }");
   const std::string parse = InputErrorOf([&] { ReadJsonFile(p.string()); });
   EXPECT_THAT(parse, HasSubstr(": malformed JSON at kkk"));
@@ -635,7 +625,7 @@ TEST_F(ReadJsonFileTest, NamesAreBoundedAndMessagesQuoteAnExcerpt) {
 }
 
 TEST_F(ReadJsonFileTest, RejectsDeepNestingBeforeParsing) {
-  const fs::path p = dir_ / "deep.json";
+  const fs::path p = tmp_ / "deep.json";
   // 10^6 nested arrays would overflow the stack of anything recursive that touched them.
   Spit(p, "{\"tuning\": " + std::string(1000000, '[') + std::string(1000000, ']') + "}");
   EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(p.string()); }),
@@ -652,12 +642,12 @@ TEST_F(ReadJsonFileTest, RejectsDeepNestingBeforeParsing) {
 TEST_F(ReadJsonFileTest, ReadsOnlyRegularFilesOfBoundedSize) {
   EXPECT_EQ(InputErrorOf([&] { ReadJsonFile("/dev/zero"); }),
             "cannot read /dev/zero: not a regular file");
-  const fs::path fifo = dir_ / "fifo";
+  const fs::path fifo = tmp_ / "fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   // Opened without blocking and refused: a FIFO would otherwise wait for a writer forever.
   EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(fifo.string()); }),
             "cannot read " + fifo.string() + ": not a regular file");
-  const fs::path big = dir_ / "big.json";
+  const fs::path big = tmp_ / "big.json";
   {
     std::ofstream out(big);
     out << "[" << std::string(kMaxInputFileBytes, ' ') << "]";
@@ -667,11 +657,11 @@ TEST_F(ReadJsonFileTest, ReadsOnlyRegularFilesOfBoundedSize) {
 }
 
 TEST_F(ReadJsonFileTest, ReportsMissingFilesAndDirectories) {
-  const fs::path missing = dir_ / "nope.json";
+  const fs::path missing = tmp_ / "nope.json";
   EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(missing.string()); }),
             "cannot open " + missing.string() + ": No such file or directory");
-  EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(dir_.string()); }),
-            "cannot read " + dir_.string() + ": Is a directory");
+  EXPECT_EQ(InputErrorOf([&] { ReadJsonFile(tmp_.string()); }),
+            "cannot read " + tmp_.string() + ": Is a directory");
 }
 
 // ---- scenarios -------------------------------------------------------------------------------
@@ -1000,51 +990,51 @@ TEST(SetOverride, RejectsBadAssignmentsAndLeavesTheJsonUnchanged) {
 
 // ---- atomic writes ---------------------------------------------------------------------------
 
-class AtomicWriteTest : public TempDirTest {};
+class AtomicWriteTest : public JsonFilesTest {};
 
 TEST_F(AtomicWriteTest, WritesExactContentAndLeavesNoTempFile) {
-  const fs::path p = dir_ / "summary.json";
+  const fs::path p = tmp_ / "summary.json";
   WriteFileAtomic(p.string(), "first\n");
   EXPECT_EQ(Slurp(p), "first\n");
   std::string big(3 * 1024 * 1024 + 17, '\0');
   for (std::size_t i = 0; i < big.size(); ++i) big[i] = static_cast<char>(i * 31 + 7);
   WriteFileAtomic(p.string(), big);  // overwrites
   EXPECT_EQ(Slurp(p), big);
-  WriteFileAtomic((dir_ / "empty.txt").string(), "");
-  EXPECT_EQ(fs::file_size(dir_ / "empty.txt"), 0u);
-  EXPECT_EQ(Entries(dir_), (std::vector<std::string>{"empty.txt", "summary.json"}));
+  WriteFileAtomic((tmp_ / "empty.txt").string(), "");
+  EXPECT_EQ(fs::file_size(tmp_ / "empty.txt"), 0u);
+  EXPECT_EQ(Entries(tmp_), (std::vector<std::string>{"empty.txt", "summary.json"}));
 }
 
 TEST_F(AtomicWriteTest, FailsNamingThePathAndLeavesNothingBehind) {
   // Missing parent directory: the temporary file cannot be created.
-  const fs::path missing = dir_ / "no-such-dir" / "out.json";
+  const fs::path missing = tmp_ / "no-such-dir" / "out.json";
   const std::string msg = InputErrorOf([&] { WriteFileAtomic(missing.string(), "x"); });
   EXPECT_THAT(msg, StartsWith("cannot write " + missing.string() + ": "));
   EXPECT_THAT(msg, HasSubstr("No such file or directory"));
 
   // Target is a directory: the temporary is written, the rename fails, the temporary goes.
-  fs::create_directory(dir_ / "taken");
-  fs::path taken = dir_ / "taken";
+  fs::create_directory(tmp_ / "taken");
+  fs::path taken = tmp_ / "taken";
   const std::string msg2 = InputErrorOf([&] { WriteFileAtomic(taken.string(), "content"); });
   EXPECT_THAT(msg2, StartsWith("cannot write " + taken.string() + ": renaming "));
-  EXPECT_EQ(Entries(dir_), (std::vector<std::string>{"taken"}));
+  EXPECT_EQ(Entries(tmp_), (std::vector<std::string>{"taken"}));
   EXPECT_TRUE(fs::is_empty(taken));
 
   // Parent is a regular file.
-  Spit(dir_ / "file", "keep");
-  const fs::path under_file = dir_ / "file" / "out.json";
+  Spit(tmp_ / "file", "keep");
+  const fs::path under_file = tmp_ / "file" / "out.json";
   EXPECT_THAT(InputErrorOf([&] { WriteFileAtomic(under_file.string(), "x"); }),
               HasSubstr("cannot write " + under_file.string() + ": cannot create temporary"));
-  EXPECT_EQ(Slurp(dir_ / "file"), "keep");
-  EXPECT_EQ(Entries(dir_), (std::vector<std::string>{"file", "taken"}));
+  EXPECT_EQ(Slurp(tmp_ / "file"), "keep");
+  EXPECT_EQ(Entries(tmp_), (std::vector<std::string>{"file", "taken"}));
 }
 
 // ---- output directories ----------------------------------------------------------------------
 
-class OutputDirTest : public TempDirTest {};
+class OutputDirTest : public JsonFilesTest {};
 
 TEST_F(OutputDirTest, CreatesNestedDirectoriesAndLeavesThemEmpty) {
-  const fs::path out = dir_ / "a" / "b" / "c";
+  const fs::path out = tmp_ / "a" / "b" / "c";
   EnsureOutputDir(out.string());
   EXPECT_TRUE(fs::is_directory(out));
   EXPECT_TRUE(fs::is_empty(out));  // the probe file is gone
@@ -1053,15 +1043,15 @@ TEST_F(OutputDirTest, CreatesNestedDirectoriesAndLeavesThemEmpty) {
 }
 
 TEST_F(OutputDirTest, FailsClearlyUnderARegularFile) {
-  Spit(dir_ / "file", "keep");
-  const fs::path under = dir_ / "file" / "x";
+  Spit(tmp_ / "file", "keep");
+  const fs::path under = tmp_ / "file" / "x";
   EXPECT_EQ(InputErrorOf([&] { EnsureOutputDir(under.string()); }),
             "cannot write to output directory " + under.string() + ": Not a directory");
-  const std::string msg = InputErrorOf([&] { EnsureOutputDir((dir_ / "file").string()); });
+  const std::string msg = InputErrorOf([&] { EnsureOutputDir((tmp_ / "file").string()); });
   EXPECT_THAT(msg,
-              StartsWith("cannot write to output directory " + (dir_ / "file").string() + ": "));
-  EXPECT_EQ(Slurp(dir_ / "file"), "keep");
-  EXPECT_EQ(Entries(dir_), (std::vector<std::string>{"file"}));
+              StartsWith("cannot write to output directory " + (tmp_ / "file").string() + ": "));
+  EXPECT_EQ(Slurp(tmp_ / "file"), "keep");
+  EXPECT_EQ(Entries(tmp_), (std::vector<std::string>{"file"}));
 
   if (fs::is_regular_file("/etc/passwd")) {  // never create directories under /etc by accident
     EXPECT_EQ(InputErrorOf([] { EnsureOutputDir("/etc/passwd/x"); }),

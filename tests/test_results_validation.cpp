@@ -15,6 +15,7 @@
 #include "core/math.hpp"
 #include "results/validation.hpp"
 #include "results/validation_plots.hpp"
+#include "temp_dir.hpp"
 
 namespace smctune {
 namespace {
@@ -464,10 +465,8 @@ TEST(ResultsValidation, PlotDataFilesHaveTheirRows) {
 
 TEST(ResultsValidation, PlotsWithoutGnuplotAreDataAndScriptsAndTheReportSaysSo) {
   namespace fs = std::filesystem;
-  const fs::path dir =
-      fs::temp_directory_path() / ("smctune_valplots_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const test_util::TempDir tmp("smctune_valplots_");
+  const std::filesystem::path& dir = tmp.path();
   const ValidationData d = SmallData();
   const ValidationPlots p = MakeValidationPlots(d);
   const std::string old_path = std::getenv("PATH") ? std::getenv("PATH") : "";
@@ -491,7 +490,6 @@ TEST(ResultsValidation, PlotsWithoutGnuplotAreDataAndScriptsAndTheReportSaysSo) 
   EXPECT_THAT(md, HasSubstr("[gp](plots/iae_cdf.gp) |"));
   EXPECT_EQ(md.find("!["), std::string::npos);  // nothing to show inline
   EXPECT_EQ(md.find("## Verdict"), md.find("## "));
-  fs::remove_all(dir);
 }
 
 TEST(ResultsValidation, TrainRangeAnnotation) {

@@ -14,6 +14,7 @@
 #include "core/batch_simulator.hpp"
 #include "core/math.hpp"
 #include "objectives/cost.hpp"
+#include "temp_dir.hpp"
 #include "tuner/batch_evaluator.hpp"
 #include "tuner/study_store.hpp"
 #include "tuner/tuning_problem.hpp"
@@ -207,9 +208,8 @@ TEST(TunerEvaluateBatch, RunCodecRoundTripsExactlyAndRejectsTruncatedBytes) {
 }
 
 TEST(TunerEvaluateBatch, StudyStoreAnswersStoredPointsAndBatchesTheRest) {
-  const fs::path db =
-      fs::temp_directory_path() / ("smctune_batch_store_" + std::to_string(::getpid()) + ".db");
-  fs::remove(db);
+  const test_util::TempDir tmp("smctune_batch_store_");
+  const fs::path db = tmp / "study.db";
   {
     const SimulationTuningProblem p(MixedSetup(std::make_shared<SerialBatchEvaluator>()));
     const std::vector<std::vector<double>> xs = MixedPoints(p);
@@ -226,9 +226,6 @@ TEST(TunerEvaluateBatch, StudyStoreAnswersStoredPointsAndBatchesTheRest) {
     cached.EvaluateBatch(xs);  // now every point is stored
     EXPECT_EQ(cached.hits(), 5 + static_cast<long>(xs.size()));
   }
-  fs::remove(db);
-  fs::remove(db.string() + "-wal");
-  fs::remove(db.string() + "-shm");
 }
 
 }  // namespace

@@ -177,16 +177,9 @@ TEST(TunerPareto, TinyRunIsDeterministicAndIndependentOfThreads) {
 using cli_test::CmdResult;
 using cli_test::Slurp;
 
-class ParetoCli : public ::testing::Test {
+class ParetoCli : public cli_test::TempDirTest {
  protected:
-  void SetUp() override {
-    tmp_ = fs::temp_directory_path() /
-           ("smctune_pareto_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
-  }
-  void TearDown() override { fs::remove_all(tmp_); }
+  ParetoCli() : TempDirTest("smctune_pareto_") {}
   CmdResult Run(const std::string& args) { return cli_test::Smctune(args, tmp_); }
   void ExpectBadInput(const std::string& args, const std::string& needle, const fs::path& out) {
     const CmdResult r = Run(args);
@@ -196,7 +189,6 @@ class ParetoCli : public ::testing::Test {
     EXPECT_FALSE(fs::exists(out)) << args;
     EXPECT_FALSE(fs::exists(out.string() + ".partial")) << args;
   }
-  fs::path tmp_;
 };
 
 TEST_F(ParetoCli, FrontPointsReplayWithSimulateAndPickWritesAGainSet) {

@@ -16,6 +16,7 @@
 #include <limits>
 
 #include "core/math.hpp"
+#include "temp_dir.hpp"
 #include "tuner/study_store.hpp"
 #include "tuner/tune_report.hpp"
 
@@ -61,9 +62,8 @@ StudyStore::History SampleHistory() {
 }
 
 TEST(StudyStoreHistory, ExportIsByteIdenticalToTheRowsTheRunHeld) {
-  const fs::path dir = fs::temp_directory_path() / ("smctune_store_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const test_util::TempDir tmp("smctune_store_");
+  const std::filesystem::path& dir = tmp.path();
   const StudyStore::History h = SampleHistory();
   StudyStore::History sorted = h;
   std::stable_sort(sorted.rows.begin(), sorted.rows.end(), [](const auto& a, const auto& b) {
@@ -101,28 +101,22 @@ TEST(StudyStoreHistory, ExportIsByteIdenticalToTheRowsTheRunHeld) {
   shorter.rows.resize(1);
   store.SetHistory(shorter);
   EXPECT_EQ(store.GetHistory().rows.size(), 1u);
-  fs::remove_all(dir);
 }
 
 TEST(StudyStoreHistory, AStoreWithoutHistoryExportsTheHeaderOnly) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("smctune_store_empty_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const test_util::TempDir tmp("smctune_store_empty_");
+  const std::filesystem::path& dir = tmp.path();
   StudyStore store((dir / "study.db").string());
   EXPECT_EQ(HistoryCsv(store.GetHistory()),
             "start,stage,index,cost,feasible,outcome,accepted_best,artefact,wall_seconds\n");
-  fs::remove_all(dir);
 }
 
 // A full disk (the hook caps the database at its size, so SQLite itself answers "database or
 // disk is full"): the evaluation being recorded is sound, so recording it never throws into the
 // candidate; the failure is kept, reported once, and every batch committed before it stays.
 TEST(StudyStoreWrites, AFailedWriteStopsRecordingAndKeepsTheCommittedBatches) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("smctune_store_full_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const test_util::TempDir tmp("smctune_store_full_");
+  const std::filesystem::path& dir = tmp.path();
   const std::string db = (dir / "study.db").string();
   auto eval = [](int i) {
     ProblemEvaluation e;
@@ -161,22 +155,17 @@ TEST(StudyStoreWrites, AFailedWriteStopsRecordingAndKeepsTheCommittedBatches) {
     EXPECT_EQ(e->cost, eval(i).cost);
   }
   EXPECT_FALSE(back.FindEvaluation(point(static_cast<int>(back.loaded()))).has_value());
-  fs::remove_all(dir);
 }
 
 // ---- damage: nothing damaged is replayed -------------------------------------------------------
 
-class StudyStoreDamage : public ::testing::Test {
+class StudyStoreDamage : public test_util::TempDirTest {
  protected:
+  StudyStoreDamage() : TempDirTest("smctune_store_damage_") {}
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("smctune_store_damage_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    db_ = (dir_ / "study.db").string();
+    TempDirTest::SetUp();
+    db_ = (tmp_ / "study.db").string();
   }
-  void TearDown() override { fs::remove_all(dir_); }
   static ProblemEvaluation Eval(int i) {
     ProblemEvaluation e;
     e.ok = true;
@@ -213,7 +202,6 @@ class StudyStoreDamage : public ::testing::Test {
     }
     return "";
   }
-  fs::path dir_;
   std::string db_;
 };
 
