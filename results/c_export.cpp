@@ -1,6 +1,6 @@
-// The C export (results/c_export.hpp): the state layout, the constants, the design model, the
-// held-input derivative, the RK4 advance and the step, assembled from the gain set and the
-// scenario. The fixed pieces are in c_export_kernels.cpp.
+// The C export (results/c_export.hpp): the state layout, the constants, the design model's
+// translation, the header and the assembly of the source, from the gain set and the scenario.
+// The law's functions are in c_export_law.cpp, the fixed pieces in c_export_kernels.cpp.
 #include "results/c_export.hpp"
 
 #include <cctype>
@@ -12,6 +12,7 @@
 #include "core/law_parts.hpp"
 #include "core/parameters.hpp"
 #include "core/plant_expression.hpp"
+#include "results/c_export_generator.hpp"
 #include "results/c_export_text.hpp"
 #include "results/c_expression.hpp"
 #include "results/run_io.hpp"
@@ -30,10 +31,8 @@ bool CExportOptions::IsValid(std::string* error) const {
   return false;
 }
 
+namespace c_export {
 namespace {
-
-using c_export::Dialect;
-using c_export::Subst;
 
 // Shortest round-trip text (std::to_chars) of the value in the real type: 0.1, not
 // 0.10000000000000001; a C floating literal (".0" added to an integer).
@@ -47,16 +46,6 @@ std::string ShortestLiteral(T v) {
 }
 std::string LiteralDouble(double v) { return ShortestLiteral(v); }
 std::string LiteralFloat(double v) { return ShortestLiteral(static_cast<float>(v)) + "f"; }
-
-// Offsets of the controller's ODE states in NAME_state.z (the simulator's block order).
-struct Layout {
-  std::size_t m = 0;         // RBF nodes (0: exact model)
-  std::size_t w = 0, v = 0;  // W, V
-  std::size_t obs = 0;       // x2_hat, d_hat
-  std::size_t atd = 0;       // z0..z3, I
-  std::size_t n = 0;         // total
-  bool rbf = false, observer = false, atd_on = false, estimated = false;
-};
 
 Layout MakeLayout(const ControllerConfig& c) {
   Layout l;
@@ -81,61 +70,34 @@ Layout MakeLayout(const ControllerConfig& c) {
   return l;
 }
 
-std::string Idx(std::size_t base, std::size_t off) { return std::to_string(base + off); }
+}  // namespace
 
-class Generator {
- public:
-  Generator(const ControllerConfig& c, const Scenario& sc, const CExportOptions& o)
-      : c_(c), sc_(sc), o_(o), l_(MakeLayout(c)) {
-    d_.is_float = o.real == CReal::kFloat;
-    d_.real = d_.is_float ? "float" : "double";
-    d_.suffix = d_.is_float ? "f" : "";
-    d_.prefix = o.prefix;
-    lit_ = d_.is_float ? &LiteralFloat : &LiteralDouble;
-    needs_design_ = c.model == ModelKind::kExact || (l_.observer && !l_.estimated);
-    if (needs_design_) TranslateDesign();
-  }
+Generator::Generator(const ControllerConfig& c, const Scenario& sc, const CExportOptions& o)
+    : c_(c), sc_(sc), o_(o), l_(MakeLayout(c)) {
+  d_.is_float = o.real == CReal::kFloat;
+  d_.real = d_.is_float ? "float" : "double";
+  d_.suffix = d_.is_float ? "f" : "";
+  d_.prefix = o.prefix;
+  lit_ = d_.is_float ? &LiteralFloat : &LiteralDouble;
+  needs_design_ = c.model == ModelKind::kExact || (l_.observer && !l_.estimated);
+  if (needs_design_) TranslateDesign();
+}
 
-  CExportFiles Files() {
-    CExportFiles f;
-    f.header = Subst(Header(), d_);
-    f.source = Subst(Source(), d_);
-    f.replay = Subst(c_export::ReplayProgram(c_.reference_filter == ReferenceFilter::kNone), d_);
-    f.readme = Subst(Readme(), d_);
-    return f;
-  }
+CExportFiles Generator::Files() {
+  CExportFiles f;
+  f.header = Subst(Header(), d_);
+  f.source = Subst(Source(), d_);
+  f.replay = Subst(ReplayProgram(c_.reference_filter == ReferenceFilter::kNone), d_);
+  f.readme = Subst(Readme(), d_);
+  return f;
+}
 
- private:
-  std::string L(double v) const { return lit_(v); }
-
-  std::string Provenance() const {
-    return " * Exported by smctune " + SmctuneVersion() + " (" + SmctuneGitCommit() +
-           ") from the gain set " + o_.gains_label + "\n * (controller " + c_.name +
-           ", tuned on the " + ToString(c_.realisation) + " realisation, gain_set_fnv1a64 " +
-           GainSetHash(c_) + ") on the scenario " + o_.scenario_label + ".\n";
-  }
-
-  std::string Header() const;
-  std::string Source() const;
-  std::string Readme() const;
-  std::string Constants() const;
-  std::string DesignFunction() const;
-  std::string RbfFunctions() const;
-  std::string Derivative() const;
-  std::string Step() const;
-  void TranslateDesign();
-
-  const ControllerConfig& c_;
-  const Scenario& sc_;
-  const CExportOptions& o_;
-  Layout l_;
-  Dialect d_;
-  std::string (*lit_)(double) = nullptr;
-  bool needs_design_ = false;
-  // The design model as C: an expression plant's f and b, the parameters they read.
-  CExpression f_, b_;
-  std::vector<std::pair<std::string, double>> plant_params_;
-};
+std::string Generator::Provenance() const {
+  return " * Exported by smctune " + SmctuneVersion() + " (" + SmctuneGitCommit() +
+         ") from the gain set " + o_.gains_label + "\n * (controller " + c_.name +
+         ", tuned on the " + ToString(c_.realisation) + " realisation, gain_set_fnv1a64 " +
+         GainSetHash(c_) + ") on the scenario " + o_.scenario_label + ".\n";
+}
 
 void Generator::TranslateDesign() {
   const PlantSpec& spec = sc_.DesignModelSpec();
@@ -248,173 +210,6 @@ std::string Generator::Constants() const {
   return out + "\n";
 }
 
-std::string Generator::DesignFunction() const {
-  std::string out =
-      "/* The design model's f and b at the measurement (docs/spec.md section 2). */\n"
-      "static void smc_design(@R x1, @R x2, @R *f, @R *b) {\n  (void)x1;\n  (void)x2;\n";
-  if (std::holds_alternative<InvertedPendulum::Params>(sc_.DesignModelSpec())) {
-    out += R"(  {
-    const @R inv_m = (@R)1 / (plant_mc + plant_mp);
-    @R sn, cs, inv_den;
-)";
-    out += d_.is_float ? "    sn = sinf(x1);\n    cs = cosf(x1);\n"
-                       : "    smc_sincos(x1, &sn, &cs);\n";
-    out += R"(    inv_den = (@R)1 / (plant_l * ((@R)4 / (@R)3 - plant_mp * cs * cs * inv_m));
-    *f = (plant_g * sn - plant_mp * plant_l * x2 * x2 * cs * sn * inv_m) * inv_den;
-    *b = cs * inv_m * inv_den;
-  }
-}
-)";
-    return out;
-  }
-  return out + "  *f = " + f_.text + ";\n  *b = " + b_.text + ";\n}\n";
-}
-
-std::string Generator::RbfFunctions() const {
-  const std::string m = std::to_string(l_.m);
-  return "/* RBF basis h_j(x) = exp(-|x - c_j|^2 / (2 g_j^2)) and a^T h (docs/spec.md section 6;\n"
-         " * core/law_parts.hpp RbfBasis, RbfDot). */\n"
-         "static void smc_basis(@R x1, @R x2, @R *h) {\n  int j;\n  for (j = 0; j < " +
-         m +
-         "; ++j) {\n    const @R d1 = x1 - rbf_c1[j];\n    const @R d2 = x2 - rbf_c2[j];\n"
-         "    h[j] = smc_exp(-(d1 * d1 + d2 * d2) * rbf_inv_two_g2[j]);\n  }\n}\n"
-         "static @R smc_dot(const @R *a, const @R *h) {\n  @R s = 0;\n  int j;\n"
-         "  for (j = 0; j < " +
-         m + "; ++j) s += a[j] * h[j];\n  return s;\n}\n";
-}
-
-std::string Generator::Derivative() const {
-  std::string out =
-      "/* The inputs held over the period: measurement, command, reference sample, G s. */\n"
-      "typedef struct {\n  @R x1, x2, u, v, gs, f, b;\n";
-  if (l_.rbf) out += "  @R h[" + std::to_string(l_.m) + "];\n";
-  out +=
-      "} smc_held;\n\n/* z' with every input held (core/discrete_realisation.hpp "
-      "HeldControllerDerivative). */\n"
-      "static void smc_derivative(const smc_held *hd, const @R *z, @R *dz) {\n"
-      "  (void)z; /* W and V alone do not read the state */\n";
-  if (l_.rbf)
-    out +=
-        "  {\n    const @R kw = rbf_r1 * hd->gs, kv = rbf_r2 * hd->gs * hd->u;\n    int j;\n"
-        "    for (j = 0; j < " +
-        std::to_string(l_.m) +
-        "; ++j) {\n"
-        "      dz[" +
-        Idx(l_.w, 0) +
-        " + j] = kw * hd->h[j];\n"
-        "      dz[" +
-        Idx(l_.v, 0) + " + j] = kv * hd->h[j];\n    }\n  }\n";
-  if (l_.observer) {
-    const std::string o0 = Idx(l_.obs, 0), o1 = Idx(l_.obs, 1);
-    out += l_.estimated ? "  {\n    const @R mf = smc_dot(z + " + Idx(l_.w, 0) +
-                              ", hd->h);\n    const @R mb = smc_max2(smc_dot(z + " + Idx(l_.v, 0) +
-                              ", hd->h), rbf_b_floor);\n"
-                        : "  {\n    const @R mf = hd->f, mb = hd->b;\n";
-    // core/law_parts.hpp ObserverDerivative, with Derive's 1 / R.
-    out +=
-        "    const @R inv_r = (@R)1 / observer_R;\n"
-        "    dz[" +
-        o0 + "] = mf + mb * hd->u + z[" + o1 + "];\n    dz[" + o1 +
-        "] = -observer_R * observer_R *\n             (observer_a1 * smc_tanh(observer_b1 * (z[" +
-        o0 + "] - hd->x2)) +\n              observer_a2 * smc_tanh(observer_b2 * z[" + o1 +
-        "] * inv_r));\n  }\n";
-  }
-  if (l_.atd_on) {
-    auto z = [&](int i) { return "z[" + Idx(l_.atd, i) + "]"; };
-    auto dz = [&](int i) { return "dz[" + Idx(l_.atd, i) + "]"; };
-    // core/law_parts.hpp AtdDerivative, with Derive's b / 2, 1 / R and R^2.
-    out +=
-        "  {\n    const @R hb = (@R)0.5 * differentiator_b;\n"
-        "    const @R ir = (@R)1 / differentiator_R;\n"
-        "    const @R r2 = differentiator_R * differentiator_R;\n"
-        "    const @R sum = (@R)0.5 * (differentiator_a0 * smc_tanh(hb * (" +
-        z(0) + " - " + z(4) +
-        ")) +\n                              differentiator_a1 * smc_tanh(hb * " + z(1) +
-        " * ir) +\n                              differentiator_a2 * smc_tanh(hb * " + z(2) +
-        " * ir * ir) +\n                              differentiator_a3 * smc_tanh(hb * " + z(3) +
-        " * ir * ir * ir));\n" + "    " + dz(0) + " = " + z(1) + ";\n    " + dz(1) + " = " + z(2) +
-        ";\n    " + dz(2) + " = " + z(3) + ";\n    " + dz(3) + " = -r2 * r2 * sum;\n    " + dz(4) +
-        " = hd->v;\n  }\n";
-  }
-  out += "}\n\n";
-  out +=
-      R"(/* One classical RK4 step of length Ts with the inputs held (core/law_parts.hpp Rk4Step). */
-static void smc_advance(@R *z, const smc_held *hd) {
-  @R k1[@P_STATES], k2[@P_STATES], k3[@P_STATES], k4[@P_STATES], zt[@P_STATES];
-  int i;
-  smc_derivative(hd, z, k1);
-  for (i = 0; i < @P_STATES; ++i) zt[i] = z[i] + (@R)0.5 * @P_SAMPLE_TIME * k1[i];
-  smc_derivative(hd, zt, k2);
-  for (i = 0; i < @P_STATES; ++i) zt[i] = z[i] + (@R)0.5 * @P_SAMPLE_TIME * k2[i];
-  smc_derivative(hd, zt, k3);
-  for (i = 0; i < @P_STATES; ++i) zt[i] = z[i] + @P_SAMPLE_TIME * k3[i];
-  smc_derivative(hd, zt, k4);
-  for (i = 0; i < @P_STATES; ++i)
-    z[i] += @P_SAMPLE_TIME / (@R)6 * (k1[i] + (@R)2 * (k2[i] + k3[i]) + k4[i]);
-}
-
-)";
-  return out;
-}
-
-std::string Generator::Step() const {
-  const ReferenceFilter rf = c_.reference_filter;
-  std::string out;
-  if (rf == ReferenceFilter::kNone)
-    out += "@R @P_step_ref(@P_state *s, @R x1, @R x2, @R r, @R r_dot, @R r_ddot) {\n";
-  else
-    out += "@R @P_step(@P_state *s, @R x1, @R x2, @R r) {\n";
-  out += "  @R xd, xd_dot, xd_ddot, e1, e2, f_hat, b_hat, sv, g, nn, bracket, u;\n";
-  if (l_.observer) out += "  @R d_hat;\n";
-  if (l_.n > 0) out += "  smc_held hd;\n";
-  out += "  /* The reference triple (docs/spec.md section 8). */\n";
-  if (rf == ReferenceFilter::kNone) {
-    out += "  xd = r;\n  xd_dot = r_dot;\n  xd_ddot = r_ddot;\n";
-  } else if (rf == ReferenceFilter::kFd) {
-    out +=
-        "  xd = r;\n  xd_dot = 0;\n  xd_ddot = 0;\n"
-        "  if (s->k >= 1) xd_dot = (r - s->v1) / @P_SAMPLE_TIME;\n"
-        "  if (s->k >= 2) xd_ddot = (r - (@R)2 * s->v1 + s->v2) / fd_ts2;\n"
-        "  s->v2 = s->v1;\n  s->v1 = r;\n";
-  } else {
-    out += "  xd = s->z[" + Idx(l_.atd, 1) + "];\n  xd_dot = s->z[" + Idx(l_.atd, 2) +
-           "];\n  xd_ddot = s->z[" + Idx(l_.atd, 3) + "];\n";
-  }
-  out +=
-      "  e1 = x1 - xd;\n  e2 = x2 - xd_dot;\n  /* f_hat, b_hat (docs/spec.md sections 5, 6). */\n";
-  if (l_.rbf) {
-    out += "  smc_basis(x1, x2, hd.h);\n  {\n    const @R b_raw = smc_dot(s->z + " + Idx(l_.v, 0) +
-           ", hd.h);\n    b_hat = !(b_raw >= rbf_b_floor) ? rbf_b_floor : b_raw;\n  }\n"
-           "  f_hat = smc_dot(s->z + " +
-           Idx(l_.w, 0) + ", hd.h);\n";
-    out += needs_design_ ? "  smc_design(x1, x2, &hd.f, &hd.b);\n" : "  hd.f = 0;\n  hd.b = 0;\n";
-  } else {
-    out += "  smc_design(x1, x2, &f_hat, &b_hat);\n";
-    if (l_.n > 0) out += "  hd.f = f_hat;\n  hd.b = b_hat;\n";
-  }
-  out +=
-      "  /* The control law (docs/spec.md section 5). */\n  smc_surface(e1, e2, &sv, &g, &nn);\n"
-      "  bracket = f_hat + nn + smc_reaching(sv) - xd_ddot;\n";
-  if (l_.observer)
-    out += "  d_hat = s->z[" + Idx(l_.obs, 1) + "];\n  bracket += gains_k * d_hat;\n";
-  out += "  u = -bracket / b_hat;\n";
-  if (std::isfinite(sc_.actuator.u_limit))
-    out += "  if (fabs@f(u) > @P_U_LIMIT) u = copysign@f(@P_U_LIMIT, u);\n";
-  if (l_.n > 0)
-    out +=
-        "  /* z_k -> z_{k+1} from the sampled data (core/discrete_realisation.hpp). */\n"
-        "  hd.x1 = x1;\n  hd.x2 = x2;\n  hd.u = u;\n  hd.v = r;\n  hd.gs = g * sv;\n"
-        "  smc_advance(s->z, &hd);\n";
-  else
-    out += "  (void)g; /* G drives the adaptation only */\n";
-  out += "  ++s->k;\n  return u;\n}\n";
-  if (rf == ReferenceFilter::kNone)
-    out +=
-        "\n@R @P_step(@P_state *s, @R x1, @R x2, @R r) { return @P_step_ref(s, x1, x2, r, 0, 0); "
-        "}\n";
-  return out;
-}
-
 std::string Generator::Source() const {
   std::string src = "/* @P.c: the discrete-time sliding-mode controller " + c_.name +
                     " (docs/export.md); see @P.h.\n" + Provenance() +
@@ -461,13 +256,13 @@ std::string Generator::Readme() const {
                           ToString(c_.realisation), o_.gains_label, o_.scenario_label);
 }
 
-}  // namespace
+}  // namespace c_export
 
 CExportFiles ExportController(const ControllerConfig& c, const Scenario& sc,
                               const CExportOptions& o) {
   std::string err;
   if (!o.IsValid(&err) || !c.IsValid(&err) || !sc.IsValid(&err)) throw InputError(err);
-  return Generator(c, sc, o).Files();
+  return c_export::Generator(c, sc, o).Files();
 }
 
 }  // namespace smctune
