@@ -146,6 +146,109 @@ Json ConstraintsJson(const Json& texts, const Metrics& m, const Metrics& p, doub
   return out;
 }
 
+// The set's cost against the paper's on this run, into j (cost, paper_cost, cost_rel_pct,
+// objectives; cost_note when the objective cannot be evaluated); returns the cost's status
+// (better, worse or equal).
+std::string AddCost(const Json& tuning, const Metrics& m, const Metrics& p, double T, Json* out) {
+  Json& j = *out;
+  std::string status = "equal";
+  try {
+    CostSpec spec;
+    spec.terms = ParseObjective(tuning["objective"].get<std::string>());
+    const double c = CompositeCost(spec, {m}, {p}, {T});
+    const double cp = spec.WeightSum();
+    j["cost"] = JNum(c);
+    j["paper_cost"] = JNum(cp);
+    j["cost_rel_pct"] = JNum(Rel(c, cp));
+    const double r = Rel(c, cp);
+    if (r < -kCompareWorseThresholdPct) status = "better";
+    if (r > kCompareWorseThresholdPct) status = "worse";
+    for (const CostTerm& t : spec.terms) {
+      const double a = m.Get(t.metric, T), b = p.Get(t.metric, T);
+      j["objectives"].push_back({{"metric", t.metric},
+                                 {"weight", t.weight},
+                                 {"value", JNum(a)},
+                                 {"paper", JNum(b)},
+                                 {"rel_change_pct", JNum(Rel(a, b))}});
+    }
+  } catch (const InputError& e) {
+    j["cost_note"] = std::string("objective not evaluated: ") + e.what();
+  }
+  return status;
+}
+
+// The set's scenario-scope constraints that parse (none for an ensemble-tuned set: they are
+// validate's to judge).
+std::vector<std::string> TunedLimits(const Json& tuning) {
+  const bool ensemble_tuned = tuning["ensemble_tuned"].get<bool>();
+  std::vector<std::string> tuned;
+  for (const Json& tx : tuning["constraints"]) {
+    if (ensemble_tuned) break;
+    try {
+      (void)ParseConstraint(tx.get<std::string>());
+      tuned.push_back(tx.get<std::string>());
+    } catch (const InputError&) {  // listed as not evaluated by ConstraintsJson
+    }
+  }
+  return tuned;
+}
+
+// A metric's value on this run and its ratio to the paper's: a design metric read from the two
+// gain sets, any other from the two runs' metrics.
+VerdictReader RunReader(const Metrics& m, const Metrics& p, double T,
+                        const ControllerConfig& set_config, const ControllerConfig& paper_config,
+                        double ts) {
+  return [&m, &p, T, &set_config, &paper_config,
+          ts](const std::string& name) -> std::optional<VerdictReading> {
+    if (FindDesignMetric(name) != nullptr) {
+      try {
+        MetricConstraint c;
+        c.metric = name;
+        c.limit = 1.0;
+        c.relative_to_paper = true;  // the limit read back is the paper's value
+        const ConstraintReading r = ReadDesignConstraint(c, set_config, paper_config, ts);
+        VerdictReading out;
+        out.value = r.value;
+        if (r.limit != 0.0) out.ratio = r.value / r.limit;
+        return out;
+      } catch (const InputError&) {
+        return std::nullopt;
+      }
+    }
+    if (!m.Has(name) || !p.Has(name)) return std::nullopt;
+    VerdictReading out;
+    const double a = m.Get(name, T), b = p.Get(name, T);
+    out.value = a;
+    if (b != 0.0 && std::isfinite(a) && std::isfinite(b)) out.ratio = a / b;
+    return out;
+  };
+}
+
+// The metrics worse than the paper's by more than the threshold on this run.
+Json WorseMetrics(const Metrics& m, const Metrics& p, double arrival_band) {
+  Json worse = Json::array();
+  for (const std::string& name : MetricNames()) {
+    if (!m.Has(name) || !p.Has(name)) continue;
+    const MetricId id = MetricByName(name).id;
+    const std::optional<double> a = m.Value(id), b = p.Value(id);
+    if (MayNeverHappen(Metric(id).fold) && !a && b) {  // never came where the paper's does
+      worse.push_back(
+          {{"metric", name}, {"value", nullptr}, {"paper", *b}, {"rel_change_pct", nullptr}});
+      continue;
+    }
+    if (!a || !b) continue;
+    // A metric in x1's unit (overshoot, ss_error) differs by nothing worth naming while both
+    // values lie within the arrival band, the |e1| the user calls settled: rounding noise of
+    // 1e-12 must not read "+529%".
+    if (std::string_view(Metric(id).unit) == "x1 unit" && std::max(*a, *b) <= arrival_band)
+      continue;
+    const double r = Rel(*a, *b);
+    if (std::isfinite(r) && r > kCompareWorseThresholdPct)
+      worse.push_back({{"metric", name}, {"value", *a}, {"paper", *b}, {"rel_change_pct", r}});
+  }
+  return worse;
+}
+
 Json VariantVerdict(const CompareData& d, std::size_t v, std::size_t i, const Json& tuning) {
   const CompareVariant& var = d.variants[v];
   const double T = var.scenario.duration;
@@ -173,68 +276,13 @@ Json VariantVerdict(const CompareData& d, std::size_t v, std::size_t i, const Js
   }
   const Metrics& m = run.metrics;
   const Metrics& p = paper.metrics;
-  std::string status = "equal";
-  try {
-    CostSpec spec;
-    spec.terms = ParseObjective(tuning["objective"].get<std::string>());
-    const double c = CompositeCost(spec, {m}, {p}, {T});
-    const double cp = spec.WeightSum();
-    j["cost"] = JNum(c);
-    j["paper_cost"] = JNum(cp);
-    j["cost_rel_pct"] = JNum(Rel(c, cp));
-    const double r = Rel(c, cp);
-    if (r < -kCompareWorseThresholdPct) status = "better";
-    if (r > kCompareWorseThresholdPct) status = "worse";
-    for (const CostTerm& t : spec.terms) {
-      const double a = m.Get(t.metric, T), b = p.Get(t.metric, T);
-      j["objectives"].push_back({{"metric", t.metric},
-                                 {"weight", t.weight},
-                                 {"value", JNum(a)},
-                                 {"paper", JNum(b)},
-                                 {"rel_change_pct", JNum(Rel(a, b))}});
-    }
-  } catch (const InputError& e) {
-    j["cost_note"] = std::string("objective not evaluated: ") + e.what();
-  }
+  const std::string status = AddCost(tuning, m, p, T, &j);
   // The one verdict rule (results/verdict_rule.hpp): the cost is the primary, the limits the
   // set's scenario-scope constraints (an ensemble-tuned set's are validate's to judge) and the
   // default iae<=1x, effort<=1x, each read on this run against the paper's.
-  const bool ensemble_tuned = tuning["ensemble_tuned"].get<bool>();
-  std::vector<std::string> tuned;
-  for (const Json& tx : tuning["constraints"]) {
-    if (ensemble_tuned) break;
-    try {
-      (void)ParseConstraint(tx.get<std::string>());
-      tuned.push_back(tx.get<std::string>());
-    } catch (const InputError&) {  // listed as not evaluated by ConstraintsJson
-    }
-  }
-  const ControllerConfig& set_config = d.sets[i].config;
-  const ControllerConfig& paper_config = d.sets[0].config;
-  const double ts = var.scenario.sample_time;
-  const VerdictReader read = [&](const std::string& name) -> std::optional<VerdictReading> {
-    if (FindDesignMetric(name) != nullptr) {
-      try {
-        MetricConstraint c;
-        c.metric = name;
-        c.limit = 1.0;
-        c.relative_to_paper = true;  // the limit read back is the paper's value
-        const ConstraintReading r = ReadDesignConstraint(c, set_config, paper_config, ts);
-        VerdictReading out;
-        out.value = r.value;
-        if (r.limit != 0.0) out.ratio = r.value / r.limit;
-        return out;
-      } catch (const InputError&) {
-        return std::nullopt;
-      }
-    }
-    if (!m.Has(name) || !p.Has(name)) return std::nullopt;
-    VerdictReading out;
-    const double a = m.Get(name, T), b = p.Get(name, T);
-    out.value = a;
-    if (b != 0.0 && std::isfinite(a) && std::isfinite(b)) out.ratio = a / b;
-    return out;
-  };
+  const std::vector<std::string> tuned = TunedLimits(tuning);
+  const VerdictReader read =
+      RunReader(m, p, T, d.sets[i].config, d.sets[0].config, var.scenario.sample_time);
   const VerdictPrimary primary = status == "better"  ? VerdictPrimary::kWins
                                  : status == "worse" ? VerdictPrimary::kLoses
                                                      : VerdictPrimary::kNeutral;
@@ -246,26 +294,7 @@ Json VariantVerdict(const CompareData& d, std::size_t v, std::size_t i, const Js
   j["constraints"] =
       ConstraintsJson(tuning["constraints"], m, p, T, d.sets[i].config, d.sets[0].config,
                       var.scenario.sample_time, tuning["ensemble_tuned"].get<bool>());
-  for (const std::string& name : MetricNames()) {
-    if (!m.Has(name) || !p.Has(name)) continue;
-    const MetricId id = MetricByName(name).id;
-    const std::optional<double> a = m.Value(id), b = p.Value(id);
-    if (MayNeverHappen(Metric(id).fold) && !a && b) {  // never came where the paper's does
-      j["worse"].push_back(
-          {{"metric", name}, {"value", nullptr}, {"paper", *b}, {"rel_change_pct", nullptr}});
-      continue;
-    }
-    if (!a || !b) continue;
-    // A metric in x1's unit (overshoot, ss_error) differs by nothing worth naming while both
-    // values lie within the arrival band, the |e1| the user calls settled: rounding noise of
-    // 1e-12 must not read "+529%".
-    if (std::string_view(Metric(id).unit) == "x1 unit" &&
-        std::max(*a, *b) <= var.scenario.metrics.arrival_band)
-      continue;
-    const double r = Rel(*a, *b);
-    if (std::isfinite(r) && r > kCompareWorseThresholdPct)
-      j["worse"].push_back({{"metric", name}, {"value", *a}, {"paper", *b}, {"rel_change_pct", r}});
-  }
+  j["worse"] = WorseMetrics(m, p, var.scenario.metrics.arrival_band);
   return j;
 }
 
