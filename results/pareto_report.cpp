@@ -127,24 +127,29 @@ std::string ParetoReportMarkdown(const ParetoFront& f) {
   return md;
 }
 
-ParetoPlots ParetoFigures(const ParetoFront& f) {
-  ParetoPlots out;
+namespace {
+
+// One data row: the values after the index, each " %.9g".
+std::string RatioRow(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) s += FormatNumber(" %.9g", x);
+  return s + "\n";
+}
+
+// front.dat, paper.dat, knee.dat and front_box.dat; returns the points inside the reference box.
+std::vector<std::size_t> AddFrontData(const ParetoFront& f, ParetoPlots* out) {
   const std::size_t K = f.objectives.size();
-  auto row = [](const std::vector<double>& v) {
-    std::string s;
-    for (double x : v) s += FormatNumber(" %.9g", x);
-    return s + "\n";
-  };
   std::string front = "# index";
   for (const std::string& o : f.objectives) front += " " + o;
   front += "\n";
   for (std::size_t i = 0; i < f.points.size(); ++i)
-    front += std::to_string(i) + row(f.points[i].ratio);
-  out.data_files.push_back({"front.dat", front});
-  out.data_files.push_back({"paper.dat", "# index ratios\n0" + row(std::vector<double>(K, 1.0))});
+    front += std::to_string(i) + RatioRow(f.points[i].ratio);
+  out->data_files.push_back({"front.dat", front});
+  out->data_files.push_back(
+      {"paper.dat", "# index ratios\n0" + RatioRow(std::vector<double>(K, 1.0))});
   if (f.knee)
-    out.data_files.push_back(
-        {"knee.dat", "# index ratios\n" + std::to_string(*f.knee) + row(f.points[*f.knee].ratio)});
+    out->data_files.push_back({"knee.dat", "# index ratios\n" + std::to_string(*f.knee) +
+                                               RatioRow(f.points[*f.knee].ratio)});
   // The points inside the reference box (every ratio < reference): the region the hypervolume
   // and the knee use, drawn again on its own scale.
   std::string box = front.substr(0, front.find('\n') + 1);
@@ -153,9 +158,17 @@ ParetoPlots ParetoFigures(const ParetoFront& f) {
     bool in = true;
     for (double r : f.points[i].ratio) in = in && r < f.hv_reference;
     if (!in) continue;
-    box += std::to_string(i) + row(f.points[i].ratio);
+    box += std::to_string(i) + RatioRow(f.points[i].ratio);
     in_box.push_back(i);
   }
+  out->data_files.push_back({"front_box.dat", box});
+  return in_box;
+}
+
+// Every 2-D projection of the front, whole and inside the reference box.
+void AddProjections(const ParetoFront& f, const std::vector<std::size_t>& in_box,
+                    ParetoPlots* out) {
+  const std::size_t K = f.objectives.size();
   // Each axis fitted to what the figure draws (the points, the paper's gains at 1 and the
   // knee), logarithmic when the ratios span a decade or more (results/plot_axes.hpp).
   auto fit = [&](std::size_t k, bool zoom) {
@@ -167,7 +180,6 @@ ParetoPlots ParetoFigures(const ParetoFront& f) {
     }
     return FitAxis(v);
   };
-  out.data_files.push_back({"front_box.dat", box});
   for (const bool zoom : {false, true})
     for (std::size_t a = 0; a < K; ++a)
       for (std::size_t b = a + 1; b < K; ++b) {
@@ -186,14 +198,17 @@ ParetoPlots ParetoFigures(const ParetoFront& f) {
           p.curves.push_back(
               {"knee.dat", x, y, "knee", PlotColor(1), 2.5, 1, "points pt 6 ps 2.5"});
         const std::string pair = f.objectives[a] + "_vs_" + f.objectives[b];
-        out.figures.push_back(
+        out->figures.push_back(
             {"front_" + pair + (zoom ? "_box" : ""),
              "Pareto front: " + f.objectives[a] + " vs " + f.objectives[b] +
                  (zoom ? " inside the reference box (every ratio < " + G4(f.hv_reference) + ")"
                        : " (projection, ratios to the paper's gains)"),
              {p}});
       }
-  // Parallel coordinates: one block per point (blank line between), x = gain number.
+}
+
+// Parallel coordinates: one block per point (blank line between), x = gain number.
+void AddParallelCoordinates(const ParetoFront& f, ParetoPlots* out) {
   auto block = [&](const std::vector<double>& unit) {
     std::string s;
     for (std::size_t j = 0; j < f.free.size(); ++j)
@@ -205,22 +220,31 @@ ParetoPlots ParetoFigures(const ParetoFront& f) {
   for (const ParetoPoint& p : f.points) all += block(p.free_unit);
   std::vector<double> paper_unit;
   for (const ParetoFreeParameter& p : f.free) paper_unit.push_back(p.paper_unit);
-  out.data_files.push_back({"gains_front.dat", all});
-  out.data_files.push_back({"gains_paper.dat", "# gain u path\n" + block(paper_unit)});
+  out->data_files.push_back({"gains_front.dat", all});
+  out->data_files.push_back({"gains_paper.dat", "# gain u path\n" + block(paper_unit)});
   PlotPanel p;
   p.xlabel = "free gain (obs. = observer, td. = differentiator)";
   p.ylabel = "search coordinate u in [0, 1] (log or linear scale of the bounds)";
   p.curves.push_back({"gains_front.dat", "1", "2", "front points", "#9ecae1", 1.0, 1, "lines"});
   if (f.knee) {
-    out.data_files.push_back(
+    out->data_files.push_back(
         {"gains_knee.dat", "# gain u path\n" + block(f.points[*f.knee].free_unit)});
     p.curves.push_back(
         {"gains_knee.dat", "1", "2", "knee", PlotColor(1), 3.0, 1, "linespoints pt 7"});
   }
   p.curves.push_back({"gains_paper.dat", "1", "2:xtic(3)", "paper's gains", "#000000", 3.0, 2,
                       "linespoints pt 5"});
-  out.figures.push_back(
+  out->figures.push_back(
       {"gains_parallel", "Free gains along the front (parallel coordinates)", {p}});
+}
+
+}  // namespace
+
+ParetoPlots ParetoFigures(const ParetoFront& f) {
+  ParetoPlots out;
+  const std::vector<std::size_t> in_box = AddFrontData(f, &out);
+  AddProjections(f, in_box, &out);
+  AddParallelCoordinates(f, &out);
   return out;
 }
 

@@ -230,6 +230,76 @@ Json InfluenceJson(const SetInfluence& inf) {
   return j;
 }
 
+// A set's metric summaries, each with its p90 ratio to the paper's set (paper: null if none).
+Json SetMetricsJson(const SetSummary& sum, const SetSummary* paper) {
+  Json jm = Json::object();
+  for (std::size_t m = 0; m < sum.metrics.size(); ++m) {
+    const MetricSummary& ms = sum.metrics[m];
+    Json e = {{"n", ms.n},
+              {"mean", OrNull(ms.n, ms.mean)},
+              {"p50", OrNull(ms.n, ms.p50)},
+              {"p90", OrNull(ms.n, ms.p90)},
+              {"p99", OrNull(ms.n, ms.p99)},
+              {"max", OrNull(ms.n, ms.max)}};
+    if (paper) {
+      const MetricSummary& pm = paper->metrics[m];
+      e["p90_ratio_vs_paper"] =
+          ms.n > 0 && pm.n > 0 && pm.p90 != 0.0 ? Json(ms.p90 / pm.p90) : Json(nullptr);
+    }
+    jm[ms.metric] = std::move(e);
+  }
+  return jm;
+}
+
+// Set s's entry of "sets": identity, failures, metrics, win rates and, beside a paper set, the
+// objective's win rate, the verdict and the influence.
+Json SetJson(const ValidationData& d, std::size_t s, const std::vector<SetSummary>& sums) {
+  const ValidationSet& vs = d.sets[s];
+  const SetSummary& sum = sums[s];
+  const int p = vs.paper_index;
+  Json js;
+  js["id"] = vs.id;
+  js["label"] = vs.label;
+  js["file"] = vs.file.empty() ? Json(nullptr) : Json(vs.file);
+  js["controller"] = vs.config.name;
+  js["realisation"] = ToString(vs.config.realisation);
+  js["reference_filter"] = ToString(vs.config.reference_filter);
+  js["gain_set_fnv1a64"] = GainSetHash(vs.config);
+  js["paper"] = p >= 0 ? Json(d.sets[static_cast<std::size_t>(p)].id) : Json(nullptr);
+  js["train"] = vs.train_first ? Json{{"first", *vs.train_first}, {"samples", *vs.train_samples}}
+                               : Json(nullptr);
+  js["tuned_on"] = vs.tuned_ensemble_hash.empty()
+                       ? Json(nullptr)
+                       : Json{{"file", vs.tuned_ensemble_file},
+                              {"fnv1a64", vs.tuned_ensemble_hash},
+                              {"same_ensemble", !TunedOnAnotherEnsemble(vs, d.ensemble_hash)}};
+  js["samples"] = sum.samples;
+  js["ok"] = sum.ok;
+  js["failures"] = Json::object();
+  for (const auto& [kind, count] : sum.failures) js["failures"][kind] = count;
+  if (p >= 0) js["failures_where_paper_succeeds"] = sum.failures_where_paper_succeeds;
+  js["metrics"] = SetMetricsJson(sum, p >= 0 ? &sums[static_cast<std::size_t>(p)] : nullptr);
+  Json jw = Json::object();
+  for (const WinRate& w : sum.win_rates) jw[w.metric] = WinRateJson(w);
+  js["win_rate"] = std::move(jw);
+  if (p >= 0 && !vs.objective.empty()) {
+    const WinRate w =
+        ObjectiveWinRate(SetRuns(d, s), SetRuns(d, static_cast<std::size_t>(p)), vs.objective);
+    js["objective_win_rate"] = {
+        {"objective", vs.objective},
+        {"wins", w.wins},
+        {"n", w.n},
+        {"rate", w.n > 0 ? Json(static_cast<double>(w.wins) / w.n) : Json(nullptr)},
+        {"ci95", Json::array({w.ci95.low, w.ci95.high})}};
+  }
+  if (p >= 0) {
+    js["constraints"] = vs.constraints;
+    js["verdict"] = ValidationVerdictJson(js, d.user_constraints);
+    js["influence"] = InfluenceJson(InfluenceOf(d, s));
+  }
+  return js;
+}
+
 }  // namespace
 
 Json ValidationJson(const ValidationData& d, const Json& plots) {
@@ -255,68 +325,7 @@ Json ValidationJson(const ValidationData& d, const Json& plots) {
         p >= 0 ? SetRuns(d, static_cast<std::size_t>(p)) : std::vector<ValidationRun>{}, metrics));
   }
   Json sets = Json::array();
-  for (std::size_t s = 0; s < d.sets.size(); ++s) {
-    const ValidationSet& vs = d.sets[s];
-    const SetSummary& sum = sums[s];
-    const int p = vs.paper_index;
-    Json js;
-    js["id"] = vs.id;
-    js["label"] = vs.label;
-    js["file"] = vs.file.empty() ? Json(nullptr) : Json(vs.file);
-    js["controller"] = vs.config.name;
-    js["realisation"] = ToString(vs.config.realisation);
-    js["reference_filter"] = ToString(vs.config.reference_filter);
-    js["gain_set_fnv1a64"] = GainSetHash(vs.config);
-    js["paper"] = p >= 0 ? Json(d.sets[static_cast<std::size_t>(p)].id) : Json(nullptr);
-    js["train"] = vs.train_first ? Json{{"first", *vs.train_first}, {"samples", *vs.train_samples}}
-                                 : Json(nullptr);
-    js["tuned_on"] = vs.tuned_ensemble_hash.empty()
-                         ? Json(nullptr)
-                         : Json{{"file", vs.tuned_ensemble_file},
-                                {"fnv1a64", vs.tuned_ensemble_hash},
-                                {"same_ensemble", !TunedOnAnotherEnsemble(vs, d.ensemble_hash)}};
-    js["samples"] = sum.samples;
-    js["ok"] = sum.ok;
-    js["failures"] = Json::object();
-    for (const auto& [kind, count] : sum.failures) js["failures"][kind] = count;
-    if (p >= 0) js["failures_where_paper_succeeds"] = sum.failures_where_paper_succeeds;
-    Json jm = Json::object();
-    for (std::size_t m = 0; m < sum.metrics.size(); ++m) {
-      const MetricSummary& ms = sum.metrics[m];
-      Json e = {{"n", ms.n},
-                {"mean", OrNull(ms.n, ms.mean)},
-                {"p50", OrNull(ms.n, ms.p50)},
-                {"p90", OrNull(ms.n, ms.p90)},
-                {"p99", OrNull(ms.n, ms.p99)},
-                {"max", OrNull(ms.n, ms.max)}};
-      if (p >= 0) {
-        const MetricSummary& pm = sums[static_cast<std::size_t>(p)].metrics[m];
-        e["p90_ratio_vs_paper"] =
-            ms.n > 0 && pm.n > 0 && pm.p90 != 0.0 ? Json(ms.p90 / pm.p90) : Json(nullptr);
-      }
-      jm[ms.metric] = std::move(e);
-    }
-    js["metrics"] = std::move(jm);
-    Json jw = Json::object();
-    for (const WinRate& w : sum.win_rates) jw[w.metric] = WinRateJson(w);
-    js["win_rate"] = std::move(jw);
-    if (p >= 0 && !vs.objective.empty()) {
-      const WinRate w =
-          ObjectiveWinRate(SetRuns(d, s), SetRuns(d, static_cast<std::size_t>(p)), vs.objective);
-      js["objective_win_rate"] = {
-          {"objective", vs.objective},
-          {"wins", w.wins},
-          {"n", w.n},
-          {"rate", w.n > 0 ? Json(static_cast<double>(w.wins) / w.n) : Json(nullptr)},
-          {"ci95", Json::array({w.ci95.low, w.ci95.high})}};
-    }
-    if (p >= 0) {
-      js["constraints"] = vs.constraints;
-      js["verdict"] = ValidationVerdictJson(js, d.user_constraints);
-      js["influence"] = InfluenceJson(InfluenceOf(d, s));
-    }
-    sets.push_back(std::move(js));
-  }
+  for (std::size_t s = 0; s < d.sets.size(); ++s) sets.push_back(SetJson(d, s, sums));
   j["sets"] = std::move(sets);
   j["pairwise"] = PairwiseJson(d, "iae");
   j["plots"] = plots;

@@ -220,6 +220,41 @@ std::string WinRateCell(const Json& w) {
          std::to_string(w["n"].get<long>()) + ")";
 }
 
+namespace {
+
+// A set's own section: its training range and its metrics' summaries (beside a paper set, each
+// p90's ratio to the paper's and the win rate).
+std::string SetSection(const Json& s, const Json& e) {
+  std::string md;
+  md += "\n## " + MarkdownText(s["label"].get<std::string>()) + "\n\n";
+  if (const std::string other = OtherEnsembleLine(s, e); !other.empty())
+    md += other + "; its training range is not a range of these samples.\n\n";
+  else if (!s["train"].is_null()) {
+    const long long tf = s["train"]["first"].get<long long>();
+    md += "Tuned on samples " + std::to_string(tf) + ".." +
+          std::to_string(tf + s["train"]["samples"].get<long long>() - 1) + ".\n\n";
+  }
+  const bool vs = !s["paper"].is_null();
+  md += "| metric | n | mean | p50 | p90 | p99 | max |";
+  md += vs ? " p90 / paper | win rate [95% CI] |\n|---|---|---|---|---|---|---|---|---|\n"
+           : "\n|---|---|---|---|---|---|---|\n";
+  for (const auto& item : s["metrics"].items()) {
+    const Json& m = item.value();
+    md += "| " + MarkdownText(item.key()) + " | " + m["n"].dump() + " | " + Value(m["mean"]) +
+          " | " + Value(m["p50"]) + " | " + Value(m["p90"]) + " | " + Value(m["p99"]) + " | " +
+          Value(m["max"]) + " |";
+    if (vs) {
+      md += ' ';
+      md += Ratio(m["p90_ratio_vs_paper"]) + " | " + WinRateCell(Get(s["win_rate"], item.key())) +
+            " |";
+    }
+    md += "\n";
+  }
+  return md;
+}
+
+}  // namespace
+
 std::string ValidationReportMarkdown(const Json& v) {
   const Json& e = v["ensemble"];
   const long long first = e["first"].get<long long>(), n = e["samples"].get<long long>();
@@ -274,32 +309,7 @@ std::string ValidationReportMarkdown(const Json& v) {
           std::to_string(s["samples"].get<long>()) + " | " + std::to_string(s["ok"].get<long>()) +
           " | " + Failures(s["failures"]) + " |\n";
 
-  for (const Json& s : v["sets"]) {
-    md += "\n## " + MarkdownText(s["label"].get<std::string>()) + "\n\n";
-    if (const std::string other = OtherEnsembleLine(s, e); !other.empty())
-      md += other + "; its training range is not a range of these samples.\n\n";
-    else if (!s["train"].is_null()) {
-      const long long tf = s["train"]["first"].get<long long>();
-      md += "Tuned on samples " + std::to_string(tf) + ".." +
-            std::to_string(tf + s["train"]["samples"].get<long long>() - 1) + ".\n\n";
-    }
-    const bool vs = !s["paper"].is_null();
-    md += "| metric | n | mean | p50 | p90 | p99 | max |";
-    md += vs ? " p90 / paper | win rate [95% CI] |\n|---|---|---|---|---|---|---|---|---|\n"
-             : "\n|---|---|---|---|---|---|---|\n";
-    for (const auto& item : s["metrics"].items()) {
-      const Json& m = item.value();
-      md += "| " + MarkdownText(item.key()) + " | " + m["n"].dump() + " | " + Value(m["mean"]) +
-            " | " + Value(m["p50"]) + " | " + Value(m["p90"]) + " | " + Value(m["p99"]) + " | " +
-            Value(m["max"]) + " |";
-      if (vs) {
-        md += ' ';
-        md += Ratio(m["p90_ratio_vs_paper"]) + " | " + WinRateCell(Get(s["win_rate"], item.key())) +
-              " |";
-      }
-      md += "\n";
-    }
-  }
+  for (const Json& s : v["sets"]) md += SetSection(s, e);
   return md;
 }
 
