@@ -126,6 +126,7 @@ void AddParamsOptions(CLI::App* cmd, ParamsArgs& a) {
 
 }  // namespace
 
+// Longer than 80 lines: it is the one table of subcommands, one entry each.
 const std::vector<Subcommand>& Subcommands() {
   static const std::vector<Subcommand> table = {
       {"simulate", "simulate one controller on one scenario", false, false,

@@ -107,6 +107,7 @@ class Integrator {
   double h_next_ = 0.0;
 };
 
+// Longer than 80 lines: the tableau and the seven Dormand-Prince stages, in their order.
 template <class F>
 AdvanceStatus Integrator::Dopri5(F& f, double t0, double t1, double* y) {
   // Dormand-Prince 5(4) tableau.
