@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.hpp"
 #include "core/math.hpp"
 #include "core/parameters.hpp"
 #include "results/json_detail.hpp"
@@ -13,26 +14,6 @@ namespace smctune {
 namespace {
 
 using namespace json_detail;
-
-// ---- structure names -------------------------------------------------------------------------
-
-SurfaceKind SurfaceKindFromString(const std::string& s, const std::string& path) {
-  if (s == "ntsm") return SurfaceKind::kNtsm;
-  if (s == "nftsm") return SurfaceKind::kNftsm;
-  Throw(path + " = \"" + Excerpt(s) + "\" is not one of: ntsm, nftsm");
-}
-
-ReachingKind ReachingKindFromString(const std::string& s, const std::string& path) {
-  if (s == "exponential") return ReachingKind::kExponential;
-  if (s == "second_power") return ReachingKind::kSecondPower;
-  Throw(path + " = \"" + Excerpt(s) + "\" is not one of: exponential, second_power");
-}
-
-ModelKind ModelKindFromString(const std::string& s, const std::string& path) {
-  if (s == "exact") return ModelKind::kExact;
-  if (s == "rbf") return ModelKind::kRbf;
-  Throw(path + " = \"" + Excerpt(s) + "\" is not one of: exact, rbf");
-}
 
 // ---- blocks ----------------------------------------------------------------------------------
 
@@ -192,12 +173,12 @@ ControllerConfig GainSetFromJson(const Json& j) {
     CheckKnownKeys(*it, "structure", kStructureKeys);
     if (auto s = it->find("surface"); s != it->end())
       c.surface.kind =
-          SurfaceKindFromString(GetString(*s, "structure.surface"), "structure.surface");
+          FromString<SurfaceKind>(GetString(*s, "structure.surface"), "structure.surface");
     if (auto s = it->find("reaching_law"); s != it->end())
-      c.reaching.kind =
-          ReachingKindFromString(GetString(*s, "structure.reaching_law"), "structure.reaching_law");
+      c.reaching.kind = FromString<ReachingKind>(GetString(*s, "structure.reaching_law"),
+                                                 "structure.reaching_law");
     if (auto s = it->find("model"); s != it->end())
-      c.model = ModelKindFromString(GetString(*s, "structure.model"), "structure.model");
+      c.model = FromString<ModelKind>(GetString(*s, "structure.model"), "structure.model");
     if (auto s = it->find("observer"); s != it->end())
       c.use_observer = GetBool(*s, "structure.observer");
   }
