@@ -25,6 +25,7 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -200,6 +201,109 @@ std::vector<int> OutwardActiveSet(const std::vector<double>& x, const std::vecto
   return active;
 }
 
+/// One bounded Levenberg-Marquardt solve from x with the coordinates in `fixed` held constant;
+/// the final state is judged too, since a callback need not have seen it (e.g. convergence
+/// detected inside an iteration).
+void SolveOnce(CeresState* state, const StageOptions& options, const std::vector<int>& fixed,
+               std::chrono::steady_clock::time_point t0, StageCallback* callback,
+               std::vector<double>* x, ceres::Solver::Summary* summary) {
+  const std::size_t n = x->size();
+  ceres::Problem::Options popts;
+  ceres::Problem cp(popts);
+  cp.AddResidualBlock(new BoxFdCostFunction(state), nullptr, x->data());  // owned by cp
+  for (std::size_t i = 0; i < n; ++i) {
+    const int idx = static_cast<int>(i);
+    if (std::isfinite(state->lower[i])) cp.SetParameterLowerBound(x->data(), idx, state->lower[i]);
+    if (std::isfinite(state->upper[i])) cp.SetParameterUpperBound(x->data(), idx, state->upper[i]);
+  }
+  if (!fixed.empty()) cp.SetManifold(x->data(), new ceres::SubsetManifold(int(n), fixed));
+
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.num_threads = 1;
+  so.minimizer_progress_to_stdout = false;
+  so.logging_type = ceres::SILENT;
+  so.max_num_iterations = static_cast<int>(std::min<long>(options.max_evaluations, 1000000L));
+  if (options.max_seconds > 0.0) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    so.max_solver_time_in_seconds = std::max(1e-3, options.max_seconds - elapsed);
+  }
+  so.function_tolerance = options.ftol_rel;
+  so.parameter_tolerance = options.xtol_rel;
+  so.update_state_every_iteration = true;  // x holds the current point in the callback
+  so.callbacks.push_back(callback);
+
+  *summary = ceres::Solver::Summary{};
+  ceres::Solve(so, &cp, summary);
+  callback->EvaluateCurrent();
+}
+
+/// After a converged solve: the coordinates to hold on their bound in the next round, or
+/// nothing when the active set is final (no coordinate on a bound, no budget or a failure for
+/// the gradient, or a KKT point).
+std::optional<std::vector<int>> NextFixedSet(const CeresState& state, const StageTracker& tracker,
+                                             const BoxFdCostFunction& gradient_fd,
+                                             const std::vector<double>& x,
+                                             const std::vector<int>& fixed) {
+  const std::size_t n = x.size();
+  bool on_bound = !fixed.empty();
+  for (std::size_t i = 0; i < n; ++i)
+    on_bound = on_bound || x[i] <= state.lower[i] || x[i] >= state.upper[i];
+  if (!on_bound) return std::nullopt;
+  if (!tracker.BudgetAllows(1 + static_cast<long>(n))) return std::nullopt;
+  std::vector<double> r(state.num_residuals), jac(state.num_residuals * n);
+  const double* params[] = {x.data()};
+  double* jacs[] = {jac.data()};
+  if (!gradient_fd.Evaluate(params, r.data(), jacs)) return std::nullopt;
+  std::vector<double> grad(n, 0.0);
+  for (std::size_t i = 0; i < state.num_residuals; ++i)
+    for (std::size_t j = 0; j < n; ++j) grad[j] += jac[i * n + j] * r[i];
+  std::vector<int> active = OutwardActiveSet(x, grad, state);
+  if (active == fixed || active.size() == n) return std::nullopt;  // nothing to free or to fix
+  return active;
+}
+
+/// The stage's termination and its message, from the listener, the budget and the last solve.
+StageTermination CeresTermination(const StageTracker& tracker, const CeresState& state,
+                                  const StageOptions& options,
+                                  const ceres::Solver::Summary& summary, int rounds,
+                                  std::string* message) {
+  if (!tracker.listener_error().empty()) {
+    *message = "ceres: " + tracker.listener_error();
+    return StageTermination::kFailure;
+  }
+  if (tracker.stop_requested()) {
+    *message = "ceres: stopped by the listener";
+    return StageTermination::kStopped;
+  }
+  if (state.budget_hit) {
+    *message = "ceres: evaluation budget of " + std::to_string(options.max_evaluations) +
+               " exhausted (" + summary.message + ")";
+    return StageTermination::kBudget;
+  }
+  StageTermination term = StageTermination::kFailure;
+  switch (summary.termination_type) {
+    case ceres::CONVERGENCE:
+      term = StageTermination::kConverged;
+      break;
+    case ceres::NO_CONVERGENCE:  // iteration or time limit
+    case ceres::USER_SUCCESS:
+      term = StageTermination::kBudget;
+      break;
+    default:  // FAILURE, USER_FAILURE
+      term = StageTermination::kFailure;
+      break;
+  }
+  *message = "ceres: " + summary.message;
+  if (rounds > 1) *message += " (" + std::to_string(rounds) + " active-set rounds)";
+  if (term == StageTermination::kFailure && !state.residual_error.empty())
+    *message += " (" + state.residual_error + ")";
+  return term;
+}
+
 }  // namespace
 
 // Active-set refinement. Ceres handles bounds by projecting each trial point onto the box. With
@@ -239,88 +343,15 @@ StageResult RunCeresStage(const Problem& problem, const StageOptions& options,
     int rounds = 0;
     for (;;) {
       ++rounds;
-      ceres::Problem::Options popts;
-      ceres::Problem cp(popts);
-      cp.AddResidualBlock(new BoxFdCostFunction(&state), nullptr, x.data());  // owned by cp
-      for (std::size_t i = 0; i < n; ++i) {
-        const int idx = static_cast<int>(i);
-        if (std::isfinite(state.lower[i])) cp.SetParameterLowerBound(x.data(), idx, state.lower[i]);
-        if (std::isfinite(state.upper[i])) cp.SetParameterUpperBound(x.data(), idx, state.upper[i]);
-      }
-      if (!fixed.empty()) cp.SetManifold(x.data(), new ceres::SubsetManifold(int(n), fixed));
-
-      ceres::Solver::Options so;
-      so.minimizer_type = ceres::TRUST_REGION;
-      so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-      so.linear_solver_type = ceres::DENSE_QR;
-      so.num_threads = 1;
-      so.minimizer_progress_to_stdout = false;
-      so.logging_type = ceres::SILENT;
-      so.max_num_iterations = static_cast<int>(std::min<long>(options.max_evaluations, 1000000L));
-      if (options.max_seconds > 0.0) {
-        const double elapsed =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        so.max_solver_time_in_seconds = std::max(1e-3, options.max_seconds - elapsed);
-      }
-      so.function_tolerance = options.ftol_rel;
-      so.parameter_tolerance = options.xtol_rel;
-      so.update_state_every_iteration = true;  // x holds the current point in the callback
-      so.callbacks.push_back(&callback);
-
-      summary = ceres::Solver::Summary{};
-      ceres::Solve(so, &cp, &summary);
-      // The final state may not have been seen by a callback (e.g. convergence detected inside
-      // an iteration); judge it too.
-      callback.EvaluateCurrent();
-
+      SolveOnce(&state, options, fixed, t0, &callback, &x, &summary);
       if (summary.termination_type != ceres::CONVERGENCE || tracker.stop_requested() ||
           state.budget_hit || rounds > static_cast<int>(2 * n))
         break;
-      bool on_bound = !fixed.empty();
-      for (std::size_t i = 0; i < n; ++i)
-        on_bound = on_bound || x[i] <= state.lower[i] || x[i] >= state.upper[i];
-      if (!on_bound) break;
-      if (!tracker.BudgetAllows(1 + static_cast<long>(n))) break;
-      std::vector<double> r(state.num_residuals), jac(state.num_residuals * n);
-      const double* params[] = {x.data()};
-      double* jacs[] = {jac.data()};
-      if (!gradient_fd.Evaluate(params, r.data(), jacs)) break;
-      std::vector<double> grad(n, 0.0);
-      for (std::size_t i = 0; i < state.num_residuals; ++i)
-        for (std::size_t j = 0; j < n; ++j) grad[j] += jac[i * n + j] * r[i];
-      std::vector<int> active = OutwardActiveSet(x, grad, state);
-      if (active == fixed || active.size() == n) break;  // KKT: nothing to free or to fix
-      fixed = std::move(active);
+      std::optional<std::vector<int>> next = NextFixedSet(state, tracker, gradient_fd, x, fixed);
+      if (!next) break;
+      fixed = std::move(*next);
     }
-
-    if (!tracker.listener_error().empty()) {
-      term = StageTermination::kFailure;
-      message = "ceres: " + tracker.listener_error();
-    } else if (tracker.stop_requested()) {
-      term = StageTermination::kStopped;
-      message = "ceres: stopped by the listener";
-    } else if (state.budget_hit) {
-      term = StageTermination::kBudget;
-      message = "ceres: evaluation budget of " + std::to_string(options.max_evaluations) +
-                " exhausted (" + summary.message + ")";
-    } else {
-      switch (summary.termination_type) {
-        case ceres::CONVERGENCE:
-          term = StageTermination::kConverged;
-          break;
-        case ceres::NO_CONVERGENCE:  // iteration or time limit
-        case ceres::USER_SUCCESS:
-          term = StageTermination::kBudget;
-          break;
-        default:  // FAILURE, USER_FAILURE
-          term = StageTermination::kFailure;
-          break;
-      }
-      message = "ceres: " + summary.message;
-      if (rounds > 1) message += " (" + std::to_string(rounds) + " active-set rounds)";
-      if (term == StageTermination::kFailure && !state.residual_error.empty())
-        message += " (" + state.residual_error + ")";
-    }
+    term = CeresTermination(tracker, state, options, summary, rounds, &message);
   } catch (const std::exception& ex) {
     term = StageTermination::kFailure;
     message = std::string("ceres: ") + ex.what();
