@@ -232,6 +232,123 @@ double Constraint(unsigned n, const double* x, double* grad, void* data) {
   return c->options->failure_value;
 }
 
+/// What optimize() returned or threw.
+struct OptimizeOutcome {
+  nlopt::result result = nlopt::FAILURE;
+  bool roundoff = false;
+  bool forced = false;
+  std::string error;  ///< what() of any other exception
+};
+
+/// Sets up opt for the parsed algorithm: bounds, the objective (plain or penalty wrapper), the
+/// native constraints, the budget and tolerances, and the subsidiary solver of a composite.
+void ConfigureOpt(const ParsedAlgorithm& parsed, const Problem& problem,
+                  const StageOptions& options, StageTracker* tracker, nlopt::opt* opt, Context* ctx,
+                  std::deque<ConstraintData>* constraint_data) {
+  const unsigned n = static_cast<unsigned>(problem.dim());
+  const std::size_t m = problem.num_constraints();
+  *opt = nlopt::opt(parsed.main, n);
+  ctx->tracker = tracker;
+  ctx->opt = opt;
+  ctx->options = &options;
+  ctx->penalty = !(parsed.native_constraints) && m > 0;
+
+  opt->set_lower_bounds(problem.lower_bounds());
+  opt->set_upper_bounds(problem.upper_bounds());
+  opt->set_min_objective(Objective, ctx);
+  if (parsed.native_constraints) {
+    for (std::size_t i = 0; i < m; ++i) {
+      constraint_data->push_back(ConstraintData{ctx, i});
+      opt->add_inequality_constraint(Constraint, &constraint_data->back(), options.constraint_tol);
+    }
+  }
+  opt->set_maxeval(static_cast<int>(std::min<long>(options.max_evaluations, 2147483647L)));
+  if (options.max_seconds > 0.0) opt->set_maxtime(options.max_seconds);
+  opt->set_xtol_rel(options.xtol_rel);
+  opt->set_ftol_rel(options.ftol_rel);
+  if (parsed.kind != ParsedAlgorithm::Kind::kPlain) {
+    // The subsidiary solver stops on the same relative tolerances; its evaluation budget is
+    // what remains of the overall maxeval (NLopt passes it down).
+    nlopt::opt local(parsed.local, n);
+    local.set_xtol_rel(options.xtol_rel);
+    local.set_ftol_rel(options.ftol_rel);
+    opt->set_local_optimizer(local);
+  }
+}
+
+/// Seeds NLopt's generator on this thread and runs optimize() from x.
+OptimizeOutcome Optimize(const StageOptions& options, nlopt::opt* opt, std::vector<double>* x) {
+  OptimizeOutcome out;
+  double f = 0.0;
+  try {
+    nlopt::srand(static_cast<unsigned long>(options.seed));
+    out.result = opt->optimize(*x, f);
+  } catch (const nlopt::roundoff_limited&) {
+    out.roundoff = true;
+  } catch (const nlopt::forced_stop&) {
+    out.forced = true;
+  } catch (const std::exception& ex) {
+    out.error = ex.what();
+    // optimize() throws after storing the result code.
+    out.result = opt->last_optimize_result();
+  }
+  return out;
+}
+
+/// The stage's termination and its message, from the callbacks, the listener and optimize().
+StageTermination NloptTermination(const Context& ctx, const StageTracker& tracker,
+                                  const StageOptions& options, const OptimizeOutcome& out,
+                                  std::string* message) {
+  const std::string prefix = "NLopt " + options.algorithm + ": ";
+  if (!ctx.callback_error.empty()) {
+    *message = prefix + "exception in callback: " + ctx.callback_error;
+    return StageTermination::kFailure;
+  }
+  if (!tracker.listener_error().empty()) {
+    *message = prefix + tracker.listener_error();
+    return StageTermination::kFailure;
+  }
+  if (tracker.stop_requested()) {
+    *message = prefix + "stopped by the listener";
+    return StageTermination::kStopped;
+  }
+  if (out.forced && ctx.budget_forced) {
+    *message =
+        prefix + "evaluation budget of " + std::to_string(options.max_evaluations) + " exhausted";
+    return StageTermination::kBudget;
+  }
+  if (out.forced) {
+    *message = prefix + "forced stop";
+    return StageTermination::kFailure;
+  }
+  if (out.roundoff) {
+    *message = prefix + "roundoff-limited (treated as converged)";
+    return StageTermination::kConverged;
+  }
+  if (!out.error.empty()) {
+    *message = prefix + ResultName(out.result) + ": " + out.error;
+    return StageTermination::kFailure;
+  }
+  StageTermination term = StageTermination::kFailure;
+  switch (out.result) {
+    case nlopt::SUCCESS:
+    case nlopt::STOPVAL_REACHED:
+    case nlopt::FTOL_REACHED:
+    case nlopt::XTOL_REACHED:
+      term = StageTermination::kConverged;
+      break;
+    case nlopt::MAXEVAL_REACHED:
+    case nlopt::MAXTIME_REACHED:
+      term = StageTermination::kBudget;
+      break;
+    default:
+      term = StageTermination::kFailure;
+      break;
+  }
+  *message = prefix + ResultName(out.result);
+  return term;
+}
+
 }  // namespace
 
 const std::vector<std::string>& NloptAlgorithmNames() {
@@ -251,8 +368,6 @@ StageResult RunNloptStage(const Problem& problem, const StageOptions& options,
   if (!parsed) throw std::logic_error("RunNloptStage: unknown algorithm " + options.algorithm);
   std::vector<double> x = PrepareStart(problem, x0);
   const auto t0 = std::chrono::steady_clock::now();
-  const unsigned n = static_cast<unsigned>(problem.dim());
-  const std::size_t m = problem.num_constraints();
 
   StageTracker tracker(problem, options, listener);
   StageTermination term = StageTermination::kFailure;
@@ -262,93 +377,9 @@ StageResult RunNloptStage(const Problem& problem, const StageOptions& options,
   Context ctx;
   std::deque<ConstraintData> constraint_data;  // stable addresses
   try {
-    opt = nlopt::opt(parsed->main, n);
-    ctx.tracker = &tracker;
-    ctx.opt = &opt;
-    ctx.options = &options;
-    ctx.penalty = !(parsed->native_constraints) && m > 0;
-
-    opt.set_lower_bounds(problem.lower_bounds());
-    opt.set_upper_bounds(problem.upper_bounds());
-    opt.set_min_objective(Objective, &ctx);
-    if (parsed->native_constraints) {
-      for (std::size_t i = 0; i < m; ++i) {
-        constraint_data.push_back(ConstraintData{&ctx, i});
-        opt.add_inequality_constraint(Constraint, &constraint_data.back(), options.constraint_tol);
-      }
-    }
-    opt.set_maxeval(static_cast<int>(std::min<long>(options.max_evaluations, 2147483647L)));
-    if (options.max_seconds > 0.0) opt.set_maxtime(options.max_seconds);
-    opt.set_xtol_rel(options.xtol_rel);
-    opt.set_ftol_rel(options.ftol_rel);
-    if (parsed->kind != ParsedAlgorithm::Kind::kPlain) {
-      // The subsidiary solver stops on the same relative tolerances; its evaluation budget is
-      // what remains of the overall maxeval (NLopt passes it down).
-      nlopt::opt local(parsed->local, n);
-      local.set_xtol_rel(options.xtol_rel);
-      local.set_ftol_rel(options.ftol_rel);
-      opt.set_local_optimizer(local);
-    }
-
-    double f = 0.0;
-    nlopt::result r = nlopt::FAILURE;
-    bool roundoff = false;
-    bool forced = false;
-    std::string error;
-    try {
-      nlopt::srand(static_cast<unsigned long>(options.seed));
-      r = opt.optimize(x, f);
-    } catch (const nlopt::roundoff_limited&) {
-      roundoff = true;
-    } catch (const nlopt::forced_stop&) {
-      forced = true;
-    } catch (const std::exception& ex) {
-      error = ex.what();
-      // optimize() throws after storing the result code.
-      r = opt.last_optimize_result();
-    }
-
-    const std::string prefix = "NLopt " + options.algorithm + ": ";
-    if (!ctx.callback_error.empty()) {
-      term = StageTermination::kFailure;
-      message = prefix + "exception in callback: " + ctx.callback_error;
-    } else if (!tracker.listener_error().empty()) {
-      term = StageTermination::kFailure;
-      message = prefix + tracker.listener_error();
-    } else if (tracker.stop_requested()) {
-      term = StageTermination::kStopped;
-      message = prefix + "stopped by the listener";
-    } else if (forced && ctx.budget_forced) {
-      term = StageTermination::kBudget;
-      message =
-          prefix + "evaluation budget of " + std::to_string(options.max_evaluations) + " exhausted";
-    } else if (forced) {
-      term = StageTermination::kFailure;
-      message = prefix + "forced stop";
-    } else if (roundoff) {
-      term = StageTermination::kConverged;
-      message = prefix + "roundoff-limited (treated as converged)";
-    } else if (!error.empty()) {
-      term = StageTermination::kFailure;
-      message = prefix + ResultName(r) + ": " + error;
-    } else {
-      switch (r) {
-        case nlopt::SUCCESS:
-        case nlopt::STOPVAL_REACHED:
-        case nlopt::FTOL_REACHED:
-        case nlopt::XTOL_REACHED:
-          term = StageTermination::kConverged;
-          break;
-        case nlopt::MAXEVAL_REACHED:
-        case nlopt::MAXTIME_REACHED:
-          term = StageTermination::kBudget;
-          break;
-        default:
-          term = StageTermination::kFailure;
-          break;
-      }
-      message = prefix + ResultName(r);
-    }
+    ConfigureOpt(*parsed, problem, options, &tracker, &opt, &ctx, &constraint_data);
+    const OptimizeOutcome out = Optimize(options, &opt, &x);
+    term = NloptTermination(ctx, tracker, options, out, &message);
   } catch (const std::exception& ex) {
     // Setting up the optimiser failed (bad bounds for a global algorithm, ...).
     term = StageTermination::kFailure;
