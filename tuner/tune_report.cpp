@@ -47,19 +47,8 @@ Json DesignMetricsJson(const SimulationTuningProblem& p, const TuneResult& r) {
   return {{"sample_time", ts}, {"tuned", tuned}, {"paper", paper}};
 }
 
-}  // namespace
-
-Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
-                    const TuneProvenance& prov, const TuneResult& r) {
-  Json j = GainSetToJson(r.best);
-  Json t;
-  t["found"] = r.found;
-  t["start_feasible"] = r.start_feasible;
-  t["improved_on_start"] = r.improved_on_start;
-  t["interrupted"] = r.interrupted;
-  t["scenarios"] = Json::array();
-  for (const Scenario& sc : p.setup().scenarios) t["scenarios"].push_back(ScenarioToJson(sc));
-  t["simulation"] = SimOptionsToJson(p.setup().sim);
+// Each free parameter's name, bounds, scale, and paper and tuned values.
+Json FreeParametersJson(const SimulationTuningProblem& p, const TuneResult& r) {
   Json fp = Json::array();
   const auto values = p.setup().space.Values(r.best);
   const auto paper_values = p.setup().space.Values(p.setup().space.base());
@@ -76,11 +65,12 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
     x["tuned"] = values[i];
     fp.push_back(x);
   }
-  t["free_parameters"] = fp;
-  t["objective"] = prov.objective;
-  t["constraints"] = prov.constraints;
-  t["cost"] = {{"tuned", r.tuned.eval.ok ? Json(r.tuned.eval.cost) : Json(nullptr)},
-               {"paper", p.paper_cost()}};
+  return fp;
+}
+
+// Each constraint's limit, and value and g of the tuned and the paper's gains (null where a
+// candidate failed).
+Json ConstraintValuesJson(const SimulationTuningProblem& p, const TuneResult& r) {
   Json cons = Json::array();
   const auto names = p.constraint_names();
   const auto tuned = Readings(p, r.tuned), paper = Readings(p, r.paper);
@@ -96,9 +86,11 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
     c["g_paper"] = r.paper.eval.ok ? Json(r.paper.eval.constraints[i]) : Json(nullptr);
     cons.push_back(c);
   }
-  t["constraint_values"] = cons;
-  t["design_metrics"] = DesignMetricsJson(p, r);
-  t["metrics"] = {{"tuned", RunsJson(p, r.tuned)}, {"paper", RunsJson(p, r.paper)}};
+  return cons;
+}
+
+// The checks of the tuned gains and whether all of them passed.
+Json TuneChecksJson(const TuneResult& r) {
   Json checks;
   checks["stiffness"] = ToJson(r.tuned.stiffness);
   checks["integrator_validity"] = ToJson(r.validity);
@@ -107,7 +99,33 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
                                        {"paper", SensitivityToJson(r.paper_sensitivity)}};
   checks["all_passed"] =
       r.found && r.tuned.eval.Feasible(kConstraintTol) && r.tuned.stiffness.pass && r.validity.pass;
-  t["checks"] = checks;
+  return checks;
+}
+
+// Each start's evaluations, best cost and stage results.
+Json StartsDetailJson(const TuneResult& r) {
+  Json st = Json::array();
+  for (const StartSummary& s : r.starts) {
+    Json x;
+    x["start"] = s.start;
+    x["evaluations"] = s.evaluations;
+    x["found"] = s.found;
+    x["best_cost"] = s.found ? Json(s.best_cost) : Json(nullptr);
+    Json sr = Json::array();
+    for (const StageResult& g : s.stages)
+      sr.push_back({{"termination", ToString(g.termination)},
+                    {"message", g.message},
+                    {"evaluations", g.evaluations},
+                    {"seconds", g.seconds}});
+    x["stages"] = sr;
+    st.push_back(x);
+  }
+  return st;
+}
+
+// How the result came about: the build, the pipeline and its options, the effort and the
+// per-start detail.
+Json TuneProvenanceJson(const TuneOptions& o, const TuneProvenance& prov, const TuneResult& r) {
   Json pv;
   pv["smctune"] = ProvenanceJson();
   pv["pipeline"] = prov.pipeline;
@@ -132,24 +150,33 @@ Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
   for (const auto& [k, v] : r.failures) fails[k] = v;
   pv["failures"] = fails;
   pv["wall_seconds"] = r.seconds;
-  Json st = Json::array();
-  for (const StartSummary& s : r.starts) {
-    Json x;
-    x["start"] = s.start;
-    x["evaluations"] = s.evaluations;
-    x["found"] = s.found;
-    x["best_cost"] = s.found ? Json(s.best_cost) : Json(nullptr);
-    Json sr = Json::array();
-    for (const StageResult& g : s.stages)
-      sr.push_back({{"termination", ToString(g.termination)},
-                    {"message", g.message},
-                    {"evaluations", g.evaluations},
-                    {"seconds", g.seconds}});
-    x["stages"] = sr;
-    st.push_back(x);
-  }
-  pv["starts_detail"] = st;
-  t["provenance"] = pv;
+  pv["starts_detail"] = StartsDetailJson(r);
+  return pv;
+}
+
+}  // namespace
+
+Json TuneResultJson(const SimulationTuningProblem& p, const TuneOptions& o,
+                    const TuneProvenance& prov, const TuneResult& r) {
+  Json j = GainSetToJson(r.best);
+  Json t;
+  t["found"] = r.found;
+  t["start_feasible"] = r.start_feasible;
+  t["improved_on_start"] = r.improved_on_start;
+  t["interrupted"] = r.interrupted;
+  t["scenarios"] = Json::array();
+  for (const Scenario& sc : p.setup().scenarios) t["scenarios"].push_back(ScenarioToJson(sc));
+  t["simulation"] = SimOptionsToJson(p.setup().sim);
+  t["free_parameters"] = FreeParametersJson(p, r);
+  t["objective"] = prov.objective;
+  t["constraints"] = prov.constraints;
+  t["cost"] = {{"tuned", r.tuned.eval.ok ? Json(r.tuned.eval.cost) : Json(nullptr)},
+               {"paper", p.paper_cost()}};
+  t["constraint_values"] = ConstraintValuesJson(p, r);
+  t["design_metrics"] = DesignMetricsJson(p, r);
+  t["metrics"] = {{"tuned", RunsJson(p, r.tuned)}, {"paper", RunsJson(p, r.paper)}};
+  t["checks"] = TuneChecksJson(r);
+  t["provenance"] = TuneProvenanceJson(o, prov, r);
   j[kGainSetAnnotationKey] = t;
   return j;
 }
