@@ -261,20 +261,22 @@ StartOutput RunOneStart(const SimulationTuningProblem& p, const Problem& eval_pr
   return out;
 }
 
-}  // namespace
-
-TuneResult RunTune(const SimulationTuningProblem& problem, const TuneOptions& options,
-                   const std::atomic<bool>* stop, const ProgressFn& progress,
-                   const Problem* evaluator) {
-  const Problem& eval_problem = evaluator ? *evaluator : problem;
+// Rejects invalid options, and a ceres stage on a problem without a least-squares form.
+void CheckTuneInputs(const SimulationTuningProblem& problem, const TuneOptions& options) {
   std::string err;
   if (!options.IsValid(&err)) throw InputError(err);
   for (const PipelineStage& st : options.pipeline)
     if (st.algorithm == "ceres" && !problem.has_residuals())
       throw InputError("algorithm ceres needs a least-squares problem");
+}
 
-  const auto t0 = Clock::now();
-  TuneResult res;
+// Runs every start on its share of the budget on up to options.threads threads (the calling
+// one included) and, with a progress function, reports the evaluations so far and the best
+// cost seen about every half second while they run and once at the end.
+std::vector<StartOutput> RunStarts(const SimulationTuningProblem& problem,
+                                   const Problem& eval_problem, const TuneOptions& options,
+                                   const std::atomic<bool>* stop, const ProgressFn& progress,
+                                   Clock::time_point t0) {
   const int S = options.starts;
   // Budget per start: an equal share, the first starts taking the remainder.
   std::vector<long> budgets(S, options.budget / S);
@@ -319,38 +321,64 @@ TuneResult RunTune(const SimulationTuningProblem& problem, const TuneOptions& op
   done = true;
   if (reporter.joinable()) reporter.join();
   if (progress) progress(total.load(), options.budget, best_seen);
+  return outs;
+}
 
-  // Merge in start order: deterministic for any thread count.
+// Merges the starts into res in start order (deterministic for any thread count); returns the
+// first start with the lowest accepted cost, or -1 if no start accepted a point.
+int MergeStarts(std::vector<StartOutput>& outs, TuneResult* res) {
   int best_start = -1;
-  for (int s = 0; s < S; ++s) {
+  for (int s = 0; s < static_cast<int>(outs.size()); ++s) {
     StartOutput& o = outs[s];
-    res.evaluations += o.summary.evaluations;
-    res.artefacts += o.artefacts;
-    res.check_simulations += o.check_simulations;
-    for (const auto& [k, v] : o.failures) res.failures[k] += v;
-    for (auto& row : o.history) res.history.push_back(std::move(row));
+    res->evaluations += o.summary.evaluations;
+    res->artefacts += o.artefacts;
+    res->check_simulations += o.check_simulations;
+    for (const auto& [k, v] : o.failures) res->failures[k] += v;
+    for (auto& row : o.history) res->history.push_back(std::move(row));
     if (o.summary.found &&
         (best_start < 0 || o.summary.best_cost < outs[best_start].summary.best_cost))
       best_start = s;
-    res.starts.push_back(o.summary);
+    res->starts.push_back(o.summary);
   }
+  return best_start;
+}
+
+// Sets res's best gains, found, start_feasible and improved_on_start from the best start.
+void ChooseBest(const SimulationTuningProblem& problem, const std::vector<StartOutput>& outs,
+                int best_start, TuneResult* res) {
+  const ControllerConfig& base = problem.setup().space.base();
+  if (best_start >= 0) {
+    res->found = true;
+    res->best = problem.setup().space.Decode(outs[best_start].summary.best_u);
+    const StartSummary& s0 = outs[0].summary;
+    res->start_feasible = s0.start_cost.has_value();
+    res->improved_on_start =
+        !res->start_feasible || outs[best_start].summary.best_cost < *s0.start_cost;
+    // Nothing better than the start: the start itself, not its image through the parameter
+    // space (whose log-scale round trip need not give the same bits, nor the same cost).
+    if (!res->improved_on_start) res->best = base;
+  } else {
+    res->best = base;
+  }
+}
+
+}  // namespace
+
+TuneResult RunTune(const SimulationTuningProblem& problem, const TuneOptions& options,
+                   const std::atomic<bool>* stop, const ProgressFn& progress,
+                   const Problem* evaluator) {
+  const Problem& eval_problem = evaluator ? *evaluator : problem;
+  CheckTuneInputs(problem, options);
+
+  const auto t0 = Clock::now();
+  TuneResult res;
+  std::vector<StartOutput> outs = RunStarts(problem, eval_problem, options, stop, progress, t0);
+  const int best_start = MergeStarts(outs, &res);
   res.interrupted = stop && stop->load();
   const ControllerConfig& base = problem.setup().space.base();
   res.paper = problem.EvaluateConfig(base);
   const std::vector<std::string> metrics = problem.objective_metrics();
-  if (best_start >= 0) {
-    res.found = true;
-    res.best = problem.setup().space.Decode(outs[best_start].summary.best_u);
-    const StartSummary& s0 = outs[0].summary;
-    res.start_feasible = s0.start_cost.has_value();
-    res.improved_on_start =
-        !res.start_feasible || outs[best_start].summary.best_cost < *s0.start_cost;
-    // Nothing better than the start: the start itself, not its image through the parameter
-    // space (whose log-scale round trip need not give the same bits, nor the same cost).
-    if (!res.improved_on_start) res.best = base;
-  } else {
-    res.best = base;
-  }
+  ChooseBest(problem, outs, best_start, &res);
   res.tuned = problem.EvaluateConfig(res.best);
   res.validity = CheckIntegratorValidity(res.best, problem.setup().scenarios, problem.setup().sim,
                                          metrics, options.validity_tol);
