@@ -119,6 +119,25 @@ void DefineFunctions(mu::Parser& p) {
   p.DefineInfixOprt("-", &MuNeg);  // muParser's unary minus, under a pointer we know
 }
 
+// muParser's binary operators and their instructions (two values in, one out).
+struct BinaryOpName {
+  mu::ECmdCode cmd;
+  ExprOp op;
+};
+constexpr BinaryOpName kBinaryOps[] = {
+    {mu::cmLE, ExprOp::kLe},   {mu::cmGE, ExprOp::kGe},    {mu::cmNEQ, ExprOp::kNe},
+    {mu::cmEQ, ExprOp::kEq},   {mu::cmLT, ExprOp::kLt},    {mu::cmGT, ExprOp::kGt},
+    {mu::cmADD, ExprOp::kAdd}, {mu::cmSUB, ExprOp::kSub},  {mu::cmMUL, ExprOp::kMul},
+    {mu::cmDIV, ExprOp::kDiv}, {mu::cmLAND, ExprOp::kAnd}, {mu::cmLOR, ExprOp::kOr},
+};
+
+// The instruction of a binary operator token, or nullptr for any other token.
+const ExprOp* BinaryOp(mu::ECmdCode cmd) {
+  for (const BinaryOpName& b : kBinaryOps)
+    if (b.cmd == cmd) return &b.op;
+  return nullptr;
+}
+
 // muParser's bytecode (ParserByteCode, evaluated by ParserBase::ParseCmdCodeBulk) as a program.
 class Translator {
  public:
@@ -213,11 +232,33 @@ class Translator {
     }
     Fail("a function of " + std::to_string(argc) + " arguments");
   }
+  // The "c ? a : b" whose cmIF is token i of a range ending at end (cmIF a cmELSE b cmENDIF,
+  // after c): a, b and a select. Returns the index of its cmENDIF.
+  int IfElse(int i, int end) {
+    const mu::SToken& t = tok_[i];
+    const int at_else = i + t.Oprt.offset;
+    if (at_else <= i || at_else >= end || tok_[at_else].Cmd != mu::cmELSE)
+      Fail("an if without its else");
+    const int at_endif = at_else + tok_[at_else].Oprt.offset;
+    if (at_endif <= at_else || at_endif >= end || tok_[at_endif].Cmd != mu::cmENDIF)
+      Fail("an else without its endif");
+    const int cond = depth_;
+    Range(i + 1, at_else);
+    if (depth_ != cond + 1) Fail("a branch that is not one value");
+    Range(at_else + 1, at_endif);
+    if (depth_ != cond + 2) Fail("a branch that is not one value");
+    Emit(ExprOp::kSelect, 3, 1);
+    return at_endif;
+  }
   // Tokens [begin, end): straight-line code; "c ? a : b" (cmIF a cmELSE b cmENDIF after c)
   // becomes a, b and a select.
   void Range(int begin, int end) {
     for (int i = begin; i < end; ++i) {
       const mu::SToken& t = tok_[i];
+      if (const ExprOp* op = BinaryOp(t.Cmd)) {
+        Emit(*op, 2, 1);
+        continue;
+      }
       ExprInstr in;
       switch (t.Cmd) {
         case mu::cmVAL:
@@ -243,42 +284,6 @@ class Translator {
           in.b = Const(t.Val.data2);
           Emit(in, 0, 1);
           break;
-        case mu::cmLE:
-          Emit(ExprOp::kLe, 2, 1);
-          break;
-        case mu::cmGE:
-          Emit(ExprOp::kGe, 2, 1);
-          break;
-        case mu::cmNEQ:
-          Emit(ExprOp::kNe, 2, 1);
-          break;
-        case mu::cmEQ:
-          Emit(ExprOp::kEq, 2, 1);
-          break;
-        case mu::cmLT:
-          Emit(ExprOp::kLt, 2, 1);
-          break;
-        case mu::cmGT:
-          Emit(ExprOp::kGt, 2, 1);
-          break;
-        case mu::cmADD:
-          Emit(ExprOp::kAdd, 2, 1);
-          break;
-        case mu::cmSUB:
-          Emit(ExprOp::kSub, 2, 1);
-          break;
-        case mu::cmMUL:
-          Emit(ExprOp::kMul, 2, 1);
-          break;
-        case mu::cmDIV:
-          Emit(ExprOp::kDiv, 2, 1);
-          break;
-        case mu::cmLAND:
-          Emit(ExprOp::kAnd, 2, 1);
-          break;
-        case mu::cmLOR:
-          Emit(ExprOp::kOr, 2, 1);
-          break;
         case mu::cmPOW: {
           in.op = ExprOp::kCall2;
           in.fn = 0;
@@ -288,22 +293,9 @@ class Translator {
         case mu::cmFUNC:
           Fun(t);
           break;
-        case mu::cmIF: {
-          const int at_else = i + t.Oprt.offset;
-          if (at_else <= i || at_else >= end || tok_[at_else].Cmd != mu::cmELSE)
-            Fail("an if without its else");
-          const int at_endif = at_else + tok_[at_else].Oprt.offset;
-          if (at_endif <= at_else || at_endif >= end || tok_[at_endif].Cmd != mu::cmENDIF)
-            Fail("an else without its endif");
-          const int cond = depth_;
-          Range(i + 1, at_else);
-          if (depth_ != cond + 1) Fail("a branch that is not one value");
-          Range(at_else + 1, at_endif);
-          if (depth_ != cond + 2) Fail("a branch that is not one value");
-          Emit(ExprOp::kSelect, 3, 1);
-          i = at_endif;
+        case mu::cmIF:
+          i = IfElse(i, end);
           break;
-        }
         case mu::cmASSIGN:
           Fail("it assigns to a variable (\"=\"); a plant expression only computes a value");
         default:
