@@ -90,6 +90,7 @@ namespace {
 /// sin/cos of the state (sc[0], cc[0] of x1, sc[1], cc[1] of x2; only read where the program has
 /// kSinVar/kCosVar of that variable; sin t is a kSin) on the caller's stack (at least the program's
 /// depth); the program's results are left at stack[0, outputs).
+// Longer than 80 lines: one switch over the opcodes, kept whole so the loop is one inlined body.
 template <class V>
 SMCTUNE_LAW_INLINE void RunExpression(const ExprInstr* code, int n, const V* c, const V* x,
                                       const V* sc, const V* cc, V* stack) {
