@@ -29,7 +29,8 @@ run() {
     { cat "$TMP/$name.err" >&2; exit 1; }
   t1=$(date +%s.%N)
   USER_S=$u
-  printf '%-34s wall %7.2f s   user %7.2f s\n' "$name" "$(echo "$t1 - $t0" | bc)" "$u"
+  awk -v n="$name" -v a="$t0" -v b="$t1" -v u="$u" \
+    'BEGIN { printf "%-34s wall %7.2f s   user %7.2f s\n", n, b - a, u }'
 }
 
 # pair NAME ARGS...: the command with --lanes off, then on, and the user-time ratio.
@@ -40,7 +41,8 @@ pair() {
   off=$USER_S
   run "$name-lanes-on" "$@" --threads 1 --lanes on
   on=$USER_S
-  printf '%-34s on vs off %.2fx (user)\n' "$name" "$(echo "$off / $on" | bc -l)"
+  awk -v n="$name" -v off="$off" -v on="$on" \
+    'BEGIN { printf "%-34s on vs off %.2fx (user)\n", n, off / on }'
 }
 
 pair robust-tune-300 "${ROBUST[@]}" --budget 300
